@@ -1,0 +1,157 @@
+//! The received-value layer (SPEC §4): what every reader of each channel receives on the current segment.
+
+use crate::kind::{ChannelSource, CorruptionContext};
+use crate::schedule::AnomalySchedule;
+use crate::segments::SegmentPlan;
+
+/// Recorded past values of the channels that replay reads (the simulator's history).
+pub trait PastValues {
+    /// Writes the recorded values of slots `first_slot .. first_slot + out.len()` at time `t ≤` now into `out`.
+    /// Before the initial time the values are the initial ones.
+    fn past(&self, first_slot: usize, t: f64, out: &mut [f64]);
+}
+
+const NONE: u32 = u32::MAX;
+
+/// Turns the true plant states into the states every controller receives, for the current segment.
+///
+/// Each channel `j` delivers one value to all its readers (its own controller and every neighbour that reads it,
+/// eq. 27): the truth, or, while a window attacks it, what the window's kind makes of the truth.
+#[derive(Debug, Clone)]
+pub struct ChannelLayer {
+    state_offsets: Vec<usize>,
+    history_slot: Vec<u32>,
+    channel_window: Vec<u32>,
+    active_channels: Vec<u32>,
+}
+
+impl ChannelLayer {
+    /// A layer for channels laid out by `state_offsets` (channel `j` carries
+    /// `state_offsets[j]..state_offsets[j + 1]` of the plant state). `history_slot[j]` is the first history slot of
+    /// channel `j`'s recorded block, or `None` when the channel is not recorded.
+    pub fn new(state_offsets: Vec<usize>, history_slot: Vec<Option<usize>>) -> Self {
+        let channels = state_offsets.len() - 1;
+        assert_eq!(history_slot.len(), channels);
+        Self {
+            state_offsets,
+            history_slot: history_slot.into_iter().map(|s| s.map_or(NONE, |s| s as u32)).collect(),
+            channel_window: vec![NONE; channels],
+            active_channels: Vec::with_capacity(channels),
+        }
+    }
+
+    /// Sets the attacked channels for segment `segment` of `plan`. Allocation-free after the first call.
+    pub fn begin_segment(&mut self, schedule: &AnomalySchedule, plan: &SegmentPlan, segment: usize) {
+        for &channel in &self.active_channels {
+            self.channel_window[channel as usize] = NONE;
+        }
+        self.active_channels.clear();
+        for &window in plan.active(segment) {
+            for &channel in &schedule.windows()[window as usize].channels {
+                self.channel_window[channel] = window;
+                self.active_channels.push(channel as u32);
+            }
+        }
+    }
+
+    /// The channels attacked on the current segment.
+    pub fn active_channels(&self) -> &[u32] {
+        &self.active_channels
+    }
+
+    /// The window attacking channel `j` on the current segment.
+    pub fn window_of(&self, channel: usize) -> Option<usize> {
+        match self.channel_window[channel] {
+            NONE => None,
+            w => Some(w as usize),
+        }
+    }
+
+    /// The first history slot of channel `j`, if recorded.
+    pub fn history_slot(&self, channel: usize) -> Option<usize> {
+        match self.history_slot[channel] {
+            NONE => None,
+            s => Some(s as usize),
+        }
+    }
+
+    /// Writes into `received` the plant states every reader receives at time `t`, given the true states `truth`.
+    ///
+    /// # Panics
+    /// If a replayed channel has no history slot (a simulator bug, not a user error).
+    #[inline]
+    pub fn receive(
+        &self,
+        schedule: &AnomalySchedule,
+        t: f64,
+        truth: &[f64],
+        past: &impl PastValues,
+        received: &mut [f64],
+    ) {
+        received.copy_from_slice(truth);
+        for &channel in &self.active_channels {
+            let channel = channel as usize;
+            let window_index = self.channel_window[channel] as usize;
+            let window = &schedule.windows()[window_index];
+            let block = self.state_offsets[channel]..self.state_offsets[channel + 1];
+            if let ChannelSource::Delayed(tau) = window.kind.source() {
+                let slot = self.history_slot[channel];
+                assert!(slot != NONE, "replayed channel {channel} has no history");
+                past.past(slot as usize, t - tau, &mut received[block.clone()]);
+            }
+            for (component, value) in received[block].iter_mut().enumerate() {
+                let context =
+                    CorruptionContext { time: t, window_start: window.start, window: window_index, channel, component };
+                *value = window.kind.corrupt(&context, *value);
+            }
+        }
+    }
+
+    /// The replay time `t − τ` when channel `j` is replayed on the current segment.
+    #[inline]
+    pub fn replay_time(&self, schedule: &AnomalySchedule, channel: usize, t: f64) -> Option<f64> {
+        match self.channel_window[channel] {
+            NONE => None,
+            w => schedule.windows()[w as usize].delay().map(|tau| t - tau),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{AnomalyWindow, ReplayMode};
+
+    /// A "history" whose slot `s` at time `t` reads `100 s + t`.
+    struct Linear;
+    impl PastValues for Linear {
+        fn past(&self, first_slot: usize, t: f64, out: &mut [f64]) {
+            for (k, v) in out.iter_mut().enumerate() {
+                *v = 100.0 * (first_slot + k) as f64 + t.max(0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn replayed_channels_read_the_past() {
+        let schedule =
+            AnomalySchedule::new(vec![AnomalyWindow::replay(1.0, 1.0, 0.25, vec![1])], ReplayMode::Measurements, 2)
+                .unwrap();
+        let plan = SegmentPlan::new(&schedule, 3.0);
+        let mut layer = ChannelLayer::new(vec![0, 2, 4], vec![None, Some(0)]);
+        let truth = [1.0, 2.0, 3.0, 4.0];
+        let mut received = [0.0; 4];
+        layer.begin_segment(&schedule, &plan, plan.segment_at(0.5));
+        layer.receive(&schedule, 0.5, &truth, &Linear, &mut received);
+        assert_eq!(received, truth);
+        layer.begin_segment(&schedule, &plan, plan.segment_at(1.5));
+        layer.receive(&schedule, 1.5, &truth, &Linear, &mut received);
+        assert_eq!(received, [1.0, 2.0, 1.25, 101.25]);
+        assert_eq!(layer.replay_time(&schedule, 1, 1.5), Some(1.25));
+        assert_eq!(layer.replay_time(&schedule, 0, 1.5), None);
+        layer.begin_segment(&schedule, &plan, plan.segment_at(2.5));
+        layer.receive(&schedule, 2.5, &truth, &Linear, &mut received);
+        assert_eq!(received, truth);
+        assert!(layer.active_channels().is_empty());
+    }
+}

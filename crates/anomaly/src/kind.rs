@@ -1,0 +1,82 @@
+//! What an attacked channel delivers: the anomaly kinds.
+
+use std::fmt::Debug;
+
+/// Where the value an attacked channel delivers comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ChannelSource {
+    /// The current true state `x_j(t)` (then possibly corrupted).
+    Current,
+    /// The true state `τ` seconds ago, `x_j(t − τ)` (replay). Before `t = 0` the past is `x_j(0)`.
+    Delayed(f64),
+}
+
+/// Everything an anomaly kind may use to corrupt one delivered component.
+#[derive(Debug, Clone, Copy)]
+pub struct CorruptionContext {
+    /// Current time `t`.
+    pub time: f64,
+    /// Start `t_h` of the window.
+    pub window_start: f64,
+    /// Index of the window in its schedule.
+    pub window: usize,
+    /// The attacked channel (subsystem index).
+    pub channel: usize,
+    /// The component of the channel's state (0-based).
+    pub component: usize,
+}
+
+/// A kind of network anomaly: how an attacked channel's delivered value differs from the truth.
+///
+/// The delivered value of an attacked channel during a window is
+/// `corrupt(context, source value)`, where the source is given by [`source`](Self::source).
+pub trait AnomalyKind: Send + Sync + Debug {
+    /// A short name (`replay`, …).
+    fn name(&self) -> &'static str;
+
+    /// Where the delivered value comes from.
+    fn source(&self) -> ChannelSource;
+
+    /// Corrupts one delivered component; the default delivers the source value unchanged.
+    fn corrupt(&self, _context: &CorruptionContext, value: f64) -> f64 {
+        value
+    }
+
+    /// Times inside `[start, end)` at which the delivered value jumps or kinks (besides the window's edges), which
+    /// the integrators must step onto. Default: none.
+    fn breakpoints(&self, _start: f64, _end: f64, _out: &mut Vec<f64>) {}
+
+    /// The kind's parameters for display, as `(name, value)`.
+    fn parameters(&self) -> Vec<(&'static str, f64)>;
+
+    /// True for the replay of the paper, to which Theorems 1–2 apply.
+    fn is_replay(&self) -> bool {
+        false
+    }
+}
+
+/// The replay anomaly of the paper: during the window every reader of an attacked channel receives `x_j(t − τ_h)`
+/// (Section II.B, eq. 25, 27).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Replay {
+    /// The delay τ_h > 0.
+    pub delay: f64,
+}
+
+impl AnomalyKind for Replay {
+    fn name(&self) -> &'static str {
+        "replay"
+    }
+
+    fn source(&self) -> ChannelSource {
+        ChannelSource::Delayed(self.delay)
+    }
+
+    fn parameters(&self) -> Vec<(&'static str, f64)> {
+        vec![("delay", self.delay)]
+    }
+
+    fn is_replay(&self) -> bool {
+        true
+    }
+}

@@ -1,0 +1,21 @@
+//! Network anomalies (Section II.B, eq. 25, 27; SPEC §4).
+//!
+//! Each subsystem `j` broadcasts its state on channel `j`; its own controller and every neighbour that reads it
+//! receive what the channel delivers. An [`AnomalyWindow`] `h` = (start `t_h`, duration `t_d,h`, attacked channels
+//! `B_h`, kind) corrupts what the attacked channels deliver during `[t_h, t_h + t_d,h)`. The kind is an
+//! [`AnomalyKind`]; the paper's replay ([`Replay`]) delivers `x_j(t − τ_h)` instead of `x_j(t)`.
+//!
+//! * [`AnomalySchedule`] validates a set of windows (finite, positive durations and delays, known channels, no
+//!   overlap on a channel), answers the flag `J(t)` and the resting times `t_r,h`, and plans the
+//!   [`SegmentPlan`]: the breakpoints an integrator must step onto.
+//! * [`ChannelLayer`] turns true states into received states for the current segment.
+
+mod channel;
+mod kind;
+mod schedule;
+mod segments;
+
+pub use channel::{ChannelLayer, PastValues};
+pub use kind::{AnomalyKind, ChannelSource, CorruptionContext, Replay};
+pub use schedule::{AnomalySchedule, AnomalyWindow, ReplayMode, ScheduleError};
+pub use segments::{MAX_KINK_PROPAGATIONS, SegmentPlan};

@@ -1,0 +1,188 @@
+//! The paper's pendulum subsystem (Section V) as native dynamics.
+//!
+//! ```text
+//! x_1' = x_2
+//! x_2' = −(m g l / G) sin x_1 − (M_p / G) x_2 + u + η(x) + Σ_k χ_k(x_{j_k})
+//! ```
+
+use resilient_model::{NeighbourStates, SubsystemDynamics};
+
+/// An interconnection term χ_ij(x_j) of the paper's case study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Coupling {
+    /// sin x_j1 (β_1, β_4).
+    Sine,
+    /// x_j1 x_j2 (β_2, β_3).
+    Product,
+    /// cos(0.5 e^{x_j1}) (β_2, β_3).
+    CosineOfExponential,
+}
+
+impl Coupling {
+    #[inline]
+    fn value(self, x: &[f64]) -> f64 {
+        match self {
+            Coupling::Sine => x[0].sin(),
+            Coupling::Product => x[0] * x[1],
+            Coupling::CosineOfExponential => (0.5 * x[0].exp()).cos(),
+        }
+    }
+
+    fn gradient(self, x: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|g| *g = 0.0);
+        match self {
+            Coupling::Sine => out[0] = x[0].cos(),
+            Coupling::Product => {
+                out[0] = x[1];
+                out[1] = x[0];
+            }
+            Coupling::CosineOfExponential => {
+                let e = 0.5 * x[0].exp();
+                out[0] = -e.sin() * e;
+            }
+        }
+    }
+
+    /// The term as an expression in the neighbour's states `x1`, `x2`.
+    pub fn expression(self) -> &'static str {
+        match self {
+            Coupling::Sine => "sin(x1)",
+            Coupling::Product => "x1*x2",
+            Coupling::CosineOfExponential => "cos(0.5*exp(x1))",
+        }
+    }
+}
+
+/// The model uncertainties η_i of the paper's case study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PendulumUncertainty {
+    /// η = 0.
+    None,
+    /// η_1 = x_1 cos(x_2²).
+    FirstTimesCosineOfSecondSquared,
+    /// η_2 = 0.5 x_1 x_2.
+    HalfProduct,
+    /// η_3 = x_1 x_2.
+    Product,
+    /// η_4 = x_1 x_2².
+    FirstTimesSecondSquared,
+}
+
+impl PendulumUncertainty {
+    #[inline]
+    fn value(self, x: &[f64]) -> f64 {
+        match self {
+            PendulumUncertainty::None => 0.0,
+            PendulumUncertainty::FirstTimesCosineOfSecondSquared => x[0] * (x[1] * x[1]).cos(),
+            PendulumUncertainty::HalfProduct => 0.5 * x[0] * x[1],
+            PendulumUncertainty::Product => x[0] * x[1],
+            PendulumUncertainty::FirstTimesSecondSquared => x[0] * x[1] * x[1],
+        }
+    }
+
+    /// The uncertainty as an expression in `x1`, `x2`.
+    pub fn expression(self) -> &'static str {
+        match self {
+            PendulumUncertainty::None => "0",
+            PendulumUncertainty::FirstTimesCosineOfSecondSquared => "x1*cos(x2^2)",
+            PendulumUncertainty::HalfProduct => "0.5*x1*x2",
+            PendulumUncertainty::Product => "x1*x2",
+            PendulumUncertainty::FirstTimesSecondSquared => "x1*x2^2",
+        }
+    }
+}
+
+/// A damped pendulum with an uncertainty and couplings to its neighbours (one [`Coupling`] per neighbour, in the
+/// order of the subsystem's neighbour list).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pendulum {
+    /// Mass m_i.
+    pub mass: f64,
+    /// Length l_i.
+    pub length: f64,
+    /// g (10 in the paper).
+    pub gravity: f64,
+    /// G (9.81 in the paper).
+    pub reference_gravity: f64,
+    /// The damping constant the paper calls M (2), here M_p to keep M for the number of subsystems.
+    pub damping: f64,
+    /// η_i.
+    pub uncertainty: PendulumUncertainty,
+    /// χ_ij, one per neighbour.
+    pub couplings: Vec<Coupling>,
+}
+
+impl Pendulum {
+    /// The paper's constants g = 10, G = 9.81, M_p = 2 with mass `mass` and length `length`.
+    pub fn paper(mass: f64, length: f64, uncertainty: PendulumUncertainty, couplings: Vec<Coupling>) -> Self {
+        Self { mass, length, gravity: 10.0, reference_gravity: 9.81, damping: 2.0, uncertainty, couplings }
+    }
+
+    fn stiffness(&self) -> f64 {
+        self.mass * self.gravity * self.length / self.reference_gravity
+    }
+}
+
+impl SubsystemDynamics for Pendulum {
+    fn order(&self) -> usize {
+        2
+    }
+
+    #[inline]
+    fn nominal_dynamics(&self, x: &[f64]) -> f64 {
+        -self.stiffness() * x[0].sin() - self.damping / self.reference_gravity * x[1]
+    }
+
+    #[inline]
+    fn model_uncertainty(&self, x: &[f64], _t: f64) -> f64 {
+        self.uncertainty.value(x)
+    }
+
+    #[inline]
+    fn interconnection(&self, neighbours: &NeighbourStates<'_>) -> f64 {
+        self.couplings.iter().enumerate().map(|(k, coupling)| coupling.value(neighbours.state(k))).sum()
+    }
+
+    fn nominal_gradient(&self, x: &[f64], gradient: &mut [f64]) -> bool {
+        gradient[0] = -self.stiffness() * x[0].cos();
+        gradient[1] = -self.damping / self.reference_gravity;
+        true
+    }
+
+    fn interconnection_gradient(&self, neighbours: &NeighbourStates<'_>, gradient: &mut [f64]) -> bool {
+        let mut at = 0;
+        for (k, coupling) in self.couplings.iter().enumerate() {
+            let state = neighbours.state(k);
+            coupling.gradient(state, &mut gradient[at..at + state.len()]);
+            at += state.len();
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_abs_diff_eq;
+
+    #[test]
+    fn gradients_match_finite_differences() {
+        let x = [0.7, -1.3];
+        for coupling in [Coupling::Sine, Coupling::Product, Coupling::CosineOfExponential] {
+            let mut g = [0.0; 2];
+            coupling.gradient(&x, &mut g);
+            for j in 0..2 {
+                let h = 1e-6;
+                let (mut a, mut b) = (x, x);
+                a[j] += h;
+                b[j] -= h;
+                assert_abs_diff_eq!(g[j], (coupling.value(&a) - coupling.value(&b)) / (2.0 * h), epsilon = 1e-8);
+            }
+        }
+        let p = Pendulum::paper(15.0, 0.5, PendulumUncertainty::None, vec![]);
+        let mut g = [0.0; 2];
+        assert!(p.nominal_gradient(&x, &mut g));
+        assert_abs_diff_eq!(g[0], -(15.0 * 10.0 * 0.5 / 9.81) * 0.7f64.cos());
+        assert_abs_diff_eq!(g[1], -2.0 / 9.81);
+    }
+}

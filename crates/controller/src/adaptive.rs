@@ -1,0 +1,211 @@
+//! One subsystem's control law (eq. 13, 17) and parameter update laws.
+
+use std::sync::Arc;
+
+use crate::backstepping::BacksteppingDesign;
+use crate::basis::Basis;
+use crate::bounding::BoundingFunction;
+
+/// Optional projection of the estimates (Section III after eq. 13): keeps ‖θ̂_i‖ ≤ θ̄ and |λ̂_i| ≤ λ̄.
+///
+/// When an estimate sits on (or outside) its bound and the update law points outward, the outward component of
+/// the update is removed: for θ̂ the Γ-weighted tangent projection `v − Γθ̂ (θ̂ᵀv)/(θ̂ᵀΓθ̂)`, for λ̂ the update
+/// is set to zero. Off by default, as in the paper's simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Projection {
+    /// θ̄: bound on ‖θ̂_i‖.
+    pub weight_bound: f64,
+    /// λ̄: bound on |λ̂_i|.
+    pub bounding_parameter_bound: f64,
+}
+
+/// What [`AdaptiveController::control`] computes besides the control input.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput {
+    /// u_i (eq. 13, 17).
+    pub control: f64,
+    /// z_i,n_i computed from the received state.
+    pub last_error: f64,
+    /// Ω_i at the received state.
+    pub bounding_value: f64,
+}
+
+/// The adaptive backstepping controller of one subsystem (eq. 13, 17), validated from
+/// [`ControllerSettings`](crate::ControllerSettings).
+#[derive(Debug, Clone)]
+pub struct AdaptiveController {
+    pub(crate) design: BacksteppingDesign,
+    pub(crate) basis: Arc<dyn Basis>,
+    pub(crate) bounding: Arc<dyn BoundingFunction>,
+    pub(crate) initial_weights: Vec<f64>,
+    pub(crate) initial_bounding_parameter: f64,
+    pub(crate) weight_adaptation_gain: Vec<f64>,
+    pub(crate) bounding_adaptation_gain: f64,
+    pub(crate) projection: Option<Projection>,
+}
+
+impl AdaptiveController {
+    /// The backstepping constants.
+    pub fn design(&self) -> &BacksteppingDesign {
+        &self.design
+    }
+
+    /// The basis π_i.
+    pub fn basis(&self) -> &Arc<dyn Basis> {
+        &self.basis
+    }
+
+    /// The bounding function Ω_i.
+    pub fn bounding_function(&self) -> &Arc<dyn BoundingFunction> {
+        &self.bounding
+    }
+
+    /// Number of weights `p_i`.
+    pub fn weight_count(&self) -> usize {
+        self.initial_weights.len()
+    }
+
+    /// θ̂_i(0).
+    pub fn initial_weights(&self) -> &[f64] {
+        &self.initial_weights
+    }
+
+    /// λ̂_i(0).
+    pub fn initial_bounding_parameter(&self) -> f64 {
+        self.initial_bounding_parameter
+    }
+
+    /// The diagonal of Γ_i.
+    pub fn weight_adaptation_gain(&self) -> &[f64] {
+        &self.weight_adaptation_gain
+    }
+
+    /// ζ_i.
+    pub fn bounding_adaptation_gain(&self) -> f64 {
+        self.bounding_adaptation_gain
+    }
+
+    /// The projection, if enabled.
+    pub fn projection(&self) -> Option<Projection> {
+        self.projection
+    }
+
+    /// The control input of eq. 13/17, `u = ū_1 + ū_2 + ū_3` with
+    /// `ū_1 = −γ z_n − z_n−1 − α(x) − β(x̄) + Σ_k (∂α_n−1/∂x_k) x_k+1`, `ū_2 = −θ̂ᵀπ(x)`, `ū_3 = −λ̂ Ω(x)`,
+    /// all evaluated at the state the controller received (`received`, with `nominal` = α(received) and
+    /// `interconnection` = β of the received neighbour states). `basis_values` (length `p_i`) receives π(received)
+    /// for [`update_laws`](Self::update_laws).
+    #[inline]
+    pub fn control(
+        &self,
+        received: &[f64],
+        nominal: f64,
+        interconnection: f64,
+        weights: &[f64],
+        bounding_parameter: f64,
+        basis_values: &mut [f64],
+    ) -> ControlOutput {
+        let (linear, last_error) = self.design.linear_control(received);
+        self.basis.evaluate(received, basis_values);
+        let approximation: f64 = weights.iter().zip(basis_values.iter()).map(|(w, p)| w * p).sum();
+        let bounding_value = self.bounding.evaluate(received);
+        let control = linear - nominal - interconnection - approximation - bounding_parameter * bounding_value;
+        ControlOutput { control, last_error, bounding_value }
+    }
+
+    /// The update laws of eq. 17: writes θ̂_i' = Γ_i z_n π_i into `weight_rate` and returns λ̂_i' = ζ_i z_n Ω_i,
+    /// projected when [`Projection`] is on (using the current estimates `weights`, `bounding_parameter`).
+    #[inline]
+    pub fn update_laws(
+        &self,
+        output: &ControlOutput,
+        basis_values: &[f64],
+        weights: &[f64],
+        bounding_parameter: f64,
+        weight_rate: &mut [f64],
+    ) -> f64 {
+        let z = output.last_error;
+        for ((rate, gain), value) in weight_rate.iter_mut().zip(&self.weight_adaptation_gain).zip(basis_values) {
+            *rate = gain * z * value;
+        }
+        let mut bounding_rate = self.bounding_adaptation_gain * z * output.bounding_value;
+        if let Some(projection) = self.projection {
+            let norm_squared: f64 = weights.iter().map(|w| w * w).sum();
+            if norm_squared >= projection.weight_bound * projection.weight_bound {
+                let outward: f64 = weights.iter().zip(weight_rate.iter()).map(|(w, r)| w * r).sum();
+                if outward > 0.0 {
+                    let weighted: f64 = weights.iter().zip(&self.weight_adaptation_gain).map(|(w, g)| w * g * w).sum();
+                    if weighted > 0.0 {
+                        for ((rate, gain), w) in weight_rate.iter_mut().zip(&self.weight_adaptation_gain).zip(weights) {
+                            *rate -= gain * w * outward / weighted;
+                        }
+                    }
+                }
+            }
+            if bounding_parameter.abs() >= projection.bounding_parameter_bound
+                && bounding_parameter * bounding_rate > 0.0
+            {
+                bounding_rate = 0.0;
+            }
+        }
+        bounding_rate
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BasisChoice, BoundingChoice, ControllerSettings, GaussianRbfSettings, StandardBound};
+    use approx::assert_abs_diff_eq;
+
+    fn controller(projection: Option<Projection>) -> AdaptiveController {
+        ControllerSettings {
+            gain: 2.0,
+            basis: BasisChoice::Gaussian(GaussianRbfSettings { count: 3, ..Default::default() }),
+            bounding: BoundingChoice::Standard(StandardBound::EuclideanNorm),
+            projection,
+            ..ControllerSettings::paper(2.0)
+        }
+        .build(2)
+        .unwrap()
+    }
+
+    #[test]
+    fn control_law_is_eq_13() {
+        let c = controller(None);
+        let x = [0.3, -0.2];
+        let weights = [0.5, -1.0, 2.0];
+        let mut pi = [0.0; 3];
+        let out = c.control(&x, 0.7, -0.4, &weights, 1.5, &mut pi);
+        // z1 = 0.3, z2 = −0.2 + 2·0.3 = 0.4; ū_1 = −2·0.4 − 0.3 − 0.7 + 0.4 + (−2)(−0.2)
+        let u1 = -2.0 * 0.4 - 0.3 - 0.7 + 0.4 + 0.4;
+        let approx: f64 = weights.iter().zip(&pi).map(|(w, p)| w * p).sum();
+        let omega = (0.09f64 + 0.04).sqrt();
+        assert_abs_diff_eq!(out.last_error, 0.4, epsilon = 1e-15);
+        assert_abs_diff_eq!(out.control, u1 - approx - 1.5 * omega, epsilon = 1e-14);
+        let mut rate = [0.0; 3];
+        let lambda_rate = c.update_laws(&out, &pi, &weights, 1.5, &mut rate);
+        assert_abs_diff_eq!(lambda_rate, 0.4 * omega, epsilon = 1e-15);
+        for k in 0..3 {
+            assert_abs_diff_eq!(rate[k], 0.4 * pi[k], epsilon = 1e-15);
+        }
+    }
+
+    #[test]
+    fn projection_removes_the_outward_component() {
+        let c = controller(Some(Projection { weight_bound: 1.0, bounding_parameter_bound: 1.0 }));
+        let weights = [1.0, 0.0, 0.0]; // on the sphere ‖θ̂‖ = θ̄
+        let out = ControlOutput { control: 0.0, last_error: 1.0, bounding_value: 1.0 };
+        let pi = [0.5, 0.5, 0.0];
+        let mut rate = [0.0; 3];
+        let lambda_rate = c.update_laws(&out, &pi, &weights, 1.0, &mut rate);
+        assert_abs_diff_eq!(rate[0], 0.0, epsilon = 1e-15);
+        assert_abs_diff_eq!(rate[1], 0.5, epsilon = 1e-15);
+        assert_eq!(lambda_rate, 0.0);
+        // Inward updates are left alone.
+        let out = ControlOutput { last_error: -1.0, ..out };
+        let lambda_rate = c.update_laws(&out, &pi, &weights, 1.0, &mut rate);
+        assert_abs_diff_eq!(rate[0], -0.5, epsilon = 1e-15);
+        assert_eq!(lambda_rate, -1.0);
+    }
+}

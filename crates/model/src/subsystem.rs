@@ -1,0 +1,87 @@
+//! The dynamics of one subsystem (eq. 1–2).
+
+use std::fmt::Debug;
+
+/// The known and unknown dynamics of subsystem `i` (eq. 1–2).
+///
+/// The state `x` passed to every method is the subsystem's own state `x_i = (x_i1 … x_in_i)`; its length is
+/// [`order`](Self::order). Implementations must not allocate: these methods run in the simulator's inner loop.
+///
+/// * [`nominal_dynamics`](Self::nominal_dynamics) — α_i(x_i), known to the controller;
+/// * [`model_uncertainty`](Self::model_uncertainty) — η_i(x_i, t), used by the plant only;
+/// * [`interconnection`](Self::interconnection) — β_i(x̄_i) = Σ_j χ_ij(x_j), known to the controller.
+///
+/// The gradient methods feed the Lipschitz estimates of the resilience bounds (Assumption 1). They are optional:
+/// the default returns `false` ("not provided") and callers fall back to another method.
+pub trait SubsystemDynamics: Send + Sync + Debug {
+    /// The order `n_i ≥ 1` of the subsystem.
+    fn order(&self) -> usize;
+
+    /// α_i(x_i): the nominal dynamics (eq. 1), known to the controller.
+    fn nominal_dynamics(&self, x: &[f64]) -> f64;
+
+    /// η_i(x_i, t): the model uncertainty (eq. 1), unknown to the controller.
+    fn model_uncertainty(&self, x: &[f64], t: f64) -> f64;
+
+    /// β_i(x̄_i) (eq. 2): the interconnection from the neighbours' states, in the order of the subsystem's
+    /// neighbour list in the [`Network`](crate::Network).
+    fn interconnection(&self, neighbours: &NeighbourStates<'_>) -> f64;
+
+    /// Writes ∂α_i/∂x_ik into `gradient` (length `n_i`) and returns `true`, or returns `false` when the model does
+    /// not provide its gradient.
+    fn nominal_gradient(&self, _x: &[f64], _gradient: &mut [f64]) -> bool {
+        false
+    }
+
+    /// Writes ∂β_i/∂x_jk into `gradient`, laid out neighbour after neighbour (the neighbour's states in order), and
+    /// returns `true`, or returns `false` when the model does not provide its gradient.
+    fn interconnection_gradient(&self, _neighbours: &NeighbourStates<'_>, _gradient: &mut [f64]) -> bool {
+        false
+    }
+}
+
+/// The states of a subsystem's neighbours, read from a flat network-wide plant-state vector without copying.
+///
+/// `state(k)` is the state of the `k`-th neighbour in the subsystem's neighbour list. The same view serves the
+/// plant (true states) and the controller (the values received over the network, SPEC §4).
+#[derive(Clone, Copy, Debug)]
+pub struct NeighbourStates<'a> {
+    states: &'a [f64],
+    offsets: &'a [usize],
+    neighbours: &'a [u32],
+}
+
+impl<'a> NeighbourStates<'a> {
+    /// A view of `neighbours` (subsystem indices) into `states`, a flat vector laid out by `offsets`
+    /// (`offsets[j]..offsets[j + 1]` is subsystem `j`'s block).
+    pub fn new(states: &'a [f64], offsets: &'a [usize], neighbours: &'a [u32]) -> Self {
+        Self { states, offsets, neighbours }
+    }
+
+    /// Number of neighbours.
+    pub fn len(&self) -> usize {
+        self.neighbours.len()
+    }
+
+    /// True when the subsystem has no neighbour.
+    pub fn is_empty(&self) -> bool {
+        self.neighbours.is_empty()
+    }
+
+    /// The state of the `k`-th neighbour.
+    #[inline]
+    pub fn state(&self, k: usize) -> &'a [f64] {
+        let j = self.neighbours[k] as usize;
+        &self.states[self.offsets[j]..self.offsets[j + 1]]
+    }
+
+    /// The network index of the `k`-th neighbour.
+    pub fn subsystem(&self, k: usize) -> usize {
+        self.neighbours[k] as usize
+    }
+
+    /// Total number of neighbour states (the dimension `n̄_i` of x̄_i).
+    pub fn dimension(&self) -> usize {
+        self.neighbours.iter().map(|&j| self.offsets[j as usize + 1] - self.offsets[j as usize]).sum()
+    }
+}

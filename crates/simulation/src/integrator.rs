@@ -1,0 +1,86 @@
+//! The stepping interface shared by the integrators (modelled on diffsol's `OdeSolverMethod`).
+
+use crate::history::History;
+use crate::system::DelaySystem;
+
+/// Why [`Integrator::step`] returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// An internal step ended before the stop time.
+    Internal,
+    /// The step ended exactly on the stop time.
+    StopReached,
+}
+
+/// Counters of an integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct IntegratorStatistics {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps (adaptive integrators).
+    pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+}
+
+/// Why an integration could not continue.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IntegrationError {
+    /// The adaptive step size fell below what the time resolution allows.
+    #[error("step size {step:e} s too small at t = {time} s")]
+    StepSizeTooSmall {
+        /// Time of the failure.
+        time: f64,
+        /// The step size.
+        step: f64,
+    },
+}
+
+/// A one-step integrator that steps exactly onto a stop time and interpolates within its last step.
+///
+/// The driver calls [`restart`](Self::restart) after every breakpoint (the right-hand side changed), then
+/// [`step`](Self::step) until it returns [`StepOutcome::StopReached`]. Each step appends its continuous extension
+/// of the recorded components to the [`History`].
+pub trait Integrator {
+    /// Starts at `(t, y)`.
+    fn reset(&mut self, t: f64, y: &[f64]);
+
+    /// Re-evaluates the derivative at the current point (the right-hand side changed at a breakpoint).
+    fn restart<S: DelaySystem>(&mut self, system: &S, history: &History, scratch: &mut S::Scratch);
+
+    /// Sets the time the next steps must land on exactly.
+    fn set_stop_time(&mut self, stop: f64);
+
+    /// Takes one step, appends it to `history` and prunes `history`.
+    fn step<S: DelaySystem>(
+        &mut self,
+        system: &S,
+        history: &mut History,
+        scratch: &mut S::Scratch,
+    ) -> Result<StepOutcome, IntegrationError>;
+
+    /// The current time.
+    fn time(&self) -> f64;
+
+    /// The time at the start of the last step.
+    fn previous_time(&self) -> f64;
+
+    /// The current state.
+    fn state(&self) -> &[f64];
+
+    /// The derivative at the current state, as evaluated for the last step's continuous extension.
+    fn derivative(&self) -> &[f64];
+
+    /// The state at `t` within the last step, by the integrator's continuous extension; exactly the step's end
+    /// points at its two ends. Valid until the next [`restart`](Self::restart) or [`step`](Self::step).
+    fn interpolate(&self, t: f64, out: &mut [f64]);
+
+    /// Component `component` of the state at `t` within the last step.
+    fn interpolate_component(&self, t: f64, component: usize) -> f64;
+
+    /// Counters so far.
+    fn statistics(&self) -> IntegratorStatistics;
+
+    /// Number of history coefficients per component this integrator writes.
+    fn history_coefficients(&self) -> usize;
+}

@@ -1,0 +1,295 @@
+//! What a simulation runs: the closed-loop system, the anomaly schedule and the settings.
+
+use resilient_anomaly::{AnomalySchedule, ReplayMode};
+use resilient_controller::{
+    AdaptiveController, BasisChoice, BoundingChoice, ControllerError, ControllerSettings, GaussianRbfSettings,
+};
+use resilient_model::Network;
+
+/// Why a scenario or its settings are invalid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// A controller's settings are invalid.
+    #[error("subsystem {subsystem} (`{name}`): {source}")]
+    Controller {
+        /// 1-based subsystem number.
+        subsystem: usize,
+        /// Its name.
+        name: String,
+        /// What is wrong.
+        source: ControllerError,
+    },
+    /// The number of controllers differs from the number of subsystems.
+    #[error("{controllers} controllers for {subsystems} subsystems")]
+    ControllerCount {
+        /// Controllers given.
+        controllers: usize,
+        /// Subsystems in the network.
+        subsystems: usize,
+    },
+    /// The initial state has the wrong length or a non-finite entry.
+    #[error("initial state: {0}")]
+    InitialState(String),
+    /// A simulation setting is out of range.
+    #[error("simulation setting `{field}` {message}")]
+    Setting {
+        /// The setting.
+        field: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+    /// An override cannot be applied.
+    #[error("{0}")]
+    Override(String),
+}
+
+/// The interconnected plant with one adaptive controller per subsystem and the initial plant state.
+#[derive(Debug, Clone)]
+pub struct ClosedLoopSystem {
+    network: Network,
+    controller_settings: Vec<ControllerSettings>,
+    controllers: Vec<AdaptiveController>,
+    initial_state: Vec<f64>,
+}
+
+impl ClosedLoopSystem {
+    /// Validates controllers (one per subsystem, in network order) and the flat initial plant state.
+    pub fn new(
+        network: Network,
+        controller_settings: Vec<ControllerSettings>,
+        initial_state: Vec<f64>,
+    ) -> Result<Self, ScenarioError> {
+        if controller_settings.len() != network.len() {
+            return Err(ScenarioError::ControllerCount {
+                controllers: controller_settings.len(),
+                subsystems: network.len(),
+            });
+        }
+        if initial_state.len() != network.state_dimension() {
+            return Err(ScenarioError::InitialState(format!(
+                "{} values for a plant of dimension {}",
+                initial_state.len(),
+                network.state_dimension()
+            )));
+        }
+        if let Some(index) = initial_state.iter().position(|v| !v.is_finite()) {
+            let (i, k) = network.locate(index);
+            return Err(ScenarioError::InitialState(format!("{} is not finite", network.state_label(i, k))));
+        }
+        let controllers = build_controllers(&network, &controller_settings)?;
+        Ok(Self { network, controller_settings, controllers, initial_state })
+    }
+
+    /// The network.
+    pub fn network(&self) -> &Network {
+        &self.network
+    }
+
+    /// The validated controllers, one per subsystem.
+    pub fn controllers(&self) -> &[AdaptiveController] {
+        &self.controllers
+    }
+
+    /// The controllers' settings.
+    pub fn controller_settings(&self) -> &[ControllerSettings] {
+        &self.controller_settings
+    }
+
+    /// The flat initial plant state `x(0)`.
+    pub fn initial_state(&self) -> &[f64] {
+        &self.initial_state
+    }
+
+    /// Changes every controller's settings with `change` and re-validates them.
+    pub fn modify_controllers(&mut self, mut change: impl FnMut(&mut ControllerSettings)) -> Result<(), ScenarioError> {
+        let mut settings = self.controller_settings.clone();
+        settings.iter_mut().for_each(&mut change);
+        self.controllers = build_controllers(&self.network, &settings)?;
+        self.controller_settings = settings;
+        Ok(())
+    }
+
+    /// Replaces every controller's bounding function Ω_i.
+    pub fn set_bounding(&mut self, bounding: BoundingChoice) -> Result<(), ScenarioError> {
+        self.modify_controllers(|s| s.bounding = bounding.clone())
+    }
+
+    /// Sets the width σ of every Gaussian basis; an error when a controller has a custom basis.
+    pub fn set_basis_width(&mut self, width: f64) -> Result<(), ScenarioError> {
+        if self.controller_settings.iter().any(|s| !matches!(s.basis, BasisChoice::Gaussian(_))) {
+            return Err(ScenarioError::Override(
+                "--sigma applies to Gaussian bases only; this scenario has a custom basis".into(),
+            ));
+        }
+        self.modify_controllers(|s| {
+            if let BasisChoice::Gaussian(g) = &mut s.basis {
+                *g = GaussianRbfSettings { width, ..*g };
+            }
+        })
+    }
+
+    /// Dimension of the full closed-loop state `(x, θ̂, λ̂)`.
+    pub fn closed_loop_dimension(&self) -> usize {
+        self.network.state_dimension()
+            + self.controllers.iter().map(|c| c.weight_count()).sum::<usize>()
+            + self.controllers.len()
+    }
+}
+
+fn build_controllers(
+    network: &Network,
+    settings: &[ControllerSettings],
+) -> Result<Vec<AdaptiveController>, ScenarioError> {
+    settings
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            s.build(network.order(i)).map_err(|source| ScenarioError::Controller {
+                subsystem: i + 1,
+                name: network.name(i).to_string(),
+                source,
+            })
+        })
+        .collect()
+}
+
+/// Which integrator runs the simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntegratorChoice {
+    /// Classical fixed-step RK4 (the default, dt = 1e-3 s).
+    Rk4 {
+        /// The step size in seconds.
+        dt: f64,
+    },
+}
+
+impl IntegratorChoice {
+    /// `rk4`.
+    pub fn keyword(&self) -> &'static str {
+        match self {
+            IntegratorChoice::Rk4 { .. } => "rk4",
+        }
+    }
+}
+
+/// How to run a scenario (SPEC §5–6).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationSettings {
+    /// The integrator.
+    pub integrator: IntegratorChoice,
+    /// The horizon `T` in seconds (15 s for the paper's case).
+    pub horizon: f64,
+    /// Interval of the trajectory samples (default 0.01 s), independent of the step.
+    pub sample_interval: f64,
+    /// Interval of the metric grid δ (MSE, convergence; default 1e-3 s, SPEC §6).
+    pub metric_interval: f64,
+    /// A run diverges when any |x| exceeds this (default 1e6, SPEC §5).
+    pub divergence_threshold: f64,
+    /// Convergence: `max_i max_{t ∈ [T − window, T]} Σ_k |z_ik| <` this (default 0.05, SPEC §6).
+    pub convergence_tolerance: f64,
+    /// Convergence window at the end of the horizon (default 1 s, SPEC §6).
+    pub convergence_window: f64,
+    /// Write every weight θ̂_ik to the trajectory, not only ‖θ̂_i‖.
+    pub record_weights: bool,
+}
+
+impl Default for SimulationSettings {
+    fn default() -> Self {
+        Self {
+            integrator: IntegratorChoice::Rk4 { dt: 1e-3 },
+            horizon: 15.0,
+            sample_interval: 0.01,
+            metric_interval: 1e-3,
+            divergence_threshold: 1e6,
+            convergence_tolerance: 0.05,
+            convergence_window: 1.0,
+            record_weights: false,
+        }
+    }
+}
+
+/// Largest number of trajectory samples a run may hold (a guard against `--sample 1e-9`).
+pub const MAX_SAMPLES: usize = 20_000_000;
+
+impl SimulationSettings {
+    /// Checks every setting against the schedule it will run.
+    pub fn validate(&self, schedule: &AnomalySchedule) -> Result<(), ScenarioError> {
+        let positive = |field: &'static str, value: f64| {
+            if !value.is_finite() || value <= 0.0 {
+                Err(ScenarioError::Setting { field, message: format!("must be a finite number > 0, got {value}") })
+            } else {
+                Ok(())
+            }
+        };
+        positive("horizon", self.horizon)?;
+        positive("sample", self.sample_interval)?;
+        positive("metric_interval", self.metric_interval)?;
+        positive("divergence_threshold", self.divergence_threshold)?;
+        positive("convergence_tolerance", self.convergence_tolerance)?;
+        positive("convergence_window", self.convergence_window)?;
+        match self.integrator {
+            IntegratorChoice::Rk4 { dt } => {
+                positive("dt", dt)?;
+                if dt > self.horizon {
+                    return Err(ScenarioError::Setting {
+                        field: "dt",
+                        message: format!("{dt} s is longer than the horizon {} s", self.horizon),
+                    });
+                }
+                if let Some(tau) = schedule.min_delay() {
+                    if tau < dt * (1.0 - 1e-12) {
+                        return Err(ScenarioError::Setting {
+                            field: "dt",
+                            message: format!(
+                                "{dt} s is longer than the smallest replay delay τ = {tau} s; RK4 reads x(t − τ) \
+                                 from completed steps only, so it needs dt ≤ τ (use a smaller --dt)"
+                            ),
+                        });
+                    }
+                }
+                let steps = self.horizon / dt;
+                if steps > 1e10 {
+                    return Err(ScenarioError::Setting {
+                        field: "dt",
+                        message: format!("{dt} s gives {steps:.2e} steps over {} s; the limit is 1e10", self.horizon),
+                    });
+                }
+            }
+        }
+        for (field, interval) in [("sample", self.sample_interval), ("metric_interval", self.metric_interval)] {
+            let samples = self.horizon / interval;
+            if samples > MAX_SAMPLES as f64 {
+                return Err(ScenarioError::Setting {
+                    field,
+                    message: format!(
+                        "{interval} s gives {samples:.3e} samples over {} s; the limit is {MAX_SAMPLES}",
+                        self.horizon
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A named closed-loop system, anomaly schedule and settings: everything a run needs.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Name (`paper:bounded-duration`, a file name, …).
+    pub name: String,
+    /// One line saying what the scenario shows.
+    pub description: String,
+    /// The closed loop.
+    pub system: ClosedLoopSystem,
+    /// The anomaly windows.
+    pub schedule: AnomalySchedule,
+    /// How to run it.
+    pub settings: SimulationSettings,
+}
+
+impl Scenario {
+    /// Sets the replay mode.
+    pub fn set_replay_mode(&mut self, mode: ReplayMode) {
+        self.schedule.set_replay_mode(mode);
+    }
+}
