@@ -30,7 +30,7 @@ pub const DELAY: f64 = 0.18;
 pub const INITIAL_STATE: [f64; 2] = [3.0, 2.0];
 
 /// The five scenarios of Section V.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PaperScenario {
     /// No anomaly.
     Baseline,
@@ -52,6 +52,12 @@ pub const BUILTIN_SCENARIOS: [(&str, &str); 5] = [
     ("paper:insufficient-resting", "Fig. 8-9, Table II: 2 windows on all channels, resting time 5.5 s"),
     ("paper:sufficient-resting", "Fig. 10-11, Table II: 2 windows on all channels, resting time 5.8 s"),
 ];
+
+impl std::fmt::Display for PaperScenario {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.short_name())
+    }
+}
 
 impl PaperScenario {
     /// All five, in the paper's order.

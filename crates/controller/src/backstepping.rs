@@ -60,9 +60,7 @@ impl BacksteppingDesign {
         let mut feedforward_state = vec![0.0; n];
         if n >= 2 {
             // Σ_{k<n} (∂α_{n−1}/∂x_k) x_{k+1}
-            for k in 0..n - 1 {
-                feedforward_state[k + 1] = virtual_control[k];
-            }
+            feedforward_state[1..n].copy_from_slice(&virtual_control[..n - 1]);
         }
         let inverse = invert_unit_lower_triangular(&transform, n);
         let mut feedforward_error = vec![0.0; n];

@@ -88,7 +88,7 @@ impl GaussianRbf {
 
     /// Explicit centres, row-major `p × dimension`.
     pub fn from_centres(dimension: usize, centres: Vec<f64>, width: f64) -> Self {
-        assert!(dimension > 0 && centres.len() % dimension == 0, "centres must be p × dimension");
+        assert!(dimension > 0 && centres.len().is_multiple_of(dimension), "centres must be p × dimension");
         Self { dimension, centres, width, inverse_two_width_squared: 1.0 / (2.0 * width * width), ladder: None }
     }
 
@@ -132,15 +132,17 @@ impl Basis for GaussianRbf {
             let p = out.len();
             let sum: f64 = x.iter().sum();
             let nf = n as f64;
-            let peak = ((sum / nf - c0) / delta).round().clamp(0.0, (p - 1) as f64) as usize;
+            // Nearest centre to the peak; the cast truncates a non-negative value (no libm `round` call).
+            let peak = ((sum / nf - c0) / delta + 0.5).clamp(0.0, (p - 1) as f64) as usize;
             let centre = c0 + peak as f64 * delta;
             let squared: f64 = x.iter().map(|v| (v - centre) * (v - centre)).sum();
             let value = (-squared * self.inverse_two_width_squared).exp();
             out[peak] = value;
             let inverse_width_squared = 2.0 * self.inverse_two_width_squared;
             let exponent = delta * (sum - nf * centre - 0.5 * nf * delta) * inverse_width_squared;
-            let (mut up, mut down) = (exponent.exp(), (-exponent - nf * delta * delta * inverse_width_squared).exp());
-            // down = π_{k−1}/π_k at k = peak: exp(−Δ(S − n c_{k−1} − nΔ/2)/σ²)
+            // up = π_{k+1}/π_k and down = π_{k−1}/π_k at k = peak; down = exp(−exponent)·factor.
+            let mut up = exponent.exp();
+            let mut down = factor / up;
             let mut current = value;
             for k in peak + 1..p {
                 current *= up;

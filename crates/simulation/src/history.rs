@@ -105,9 +105,10 @@ impl History {
         self.len += 1;
     }
 
-    /// Drops the segments that end before `now − keep` (always keeping the newest one).
+    /// Drops the segments that end before `now − keep` (always keeping the newest one), with a margin of a few
+    /// ulps so a segment ending exactly at `now − keep` survives rounding.
     pub fn prune(&mut self, now: f64) {
-        let horizon = now - self.keep;
+        let horizon = now - self.keep - 64.0 * f64::EPSILON * now.abs().max(1.0);
         while self.len > 1 {
             let oldest = self.head;
             if self.starts[oldest] + self.steps[oldest] < horizon {
@@ -181,6 +182,11 @@ impl PastValues for History {
         }
         let logical = self.find(t);
         let physical = self.physical(logical);
+        debug_assert!(
+            logical > 0 || t >= self.starts[physical] - 1e-9 * self.steps[physical],
+            "history read at t = {t} before its oldest segment at {} (pruned too early)",
+            self.starts[physical]
+        );
         let theta = (t - self.starts[physical]) / self.steps[physical];
         let block = self.width * self.coefficients;
         let base = physical * block + first_slot * self.coefficients;

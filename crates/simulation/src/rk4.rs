@@ -130,7 +130,8 @@ impl Integrator for Rk4 {
                 c.copy_from_slice(&hermite_coefficients(y0[component], y1[component], f0[component], f1[component], h));
             }
         });
-        history.prune(t_next);
+        // Keep what the samples of this step still read (down to t − τ), not only what the next step reads.
+        history.prune(t);
         self.t_previous = t;
         self.t = t_next;
         Ok(if t_next >= self.stop { StepOutcome::StopReached } else { StepOutcome::Internal })

@@ -236,16 +236,16 @@ impl SimulationSettings {
                         message: format!("{dt} s is longer than the horizon {} s", self.horizon),
                     });
                 }
-                if let Some(tau) = schedule.min_delay() {
-                    if tau < dt * (1.0 - 1e-12) {
-                        return Err(ScenarioError::Setting {
-                            field: "dt",
-                            message: format!(
-                                "{dt} s is longer than the smallest replay delay τ = {tau} s; RK4 reads x(t − τ) \
+                if let Some(tau) = schedule.min_delay()
+                    && tau < dt * (1.0 - 1e-12)
+                {
+                    return Err(ScenarioError::Setting {
+                        field: "dt",
+                        message: format!(
+                            "{dt} s is longer than the smallest replay delay τ = {tau} s; RK4 reads x(t − τ) \
                                  from completed steps only, so it needs dt ≤ τ (use a smaller --dt)"
-                            ),
-                        });
-                    }
+                        ),
+                    });
                 }
                 let steps = self.horizon / dt;
                 if steps > 1e10 {

@@ -221,10 +221,10 @@ impl<'s> Observer<'s> {
         }
         // A finite state with a non-finite derivative (e.g. exp overflowing in a coupling) makes the step's
         // continuous extension unusable too.
-        if offending.is_none() {
-            if let Some(index) = integrator.derivative().iter().position(|v| !v.is_finite()) {
-                offending = Some((index, None, true));
-            }
+        if offending.is_none()
+            && let Some(index) = integrator.derivative().iter().position(|v| !v.is_finite())
+        {
+            offending = Some((index, None, true));
         }
         let mut until = t;
         let mut include_end = last;

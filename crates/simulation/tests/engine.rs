@@ -33,10 +33,10 @@ fn lyapunov_function_decreases_without_anomaly() {
             basis.evaluate(x, &mut pi);
             weights.iter().zip(pi).map(|(w, p)| w * p).sum::<f64>()
         });
-        let coupling: Box<dyn Fn(&resilient_model::NeighbourStates<'_>) -> f64 + Send + Sync> = Box::new(|nb| {
+        let coupling: Coupling = Box::new(|nb| {
             (0..nb.len()).map(|k| 0.3 * nb.state(k)[0].sin() + 0.1 * nb.state(k)[0] * nb.state(k)[0]).sum()
         });
-        let nominal: Box<dyn Fn(&[f64]) -> f64 + Send + Sync> = Box::new(move |x| -2.0 * x[0].sin() + 0.5 * x[n - 1]);
+        let nominal: Function = Box::new(move |x| -2.0 * x[0].sin() + 0.5 * x[n - 1]);
         let dynamics = ClosureSubsystem { order: n, nominal, uncertainty, coupling };
         let neighbours = match i {
             0 => vec![1],

@@ -8,9 +8,9 @@ use resilient_controller::{BasisChoice, BoundingChoice, ControllerSettings, Gaus
 use resilient_model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
 use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
 
-type Function = Box<dyn Fn(&[f64]) -> f64 + Send + Sync>;
-type TimeFunction = Box<dyn Fn(&[f64], f64) -> f64 + Send + Sync>;
-type Coupling = Box<dyn Fn(&NeighbourStates<'_>) -> f64 + Send + Sync>;
+pub type Function = Box<dyn Fn(&[f64]) -> f64 + Send + Sync>;
+pub type TimeFunction = Box<dyn Fn(&[f64], f64) -> f64 + Send + Sync>;
+pub type Coupling = Box<dyn Fn(&NeighbourStates<'_>) -> f64 + Send + Sync>;
 
 /// A subsystem whose α, η and β are closures.
 pub struct ClosureSubsystem {

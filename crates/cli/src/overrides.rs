@@ -1,0 +1,76 @@
+//! Flags that change a scenario's settings, shared by the commands that run scenarios.
+
+use clap::Args;
+
+use resilient_anomaly::ReplayMode;
+use resilient_controller::{BoundingChoice, StandardBound};
+use resilient_simulation::{IntegratorChoice, Scenario};
+
+use crate::failure::{Failure, input};
+
+/// Overrides of a scenario's settings.
+#[derive(Debug, Clone, Default, Args)]
+pub struct Overrides {
+    /// Bounding function Ω of every controller: one (Ω = 1), norm (‖x‖₂), norm1 (‖x‖₁).
+    #[arg(long, value_name = "one|norm|norm1")]
+    pub omega: Option<String>,
+    /// Width σ of every Gaussian basis.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub sigma: Option<f64>,
+    /// RK4 step in seconds.
+    #[arg(long, value_name = "DT", allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+    /// Horizon T in seconds.
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub horizon: Option<f64>,
+    /// Trajectory sample interval in seconds (default 0.01).
+    #[arg(long, value_name = "DT_OUT", allow_negative_numbers = true)]
+    pub sample: Option<f64>,
+    /// Replay mode: measurements (replayed states, current estimates) or controller (eq. 25 literally).
+    #[arg(long, value_name = "measurements|controller")]
+    pub replay: Option<String>,
+}
+
+fn positive(flag: &str, value: f64) -> Result<f64, Failure> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(input(format!("{flag} must be a finite number > 0, got {value}")))
+    }
+}
+
+impl Overrides {
+    /// Applies the overrides to `scenario`.
+    pub fn apply(&self, scenario: &mut Scenario) -> Result<(), Failure> {
+        if let Some(omega) = &self.omega {
+            let bound = StandardBound::from_keyword(omega)
+                .ok_or_else(|| input(format!("--omega must be one, norm or norm1, got `{omega}`")))?;
+            scenario
+                .system
+                .set_bounding(BoundingChoice::Standard(bound))
+                .map_err(|e| input(format!("--omega: {e}")))?;
+        }
+        if let Some(sigma) = self.sigma {
+            let sigma = positive("--sigma", sigma)?;
+            scenario.system.set_basis_width(sigma).map_err(|e| input(format!("--sigma: {e}")))?;
+        }
+        if let Some(dt) = self.dt {
+            let dt = positive("--dt", dt)?;
+            scenario.settings.integrator = match scenario.settings.integrator {
+                IntegratorChoice::Rk4 { .. } => IntegratorChoice::Rk4 { dt },
+            };
+        }
+        if let Some(horizon) = self.horizon {
+            scenario.settings.horizon = positive("--horizon", horizon)?;
+        }
+        if let Some(sample) = self.sample {
+            scenario.settings.sample_interval = positive("--sample", sample)?;
+        }
+        if let Some(replay) = &self.replay {
+            let mode = ReplayMode::from_keyword(replay)
+                .ok_or_else(|| input(format!("--replay must be measurements or controller, got `{replay}`")))?;
+            scenario.set_replay_mode(mode);
+        }
+        Ok(())
+    }
+}

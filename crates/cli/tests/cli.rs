@@ -1,0 +1,162 @@
+//! The real binary, driven as a user would.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let path = std::env::temp_dir().join(format!("resilient-cli-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&path);
+        TempDir(path)
+    }
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn resilient(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn the_five_paper_scenarios_run_and_write_well_formed_outputs() {
+    for name in ["baseline", "long-duration", "bounded-duration", "insufficient-resting", "sufficient-resting"] {
+        let dir = TempDir::new(name);
+        let scenario = format!("paper:{name}");
+        let out = resilient(&["simulate", &scenario, "--out", dir.path().to_str().unwrap()]);
+        assert!(out.status.success(), "{name}: {}", text(&out.stderr));
+        let stdout = text(&out.stdout);
+        assert!(stdout.contains("verdict:"), "{stdout}");
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+        assert_eq!(summary["scenario"], scenario);
+        assert_eq!(summary["horizon"], 15.0);
+        assert_eq!(summary["dt"], 0.001);
+        let mse = summary["mse"].as_array().unwrap();
+        assert_eq!(mse.len(), 4);
+        assert!(mse.iter().all(|v| v.as_f64().unwrap().is_finite()));
+        assert!(summary["converged"].is_boolean());
+        match &summary["diverged"] {
+            serde_json::Value::Null => assert_eq!(summary["end_time"], 15.0),
+            d => {
+                assert!(d["time"].as_f64().unwrap() > 0.0);
+                assert!(d["state"].as_str().unwrap().starts_with('x') || d["state"].as_str().unwrap().starts_with('d'));
+                assert_eq!(summary["converged"], false);
+            }
+        }
+        for field in ["steps", "rhs_evaluations", "wall_seconds", "command", "replay", "omega", "schedule"] {
+            assert!(!summary[field].is_null(), "{field} missing");
+        }
+        let csv = std::fs::read_to_string(dir.path().join("trajectory.csv")).unwrap();
+        let header = csv.lines().next().unwrap();
+        assert!(header.starts_with("t,x1_1,x1_2,x2_1,x2_2,x3_1,x3_2,x4_1,x4_2,r1_1,"), "{header}");
+        assert!(header.ends_with("theta_norm1,theta_norm2,theta_norm3,theta_norm4,J"), "{header}");
+        assert!(csv.lines().count() > 100);
+        let lowercase = csv.to_lowercase();
+        assert!(!lowercase.contains("nan") && !lowercase.contains("inf"), "non-finite text in {name}");
+        let columns = header.split(',').count();
+        assert!(csv.lines().skip(1).all(|line| line.split(',').count() == columns));
+    }
+}
+
+#[test]
+fn list_prints_the_builtin_scenarios() {
+    let out = resilient(&["simulate", "--list"]);
+    assert!(out.status.success());
+    assert_eq!(text(&out.stdout).lines().filter(|l| l.starts_with("paper:")).count(), 5);
+}
+
+#[test]
+fn bad_input_exits_with_code_2_and_creates_nothing() {
+    let dir = TempDir::new("bad");
+    let out = resilient(&["simulate", "paper:bounded", "--out", dir.path().to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("unknown scenario `paper:bounded`") && stderr.contains("paper:bounded-duration"),
+        "{stderr}"
+    );
+    assert!(!dir.path().exists());
+    for (flag, value, fragment) in [
+        ("--dt", "0", "--dt must be a finite number > 0"),
+        ("--dt", "0.5", "smallest replay delay"),
+        ("--omega", "norm3", "--omega must be one, norm or norm1"),
+        ("--replay", "both", "--replay must be"),
+        ("--sigma", "-1", "--sigma must be"),
+        ("--horizon", "nan", "--horizon must be"),
+    ] {
+        let out =
+            resilient(&["simulate", "paper:bounded-duration", flag, value, "--out", dir.path().to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        assert!(text(&out.stderr).contains(fragment), "{flag} {value}: {}", text(&out.stderr));
+        assert!(!dir.path().exists());
+    }
+}
+
+#[test]
+fn an_existing_output_directory_needs_force() {
+    let dir = TempDir::new("force");
+    let path = dir.path().to_str().unwrap();
+    let args = ["simulate", "paper:baseline", "--horizon", "1", "--out", path];
+    assert!(resilient(&args).status.success());
+    let again = resilient(&args);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(text(&again.stderr).contains("--force"));
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    assert!(resilient(&forced).status.success());
+}
+
+#[test]
+fn overrides_reach_the_summary() {
+    let dir = TempDir::new("overrides");
+    let path = dir.path().to_str().unwrap();
+    let out = resilient(&[
+        "simulate",
+        "paper:bounded-duration",
+        "--omega",
+        "one",
+        "--sigma",
+        "0.3",
+        "--dt",
+        "0.002",
+        "--horizon",
+        "3",
+        "--sample",
+        "0.05",
+        "--replay",
+        "controller",
+        "--out",
+        path,
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["omega"][0], "one");
+    assert_eq!(summary["basis"][0], "10 Gaussian RBFs, σ = 0.3");
+    assert_eq!(summary["dt"], 0.002);
+    assert_eq!(summary["horizon"], 3.0);
+    assert_eq!(summary["sample"], 0.05);
+    assert_eq!(summary["replay"], "controller");
+    let csv = std::fs::read_to_string(dir.path().join("trajectory.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 61);
+}
+
+#[test]
+fn fail_on_divergence_exits_with_code_1() {
+    let out = resilient(&["simulate", "paper:long-duration", "--fail-on-divergence"]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stdout));
+    assert!(text(&out.stdout).contains("DIVERGED"));
+}

@@ -1,0 +1,30 @@
+//! `resilient`: the reference implementation of *Resilient distributed control for uncertain nonlinear
+//! interconnected systems under network anomaly* (Wang, Li, Parisini, Zhao).
+//!
+//! This crate gathers the workspace's crates under one roof:
+//!
+//! | module | crate | what |
+//! |---|---|---|
+//! | [`model`] | `resilient-model` | subsystems, interconnections, the network (eq. 1–2) |
+//! | [`controller`] | `resilient-controller` | backstepping design, RBF basis, Ω, adaptive laws (eq. 3–19) |
+//! | [`anomaly`] | `resilient-anomaly` | anomaly windows, schedules, replay, the received-value layer (eq. 25, 27) |
+//! | [`simulation`] | `resilient-simulation` | integrators, history, closed loop, metrics (SPEC §5–6) |
+//! | [`cases`] | `resilient-cases` | the paper's four pendulums and scenarios (Section V) |
+//! | [`output`] | `resilient-output` | trajectory CSV, run summaries, atomic writes |
+//!
+//! ```
+//! use resilient::cases::PaperScenario;
+//! use resilient::simulation::simulate;
+//!
+//! let mut scenario = PaperScenario::Baseline.scenario();
+//! scenario.settings.horizon = 2.0;
+//! let result = simulate(&scenario).unwrap();
+//! assert!(result.metrics.divergence.is_none());
+//! ```
+
+pub use resilient_anomaly as anomaly;
+pub use resilient_cases as cases;
+pub use resilient_controller as controller;
+pub use resilient_model as model;
+pub use resilient_output as output;
+pub use resilient_simulation as simulation;
