@@ -58,6 +58,7 @@ impl Overrides {
             let dt = positive("--dt", dt)?;
             scenario.settings.integrator = match scenario.settings.integrator {
                 IntegratorChoice::Rk4 { .. } => IntegratorChoice::Rk4 { dt },
+                IntegratorChoice::Dp5 { .. } => return Err(input("--dt applies to the rk4 integrator")),
             };
         }
         if let Some(horizon) = self.horizon {

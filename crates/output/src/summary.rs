@@ -7,10 +7,14 @@ use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult};
 /// The integrator and its settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IntegratorSummary {
-    /// `rk4`.
+    /// `rk4` or `dp5`.
     pub kind: String,
     /// Fixed step (RK4).
     pub dt: Option<f64>,
+    /// Relative tolerance (DP5).
+    pub rtol: Option<f64>,
+    /// Absolute tolerance (DP5).
+    pub atol: Option<f64>,
 }
 
 /// Where a run diverged.
@@ -118,7 +122,12 @@ impl RunSummary {
         let metrics = &result.metrics;
         let controllers = scenario.system.controllers();
         let (integrator, dt) = match scenario.settings.integrator {
-            IntegratorChoice::Rk4 { dt } => (IntegratorSummary { kind: "rk4".into(), dt: Some(dt) }, Some(dt)),
+            IntegratorChoice::Rk4 { dt } => {
+                (IntegratorSummary { kind: "rk4".into(), dt: Some(dt), rtol: None, atol: None }, Some(dt))
+            }
+            IntegratorChoice::Dp5 { rtol, atol } => {
+                (IntegratorSummary { kind: "dp5".into(), dt: None, rtol: Some(rtol), atol: Some(atol) }, None)
+            }
         };
         let schedule = scenario
             .schedule

@@ -161,13 +161,21 @@ pub enum IntegratorChoice {
         /// The step size in seconds.
         dt: f64,
     },
+    /// Adaptive Dormand–Prince 5(4) with error control and its own dense output as history.
+    Dp5 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+    },
 }
 
 impl IntegratorChoice {
-    /// `rk4`.
+    /// `rk4` or `dp5`.
     pub fn keyword(&self) -> &'static str {
         match self {
             IntegratorChoice::Rk4 { .. } => "rk4",
+            IntegratorChoice::Dp5 { .. } => "dp5",
         }
     }
 }
@@ -252,6 +260,16 @@ impl SimulationSettings {
                     return Err(ScenarioError::Setting {
                         field: "dt",
                         message: format!("{dt} s gives {steps:.2e} steps over {} s; the limit is 1e10", self.horizon),
+                    });
+                }
+            }
+            IntegratorChoice::Dp5 { rtol, atol } => {
+                positive("rtol", rtol)?;
+                positive("atol", atol)?;
+                if rtol < 1e-14 {
+                    return Err(ScenarioError::Setting {
+                        field: "rtol",
+                        message: format!("{rtol} is below what f64 arithmetic can deliver (1e-14)"),
                     });
                 }
             }

@@ -57,6 +57,10 @@ pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)
         }
+        IntegratorChoice::Dp5 { .. } => Err(SimulationError::Scenario(ScenarioError::Setting {
+            field: "integrator",
+            message: "dp5 is not available yet".into(),
+        })),
     }
 }
 

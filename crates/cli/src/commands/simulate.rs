@@ -46,6 +46,7 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
     println!("{} — {}", scenario.name, scenario.description);
     let integrator = match settings.integrator {
         IntegratorChoice::Rk4 { dt } => format!("RK4 dt = {dt} s"),
+        IntegratorChoice::Dp5 { rtol, atol } => format!("DP5 rtol = {rtol}, atol = {atol}"),
     };
     println!(
         "{integrator}, T = {} s, Ω = {}, {}, replay = {}",
