@@ -8,6 +8,13 @@ use resilient_simulation::{IntegratorChoice, Scenario};
 
 use crate::failure::{Failure, input};
 
+/// The RK4 step when `--integrator rk4` switches a scenario from dp5.
+pub const DEFAULT_DT: f64 = 1e-3;
+/// The DP5 relative tolerance when `--integrator dp5` switches a scenario from rk4.
+pub const DEFAULT_RTOL: f64 = 1e-6;
+/// The DP5 absolute tolerance when `--integrator dp5` switches a scenario from rk4.
+pub const DEFAULT_ATOL: f64 = 1e-9;
+
 /// Overrides of a scenario's settings.
 #[derive(Debug, Clone, Default, Args)]
 pub struct Overrides {
@@ -17,9 +24,18 @@ pub struct Overrides {
     /// Width σ of every Gaussian basis.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub sigma: Option<f64>,
-    /// RK4 step in seconds.
+    /// Integrator: rk4 (fixed step, default) or dp5 (adaptive Dormand–Prince 5(4)).
+    #[arg(long, value_name = "rk4|dp5")]
+    pub integrator: Option<String>,
+    /// RK4 step in seconds (default 1e-3).
     #[arg(long, value_name = "DT", allow_negative_numbers = true)]
     pub dt: Option<f64>,
+    /// DP5 relative tolerance (default 1e-6).
+    #[arg(long, value_name = "RTOL", allow_negative_numbers = true)]
+    pub rtol: Option<f64>,
+    /// DP5 absolute tolerance (default 1e-9).
+    #[arg(long, value_name = "ATOL", allow_negative_numbers = true)]
+    pub atol: Option<f64>,
     /// Horizon T in seconds.
     #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub horizon: Option<f64>,
@@ -54,12 +70,40 @@ impl Overrides {
             let sigma = positive("--sigma", sigma)?;
             scenario.system.set_basis_width(sigma).map_err(|e| input(format!("--sigma: {e}")))?;
         }
+        if let Some(kind) = &self.integrator {
+            scenario.settings.integrator = match (kind.as_str(), scenario.settings.integrator) {
+                ("rk4", IntegratorChoice::Rk4 { dt }) => IntegratorChoice::Rk4 { dt },
+                ("rk4", _) => IntegratorChoice::Rk4 { dt: DEFAULT_DT },
+                ("dp5", IntegratorChoice::Dp5 { rtol, atol }) => IntegratorChoice::Dp5 { rtol, atol },
+                ("dp5", _) => IntegratorChoice::Dp5 { rtol: DEFAULT_RTOL, atol: DEFAULT_ATOL },
+                _ => return Err(input(format!("--integrator must be rk4 or dp5, got `{kind}`"))),
+            };
+        }
         if let Some(dt) = self.dt {
             let dt = positive("--dt", dt)?;
             scenario.settings.integrator = match scenario.settings.integrator {
                 IntegratorChoice::Rk4 { .. } => IntegratorChoice::Rk4 { dt },
-                IntegratorChoice::Dp5 { .. } => return Err(input("--dt applies to the rk4 integrator")),
+                IntegratorChoice::Dp5 { .. } => {
+                    return Err(input("--dt applies to the rk4 integrator; dp5 takes --rtol and --atol"));
+                }
             };
+        }
+        for (flag, value) in [("--rtol", self.rtol), ("--atol", self.atol)] {
+            if let Some(value) = value {
+                let value = positive(flag, value)?;
+                scenario.settings.integrator = match scenario.settings.integrator {
+                    IntegratorChoice::Dp5 { rtol, atol } => {
+                        if flag == "--rtol" {
+                            IntegratorChoice::Dp5 { rtol: value, atol }
+                        } else {
+                            IntegratorChoice::Dp5 { rtol, atol: value }
+                        }
+                    }
+                    IntegratorChoice::Rk4 { .. } => {
+                        return Err(input(format!("{flag} applies to the dp5 integrator (add --integrator dp5)")));
+                    }
+                };
+            }
         }
         if let Some(horizon) = self.horizon {
             scenario.settings.horizon = positive("--horizon", horizon)?;

@@ -28,6 +28,7 @@ pub struct ClosedLoop<'a> {
     /// When neither, the controller's α and β equal the plant's and are evaluated once.
     attacked: Vec<u8>,
     marked: Vec<u32>,
+    max_step: f64,
 }
 
 /// Scratch memory of one right-hand-side evaluation.
@@ -85,6 +86,7 @@ impl<'a> ClosedLoop<'a> {
             max_weights,
             attacked: vec![0; network.len()],
             marked: Vec::new(),
+            max_step: f64::INFINITY,
         }
     }
 
@@ -110,6 +112,12 @@ impl<'a> ClosedLoop<'a> {
             self.attacked[i as usize] = 0;
         }
         self.marked.clear();
+        self.max_step = self
+            .plan
+            .active(k)
+            .iter()
+            .filter_map(|&w| self.schedule.windows()[w as usize].delay())
+            .fold(f64::INFINITY, f64::min);
         let network = self.system.network();
         for &channel in self.layer.active_channels() {
             self.attacked[channel as usize] |= 1;
@@ -171,6 +179,10 @@ impl DelaySystem for ClosedLoop<'_> {
 
     fn recorded_components(&self) -> &[usize] {
         &self.recorded
+    }
+
+    fn max_step(&self) -> f64 {
+        self.max_step
     }
 
     fn scratch(&self) -> ClosedLoopScratch {

@@ -3,12 +3,13 @@
 //! * [`Scenario`] — a [`ClosedLoopSystem`] (network + one adaptive controller per subsystem + initial state), an
 //!   anomaly schedule and [`SimulationSettings`];
 //! * [`simulate`] — runs it: segment by segment between the schedule's breakpoints, with an [`Integrator`]
-//!   ([`Rk4`]) that lands exactly on each one and records its continuous extension into the [`History`] that
+//!   ([`Rk4`] or the adaptive [`Dp5`]) that lands exactly on each one and records its continuous extension into the [`History`] that
 //!   replay reads; samples the outputs on a uniform grid independent of the step; computes the [`Metrics`] of
 //!   SPEC §6 and stops with a [`Divergence`] when a state blows up;
 //! * [`ClosedLoop`] — the closed-loop right-hand side (eq. 1, 13, 17 under eq. 25, 27) as a [`DelaySystem`].
 
 mod closed_loop;
+mod dp5;
 mod history;
 mod integrator;
 mod metrics;
@@ -19,6 +20,7 @@ mod system;
 mod trajectory;
 
 pub use closed_loop::{ClosedLoop, ClosedLoopScratch};
+pub use dp5::Dp5;
 pub use history::{History, MAX_COEFFICIENTS, hermite, hermite_coefficients};
 pub use integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 pub use metrics::{Divergence, Metrics};

@@ -6,7 +6,8 @@
 pub struct Divergence {
     /// The time in seconds.
     pub time: f64,
-    /// The offending signal: `x3_1`, `theta2_5`, `lambda1`, `u4`, …
+    /// The offending signal: `x3_1`, `theta2_5`, `lambda1`, `u4`, … or `step size` when the adaptive integrator's
+    /// step collapsed (then `value` is the step size).
     pub state: String,
     /// Its value when finite (above the threshold), `None` when it became NaN or infinite.
     pub value: Option<f64>,
@@ -18,6 +19,13 @@ pub struct Divergence {
 impl std::fmt::Display for Divergence {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.value {
+            Some(step) if self.state == "step size" => {
+                write!(f, "diverged at t = {:.4} s (the adaptive step size collapsed to {step:.1e} s", self.time)?;
+                if let Some((state, value)) = &self.largest {
+                    write!(f, "; largest state: {state} = {value:.3e}")?;
+                }
+                write!(f, ")")
+            }
             Some(v) => write!(f, "diverged at t = {:.4} s ({} = {:.3e})", self.time, self.state, v),
             None => {
                 write!(f, "diverged at t = {:.4} s ({} became non-finite", self.time, self.state)?;

@@ -5,6 +5,7 @@ use std::time::Instant;
 use resilient_anomaly::AnomalySchedule;
 
 use crate::closed_loop::{ClosedLoop, ClosedLoopScratch};
+use crate::dp5::Dp5;
 use crate::history::History;
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::metrics::{Divergence, Metrics};
@@ -43,6 +44,11 @@ pub struct SimulationResult {
     pub wall_seconds: f64,
 }
 
+/// The adaptive integrator gives up when its error control asks for a step below this fraction of the horizon
+/// (1.5e-8 s for 15 s): the dynamics then change faster than any practical run can resolve, which in this project's
+/// systems happens only on the way to a blow-up. The run is reported as diverged there, with the step size.
+pub const MIN_STEP_FRACTION: f64 = 1e-9;
+
 /// Runs a scenario.
 pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError> {
     scenario.settings.validate(&scenario.schedule)?;
@@ -57,10 +63,16 @@ pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)
         }
-        IntegratorChoice::Dp5 { .. } => Err(SimulationError::Scenario(ScenarioError::Setting {
-            field: "integrator",
-            message: "dp5 is not available yet".into(),
-        })),
+        IntegratorChoice::Dp5 { rtol, atol } => {
+            let start = Instant::now();
+            let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, scenario.settings.horizon);
+            let min_step = MIN_STEP_FRACTION * scenario.settings.horizon;
+            let mut integrator =
+                Dp5::new(rtol, atol, min_step, closed_loop.dimension(), closed_loop.recorded_components());
+            let mut result = run(scenario, &mut closed_loop, &mut integrator, 64)?;
+            result.wall_seconds = start.elapsed().as_secs_f64();
+            Ok(result)
+        }
     }
 }
 
@@ -87,7 +99,13 @@ fn run<I: Integrator>(
         integrator.restart(&*closed_loop, &history, &mut scratch);
         integrator.set_stop_time(closed_loop.plan().end(k));
         loop {
-            let outcome = integrator.step(&*closed_loop, &mut history, &mut scratch)?;
+            let outcome = match integrator.step(&*closed_loop, &mut history, &mut scratch) {
+                Ok(outcome) => outcome,
+                Err(IntegrationError::StepSizeTooSmall { time, step }) => {
+                    observer.step_size_collapsed(&*closed_loop, integrator, &history, time, step);
+                    break 'segments;
+                }
+            };
             peak_history = peak_history.max(history.len());
             let last = outcome == StepOutcome::StopReached && k + 1 == segment_count;
             if observer.after_step(&*closed_loop, integrator, &history, last) {
@@ -262,6 +280,29 @@ impl<'s> Observer<'s> {
             return true;
         }
         self.divergence.is_some()
+    }
+
+    /// The integrator could not continue at `time` (its step size collapsed): a divergence there. The last step
+    /// ended at `time`, so everything up to it is sampled first.
+    fn step_size_collapsed<I: Integrator>(
+        &mut self,
+        closed_loop: &ClosedLoop<'_>,
+        integrator: &I,
+        history: &History,
+        time: f64,
+        step: f64,
+    ) {
+        self.sample_metrics(closed_loop, integrator, time, true);
+        self.sample_outputs(closed_loop, integrator, history, time, true);
+        if self.divergence.is_none() {
+            let plant = closed_loop.plant_dimension();
+            let largest = (0..plant)
+                .map(|c| (c, integrator.state()[c]))
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                .map(|(c, v)| (closed_loop.component_label(c), v));
+            self.divergence = Some(Divergence { time, state: "step size".into(), value: Some(step), largest });
+            self.evaluation_time = Some(time);
+        }
     }
 
     fn due(index: u64, interval: f64, until: f64, include_end: bool) -> Option<f64> {

@@ -19,6 +19,12 @@ pub trait DelaySystem {
     /// Fresh scratch memory.
     fn scratch(&self) -> Self::Scratch;
 
+    /// The longest step an integrator may take on the current segment: a stage at `t + c·h` reads the past at
+    /// `t + c·h − τ`, which must lie in a completed step, so `h ≤ τ` for every delay read now. Default: unlimited.
+    fn max_step(&self) -> f64 {
+        f64::INFINITY
+    }
+
     /// Writes `f(t, y, past)` into `dydt`. Must not allocate.
     fn rhs(&self, t: f64, y: &[f64], past: &History, scratch: &mut Self::Scratch, dydt: &mut [f64]);
 }

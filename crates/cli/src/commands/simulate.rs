@@ -78,8 +78,12 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         ),
     };
     println!("verdict: {verdict}");
+    let rejected = match result.statistics.rejected_steps {
+        0 => String::new(),
+        n => format!(" ({n} rejected)"),
+    };
     println!(
-        "{} steps, {} RHS evaluations, {} segments, {:.1} ms",
+        "{} steps{rejected}, {} RHS evaluations, {} segments, {:.1} ms",
         result.statistics.steps,
         result.statistics.rhs_evaluations,
         result.segments,
