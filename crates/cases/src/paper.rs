@@ -173,8 +173,3 @@ pub fn paper_system() -> ClosedLoopSystem {
     let initial = INITIAL_STATE.iter().copied().cycle().take(8).collect();
     ClosedLoopSystem::new(network, controllers, initial).expect("the paper's controllers are valid")
 }
-
-/// A built-in scenario by name.
-pub fn builtin(name: &str) -> Option<Scenario> {
-    PaperScenario::from_name(name).map(PaperScenario::scenario)
-}

@@ -23,12 +23,14 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a scenario (a built-in `paper:…` name) and write its trajectory and summary.
     Simulate(SimulateArgs),
+    /// Benchmarks that print tables: `scale` (networks of growing size), `precision` (work–precision).
+    Bench(crate::commands::bench::BenchArgs),
 }
 
 /// `resilient simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// A built-in scenario (`paper:bounded-duration`, see --list).
+    /// A built-in scenario (`paper:bounded-duration`, `network:ring:1000`, see --list).
     #[arg(required_unless_present = "list")]
     pub scenario: Option<String>,
     /// Write trajectory.csv and summary.json into this directory (without it, print the table only).
@@ -40,6 +42,10 @@ pub struct SimulateArgs {
     /// Also write every weight θ̂_ik (columns theta{i}_{k}), not only ‖θ̂_i‖.
     #[arg(long)]
     pub weights: bool,
+    /// Subsystems whose signals go into the trajectory: `all`, or 1-based numbers `1,2,5` (default: all, or the
+    /// first four for generated networks).
+    #[arg(long, value_name = "all|LIST")]
+    pub record: Option<String>,
     /// Exit with code 1 when the run diverges.
     #[arg(long)]
     pub fail_on_divergence: bool,

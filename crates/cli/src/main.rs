@@ -3,12 +3,16 @@
 mod cli;
 mod commands;
 mod failure;
+mod memory;
 mod overrides;
 mod scenarios;
 
 use std::process::ExitCode;
 
 use clap::Parser;
+
+#[global_allocator]
+static ALLOCATOR: memory::CountingAllocator = memory::CountingAllocator;
 
 fn main() -> ExitCode {
     let arguments = cli::Cli::parse();

@@ -7,8 +7,10 @@ use crate::failure::{Failure, input};
 
 /// Loads a built-in scenario by name.
 pub fn load(spec: &str) -> Result<Scenario, Failure> {
-    if let Some(scenario) = builtin(spec) {
-        return Ok(scenario);
+    match builtin(spec) {
+        Some(Ok(scenario)) => return Ok(scenario),
+        Some(Err(message)) => return Err(input(format!("scenario `{spec}`: {message}"))),
+        None => {}
     }
     let names: Vec<&str> = BUILTIN_SCENARIOS.iter().map(|(name, _)| *name).collect();
     let suggestion = closest(spec, &names).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();

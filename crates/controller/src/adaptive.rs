@@ -34,12 +34,12 @@ pub struct ControlOutput {
 /// [`ControllerSettings`](crate::ControllerSettings).
 #[derive(Debug, Clone)]
 pub struct AdaptiveController {
-    pub(crate) design: BacksteppingDesign,
+    pub(crate) design: Arc<BacksteppingDesign>,
     pub(crate) basis: Arc<dyn Basis>,
     pub(crate) bounding: Arc<dyn BoundingFunction>,
-    pub(crate) initial_weights: Vec<f64>,
+    pub(crate) initial_weights: Arc<[f64]>,
     pub(crate) initial_bounding_parameter: f64,
-    pub(crate) weight_adaptation_gain: Vec<f64>,
+    pub(crate) weight_adaptation_gain: Arc<[f64]>,
     pub(crate) bounding_adaptation_gain: f64,
     pub(crate) projection: Option<Projection>,
 }
@@ -125,7 +125,7 @@ impl AdaptiveController {
         weight_rate: &mut [f64],
     ) -> f64 {
         let z = output.last_error;
-        for ((rate, gain), value) in weight_rate.iter_mut().zip(&self.weight_adaptation_gain).zip(basis_values) {
+        for ((rate, gain), value) in weight_rate.iter_mut().zip(self.weight_adaptation_gain.iter()).zip(basis_values) {
             *rate = gain * z * value;
         }
         let mut bounding_rate = self.bounding_adaptation_gain * z * output.bounding_value;
@@ -134,9 +134,12 @@ impl AdaptiveController {
             if norm_squared >= projection.weight_bound * projection.weight_bound {
                 let outward: f64 = weights.iter().zip(weight_rate.iter()).map(|(w, r)| w * r).sum();
                 if outward > 0.0 {
-                    let weighted: f64 = weights.iter().zip(&self.weight_adaptation_gain).map(|(w, g)| w * g * w).sum();
+                    let weighted: f64 =
+                        weights.iter().zip(self.weight_adaptation_gain.iter()).map(|(w, g)| w * g * w).sum();
                     if weighted > 0.0 {
-                        for ((rate, gain), w) in weight_rate.iter_mut().zip(&self.weight_adaptation_gain).zip(weights) {
+                        for ((rate, gain), w) in
+                            weight_rate.iter_mut().zip(self.weight_adaptation_gain.iter()).zip(weights)
+                        {
                             *rate -= gain * w * outward / weighted;
                         }
                     }

@@ -19,7 +19,7 @@ pub trait BoundingFunction: Send + Sync + Debug {
 }
 
 /// The built-in bounding functions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum StandardBound {
     /// Ω = 1.
     One,

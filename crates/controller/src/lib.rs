@@ -20,4 +20,6 @@ pub use adaptive::{AdaptiveController, ControlOutput, Projection};
 pub use backstepping::BacksteppingDesign;
 pub use basis::{Basis, CentreLayout, GaussianRbf};
 pub use bounding::{BoundingFunction, StandardBound};
-pub use settings::{BasisChoice, BoundingChoice, ControllerError, ControllerSettings, GaussianRbfSettings};
+pub use settings::{
+    BasisChoice, BoundingChoice, ControllerCache, ControllerError, ControllerSettings, GaussianRbfSettings,
+};

@@ -1,5 +1,6 @@
 //! The plain data describing one controller, and its validation into an [`AdaptiveController`].
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::adaptive::{AdaptiveController, Projection};
@@ -83,8 +84,41 @@ impl ControllerSettings {
         }
     }
 
+    /// True when both settings build the same controller (custom bases and bounding functions compare by identity).
+    pub fn same_as(&self, other: &Self) -> bool {
+        let basis = match (&self.basis, &other.basis) {
+            (BasisChoice::Gaussian(a), BasisChoice::Gaussian(b)) => a == b,
+            (BasisChoice::Custom(a), BasisChoice::Custom(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        };
+        let bounding = match (&self.bounding, &other.bounding) {
+            (BoundingChoice::Standard(a), BoundingChoice::Standard(b)) => a == b,
+            (BoundingChoice::Custom(a), BoundingChoice::Custom(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        };
+        let bits = |values: &[f64]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        basis
+            && bounding
+            && self.gain.to_bits() == other.gain.to_bits()
+            && bits(&self.initial_weights) == bits(&other.initial_weights)
+            && self.initial_bounding_parameter.to_bits() == other.initial_bounding_parameter.to_bits()
+            && bits(&self.weight_adaptation_gain) == bits(&other.weight_adaptation_gain)
+            && self.bounding_adaptation_gain.to_bits() == other.bounding_adaptation_gain.to_bits()
+            && self.projection == other.projection
+    }
+
     /// Validates the settings for a subsystem of order `order` and builds the controller.
     pub fn build(&self, order: usize) -> Result<AdaptiveController, ControllerError> {
+        self.build_cached(order, &mut ControllerCache::default())
+    }
+
+    /// Like [`build`](Self::build), sharing identical designs, bases and weight vectors with the controllers built
+    /// before through the same `cache` (a network of 10⁵ identical controllers then holds one copy of each).
+    pub fn build_cached(
+        &self,
+        order: usize,
+        cache: &mut ControllerCache,
+    ) -> Result<AdaptiveController, ControllerError> {
         if order == 0 {
             return Err(ControllerError::ZeroOrder);
         }
@@ -93,6 +127,9 @@ impl ControllerSettings {
             return Err(ControllerError::Invalid { field: "gain", message: format!("must be > 0, got {}", self.gain) });
         }
         let basis: Arc<dyn Basis> = match &self.basis {
+            BasisChoice::Gaussian(settings) if cache.bases.contains_key(&gaussian_key(order, settings)) => {
+                cache.bases[&gaussian_key(order, settings)].clone()
+            }
             BasisChoice::Gaussian(settings) => {
                 check_finite("basis.width", settings.width)?;
                 check_finite("basis.low", settings.low)?;
@@ -126,14 +163,16 @@ impl ControllerSettings {
                         });
                     }
                 }
-                Arc::new(match settings.layout {
+                let basis: Arc<dyn Basis> = Arc::new(match settings.layout {
                     CentreLayout::Diagonal => {
                         GaussianRbf::diagonal(order, settings.count, settings.low, settings.high, settings.width)
                     }
                     CentreLayout::Grid => {
                         GaussianRbf::grid(order, settings.count, settings.low, settings.high, settings.width)
                     }
-                })
+                });
+                cache.bases.insert(gaussian_key(order, settings), basis.clone());
+                basis
             }
             BasisChoice::Custom(basis) => {
                 if basis.input_dimension() != order {
@@ -150,7 +189,9 @@ impl ControllerSettings {
         };
         let p = basis.len();
         let bounding: Arc<dyn BoundingFunction> = match &self.bounding {
-            BoundingChoice::Standard(kind) => Arc::new(*kind),
+            BoundingChoice::Standard(kind) => {
+                cache.bounds.entry(*kind).or_insert_with(|| Arc::new(*kind) as Arc<dyn BoundingFunction>).clone()
+            }
             BoundingChoice::Custom(function) => function.clone(),
         };
         let initial_weights = expand("initial_weights", &self.initial_weights, p)?;
@@ -180,17 +221,45 @@ impl ControllerSettings {
                 }
             }
         }
+        let design = cache
+            .designs
+            .entry((order, self.gain.to_bits()))
+            .or_insert_with(|| Arc::new(BacksteppingDesign::new(order, self.gain)))
+            .clone();
         Ok(AdaptiveController {
-            design: BacksteppingDesign::new(order, self.gain),
+            design,
             basis,
             bounding,
-            initial_weights,
+            initial_weights: cache.share(initial_weights),
             initial_bounding_parameter: self.initial_bounding_parameter,
-            weight_adaptation_gain,
+            weight_adaptation_gain: cache.share(weight_adaptation_gain),
             bounding_adaptation_gain: self.bounding_adaptation_gain,
             projection: self.projection,
         })
     }
+}
+
+/// Shares identical parts between controllers (see [`ControllerSettings::build_cached`]).
+#[derive(Debug, Default)]
+pub struct ControllerCache {
+    designs: HashMap<(usize, u64), Arc<BacksteppingDesign>>,
+    bases: HashMap<GaussianKey, Arc<dyn Basis>>,
+    vectors: HashMap<Vec<u64>, Arc<[f64]>>,
+    bounds: HashMap<StandardBound, Arc<dyn BoundingFunction>>,
+}
+
+impl ControllerCache {
+    fn share(&mut self, values: Vec<f64>) -> Arc<[f64]> {
+        let key: Vec<u64> = values.iter().map(|v| v.to_bits()).collect();
+        self.vectors.entry(key).or_insert_with(|| Arc::from(values)).clone()
+    }
+}
+
+/// Order, count, width, low, high (bit patterns) and grid layout of a Gaussian basis.
+type GaussianKey = (usize, usize, u64, u64, u64, bool);
+
+fn gaussian_key(order: usize, s: &GaussianRbfSettings) -> GaussianKey {
+    (order, s.count, s.width.to_bits(), s.low.to_bits(), s.high.to_bits(), s.layout == CentreLayout::Grid)
 }
 
 /// The largest basis a controller may have (a guard against `grid` layouts that explode as `count^n`).

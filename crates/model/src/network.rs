@@ -69,7 +69,8 @@ pub enum NetworkError {
 /// `state_offsets()[i]..state_offsets()[i + 1]`.
 #[derive(Debug, Clone)]
 pub struct Network {
-    names: Vec<String>,
+    names: String,
+    name_offsets: Vec<u32>,
     subsystems: Vec<Arc<dyn SubsystemDynamics>>,
     state_offsets: Vec<usize>,
     neighbour_offsets: Vec<usize>,
@@ -162,9 +163,21 @@ impl NetworkBuilder {
                 fill[j as usize] += 1;
             }
         }
+        let mut subsystems = self.subsystems;
+        subsystems.shrink_to_fit();
+        neighbours.shrink_to_fit();
+        // All names in one buffer: a network of 10⁵ subsystems holds no 10⁵ small strings.
+        let mut name_offsets = Vec::with_capacity(count + 1);
+        name_offsets.push(0u32);
+        let mut names = String::with_capacity(self.names.iter().map(String::len).sum());
+        for name in &self.names {
+            names.push_str(name);
+            name_offsets.push(names.len() as u32);
+        }
         Ok(Network {
-            names: self.names,
-            subsystems: self.subsystems,
+            names,
+            name_offsets,
+            subsystems,
             state_offsets,
             neighbour_offsets,
             neighbours,
@@ -187,12 +200,17 @@ impl Network {
 
     /// The name of subsystem `i`.
     pub fn name(&self, i: usize) -> &str {
-        &self.names[i]
+        &self.names[self.name_offsets[i] as usize..self.name_offsets[i + 1] as usize]
     }
 
-    /// All subsystem names.
-    pub fn names(&self) -> &[String] {
-        &self.names
+    /// All subsystem names, in order.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        (0..self.len()).map(|i| self.name(i))
+    }
+
+    /// The index of the subsystem named `name`.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        (0..self.len()).find(|&i| self.name(i) == name)
     }
 
     /// The dynamics of subsystem `i`.

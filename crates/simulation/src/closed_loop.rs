@@ -5,6 +5,7 @@
 //! straight from `y` and received ones from one buffer of the same layout.
 
 use resilient_anomaly::{AnomalySchedule, ChannelLayer, PastValues, ReplayMode, SegmentPlan};
+use resilient_controller::ControlOutput;
 
 use crate::history::History;
 use crate::scenario::ClosedLoopSystem;
@@ -21,7 +22,7 @@ pub struct ClosedLoop<'a> {
     weight_offsets: Vec<usize>,
     bound_start: usize,
     recorded: Vec<usize>,
-    estimate_slot: Vec<Option<usize>>,
+    estimate_slot: Vec<u32>,
     mode: ReplayMode,
     max_weights: usize,
     /// Per subsystem, for the current segment: bit 0 — its own channel is attacked; bit 1 — a neighbour's is.
@@ -38,9 +39,7 @@ pub struct ClosedLoopScratch {
     pub received: Vec<f64>,
     /// The control inputs `u_i` of the last evaluation.
     pub controls: Vec<f64>,
-    basis_values: Vec<f64>,
-    delayed_estimates: Vec<f64>,
-    rate: Vec<f64>,
+    work: Vec<f64>,
 }
 
 impl<'a> ClosedLoop<'a> {
@@ -59,13 +58,13 @@ impl<'a> ClosedLoop<'a> {
         // History: the channels a replay reads, each with its plant block, plus (controller mode) its estimates.
         let mut recorded = Vec::new();
         let mut history_slot = vec![None; network.len()];
-        let mut estimate_slot = vec![None; network.len()];
+        let mut estimate_slot = vec![u32::MAX; network.len()];
         for channel in schedule.delayed_channels() {
             history_slot[channel] = Some(recorded.len());
             let offsets = network.state_offsets();
             recorded.extend(offsets[channel]..offsets[channel + 1]);
             if mode == ReplayMode::Controller {
-                estimate_slot[channel] = Some(recorded.len());
+                estimate_slot[channel] = recorded.len() as u32;
                 recorded.extend(weight_offsets[channel]..weight_offsets[channel + 1]);
                 recorded.push(bound_start + channel);
             }
@@ -189,83 +188,207 @@ impl DelaySystem for ClosedLoop<'_> {
         ClosedLoopScratch {
             received: vec![0.0; self.plant_dimension],
             controls: vec![0.0; self.system.controllers().len()],
-            basis_values: vec![0.0; self.max_weights],
-            delayed_estimates: vec![0.0; self.max_weights + 1],
-            rate: vec![0.0; self.dimension()],
+            work: vec![0.0; 2 * self.max_weights + 1],
         }
     }
 
     fn rhs(&self, t: f64, y: &[f64], past: &History, scratch: &mut ClosedLoopScratch, dydt: &mut [f64]) {
-        let network = self.system.network();
-        let controllers = self.system.controllers();
         let x = &y[..self.plant_dimension];
         self.layer.receive(self.schedule, t, x, past, &mut scratch.received);
-        let offsets = network.state_offsets();
-        let (plant_rate, estimate_rate) = dydt.split_at_mut(self.plant_dimension);
-        let (weight_rate, bound_rate) = estimate_rate.split_at_mut(self.bound_start - self.plant_dimension);
-        for (i, controller) in controllers.iter().enumerate() {
-            let dynamics = network.subsystem(i);
-            let block = offsets[i]..offsets[i + 1];
-            let received = &scratch.received[block.clone()];
-            let weights_range = self.weight_range(i);
-            let weights = &y[weights_range.clone()];
-            let bound = y[self.bound_start + i];
-            let p = weights.len();
-            let state = &x[block.clone()];
-            let attacked = self.attacked[i];
-            // The controller works only with what it received (eq. 25, 27); the plant with the truth (eq. 1).
-            let nominal_true = dynamics.nominal_dynamics(state);
-            let nominal_received = if attacked & 1 != 0 { dynamics.nominal_dynamics(received) } else { nominal_true };
-            let interconnection_true = dynamics.interconnection(&network.neighbour_states(x, i));
-            let interconnection_received = if attacked & 2 != 0 {
-                dynamics.interconnection(&network.neighbour_states(&scratch.received, i))
-            } else {
-                interconnection_true
-            };
-            let delayed = match (self.mode, self.estimate_slot[i]) {
-                (ReplayMode::Controller, Some(slot)) => self.layer.replay_time(self.schedule, i, t).map(|s| (slot, s)),
-                _ => None,
-            };
-            let output = if let Some((slot, s)) = delayed {
-                // Eq. 25 read literally: ū_i(t − τ) uses θ̂_i(t − τ), λ̂_i(t − τ).
-                let estimates = &mut scratch.delayed_estimates[..p + 1];
-                past.past(slot, s, estimates);
-                let (delayed_weights, delayed_bound) = estimates.split_at(p);
-                controller.control(
-                    received,
-                    nominal_received,
-                    interconnection_received,
-                    delayed_weights,
-                    delayed_bound[0],
-                    &mut scratch.basis_values[..p],
-                )
-            } else {
-                controller.control(
-                    received,
-                    nominal_received,
-                    interconnection_received,
-                    weights,
-                    bound,
-                    &mut scratch.basis_values[..p],
-                )
-            };
-            scratch.controls[i] = output.control;
-            let rate = &mut plant_rate[block];
-            let n = state.len();
-            rate[..n - 1].copy_from_slice(&state[1..]);
-            rate[n - 1] = nominal_true + output.control + dynamics.model_uncertainty(state, t) + interconnection_true;
-            let weight_block = &mut weight_rate[weights_range.start - self.plant_dimension..][..p];
-            bound_rate[i] = controller.update_laws(&output, &scratch.basis_values[..p], weights, bound, weight_block);
+        let (plant, estimate_rate) = dydt.split_at_mut(self.plant_dimension);
+        let (weights, bounds) = estimate_rate.split_at_mut(self.bound_start - self.plant_dimension);
+        let out = Rates { plant, weights, bounds, controls: &mut scratch.controls };
+        let count = self.system.controllers().len();
+        let inputs = Inputs { t, y, received: &scratch.received, past };
+        if count >= PARALLEL_MIN_SUBSYSTEMS && rayon::current_num_threads() > 1 {
+            self.rates_parallel(0..count, &inputs, out);
+        } else {
+            self.rates(0..count, &inputs, &mut scratch.work, out);
         }
     }
 }
 
+/// Networks with at least this many subsystems evaluate their right-hand side in parallel (rayon), in chunks of
+/// [`PARALLEL_GRAIN`] subsystems; smaller ones run sequentially (the parallel overhead would dominate). Both paths
+/// do the same arithmetic per subsystem, so results are bit-identical.
+pub const PARALLEL_MIN_SUBSYSTEMS: usize = 512;
+
+/// Subsystems per parallel task.
+pub const PARALLEL_GRAIN: usize = 256;
+
+/// The read-only inputs of one right-hand-side evaluation.
+struct Inputs<'a> {
+    t: f64,
+    y: &'a [f64],
+    received: &'a [f64],
+    past: &'a History,
+}
+
+/// The outputs of a contiguous range of subsystems, each slice starting at the range's first subsystem.
+struct Rates<'a> {
+    plant: &'a mut [f64],
+    weights: &'a mut [f64],
+    bounds: &'a mut [f64],
+    controls: &'a mut [f64],
+}
+
+thread_local! {
+    /// Per-thread scratch of the parallel path (basis values and delayed estimates); grows once per thread.
+    static WORK: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 impl ClosedLoop<'_> {
-    /// Evaluates the received states and controls at `(t, y)` into `scratch.received` and `scratch.controls`
-    /// (for output samples; same computation as the right-hand side).
-    pub fn observe(&self, t: f64, y: &[f64], past: &History, scratch: &mut ClosedLoopScratch) {
-        let mut rate = std::mem::take(&mut scratch.rate);
-        self.rhs(t, y, past, scratch, &mut rate);
-        scratch.rate = rate;
+    /// Splits `range` in halves until chunks are small, evaluating the halves with `rayon::join`.
+    fn rates_parallel(&self, range: std::ops::Range<usize>, inputs: &Inputs<'_>, out: Rates<'_>) {
+        if range.len() <= PARALLEL_GRAIN {
+            let needed = 2 * self.max_weights + 1;
+            WORK.with(|work| {
+                let mut work = work.borrow_mut();
+                if work.len() < needed {
+                    work.resize(needed, 0.0);
+                }
+                self.rates(range, inputs, &mut work, out);
+            });
+            return;
+        }
+        let middle = range.start + range.len() / 2;
+        let offsets = self.system.network().state_offsets();
+        let (plant_left, plant_right) = out.plant.split_at_mut(offsets[middle] - offsets[range.start]);
+        let (weights_left, weights_right) =
+            out.weights.split_at_mut(self.weight_offsets[middle] - self.weight_offsets[range.start]);
+        let (bounds_left, bounds_right) = out.bounds.split_at_mut(middle - range.start);
+        let (controls_left, controls_right) = out.controls.split_at_mut(middle - range.start);
+        rayon::join(
+            || {
+                let out =
+                    Rates { plant: plant_left, weights: weights_left, bounds: bounds_left, controls: controls_left };
+                self.rates_parallel(range.start..middle, inputs, out)
+            },
+            || {
+                let out = Rates {
+                    plant: plant_right,
+                    weights: weights_right,
+                    bounds: bounds_right,
+                    controls: controls_right,
+                };
+                self.rates_parallel(middle..range.end, inputs, out)
+            },
+        );
+    }
+
+    /// The rates of subsystems `range` (eq. 1, 13, 17): plant on the truth, controller on the received values.
+    /// `work` holds at least `2 p_max + 1` values.
+    fn rates(&self, range: std::ops::Range<usize>, inputs: &Inputs<'_>, work: &mut [f64], out: Rates<'_>) {
+        let network = self.system.network();
+        let controllers = self.system.controllers();
+        let offsets = network.state_offsets();
+        let (t, y) = (inputs.t, inputs.y);
+        let x = &y[..self.plant_dimension];
+        let plant_base = offsets[range.start];
+        let weight_base = self.weight_offsets[range.start];
+        for i in range.clone() {
+            let weights_range = self.weight_range(i);
+            let weights = &y[weights_range.clone()];
+            let bound = y[self.bound_start + i];
+            let p = weights.len();
+            let (output, nominal, interconnection) = self.subsystem_control(i, inputs, weights, bound, work);
+            let local = i - range.start;
+            out.controls[local] = output.control;
+            let block = offsets[i]..offsets[i + 1];
+            let state = &x[block.clone()];
+            let rate = &mut out.plant[block.start - plant_base..block.end - plant_base];
+            let n = state.len();
+            rate[..n - 1].copy_from_slice(&state[1..]);
+            let dynamics = network.subsystem(i);
+            rate[n - 1] = nominal + output.control + dynamics.model_uncertainty(state, t) + interconnection;
+            let weight_block = &mut out.weights[weights_range.start - weight_base..][..p];
+            out.bounds[local] = controllers[i].update_laws(&output, &work[..p], weights, bound, weight_block);
+        }
+    }
+
+    /// Subsystem `i`'s control (eq. 13, 17) from what it received (eq. 25, 27), with its current estimates
+    /// `weights`, `bound` (or, in `controller` replay mode while replayed, those of τ ago from the history).
+    /// Returns the control output and the plant's own α_i(x_i), β_i(x̄_i) on the truth (computed once when nothing
+    /// it reads is attacked). Leaves π_i(received) in `work[..p_i]`.
+    #[inline]
+    fn subsystem_control(
+        &self,
+        i: usize,
+        inputs: &Inputs<'_>,
+        weights: &[f64],
+        bound: f64,
+        work: &mut [f64],
+    ) -> (ControlOutput, f64, f64) {
+        let network = self.system.network();
+        let controller = &self.system.controllers()[i];
+        let dynamics = network.subsystem(i);
+        let offsets = network.state_offsets();
+        let (t, received_all, past) = (inputs.t, inputs.received, inputs.past);
+        let x = &inputs.y[..self.plant_dimension];
+        let block = offsets[i]..offsets[i + 1];
+        let received = &received_all[block.clone()];
+        let state = &x[block];
+        let attacked = self.attacked[i];
+        let nominal_true = dynamics.nominal_dynamics(state);
+        let nominal_received = if attacked & 1 != 0 { dynamics.nominal_dynamics(received) } else { nominal_true };
+        let interconnection_true = dynamics.interconnection(&network.neighbour_states(x, i));
+        let interconnection_received = if attacked & 2 != 0 {
+            dynamics.interconnection(&network.neighbour_states(received_all, i))
+        } else {
+            interconnection_true
+        };
+        let p = weights.len();
+        let (basis_values, delayed_estimates) = work.split_at_mut(self.max_weights);
+        let basis_values = &mut basis_values[..p];
+        let slot = self.estimate_slot[i];
+        let delayed = match self.mode {
+            ReplayMode::Controller if slot != u32::MAX => {
+                self.layer.replay_time(self.schedule, i, t).map(|s| (slot as usize, s))
+            }
+            _ => None,
+        };
+        let output = if let Some((slot, s)) = delayed {
+            // Eq. 25 read literally: ū_i(t − τ) uses θ̂_i(t − τ), λ̂_i(t − τ).
+            let estimates = &mut delayed_estimates[..p + 1];
+            past.past(slot, s, estimates);
+            let (delayed_weights, delayed_bound) = estimates.split_at(p);
+            controller.control(
+                received,
+                nominal_received,
+                interconnection_received,
+                delayed_weights,
+                delayed_bound[0],
+                basis_values,
+            )
+        } else {
+            controller.control(received, nominal_received, interconnection_received, weights, bound, basis_values)
+        };
+        (output, nominal_true, interconnection_true)
+    }
+}
+
+impl ClosedLoop<'_> {
+    /// For output samples: the received states at `t` (all channels, into `scratch.received`) and the controls of
+    /// `subsystems` (into `scratch.controls[i]`), from the plant state `x` and the estimates of those subsystems
+    /// laid out one after the other in `estimates` (θ̂_i, then λ̂_i). Same computation as the right-hand side.
+    pub fn observe(
+        &self,
+        t: f64,
+        x: &[f64],
+        subsystems: &[usize],
+        estimates: &[f64],
+        past: &History,
+        scratch: &mut ClosedLoopScratch,
+    ) {
+        self.layer.receive(self.schedule, t, x, past, &mut scratch.received);
+        let inputs = Inputs { t, y: x, received: &scratch.received, past };
+        let mut at = 0;
+        for &i in subsystems {
+            let p = self.weight_range(i).len();
+            let (weights, bound) = (&estimates[at..at + p], estimates[at + p]);
+            at += p + 1;
+            let (output, _, _) = self.subsystem_control(i, &inputs, weights, bound, &mut scratch.work);
+            scratch.controls[i] = output.control;
+        }
     }
 }

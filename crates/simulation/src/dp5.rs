@@ -76,10 +76,9 @@ pub struct Dp5 {
 }
 
 impl Dp5 {
-    /// An integrator with tolerances `rtol`, `atol` for systems of dimension `dimension` recording `recorded`, that
-    /// gives up ([`IntegrationError::StepSizeTooSmall`]) when the error control asks for a step below `min_step`.
-    pub fn new(rtol: f64, atol: f64, min_step: f64, dimension: usize, recorded: &[usize]) -> Self {
-        let zeros = vec![0.0; dimension];
+    /// An integrator with tolerances `rtol`, `atol` recording `recorded` (buffers sized by [`Integrator::reset`]),
+    /// that gives up ([`IntegrationError::StepSizeTooSmall`]) when the error control asks for a step below `min_step`.
+    pub fn new(rtol: f64, atol: f64, min_step: f64, recorded: &[usize]) -> Self {
         Self {
             rtol,
             atol,
@@ -90,11 +89,11 @@ impl Dp5 {
             h: 0.0,
             previous_error: 1e-4,
             rejected_last: false,
-            y: zeros.clone(),
-            y_new: zeros.clone(),
-            k: std::array::from_fn(|_| zeros.clone()),
-            stage: zeros,
-            dense: vec![0.0; 5 * dimension],
+            y: Vec::new(),
+            y_new: Vec::new(),
+            k: std::array::from_fn(|_| Vec::new()),
+            stage: Vec::new(),
+            dense: Vec::new(),
             recorded: recorded.to_vec(),
             statistics: IntegratorStatistics::default(),
         }
@@ -136,11 +135,18 @@ impl Dp5 {
 }
 
 impl Integrator for Dp5 {
-    fn reset(&mut self, t: f64, y: &[f64]) {
+    fn reset(&mut self, t: f64, y: Vec<f64>) {
+        let n = y.len();
         self.t = t;
         self.t_previous = t;
-        self.y.copy_from_slice(y);
-        self.y_new.copy_from_slice(y);
+        self.y_new = y.clone();
+        self.y = y;
+        for buffer in self.k.iter_mut().chain([&mut self.stage]) {
+            buffer.clear();
+            buffer.resize(n, 0.0);
+        }
+        self.dense.clear();
+        self.dense.resize(5 * n, 0.0);
         self.h = 0.0;
         self.previous_error = 1e-4;
         self.rejected_last = false;

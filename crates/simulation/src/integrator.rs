@@ -42,8 +42,9 @@ pub enum IntegrationError {
 /// [`step`](Self::step) until it returns [`StepOutcome::StopReached`]. Each step appends its continuous extension
 /// of the recorded components to the [`History`].
 pub trait Integrator {
-    /// Starts at `(t, y)`.
-    fn reset(&mut self, t: f64, y: &[f64]);
+    /// Starts at `(t, y)`, taking `y` as the integrator's own state buffer (so a run of 10⁵ subsystems holds no
+    /// extra copy of it); the other buffers are sized here.
+    fn reset(&mut self, t: f64, y: Vec<f64>);
 
     /// Re-evaluates the derivative at the current point (the right-hand side changed at a breakpoint).
     fn restart<S: DelaySystem>(&mut self, system: &S, history: &History, scratch: &mut S::Scratch);

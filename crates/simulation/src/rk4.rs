@@ -22,31 +22,27 @@ pub struct Rk4 {
     y_previous: Vec<f64>,
     f: Vec<f64>,
     f_previous: Vec<f64>,
-    k2: Vec<f64>,
-    k3: Vec<f64>,
-    k4: Vec<f64>,
+    /// The stage derivative being evaluated (k2, then k3, then k4).
+    k: Vec<f64>,
     stage: Vec<f64>,
     recorded: Vec<usize>,
     statistics: IntegratorStatistics,
 }
 
 impl Rk4 {
-    /// An integrator of step `dt` for systems of dimension `dimension` recording `recorded`.
-    pub fn new(dt: f64, dimension: usize, recorded: &[usize]) -> Self {
-        let zeros = vec![0.0; dimension];
+    /// An integrator of step `dt` recording `recorded`; its buffers are sized by [`Integrator::reset`].
+    pub fn new(dt: f64, recorded: &[usize]) -> Self {
         Self {
             dt,
             t: 0.0,
             t_previous: 0.0,
             stop: f64::INFINITY,
-            y: zeros.clone(),
-            y_previous: zeros.clone(),
-            f: zeros.clone(),
-            f_previous: zeros.clone(),
-            k2: zeros.clone(),
-            k3: zeros.clone(),
-            k4: zeros.clone(),
-            stage: zeros,
+            y: Vec::new(),
+            y_previous: Vec::new(),
+            f: Vec::new(),
+            f_previous: Vec::new(),
+            k: Vec::new(),
+            stage: Vec::new(),
             recorded: recorded.to_vec(),
             statistics: IntegratorStatistics::default(),
         }
@@ -71,18 +67,17 @@ impl Rk4 {
     }
 }
 
-fn axpy(out: &mut [f64], y: &[f64], a: f64, k: &[f64]) {
-    for ((o, y), k) in out.iter_mut().zip(y).zip(k) {
-        *o = y + a * k;
-    }
-}
-
 impl Integrator for Rk4 {
-    fn reset(&mut self, t: f64, y: &[f64]) {
+    fn reset(&mut self, t: f64, y: Vec<f64>) {
+        let n = y.len();
         self.t = t;
         self.t_previous = t;
-        self.y.copy_from_slice(y);
-        self.y_previous.copy_from_slice(y);
+        self.y_previous = y.clone();
+        self.y = y;
+        for buffer in [&mut self.f, &mut self.f_previous, &mut self.k, &mut self.stage] {
+            buffer.clear();
+            buffer.resize(n, 0.0);
+        }
         self.statistics = IntegratorStatistics::default();
     }
 
@@ -107,19 +102,31 @@ impl Integrator for Rk4 {
         if h <= 0.0 || !h.is_finite() {
             return Err(IntegrationError::StepSizeTooSmall { time: t, step: h });
         }
+        // Six state-sized buffers in all (memory at 10⁵ subsystems): the new state accumulates in `y` while
+        // `y_previous`, `f_previous` hold the step's start for the stages and the Hermite history.
         let half = 0.5 * h;
-        axpy(&mut self.stage, &self.y, half, &self.f);
-        system.rhs(t + half, &self.stage, history, scratch, &mut self.k2);
-        axpy(&mut self.stage, &self.y, half, &self.k2);
-        system.rhs(t + half, &self.stage, history, scratch, &mut self.k3);
-        axpy(&mut self.stage, &self.y, h, &self.k3);
-        system.rhs(t_next, &self.stage, history, scratch, &mut self.k4);
+        let (third, sixth) = (h / 3.0, h / 6.0);
+        let n = self.y.len();
         std::mem::swap(&mut self.y, &mut self.y_previous);
         std::mem::swap(&mut self.f, &mut self.f_previous);
-        let sixth = h / 6.0;
-        for i in 0..self.y.len() {
-            self.y[i] =
-                self.y_previous[i] + sixth * (self.f_previous[i] + 2.0 * (self.k2[i] + self.k3[i]) + self.k4[i]);
+        let (y0, k1) = (&self.y_previous, &self.f_previous);
+        for i in 0..n {
+            self.stage[i] = y0[i] + half * k1[i];
+            self.y[i] = y0[i] + sixth * k1[i];
+        }
+        system.rhs(t + half, &self.stage, history, scratch, &mut self.k);
+        for i in 0..n {
+            self.y[i] += third * self.k[i];
+            self.stage[i] = y0[i] + half * self.k[i];
+        }
+        system.rhs(t + half, &self.stage, history, scratch, &mut self.k);
+        for i in 0..n {
+            self.y[i] += third * self.k[i];
+            self.stage[i] = y0[i] + h * self.k[i];
+        }
+        system.rhs(t_next, &self.stage, history, scratch, &mut self.k);
+        for i in 0..n {
+            self.y[i] += sixth * self.k[i];
         }
         system.rhs(t_next, &self.y, history, scratch, &mut self.f);
         self.statistics.rhs_evaluations += 4;

@@ -1,8 +1,11 @@
 //! What a simulation runs: the closed-loop system, the anomaly schedule and the settings.
 
+use std::sync::Arc;
+
 use resilient_anomaly::{AnomalySchedule, ReplayMode};
 use resilient_controller::{
-    AdaptiveController, BasisChoice, BoundingChoice, ControllerError, ControllerSettings, GaussianRbfSettings,
+    AdaptiveController, BasisChoice, BoundingChoice, ControllerCache, ControllerError, ControllerSettings,
+    GaussianRbfSettings,
 };
 use resilient_model::Network;
 
@@ -47,8 +50,8 @@ pub enum ScenarioError {
 #[derive(Debug, Clone)]
 pub struct ClosedLoopSystem {
     network: Network,
-    controller_settings: Vec<ControllerSettings>,
-    controllers: Vec<AdaptiveController>,
+    controller_settings: Vec<Arc<ControllerSettings>>,
+    controllers: Vec<Arc<AdaptiveController>>,
     initial_state: Vec<f64>,
 }
 
@@ -76,6 +79,7 @@ impl ClosedLoopSystem {
             let (i, k) = network.locate(index);
             return Err(ScenarioError::InitialState(format!("{} is not finite", network.state_label(i, k))));
         }
+        let controller_settings = share_settings(controller_settings);
         let controllers = build_controllers(&network, &controller_settings)?;
         Ok(Self { network, controller_settings, controllers, initial_state })
     }
@@ -85,13 +89,13 @@ impl ClosedLoopSystem {
         &self.network
     }
 
-    /// The validated controllers, one per subsystem.
-    pub fn controllers(&self) -> &[AdaptiveController] {
+    /// The validated controllers, one per subsystem (identical ones are shared).
+    pub fn controllers(&self) -> &[Arc<AdaptiveController>] {
         &self.controllers
     }
 
-    /// The controllers' settings.
-    pub fn controller_settings(&self) -> &[ControllerSettings] {
+    /// The controllers' settings, one per subsystem (identical ones are shared).
+    pub fn controller_settings(&self) -> &[Arc<ControllerSettings>] {
         &self.controller_settings
     }
 
@@ -102,8 +106,16 @@ impl ClosedLoopSystem {
 
     /// Changes every controller's settings with `change` and re-validates them.
     pub fn modify_controllers(&mut self, mut change: impl FnMut(&mut ControllerSettings)) -> Result<(), ScenarioError> {
-        let mut settings = self.controller_settings.clone();
-        settings.iter_mut().for_each(&mut change);
+        let settings: Vec<ControllerSettings> = self
+            .controller_settings
+            .iter()
+            .map(|s| {
+                let mut s = ControllerSettings::clone(s);
+                change(&mut s);
+                s
+            })
+            .collect();
+        let settings = share_settings(settings);
         self.controllers = build_controllers(&self.network, &settings)?;
         self.controller_settings = settings;
         Ok(())
@@ -136,21 +148,54 @@ impl ClosedLoopSystem {
     }
 }
 
+/// Shares identical settings (compared with the most recent distinct ones), so a network of 10⁵ subsystems
+/// with a handful of controller kinds holds a handful of settings.
+fn share_settings(settings: Vec<ControllerSettings>) -> Vec<Arc<ControllerSettings>> {
+    let mut recent: Vec<Arc<ControllerSettings>> = Vec::new();
+    let mut shared = Vec::with_capacity(settings.len());
+    // Not `into_iter().map().collect()`: that reuses the input's allocation, sized for the settings themselves.
+    shared.extend(settings.into_iter().map(|s| {
+        if let Some(found) = recent.iter().find(|r| r.same_as(&s)) {
+            return found.clone();
+        }
+        let shared = Arc::new(s);
+        if recent.len() == 8 {
+            recent.remove(0);
+        }
+        recent.push(shared.clone());
+        shared
+    }));
+    shared
+}
+
 fn build_controllers(
     network: &Network,
-    settings: &[ControllerSettings],
-) -> Result<Vec<AdaptiveController>, ScenarioError> {
-    settings
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            s.build(network.order(i)).map_err(|source| ScenarioError::Controller {
-                subsystem: i + 1,
-                name: network.name(i).to_string(),
-                source,
-            })
-        })
-        .collect()
+    settings: &[Arc<ControllerSettings>],
+) -> Result<Vec<Arc<AdaptiveController>>, ScenarioError> {
+    let mut cache = ControllerCache::default();
+    let mut built: Vec<Arc<AdaptiveController>> = Vec::with_capacity(settings.len());
+    let mut recent: Vec<(usize, Arc<AdaptiveController>)> = Vec::new();
+    for (i, s) in settings.iter().enumerate() {
+        let order = network.order(i);
+        // The same settings (shared Arc) and order give the same controller.
+        if let Some((_, controller)) =
+            recent.iter().find(|(k, c)| Arc::ptr_eq(&settings[*k], s) && c.design().order() == order)
+        {
+            built.push(controller.clone());
+            continue;
+        }
+        let controller = Arc::new(s.build_cached(order, &mut cache).map_err(|source| ScenarioError::Controller {
+            subsystem: i + 1,
+            name: network.name(i).to_string(),
+            source,
+        })?);
+        if recent.len() == 8 {
+            recent.remove(0);
+        }
+        recent.push((i, controller.clone()));
+        built.push(controller);
+    }
+    Ok(built)
 }
 
 /// Which integrator runs the simulation.
@@ -199,6 +244,8 @@ pub struct SimulationSettings {
     pub convergence_window: f64,
     /// Write every weight θ̂_ik to the trajectory, not only ‖θ̂_i‖.
     pub record_weights: bool,
+    /// The subsystems (0-based) whose signals the trajectory holds; `None` = all. Metrics always cover all.
+    pub recorded_subsystems: Option<Vec<usize>>,
 }
 
 impl Default for SimulationSettings {
@@ -212,6 +259,7 @@ impl Default for SimulationSettings {
             convergence_tolerance: 0.05,
             convergence_window: 1.0,
             record_weights: false,
+            recorded_subsystems: None,
         }
     }
 }
@@ -221,7 +269,7 @@ pub const MAX_SAMPLES: usize = 20_000_000;
 
 impl SimulationSettings {
     /// Checks every setting against the schedule it will run.
-    pub fn validate(&self, schedule: &AnomalySchedule) -> Result<(), ScenarioError> {
+    pub fn validate(&self, schedule: &AnomalySchedule, subsystem_count: usize) -> Result<(), ScenarioError> {
         let positive = |field: &'static str, value: f64| {
             if !value.is_finite() || value <= 0.0 {
                 Err(ScenarioError::Setting { field, message: format!("must be a finite number > 0, got {value}") })
@@ -273,6 +321,14 @@ impl SimulationSettings {
                     });
                 }
             }
+        }
+        if let Some(recorded) = &self.recorded_subsystems
+            && let Some(bad) = recorded.iter().find(|&&i| i >= subsystem_count)
+        {
+            return Err(ScenarioError::Setting {
+                field: "record",
+                message: format!("subsystem {} does not exist (the network has {subsystem_count})", bad + 1),
+            });
         }
         for (field, interval) in [("sample", self.sample_interval), ("metric_interval", self.metric_interval)] {
             let samples = self.horizon / interval;

@@ -51,14 +51,16 @@ pub const MIN_STEP_FRACTION: f64 = 1e-9;
 
 /// Runs a scenario.
 pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError> {
-    scenario.settings.validate(&scenario.schedule)?;
+    scenario.settings.validate(&scenario.schedule, scenario.system.network().len())?;
     match scenario.settings.integrator {
         IntegratorChoice::Rk4 { dt } => {
             let start = Instant::now();
             let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, scenario.settings.horizon);
-            let mut integrator = Rk4::new(dt, closed_loop.dimension(), closed_loop.recorded_components());
+            let mut integrator = Rk4::new(dt, closed_loop.recorded_components());
+            // Segments alive at once: the steps within τ_max, plus the short steps the breakpoints inside τ_max add.
             let tau = scenario.schedule.max_delay();
-            let capacity = (tau / dt).ceil() as usize + closed_loop.plan().len().min(4096) + 8;
+            let capacity =
+                (tau / dt).ceil() as usize + most_breakpoints_within(closed_loop.plan().boundaries(), tau) + 3;
             let mut result = run(scenario, &mut closed_loop, &mut integrator, capacity)?;
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)
@@ -67,8 +69,7 @@ pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError
             let start = Instant::now();
             let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, scenario.settings.horizon);
             let min_step = MIN_STEP_FRACTION * scenario.settings.horizon;
-            let mut integrator =
-                Dp5::new(rtol, atol, min_step, closed_loop.dimension(), closed_loop.recorded_components());
+            let mut integrator = Dp5::new(rtol, atol, min_step, closed_loop.recorded_components());
             let mut result = run(scenario, &mut closed_loop, &mut integrator, 64)?;
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)
@@ -85,13 +86,13 @@ fn run<I: Integrator>(
 ) -> Result<SimulationResult, SimulationError> {
     let settings = &scenario.settings;
     let horizon = settings.horizon;
-    let y0 = closed_loop.initial_state();
+    integrator.reset(0.0, closed_loop.initial_state());
+    let y0 = integrator.state();
     let recorded_initial: Vec<f64> = closed_loop.recorded_components().iter().map(|&c| y0[c]).collect();
     let mut history =
         History::new(0.0, recorded_initial, integrator.history_coefficients(), scenario.schedule.max_delay(), capacity);
-    integrator.reset(0.0, &y0);
     let mut scratch = closed_loop.scratch();
-    let mut observer = Observer::new(closed_loop, &scenario.schedule, settings, y0.len());
+    let mut observer = Observer::new(closed_loop, &scenario.schedule, settings);
     let segment_count = closed_loop.plan().len();
     let mut peak_history = 0;
     'segments: for k in 0..segment_count {
@@ -139,12 +140,14 @@ struct Observer<'s> {
     tolerance: f64,
     window_start: f64,
     record_weights: bool,
+    recorded: Vec<usize>,
     next_sample: u64,
     next_metric: u64,
     trajectory: Trajectory,
     row: Vec<f64>,
-    y: Vec<f64>,
     x: Vec<f64>,
+    /// θ̂_i then λ̂_i of each recorded subsystem, interpolated at a sample time.
+    estimates: Vec<f64>,
     scratch: ClosedLoopScratch,
     squared_sum: Vec<f64>,
     metric_points: usize,
@@ -160,32 +163,33 @@ impl<'s> Observer<'s> {
         closed_loop: &ClosedLoop<'_>,
         schedule: &'s AnomalySchedule,
         settings: &crate::scenario::SimulationSettings,
-        dimension: usize,
     ) -> Self {
         let network = closed_loop.system().network();
         let m = network.len();
+        let recorded: Vec<usize> = settings.recorded_subsystems.clone().unwrap_or_else(|| (0..m).collect());
         let mut columns = vec!["t".to_string()];
-        for i in 0..m {
+        for &i in &recorded {
             for k in 0..network.order(i) {
                 columns.push(network.state_label(i, k));
             }
         }
-        for i in 0..m {
+        for &i in &recorded {
             for k in 0..network.order(i) {
                 columns.push(format!("r{}_{}", i + 1, k + 1));
             }
         }
-        columns.extend((1..=m).map(|i| format!("u{i}")));
-        columns.extend((1..=m).map(|i| format!("lambda{i}")));
-        columns.extend((1..=m).map(|i| format!("theta_norm{i}")));
+        columns.extend(recorded.iter().map(|i| format!("u{}", i + 1)));
+        columns.extend(recorded.iter().map(|i| format!("lambda{}", i + 1)));
+        columns.extend(recorded.iter().map(|i| format!("theta_norm{}", i + 1)));
         columns.push("J".to_string());
         if settings.record_weights {
-            for i in 0..m {
+            for &i in &recorded {
                 for k in 0..closed_loop.weight_range(i).len() {
                     columns.push(format!("theta{}_{}", i + 1, k + 1));
                 }
             }
         }
+        let estimate_count = recorded.iter().map(|&i| closed_loop.weight_range(i).len() + 1).sum();
         let samples = (settings.horizon / settings.sample_interval + 1e-9).floor() as usize + 1;
         let width = columns.len();
         Self {
@@ -196,11 +200,12 @@ impl<'s> Observer<'s> {
             tolerance: settings.convergence_tolerance,
             window_start: settings.horizon - settings.convergence_window,
             record_weights: settings.record_weights,
+            recorded,
             next_sample: 0,
             next_metric: 0,
             trajectory: Trajectory::with_capacity(columns, samples),
             row: vec![0.0; width],
-            y: vec![0.0; dimension],
+            estimates: vec![0.0; estimate_count],
             x: vec![0.0; closed_loop.plant_dimension()],
             scratch: closed_loop.scratch(),
             squared_sum: vec![0.0; m],
@@ -361,30 +366,52 @@ impl<'s> Observer<'s> {
         include_end: bool,
     ) -> bool {
         let network = closed_loop.system().network();
-        let m = network.len();
         let plant = closed_loop.plant_dimension();
         while let Some(s) = Self::due(self.next_sample, self.sample_interval, until, include_end) {
-            integrator.interpolate(s, &mut self.y);
-            closed_loop.observe(s, &self.y, history, &mut self.scratch);
-            let row = &mut self.row;
-            row[0] = s;
-            row[1..1 + plant].copy_from_slice(&self.y[..plant]);
-            row[1 + plant..1 + 2 * plant].copy_from_slice(&self.scratch.received);
-            let mut at = 1 + 2 * plant;
-            row[at..at + m].copy_from_slice(&self.scratch.controls);
-            at += m;
-            for i in 0..m {
-                row[at + i] = self.y[closed_loop.bound_index(i)];
-                row[at + m + i] = self.y[closed_loop.weight_range(i)].iter().map(|w| w * w).sum::<f64>().sqrt();
+            for c in 0..plant {
+                self.x[c] = integrator.interpolate_component(s, c);
             }
-            at += 2 * m;
+            let mut at = 0;
+            for &i in &self.recorded {
+                for c in closed_loop.weight_range(i) {
+                    self.estimates[at] = integrator.interpolate_component(s, c);
+                    at += 1;
+                }
+                self.estimates[at] = integrator.interpolate_component(s, closed_loop.bound_index(i));
+                at += 1;
+            }
+            closed_loop.observe(s, &self.x, &self.recorded, &self.estimates, history, &mut self.scratch);
+            let row = &mut self.row;
+            let offsets = network.state_offsets();
+            row[0] = s;
+            let mut at = 1;
+            for source in [&self.x[..], &self.scratch.received[..]] {
+                for &i in &self.recorded {
+                    let block = &source[offsets[i]..offsets[i + 1]];
+                    row[at..at + block.len()].copy_from_slice(block);
+                    at += block.len();
+                }
+            }
+            let count = self.recorded.len();
+            let mut estimate_at = 0;
+            for (k, &i) in self.recorded.iter().enumerate() {
+                let p = closed_loop.weight_range(i).len();
+                let weights = &self.estimates[estimate_at..estimate_at + p];
+                row[at + k] = self.scratch.controls[i];
+                row[at + count + k] = self.estimates[estimate_at + p];
+                row[at + 2 * count + k] = weights.iter().map(|w| w * w).sum::<f64>().sqrt();
+                estimate_at += p + 1;
+            }
+            at += 3 * count;
             row[at] = if self.schedule.flag(s) { 1.0 } else { 0.0 };
             at += 1;
             if self.record_weights {
-                for i in 0..m {
-                    let weights = &self.y[closed_loop.weight_range(i)];
-                    row[at..at + weights.len()].copy_from_slice(weights);
-                    at += weights.len();
+                let mut estimate_at = 0;
+                for &i in &self.recorded {
+                    let p = closed_loop.weight_range(i).len();
+                    row[at..at + p].copy_from_slice(&self.estimates[estimate_at..estimate_at + p]);
+                    at += p;
+                    estimate_at += p + 1;
                 }
             }
             if let Some(bad) = row.iter().position(|v| !v.is_finite()) {
@@ -437,6 +464,19 @@ impl<'s> Observer<'s> {
         };
         (self.trajectory, metrics)
     }
+}
+
+/// The largest number of breakpoints in any interval of length `span`.
+fn most_breakpoints_within(boundaries: &[f64], span: f64) -> usize {
+    let mut most = 0;
+    let mut first = 0;
+    for (last, &t) in boundaries.iter().enumerate() {
+        while boundaries[first] < t - span {
+            first += 1;
+        }
+        most = most.max(last + 1 - first);
+    }
+    most
 }
 
 /// The first time in `[a, b]` where |component| exceeds `threshold`, by bisection on the continuous extension.

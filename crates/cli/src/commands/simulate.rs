@@ -16,12 +16,19 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
         for (name, description) in BUILTIN_SCENARIOS {
             println!("{name:30} {description}");
         }
+        println!("{:30} {}", "network:ring:N", "N pendulums on a ring (generated; see the README)");
+        println!("{:30} {}", "network:grid:RxC", "R×C pendulums on a grid");
+        println!("{:30} {}", "network:random:N:DEGREE", "N pendulums on a random graph of mean degree DEGREE");
+        println!("{:30} {}", "", "append :attacked=F (default 0.1) and :seed=S (default 1) to any network name");
         return Ok(ExitCode::SUCCESS);
     }
     let spec = args.scenario.as_deref().expect("clap requires a scenario without --list");
     let mut scenario = scenarios::load(spec)?;
     args.overrides.apply(&mut scenario)?;
     scenario.settings.record_weights = args.weights;
+    if let Some(record) = &args.record {
+        scenario.settings.recorded_subsystems = parse_record(record, scenario.system.network().len())?;
+    }
     let result = simulate(&scenario).map_err(input)?;
     print_table(&scenario, &result);
     if let Some(dir) = &args.out {
@@ -57,8 +64,30 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
     );
     println!();
     println!("{:>9}  {:>12}  {:>14}", "subsystem", "MSE(x_i1)", "final Σ|z_ik|");
-    for (i, (mse, error)) in result.metrics.mse.iter().zip(&result.metrics.final_error).enumerate() {
-        println!("{:>9}  {:>12}  {:>14}", i + 1, short(*mse), short(*error));
+    let rows: Vec<(usize, (&f64, &f64))> =
+        result.metrics.mse.iter().zip(&result.metrics.final_error).enumerate().collect();
+    const SHOWN: usize = 12;
+    for (i, (mse, error)) in rows.iter().take(SHOWN) {
+        println!("{:>9}  {:>12}  {:>14}", i + 1, short(**mse), short(**error));
+    }
+    if rows.len() > SHOWN {
+        let worst_mse = rows.iter().max_by(|a, b| a.1.0.total_cmp(b.1.0)).expect("non-empty");
+        let worst_error = rows.iter().max_by(|a, b| a.1.1.total_cmp(b.1.1)).expect("non-empty");
+        println!("{:>9}  ({} more; the summary has them all)", "…", rows.len() - SHOWN);
+        println!(
+            "{:>9}  {:>12}  {:>14}   largest MSE: subsystem {}",
+            "max",
+            short(*worst_mse.1.0),
+            "",
+            worst_mse.0 + 1
+        );
+        println!(
+            "{:>9}  {:>12}  {:>14}   largest final Σ|z|: subsystem {}",
+            "max",
+            "",
+            short(*worst_error.1.1),
+            worst_error.0 + 1
+        );
     }
     println!();
     let verdict = match &result.metrics.divergence {
@@ -89,4 +118,23 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         result.segments,
         1e3 * result.wall_seconds
     );
+}
+
+/// `all` → every subsystem; `1,3,4` → those (1-based).
+fn parse_record(text: &str, count: usize) -> Result<Option<Vec<usize>>, Failure> {
+    if text == "all" {
+        return Ok(None);
+    }
+    let mut list = Vec::new();
+    for part in text.split(',') {
+        let number: usize = part
+            .trim()
+            .parse()
+            .map_err(|_| input(format!("--record: `{part}` is not a subsystem number (give all or e.g. 1,2,5)")))?;
+        if number == 0 || number > count {
+            return Err(input(format!("--record: subsystem {number} does not exist (1–{count})")));
+        }
+        list.push(number - 1);
+    }
+    Ok(Some(list))
 }

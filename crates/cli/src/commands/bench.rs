@@ -1,0 +1,205 @@
+//! `resilient bench`: benchmarks that print tables (speed and memory targets live here, never in tests).
+//!
+//! * `scale` — generated pendulum networks of growing size: wall time, time per step per subsystem, peak heap
+//!   bytes per subsystem, so linear cost shows (or does not) in one table.
+//! * `precision` — work–precision of RK4 (several dt) and DP5 (several rtol) on a paper scenario against a tight
+//!   DP5 reference.
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Args, Subcommand};
+use resilient_cases::networks::NetworkSpec;
+use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate};
+
+use crate::commands::short;
+use crate::failure::{Failure, input};
+use crate::{memory, scenarios};
+
+/// `resilient bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Which benchmark.
+    #[command(subcommand)]
+    pub which: BenchKind,
+}
+
+/// The benchmarks.
+#[derive(Debug, Subcommand)]
+pub enum BenchKind {
+    /// Time and memory per subsystem on generated networks of growing size.
+    Scale(ScaleArgs),
+    /// Error against a tight reference versus wall time, for RK4 and DP5.
+    Precision(PrecisionArgs),
+}
+
+/// `resilient bench scale`.
+#[derive(Debug, Args)]
+pub struct ScaleArgs {
+    /// Network family: `ring`, `grid` (square) or `random:DEGREE`.
+    #[arg(long, default_value = "ring")]
+    pub topology: String,
+    /// Network sizes.
+    #[arg(long, value_delimiter = ',', default_value = "100,1000,10000,100000")]
+    pub sizes: Vec<usize>,
+    /// Simulated seconds.
+    #[arg(long, default_value_t = 10.0)]
+    pub horizon: f64,
+    /// Integrator step (RK4) in seconds.
+    #[arg(long, default_value_t = 0.01)]
+    pub dt: f64,
+    /// Fraction of attacked channels.
+    #[arg(long, default_value_t = 0.1)]
+    pub attacked: f64,
+}
+
+/// `resilient bench precision`.
+#[derive(Debug, Args)]
+pub struct PrecisionArgs {
+    /// The scenario.
+    #[arg(default_value = "paper:bounded-duration")]
+    pub scenario: String,
+    /// Horizon in seconds (the default stops before the bounded-duration scenario's divergence at 2.92 s).
+    #[arg(long, default_value_t = 2.5)]
+    pub horizon: f64,
+    /// Repetitions per setting (the median is reported).
+    #[arg(long, default_value_t = 7)]
+    pub repeat: usize,
+}
+
+pub fn run(args: BenchArgs) -> Result<ExitCode, Failure> {
+    match args.which {
+        BenchKind::Scale(args) => scale(args),
+        BenchKind::Precision(args) => precision(args),
+    }
+}
+
+fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
+    println!(
+        "generated {} networks, {} s simulated, RK4 dt = {} s, {:.0}% of channels replayed, {} threads",
+        args.topology,
+        args.horizon,
+        args.dt,
+        100.0 * args.attacked,
+        rayon::current_num_threads()
+    );
+    println!(
+        "{:>8} {:>8} {:>10} {:>12} {:>18} {:>14} {:>12} {:>14}",
+        "N", "steps", "wall s", "RHS evals", "ns/step/subsystem", "peak heap MB", "bytes/subsys", "scenario B/sub"
+    );
+    let mut previous: Option<(usize, f64)> = None;
+    for &n in &args.sizes {
+        let name = match args.topology.as_str() {
+            "ring" => format!("ring:{n}"),
+            "grid" => {
+                let side = (n as f64).sqrt().round() as usize;
+                format!("grid:{side}x{side}")
+            }
+            other => match other.strip_prefix("random:") {
+                Some(degree) => format!("random:{n}:{degree}"),
+                None => return Err(input(format!("--topology must be ring, grid or random:DEGREE, got `{other}`"))),
+            },
+        };
+        let before = memory::reset_peak();
+        let spec = NetworkSpec::parse(&format!("{name}:attacked={}", args.attacked)).map_err(input)?;
+        let mut scenario = spec.scenario();
+        scenario.settings.horizon = args.horizon;
+        scenario.settings.integrator = IntegratorChoice::Rk4 { dt: args.dt };
+        scenario.settings.sample_interval = args.horizon / 10.0;
+        let n = scenario.system.network().len();
+        let built = memory::current_bytes() - before;
+        let start = Instant::now();
+        let result = simulate(&scenario).map_err(input)?;
+        let wall = start.elapsed().as_secs_f64();
+        let peak = memory::peak_bytes() - before;
+        let per_step = 1e9 * wall / (result.statistics.steps as f64 * n as f64);
+        println!(
+            "{:>8} {:>8} {:>10.3} {:>12} {:>18.1} {:>14.2} {:>12.0} {:>14.0}",
+            n,
+            result.statistics.steps,
+            wall,
+            result.statistics.rhs_evaluations,
+            per_step,
+            peak as f64 / 1e6,
+            peak as f64 / n as f64,
+            built as f64 / n as f64
+        );
+        if let Some((m, w)) = previous {
+            println!("{:>8} time ratio to N = {m}: {:.2} (×{:.0} subsystems)", "", wall / w, n as f64 / m as f64);
+        }
+        previous = Some((n, wall));
+        drop(scenario);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn timed(scenario: &Scenario, repeat: usize) -> Result<(SimulationResult, f64), Failure> {
+    let mut walls = Vec::with_capacity(repeat);
+    let mut last = None;
+    for _ in 0..repeat.max(1) {
+        let start = Instant::now();
+        let result = simulate(scenario).map_err(input)?;
+        walls.push(start.elapsed().as_secs_f64());
+        last = Some(result);
+    }
+    walls.sort_by(f64::total_cmp);
+    Ok((last.expect("at least one run"), walls[walls.len() / 2]))
+}
+
+fn max_error(result: &SimulationResult, reference: &SimulationResult) -> f64 {
+    let columns: Vec<usize> =
+        (0..result.trajectory.columns().len()).filter(|&c| result.trajectory.columns()[c].starts_with('x')).collect();
+    result
+        .trajectory
+        .rows()
+        .zip(reference.trajectory.rows())
+        .map(|(a, b)| columns.iter().map(|&c| (a[c] - b[c]).abs()).fold(0.0, f64::max))
+        .fold(0.0, f64::max)
+}
+
+fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
+    let mut base = scenarios::load(&args.scenario)?;
+    base.settings.horizon = args.horizon;
+    base.settings.sample_interval = 0.01;
+    let with = |integrator| {
+        let mut s = base.clone();
+        s.settings.integrator = integrator;
+        s
+    };
+    let (reference, _) = timed(&with(IntegratorChoice::Dp5 { rtol: 1e-13, atol: 1e-15 }), 1)?;
+    if reference.metrics.divergence.is_some() {
+        return Err(input("the reference run diverges inside the horizon; choose a shorter --horizon"));
+    }
+    println!(
+        "{} over [0, {}] s; error = max over samples (every 0.01 s) and states of |x − x_ref|, reference DP5 rtol 1e-13",
+        args.scenario, args.horizon
+    );
+    println!("median wall time of {} runs", args.repeat);
+    println!(
+        "{:>6} {:>10} {:>8} {:>10} {:>12} {:>12}",
+        "method", "setting", "steps", "RHS evals", "wall ms", "max error"
+    );
+    let mut settings: Vec<(String, IntegratorChoice)> = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
+        .into_iter()
+        .map(|dt| (format!("dt={dt}"), IntegratorChoice::Rk4 { dt }))
+        .collect();
+    settings.extend(
+        [1e-4, 1e-6, 1e-8, 1e-10]
+            .into_iter()
+            .map(|rtol| (format!("rtol={rtol:e}"), IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 })),
+    );
+    for (label, integrator) in settings {
+        let scenario = with(integrator);
+        let (result, wall) = timed(&scenario, args.repeat)?;
+        println!(
+            "{:>6} {:>10} {:>8} {:>10} {:>12.3} {:>12}",
+            integrator.keyword(),
+            label,
+            result.statistics.steps,
+            result.statistics.rhs_evaluations,
+            1e3 * wall,
+            short(max_error(&result, &reference))
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
