@@ -167,7 +167,7 @@ impl NetworkSpec {
                 .collect(),
             Topology::Random { mean_degree } => {
                 let edges = ((n as f64 * mean_degree) / 2.0).round() as usize;
-                let mut draws = Draws { seed: self.seed ^ 0x5EED_0F_ED6E5, counter: 0 };
+                let mut draws = Draws { seed: self.seed ^ 0x05EE_D0FE_D6E5, counter: 0 };
                 let mut seen = HashSet::with_capacity(edges);
                 let mut lists = vec![Vec::new(); n];
                 while seen.len() < edges {
