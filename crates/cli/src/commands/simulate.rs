@@ -16,10 +16,14 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
         for (name, description) in BUILTIN_SCENARIOS {
             println!("{name:30} {description}");
         }
-        println!("{:30} {}", "network:ring:N", "N pendulums on a ring (generated; see the README)");
-        println!("{:30} {}", "network:grid:RxC", "R×C pendulums on a grid");
-        println!("{:30} {}", "network:random:N:DEGREE", "N pendulums on a random graph of mean degree DEGREE");
-        println!("{:30} {}", "", "append :attacked=F (default 0.1) and :seed=S (default 1) to any network name");
+        for (name, description) in [
+            ("network:ring:N", "N pendulums on a ring (generated; see the README)"),
+            ("network:grid:RxC", "R×C pendulums on a grid"),
+            ("network:random:N:DEGREE", "N pendulums on a random graph of mean degree DEGREE"),
+            ("", "append :attacked=F (default 0.1) and :seed=S (default 1) to any network name"),
+        ] {
+            println!("{name:30} {description}");
+        }
         return Ok(ExitCode::SUCCESS);
     }
     let spec = args.scenario.as_deref().expect("clap requires a scenario without --list");
