@@ -46,9 +46,24 @@ pub struct GaussianRbf {
     centres: Vec<f64>,
     width: f64,
     inverse_two_width_squared: f64,
-    /// For evenly spaced diagonal centres `c_k = c_0 + kΔ`: `(c_0, Δ, exp(−nΔ²/σ²))`, enabling the recurrence of
+    /// For evenly spaced diagonal centres `c_k = c_0 + kΔ`, the constants of the recurrence of
     /// [`GaussianRbf::evaluate`].
-    ladder: Option<(f64, f64, f64)>,
+    ladder: Option<Ladder>,
+}
+
+/// Precomputed constants of the diagonal-centre recurrence (divisions hoisted out of the inner loop).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ladder {
+    /// c_0.
+    first: f64,
+    /// Δ.
+    spacing: f64,
+    /// exp(−nΔ²/σ²): the ratio of consecutive ratios.
+    factor: f64,
+    /// 1/(nΔ).
+    inverse_dimension_spacing: f64,
+    /// c_0/Δ − 1/2.
+    offset: f64,
 }
 
 impl GaussianRbf {
@@ -65,7 +80,13 @@ impl GaussianRbf {
             let delta = (high - low) / (count - 1) as f64;
             let ratio = (-(dimension as f64) * delta * delta / (width * width)).exp();
             if delta > 0.0 {
-                basis.ladder = Some((low, delta, ratio));
+                basis.ladder = Some(Ladder {
+                    first: low,
+                    spacing: delta,
+                    factor: ratio,
+                    inverse_dimension_spacing: 1.0 / (dimension as f64 * delta),
+                    offset: low / delta - 0.5,
+                });
             }
         }
         basis
@@ -128,12 +149,13 @@ impl Basis for GaussianRbf {
     #[inline]
     fn evaluate(&self, x: &[f64], out: &mut [f64]) {
         let n = self.dimension;
-        if let Some((c0, delta, factor)) = self.ladder {
+        if let Some(ladder) = self.ladder {
+            let (c0, delta, factor) = (ladder.first, ladder.spacing, ladder.factor);
             let p = out.len();
             let sum: f64 = x.iter().sum();
             let nf = n as f64;
-            // Nearest centre to the peak; the cast truncates a non-negative value (no libm `round` call).
-            let peak = ((sum / nf - c0) / delta + 0.5).clamp(0.0, (p - 1) as f64) as usize;
+            // Nearest centre to the peak S/n; the cast truncates a non-negative value (no libm `round` call).
+            let peak = (sum * ladder.inverse_dimension_spacing - ladder.offset).clamp(0.0, (p - 1) as f64) as usize;
             let centre = c0 + peak as f64 * delta;
             let squared: f64 = x.iter().map(|v| (v - centre) * (v - centre)).sum();
             let value = (-squared * self.inverse_two_width_squared).exp();

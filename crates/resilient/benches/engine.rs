@@ -3,7 +3,11 @@
 //! Run with `cargo bench -p resilient --bench engine`.
 
 use resilient::cases::PaperScenario;
-use resilient::simulation::{ClosedLoop, DelaySystem, History, simulate};
+use resilient::simulation::{ClosedLoop, DelaySystem, History, IntegratorChoice, simulate};
+
+#[path = "../tests/support/handwritten.rs"]
+#[allow(dead_code)]
+mod handwritten;
 
 fn main() {
     divan::main();
@@ -15,6 +19,30 @@ const SCENARIOS: [PaperScenario; 5] = PaperScenario::ALL;
 #[divan::bench(args = SCENARIOS, sample_count = 20)]
 fn paper_scenario_rk4(bencher: divan::Bencher, scenario: PaperScenario) {
     let scenario = scenario.scenario();
+    bencher.bench(|| simulate(divan::black_box(&scenario)).unwrap());
+}
+
+/// Each paper scenario with DP5 at two tolerances (see `resilient bench precision` for the errors they reach).
+#[divan::bench(args = [1e-8, 1e-10], consts = [0usize, 1, 2, 3, 4], sample_count = 20)]
+fn paper_scenario_dp5<const SCENARIO: usize>(bencher: divan::Bencher, rtol: f64) {
+    let mut scenario = SCENARIOS[SCENARIO].scenario();
+    scenario.settings.integrator = IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 };
+    bencher.bench(|| simulate(divan::black_box(&scenario)).unwrap());
+}
+
+/// The floor: a minimal hand-written RK4 loop over the same baseline equations (fixed arrays, no outputs but the
+/// MSE), to compare with `paper_scenario_rk4(baseline)`.
+#[divan::bench(sample_count = 20)]
+fn handwritten_rk4_baseline() -> [f64; 4] {
+    handwritten::run(divan::black_box(1e-3), 15.0).0
+}
+
+/// The engine on the baseline without output samples (one sample at the end), the fair comparison with the
+/// hand-written loop.
+#[divan::bench(sample_count = 20)]
+fn engine_rk4_baseline_metrics_only(bencher: divan::Bencher) {
+    let mut scenario = PaperScenario::Baseline.scenario();
+    scenario.settings.sample_interval = 15.0;
     bencher.bench(|| simulate(divan::black_box(&scenario)).unwrap());
 }
 

@@ -109,24 +109,24 @@ impl Integrator for Rk4 {
         let n = self.y.len();
         std::mem::swap(&mut self.y, &mut self.y_previous);
         std::mem::swap(&mut self.f, &mut self.f_previous);
-        let (y0, k1) = (&self.y_previous, &self.f_previous);
-        for i in 0..n {
-            self.stage[i] = y0[i] + half * k1[i];
-            self.y[i] = y0[i] + sixth * k1[i];
+        let (y0, k1) = (&self.y_previous[..n], &self.f_previous[..n]);
+        for (((stage, y), y0), k1) in self.stage.iter_mut().zip(self.y.iter_mut()).zip(y0).zip(k1) {
+            *stage = y0 + half * k1;
+            *y = y0 + sixth * k1;
         }
         system.rhs(t + half, &self.stage, history, scratch, &mut self.k);
-        for i in 0..n {
-            self.y[i] += third * self.k[i];
-            self.stage[i] = y0[i] + half * self.k[i];
+        for (((stage, y), y0), k) in self.stage.iter_mut().zip(self.y.iter_mut()).zip(y0).zip(&self.k) {
+            *y += third * k;
+            *stage = y0 + half * k;
         }
         system.rhs(t + half, &self.stage, history, scratch, &mut self.k);
-        for i in 0..n {
-            self.y[i] += third * self.k[i];
-            self.stage[i] = y0[i] + h * self.k[i];
+        for (((stage, y), y0), k) in self.stage.iter_mut().zip(self.y.iter_mut()).zip(y0).zip(&self.k) {
+            *y += third * k;
+            *stage = y0 + h * k;
         }
         system.rhs(t_next, &self.stage, history, scratch, &mut self.k);
-        for i in 0..n {
-            self.y[i] += sixth * self.k[i];
+        for (y, k) in self.y.iter_mut().zip(&self.k) {
+            *y += sixth * k;
         }
         system.rhs(t_next, &self.y, history, scratch, &mut self.f);
         self.statistics.rhs_evaluations += 4;

@@ -1,0 +1,29 @@
+//! The engine against a hand-written RK4 loop over the same equations (an independent implementation of the
+//! paper's baseline closed loop).
+
+mod support;
+
+use resilient::cases::PaperScenario;
+use resilient::simulation::simulate;
+use support::handwritten;
+
+#[test]
+fn the_engine_reproduces_a_hand_written_loop() {
+    let horizon = 5.0;
+    let (mse, last) = handwritten::run(1e-3, horizon);
+    let mut scenario = PaperScenario::Baseline.scenario();
+    scenario.settings.horizon = horizon;
+    let result = simulate(&scenario).unwrap();
+    for i in 0..4 {
+        let relative = (result.metrics.mse[i] - mse[i]).abs() / mse[i];
+        assert!(relative < 1e-10, "MSE of x{}1: engine {} vs hand-written {}", i + 1, result.metrics.mse[i], mse[i]);
+    }
+    let final_row = result.trajectory.row(result.trajectory.len() - 1);
+    assert_eq!(final_row[0], horizon);
+    for i in 0..4 {
+        for j in 0..2 {
+            let engine = final_row[1 + 2 * i + j];
+            assert!((engine - last.x[i][j]).abs() < 1e-10, "x{}{}: {engine} vs {}", i + 1, j + 1, last.x[i][j]);
+        }
+    }
+}

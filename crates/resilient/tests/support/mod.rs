@@ -1,0 +1,2 @@
+//! Test support shared with the benchmarks.
+pub mod handwritten;
