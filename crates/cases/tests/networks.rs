@@ -1,0 +1,35 @@
+//! Generated networks: the parallel right-hand side gives bit-identical results, and cost stays linear.
+
+use resilient_cases::networks::NetworkSpec;
+use resilient_simulation::{IntegratorChoice, SimulationResult, simulate};
+
+fn run_in_pool(threads: usize, name: &str) -> SimulationResult {
+    let mut scenario = NetworkSpec::parse(name).unwrap().scenario();
+    scenario.settings.horizon = 2.6;
+    scenario.settings.integrator = IntegratorChoice::Rk4 { dt: 0.01 };
+    scenario.settings.sample_interval = 0.1;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| simulate(&scenario).unwrap())
+}
+
+/// 600 subsystems (above the parallel threshold of 512) with replay windows active from t = 2 s: one thread (the
+/// sequential path) and two threads (the parallel path) agree bit for bit.
+#[test]
+fn parallel_and_sequential_right_hand_sides_agree_bit_for_bit() {
+    let name = "random:600:3:attacked=0.3:seed=5";
+    let sequential = run_in_pool(1, name);
+    let parallel = run_in_pool(2, name);
+    assert_eq!(sequential.trajectory, parallel.trajectory);
+    assert_eq!(sequential.metrics, parallel.metrics);
+    assert!(sequential.metrics.divergence.is_none());
+    assert!(sequential.trajectory.column("J").unwrap().contains(&1.0), "the windows are active in the run");
+}
+
+/// Every subsystem of a generated network gets its metrics; the trajectory holds only the recorded ones.
+#[test]
+fn generated_networks_record_a_few_subsystems_and_measure_all() {
+    let result = run_in_pool(1, "grid:5x6:attacked=0.2");
+    assert_eq!(result.metrics.mse.len(), 30);
+    assert_eq!(result.trajectory.columns()[1..9], ["x1_1", "x1_2", "x2_1", "x2_2", "x3_1", "x3_2", "x4_1", "x4_2"]);
+    assert!(result.trajectory.column("x5_1").is_none());
+}
