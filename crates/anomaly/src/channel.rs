@@ -1,6 +1,6 @@
 //! The received-value layer (SPEC §4): what every reader of each channel receives on the current segment.
 
-use crate::kind::{ChannelSource, CorruptionContext};
+use crate::kind::{ChannelSource, CorruptionContext, DeliveryContext};
 use crate::schedule::AnomalySchedule;
 use crate::segments::SegmentPlan;
 
@@ -23,6 +23,12 @@ pub struct ChannelLayer {
     history_slot: Vec<u32>,
     channel_window: Vec<u32>,
     active_channels: Vec<u32>,
+    previous_channels: Vec<u32>,
+    previous_window: Vec<u32>,
+    /// What the receivers of each channel hold for [`ChannelSource::Held`] kinds (plant-state layout; empty until
+    /// a held kind first runs).
+    held: Vec<f64>,
+    segment_start: f64,
 }
 
 impl ChannelLayer {
@@ -36,20 +42,55 @@ impl ChannelLayer {
             state_offsets,
             history_slot: history_slot.into_iter().map(|s| s.map_or(NONE, |s| s as u32)).collect(),
             channel_window: vec![NONE; channels],
-            active_channels: Vec::with_capacity(channels),
+            active_channels: Vec::new(),
+            previous_channels: Vec::new(),
+            previous_window: Vec::new(),
+            held: Vec::new(),
+            segment_start: 0.0,
         }
     }
 
-    /// Sets the attacked channels for segment `segment` of `plan`. Allocation-free after the first call.
-    pub fn begin_segment(&mut self, schedule: &AnomalySchedule, plan: &SegmentPlan, segment: usize) {
+    /// Sets the attacked channels for segment `segment` of `plan`, whose start the plant reaches in the state
+    /// `truth` (held kinds sample it at a window's start and at each delivered packet). Allocation-free once the
+    /// buffers have grown to the largest set of attacked channels.
+    pub fn begin_segment(&mut self, schedule: &AnomalySchedule, plan: &SegmentPlan, segment: usize, truth: &[f64]) {
+        // Remember which window attacked each channel on the previous segment, to spot a window's first segment.
+        self.previous_channels.clear();
+        self.previous_window.clear();
         for &channel in &self.active_channels {
+            self.previous_channels.push(channel);
+            self.previous_window.push(self.channel_window[channel as usize]);
             self.channel_window[channel as usize] = NONE;
         }
         self.active_channels.clear();
+        let start = plan.start(segment);
+        self.segment_start = start;
         for &window in plan.active(segment) {
             for &channel in &schedule.windows()[window as usize].channels {
                 self.channel_window[channel] = window;
                 self.active_channels.push(channel as u32);
+            }
+        }
+        for k in 0..self.active_channels.len() {
+            let channel = self.active_channels[k] as usize;
+            let window_index = self.channel_window[channel];
+            let window = &schedule.windows()[window_index as usize];
+            if window.kind.source() != ChannelSource::Held {
+                continue;
+            }
+            let first = !self
+                .previous_channels
+                .iter()
+                .zip(&self.previous_window)
+                .any(|(&c, &w)| c as usize == channel && w == window_index);
+            let context =
+                DeliveryContext { time: start, window_start: window.start, window: window_index as usize, channel };
+            if first || window.kind.delivers(&context) {
+                if self.held.is_empty() {
+                    self.held = vec![0.0; *self.state_offsets.last().expect("offsets")];
+                }
+                let block = self.state_offsets[channel]..self.state_offsets[channel + 1];
+                self.held[block.clone()].copy_from_slice(&truth[block]);
             }
         }
     }
@@ -94,14 +135,24 @@ impl ChannelLayer {
             let window_index = self.channel_window[channel] as usize;
             let window = &schedule.windows()[window_index];
             let block = self.state_offsets[channel]..self.state_offsets[channel + 1];
-            if let ChannelSource::Delayed(tau) = window.kind.source() {
-                let slot = self.history_slot[channel];
-                assert!(slot != NONE, "replayed channel {channel} has no history");
-                past.past(slot as usize, t - tau, &mut received[block.clone()]);
+            match window.kind.source() {
+                ChannelSource::Delayed(tau) => {
+                    let slot = self.history_slot[channel];
+                    assert!(slot != NONE, "replayed channel {channel} has no history");
+                    past.past(slot as usize, t - tau, &mut received[block.clone()]);
+                }
+                ChannelSource::Held => received[block.clone()].copy_from_slice(&self.held[block.clone()]),
+                ChannelSource::Current => {}
             }
             for (component, value) in received[block].iter_mut().enumerate() {
-                let context =
-                    CorruptionContext { time: t, window_start: window.start, window: window_index, channel, component };
+                let context = CorruptionContext {
+                    time: t,
+                    window_start: window.start,
+                    window: window_index,
+                    channel,
+                    component,
+                    segment_start: self.segment_start,
+                };
                 *value = window.kind.corrupt(&context, *value);
             }
         }
@@ -141,15 +192,15 @@ mod tests {
         let mut layer = ChannelLayer::new(vec![0, 2, 4], vec![None, Some(0)]);
         let truth = [1.0, 2.0, 3.0, 4.0];
         let mut received = [0.0; 4];
-        layer.begin_segment(&schedule, &plan, plan.segment_at(0.5));
+        layer.begin_segment(&schedule, &plan, plan.segment_at(0.5), &truth);
         layer.receive(&schedule, 0.5, &truth, &Linear, &mut received);
         assert_eq!(received, truth);
-        layer.begin_segment(&schedule, &plan, plan.segment_at(1.5));
+        layer.begin_segment(&schedule, &plan, plan.segment_at(1.5), &truth);
         layer.receive(&schedule, 1.5, &truth, &Linear, &mut received);
         assert_eq!(received, [1.0, 2.0, 1.25, 101.25]);
         assert_eq!(layer.replay_time(&schedule, 1, 1.5), Some(1.25));
         assert_eq!(layer.replay_time(&schedule, 0, 1.5), None);
-        layer.begin_segment(&schedule, &plan, plan.segment_at(2.5));
+        layer.begin_segment(&schedule, &plan, plan.segment_at(2.5), &truth);
         layer.receive(&schedule, 2.5, &truth, &Linear, &mut received);
         assert_eq!(received, truth);
         assert!(layer.active_channels().is_empty());

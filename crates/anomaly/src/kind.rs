@@ -9,6 +9,9 @@ pub enum ChannelSource {
     Current,
     /// The true state `τ` seconds ago, `x_j(t − τ)` (replay). Before `t = 0` the past is `x_j(0)`.
     Delayed(f64),
+    /// The value the receiver holds: the true state sampled at the window's start, and again at every breakpoint
+    /// where [`AnomalyKind::delivers`] says a fresh sample gets through (hold, packet drop).
+    Held,
 }
 
 /// Everything an anomaly kind may use to corrupt one delivered component.
@@ -24,6 +27,22 @@ pub struct CorruptionContext {
     pub channel: usize,
     /// The component of the channel's state (0-based).
     pub component: usize,
+    /// Start of the current segment between breakpoints: kinds whose corruption is piecewise constant (noise per
+    /// packet) index it from here, not from `time`, so a stage evaluated at the segment's end stays on the segment.
+    pub segment_start: f64,
+}
+
+/// A breakpoint inside a window at which a [`ChannelSource::Held`] kind may take a fresh sample.
+#[derive(Debug, Clone, Copy)]
+pub struct DeliveryContext {
+    /// The breakpoint (a segment start inside the window).
+    pub time: f64,
+    /// Start `t_h` of the window.
+    pub window_start: f64,
+    /// Index of the window in its schedule.
+    pub window: usize,
+    /// The attacked channel.
+    pub channel: usize,
 }
 
 /// A kind of network anomaly: how an attacked channel's delivered value differs from the truth.
@@ -46,8 +65,19 @@ pub trait AnomalyKind: Send + Sync + Debug {
     /// the integrators must step onto. Default: none.
     fn breakpoints(&self, _start: f64, _end: f64, _out: &mut Vec<f64>) {}
 
-    /// The kind's parameters for display, as `(name, value)`.
-    fn parameters(&self) -> Vec<(&'static str, f64)>;
+    /// For [`ChannelSource::Held`] kinds: whether a fresh sample reaches the receivers at the breakpoint
+    /// `context.time` inside the window (the window's start always samples). Default: never.
+    fn delivers(&self, _context: &DeliveryContext) -> bool {
+        false
+    }
+
+    /// The kind's parameters, as `(name, value)`; per-component values are named `name1`, `name2`, … (1-based).
+    fn parameters(&self) -> Vec<(String, f64)>;
+
+    /// Checks the kind against the order of an attacked channel (e.g. one offset per state). Default: fine.
+    fn check_order(&self, _order: usize) -> Result<(), String> {
+        Ok(())
+    }
 
     /// True for the replay of the paper, to which Theorems 1–2 apply.
     fn is_replay(&self) -> bool {
@@ -72,8 +102,8 @@ impl AnomalyKind for Replay {
         ChannelSource::Delayed(self.delay)
     }
 
-    fn parameters(&self) -> Vec<(&'static str, f64)> {
-        vec![("delay", self.delay)]
+    fn parameters(&self) -> Vec<(String, f64)> {
+        vec![("delay".to_string(), self.delay)]
     }
 
     fn is_replay(&self) -> bool {

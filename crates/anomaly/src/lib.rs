@@ -12,10 +12,12 @@
 
 mod channel;
 mod kind;
+mod kinds;
 mod schedule;
 mod segments;
 
 pub use channel::{ChannelLayer, PastValues};
-pub use kind::{AnomalyKind, ChannelSource, CorruptionContext, Replay};
+pub use kind::{AnomalyKind, ChannelSource, CorruptionContext, DeliveryContext, Replay};
+pub use kinds::{Bias, ComponentValues, Hold, Noise, PacketDrop, Ramp, Scale};
 pub use schedule::{AnomalySchedule, AnomalyWindow, ReplayMode, ScheduleError};
 pub use segments::{MAX_KINK_PROPAGATIONS, SegmentPlan};

@@ -38,7 +38,7 @@ impl AnomalyWindow {
     pub fn delay(&self) -> Option<f64> {
         match self.kind.source() {
             ChannelSource::Delayed(tau) => Some(tau),
-            ChannelSource::Current => None,
+            ChannelSource::Current | ChannelSource::Held => None,
         }
     }
 }
@@ -112,11 +112,11 @@ pub enum ScheduleError {
         delay: f64,
     },
     /// A kind parameter is out of range.
-    #[error("anomaly window {window}: `{field}` {message}")]
+    #[error("anomaly window {window} ({field}): {message}")]
     InvalidParameter {
         /// 1-based window number.
         window: usize,
-        /// The parameter.
+        /// The kind.
         field: &'static str,
         /// What is wrong.
         message: String,
@@ -211,7 +211,11 @@ impl AnomalySchedule {
             }
             for (field, value) in window.kind.parameters() {
                 if !value.is_finite() {
-                    return Err(ScheduleError::NonFinite { window: number, field, value });
+                    return Err(ScheduleError::InvalidParameter {
+                        window: number,
+                        field: window.kind.name(),
+                        message: format!("parameter `{field}` must be a finite number, got {value}"),
+                    });
                 }
             }
             if window.channels.is_empty() {
@@ -315,6 +319,21 @@ impl AnomalySchedule {
         channels.sort_unstable();
         channels.dedup();
         channels
+    }
+
+    /// Checks every window's kind against the orders of the channels it attacks (`orders[j]` = order of channel
+    /// `j`), e.g. one offset per state.
+    pub fn check_orders(&self, orders: &[usize]) -> Result<(), ScheduleError> {
+        for (index, window) in self.windows.iter().enumerate() {
+            for &channel in &window.channels {
+                window.kind.check_order(orders[channel]).map_err(|message| ScheduleError::InvalidParameter {
+                    window: index + 1,
+                    field: window.kind.name(),
+                    message,
+                })?;
+            }
+        }
+        Ok(())
     }
 
     /// True when every window is a replay (Theorems 1–2 apply only then).

@@ -138,7 +138,7 @@ impl RunSummary {
                 duration: w.duration,
                 end: w.end(),
                 kind: w.kind.name().to_string(),
-                parameters: w.kind.parameters().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+                parameters: w.kind.parameters().into_iter().collect(),
                 channels: w.channels.iter().map(|c| c + 1).collect(),
             })
             .collect();

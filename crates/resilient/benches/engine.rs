@@ -57,7 +57,7 @@ fn rhs_evaluation(bencher: divan::Bencher, inside_window: bool) {
     let history = History::new(0.0, recorded, 4, 0.18, 16);
     let t = if inside_window { 1.0 } else { 0.3 };
     let segment = closed_loop.plan().segment_at(t);
-    closed_loop.begin_segment(segment);
+    closed_loop.begin_segment(segment, &y);
     let mut scratch = closed_loop.scratch();
     let mut dydt = vec![0.0; closed_loop.dimension()];
     bencher.bench_local(|| {

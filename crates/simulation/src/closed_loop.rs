@@ -104,9 +104,9 @@ impl<'a> ClosedLoop<'a> {
         &self.plan
     }
 
-    /// Sets the received-value layer for segment `k`.
-    pub fn begin_segment(&mut self, k: usize) {
-        self.layer.begin_segment(self.schedule, &self.plan, k);
+    /// Sets the received-value layer for segment `k`, which starts at the closed-loop state `y`.
+    pub fn begin_segment(&mut self, k: usize, y: &[f64]) {
+        self.layer.begin_segment(self.schedule, &self.plan, k, &y[..self.plant_dimension]);
         for &i in &self.marked {
             self.attacked[i as usize] = 0;
         }

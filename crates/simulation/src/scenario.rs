@@ -44,6 +44,9 @@ pub enum ScenarioError {
     /// An override cannot be applied.
     #[error("{0}")]
     Override(String),
+    /// The schedule does not fit the network (e.g. a bias with the wrong number of offsets).
+    #[error(transparent)]
+    Schedule(#[from] resilient_anomaly::ScheduleError),
 }
 
 /// The interconnected plant with one adaptive controller per subsystem and the initial plant state.

@@ -52,6 +52,9 @@ pub const MIN_STEP_FRACTION: f64 = 1e-9;
 /// Runs a scenario.
 pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError> {
     scenario.settings.validate(&scenario.schedule, scenario.system.network().len())?;
+    let network = scenario.system.network();
+    let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
+    scenario.schedule.check_orders(&orders).map_err(ScenarioError::Schedule)?;
     match scenario.settings.integrator {
         IntegratorChoice::Rk4 { dt } => {
             let start = Instant::now();
@@ -96,7 +99,7 @@ fn run<I: Integrator>(
     let segment_count = closed_loop.plan().len();
     let mut peak_history = 0;
     'segments: for k in 0..segment_count {
-        closed_loop.begin_segment(k);
+        closed_loop.begin_segment(k, integrator.state());
         integrator.restart(&*closed_loop, &history, &mut scratch);
         integrator.set_stop_time(closed_loop.plan().end(k));
         loop {
