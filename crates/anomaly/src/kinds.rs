@@ -131,7 +131,7 @@ impl AnomalyKind for PacketDrop {
         if !(0.0..=1.0).contains(&self.probability) {
             return Err(format!("`probability` must be in [0, 1], got {}", self.probability));
         }
-        if !(self.period > 0.0) {
+        if !self.period.is_finite() || self.period <= 0.0 {
             return Err(format!("`period` must be > 0, got {}", self.period));
         }
         Ok(())
@@ -263,7 +263,7 @@ impl AnomalyKind for Noise {
         if let Some(bad) = self.deviations.0.iter().find(|d| **d < 0.0) {
             return Err(format!("`deviation` must be ≥ 0, got {bad}"));
         }
-        if !(self.period > 0.0) {
+        if !self.period.is_finite() || self.period <= 0.0 {
             return Err(format!("`period` must be > 0, got {}", self.period));
         }
         self.deviations.check("deviation", order)
