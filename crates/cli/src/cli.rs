@@ -23,6 +23,8 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a scenario (a built-in `paper:…` name) and write its trajectory and summary.
     Simulate(SimulateArgs),
+    /// The resilience bounds of Theorems 1–2 for a scenario, with every constant and the checks of their assumptions.
+    Bounds(BoundsArgs),
 }
 
 /// `resilient simulate`.
@@ -47,6 +49,48 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub list: bool,
     /// Changes to the scenario's settings.
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// `resilient bounds`.
+#[derive(Debug, Args)]
+pub struct BoundsArgs {
+    /// A scenario (a built-in `paper:…` name, see `resilient simulate --list`).
+    pub scenario: String,
+    /// θ̄, the bound on ‖θ*_i‖ and ‖θ̂_i‖ (default 1).
+    #[arg(long, value_name = "THETA_BAR", allow_negative_numbers = true)]
+    pub theta_bar: Option<f64>,
+    /// λ̄, the bound on |λ*_i| and |λ̂_i| (default 1).
+    #[arg(long, value_name = "LAMBDA_BAR", allow_negative_numbers = true)]
+    pub lambda_bar: Option<f64>,
+    /// ϑ_i of Theorem 2: one value for every subsystem, or one per subsystem separated by commas (default 1).
+    #[arg(long, value_name = "V[,V...]", value_delimiter = ',', allow_negative_numbers = true)]
+    pub vartheta: Option<Vec<f64>>,
+    /// L_α, instead of estimating it over the box.
+    #[arg(long, value_name = "L", allow_negative_numbers = true)]
+    pub lipschitz_alpha: Option<f64>,
+    /// L_β (ℓ1 over all neighbour states together), instead of estimating it.
+    #[arg(long, value_name = "L", allow_negative_numbers = true)]
+    pub lipschitz_beta: Option<f64>,
+    /// L_π (‖·‖₂ on both sides), instead of estimating it.
+    #[arg(long, value_name = "L", allow_negative_numbers = true)]
+    pub lipschitz_pi: Option<f64>,
+    /// L_Ω, instead of estimating it.
+    #[arg(long, value_name = "L", allow_negative_numbers = true)]
+    pub lipschitz_omega: Option<f64>,
+    /// The box of the Lipschitz estimates: `H` (every coordinate in [−H, H]), `LO:HI,LO:HI` (one range per state
+    /// coordinate x_ik, the same for every subsystem) or `LO:HI,LO:HI;LO:HI,LO:HI;…` (one group per subsystem).
+    /// Default: the baseline run's box, each side grown by 10% of its width plus 0.1.
+    #[arg(long = "box", value_name = "SPEC", allow_hyphen_values = true)]
+    pub state_box: Option<String>,
+    /// Low-discrepancy samples per constant and subsystem (default 4096), before local refinement.
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
+    /// Print the report as JSON (fields named as the paper names them).
+    #[arg(long)]
+    pub json: bool,
+    /// Changes to the scenario's settings (they change the runs behind the box and the checks).
     #[command(flatten)]
     pub overrides: Overrides,
 }

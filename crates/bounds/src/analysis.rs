@@ -1,0 +1,641 @@
+//! The bounds of a scenario: its constants, its Lipschitz constants over a box, both theorems, and the checks of
+//! their assumptions against the scenario's own run.
+
+use resilient_anomaly::AnomalySchedule;
+use resilient_model::Network;
+use resilient_simulation::{Scenario, SimulationResult, Trajectory, simulate};
+
+use crate::error::{BoundsError, input};
+use crate::lipschitz::{
+    Maximum, NonFinite, SamplingSettings, StateBox, central_gradient, central_jacobian, lipschitz_euclidean,
+    lipschitz_sum_norm,
+};
+use crate::magnitude::Bound;
+use crate::report::{
+    AssumptionCheck, BoundsReport, BoxExit, BoxReport, BoxSource, CheckStatus, LipschitzEstimate, LipschitzMethod,
+    LipschitzReport, RunCheck, SubsystemLipschitz, WindowReport,
+};
+use crate::theorems::{BoundInputs, LipschitzConstants};
+
+/// Lipschitz constants the user gives instead of estimates (`None`: estimate it).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LipschitzOverrides {
+    /// L_α.
+    pub alpha: Option<f64>,
+    /// L_β.
+    pub beta: Option<f64>,
+    /// L_π.
+    pub pi: Option<f64>,
+    /// L_Ω.
+    pub omega: Option<f64>,
+}
+
+/// The box over which the Lipschitz constants are estimated.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BoxChoice {
+    /// The smallest box holding `x(0)` and the output samples of the baseline run (the scenario with
+    /// [`AnomalySchedule::none`]), each side grown by `relative_margin` × its width + `absolute_margin`.
+    Baseline {
+        /// Relative margin per side (default 0.1).
+        relative_margin: f64,
+        /// Absolute margin per side (default 0.1).
+        absolute_margin: f64,
+    },
+    /// One box per subsystem, over its own coordinates.
+    Given(Vec<StateBox>),
+}
+
+impl Default for BoxChoice {
+    /// The baseline box with margins 10% + 0.1.
+    fn default() -> Self {
+        BoxChoice::Baseline { relative_margin: 0.1, absolute_margin: 0.1 }
+    }
+}
+
+/// How [`analyse`] computes the bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisOptions {
+    /// θ̄ (default 1, SPEC §7).
+    pub theta_bar: f64,
+    /// λ̄ (default 1).
+    pub lambda_bar: f64,
+    /// ϑ_i: one value for every subsystem, or one per subsystem (default 1).
+    pub vartheta: Vec<f64>,
+    /// Constants given instead of estimated.
+    pub lipschitz: LipschitzOverrides,
+    /// The box of the estimates.
+    pub state_box: BoxChoice,
+    /// How hard the estimates look.
+    pub sampling: SamplingSettings,
+    /// Run the scenario (anomaly windows included) to check the box and ‖θ̂‖ < θ̄ against what it does.
+    pub check_run: bool,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        Self {
+            theta_bar: 1.0,
+            lambda_bar: 1.0,
+            vartheta: vec![1.0],
+            lipschitz: LipschitzOverrides::default(),
+            state_box: BoxChoice::default(),
+            sampling: SamplingSettings::default(),
+            check_run: true,
+        }
+    }
+}
+
+impl BoundInputs {
+    /// The inputs of a scenario: γ = min_i γ_i, c_m = max_i c_i,m and b_m = max_i b_i,m from the exact backstepping
+    /// constants (eq. 23–24), `z_i(0) = T_i x_i(0)` (eq. 3), the durations of the schedule's windows; the Lipschitz
+    /// constants, θ̄, λ̄ and ϑ_i (one value for all or one per subsystem) as given.
+    pub fn from_scenario(
+        scenario: &Scenario,
+        lipschitz: LipschitzConstants,
+        theta_bar: f64,
+        lambda_bar: f64,
+        vartheta: &[f64],
+    ) -> Result<Self, BoundsError> {
+        let system = &scenario.system;
+        let network = system.network();
+        let controllers = system.controllers();
+        let m = network.len();
+        let vartheta = match vartheta.len() {
+            1 => vec![vartheta[0]; m],
+            n if n == m => vartheta.to_vec(),
+            n => return Err(input("vartheta", format!("has {n} values; give one value or one per subsystem ({m})"))),
+        };
+        let initial_errors = controllers
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let mut z = vec![0.0; network.order(i)];
+                c.design().error_coordinates(network.block(system.initial_state(), i), &mut z);
+                z
+            })
+            .collect();
+        let inputs = Self {
+            gain: controllers.iter().map(|c| c.design().gain()).fold(f64::INFINITY, f64::min),
+            c_max: controllers.iter().map(|c| c.design().c_max()).fold(0.0, f64::max),
+            b_max: controllers.iter().map(|c| c.design().b_max()).fold(0.0, f64::max),
+            lipschitz,
+            theta_bar,
+            lambda_bar,
+            vartheta,
+            initial_errors,
+            durations: scenario.schedule.windows().iter().map(|w| w.duration).collect(),
+        };
+        inputs.validate()?;
+        Ok(inputs)
+    }
+}
+
+/// The bounds of a scenario (Theorems 1 and 2) with every constant and the checks of their assumptions.
+///
+/// 1. Unless every Lipschitz constant is given, the box: stated, or (default) the baseline run's box with margins.
+/// 2. Per subsystem and constant, the largest gradient norm found in the box (see [`crate::lipschitz`]); L_* is
+///    the largest over the subsystems (eq. 22).
+/// 3. Theorem 1 and, per window, Theorem 2, from [`BoundInputs::from_scenario`].
+/// 4. With [`AnalysisOptions::check_run`], the scenario's own run: does it leave the box, does ‖θ̂_i‖ reach θ̄?
+pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsReport, BoundsError> {
+    let network = scenario.system.network();
+    let m = network.len();
+    let overrides = &options.lipschitz;
+    for (field, value) in
+        [("L_alpha", overrides.alpha), ("L_beta", overrides.beta), ("L_pi", overrides.pi), ("L_Omega", overrides.omega)]
+    {
+        if let Some(v) = value
+            && !(v.is_finite() && v >= 0.0)
+        {
+            return Err(input(field, format!("must be a finite number ≥ 0, got {v}")));
+        }
+    }
+    if options.sampling.samples == 0 {
+        return Err(input("samples", "must be at least 1"));
+    }
+    let everything_given =
+        overrides.alpha.is_some() && overrides.beta.is_some() && overrides.pi.is_some() && overrides.omega.is_some();
+    let mut baseline_result = None;
+    let state_box = match &options.state_box {
+        BoxChoice::Given(boxes) => {
+            if boxes.len() != m {
+                return Err(input("box", format!("has {} subsystem boxes for {m} subsystems", boxes.len())));
+            }
+            for (i, b) in boxes.iter().enumerate() {
+                if b.dimension() != network.order(i) {
+                    return Err(input(
+                        "box",
+                        format!(
+                            "subsystem {} has order {} but its box has {} ranges",
+                            i + 1,
+                            network.order(i),
+                            b.dimension()
+                        ),
+                    ));
+                }
+            }
+            BoxReport { source: BoxSource::Given, boxes: boxes.clone() }
+        }
+        BoxChoice::Baseline { .. } if everything_given => BoxReport { source: BoxSource::Unused, boxes: Vec::new() },
+        &BoxChoice::Baseline { relative_margin, absolute_margin } => {
+            for (field, value) in [("relative_margin", relative_margin), ("absolute_margin", absolute_margin)] {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
+                }
+            }
+            let mut baseline = scenario.clone();
+            baseline.schedule = AnomalySchedule::none();
+            let result = simulate(&baseline).map_err(|source| BoundsError::Simulation { run: "baseline", source })?;
+            let boxes = visited_boxes(network, &result.trajectory, scenario.system.initial_state())
+                .iter()
+                .map(|b| b.enlarged(relative_margin, absolute_margin))
+                .collect();
+            let divergence = result.metrics.divergence.clone();
+            baseline_result = Some(result);
+            BoxReport { source: BoxSource::Baseline { relative_margin, absolute_margin, divergence }, boxes }
+        }
+    };
+    let lipschitz = estimate_constants(scenario, overrides, &state_box.boxes, &options.sampling)?;
+    let constants = LipschitzConstants {
+        alpha: lipschitz.alpha.value,
+        beta: lipschitz.beta.value,
+        pi: lipschitz.pi.value,
+        omega: lipschitz.omega.value,
+    };
+    let inputs =
+        BoundInputs::from_scenario(scenario, constants, options.theta_bar, options.lambda_bar, &options.vartheta)?;
+    let mut duration = inputs.duration_bound()?;
+    let mut resting = inputs.resting_bound()?;
+    let schedule = &scenario.schedule;
+    let not_applicable = (!schedule.is_replay_only()).then(|| {
+        let kinds: Vec<&str> =
+            schedule.windows().iter().filter(|w| !w.kind.is_replay()).map(|w| w.kind.name()).collect();
+        format!("Theorems 1–2 apply to replay anomalies only; this schedule has {} windows", kinds.join(", "))
+    });
+    if let Some(reason) = &not_applicable {
+        duration.t_d_bound = Bound::Undefined { reason: reason.clone() };
+        resting.required = resting.required.iter().map(|_| Bound::Undefined { reason: reason.clone() }).collect();
+    }
+    let resting_times = schedule.resting_times();
+    let windows = schedule
+        .windows()
+        .iter()
+        .enumerate()
+        .map(|(h, w)| {
+            let resting_time = resting_times.get(h).copied();
+            let required = resting.required[h].clone();
+            let resting_holds = match (&not_applicable, resting_time) {
+                (None, Some(t_r)) => resting.holds(w.duration, t_r),
+                _ => None,
+            };
+            WindowReport {
+                start: w.start,
+                duration: w.duration,
+                resting_time,
+                kind: w.kind.name().to_string(),
+                channels: w.channels.clone(),
+                duration_holds: duration.holds(w.duration),
+                required_resting_time: required,
+                resting_holds,
+            }
+        })
+        .collect();
+    let run = if options.check_run {
+        let result = match baseline_result {
+            Some(result) if schedule.is_empty() => result,
+            _ => simulate(scenario).map_err(|source| BoundsError::Simulation { run: "anomalous", source })?,
+        };
+        Some(check_run(network, &result, &state_box, scenario.system.initial_state()))
+    } else {
+        None
+    };
+    let checks = assumption_checks(scenario, options, &inputs, &state_box, run.as_ref(), not_applicable.as_deref());
+    let controllers = scenario.system.controllers();
+    Ok(BoundsReport {
+        scenario: scenario.name.clone(),
+        gains: controllers.iter().map(|c| c.design().gain()).collect(),
+        c_max_per_subsystem: controllers.iter().map(|c| c.design().c_max()).collect(),
+        b_max_per_subsystem: controllers.iter().map(|c| c.design().b_max()).collect(),
+        inputs,
+        lipschitz,
+        state_box,
+        run,
+        duration,
+        resting,
+        windows,
+        checks,
+        not_applicable,
+    })
+}
+
+/// Per subsystem, the smallest box holding `x(0)` and every output sample of `x_i`.
+fn visited_boxes(network: &Network, trajectory: &Trajectory, initial_state: &[f64]) -> Vec<StateBox> {
+    let columns = state_columns(network, trajectory);
+    (0..network.len())
+        .map(|i| {
+            let block = network.block(initial_state, i);
+            let mut lower = block.to_vec();
+            let mut upper = block.to_vec();
+            for row in trajectory.rows() {
+                for (k, &column) in columns[i].iter().enumerate() {
+                    lower[k] = lower[k].min(row[column]);
+                    upper[k] = upper[k].max(row[column]);
+                }
+            }
+            StateBox::new(lower, upper).expect("samples are finite")
+        })
+        .collect()
+}
+
+/// The trajectory column of every state `x{i}_{k}`, per subsystem.
+fn state_columns(network: &Network, trajectory: &Trajectory) -> Vec<Vec<usize>> {
+    (0..network.len())
+        .map(|i| {
+            (0..network.order(i))
+                .map(|k| trajectory.column_index(&network.state_label(i, k)).expect("the simulator writes every state"))
+                .collect()
+        })
+        .collect()
+}
+
+fn check_run(network: &Network, result: &SimulationResult, state_box: &BoxReport, initial_state: &[f64]) -> RunCheck {
+    let trajectory = &result.trajectory;
+    let columns = state_columns(network, trajectory);
+    let mut left_box = None;
+    if !state_box.boxes.is_empty() {
+        'rows: for row in trajectory.rows() {
+            for i in 0..network.len() {
+                let b = &state_box.boxes[i];
+                for (k, &column) in columns[i].iter().enumerate() {
+                    let value = row[column];
+                    if value < b.lower()[k] || value > b.upper()[k] {
+                        left_box = Some(BoxExit {
+                            time: row[0],
+                            state: network.state_label(i, k),
+                            value: Some(value),
+                            range: (b.lower()[k], b.upper()[k]),
+                        });
+                        break 'rows;
+                    }
+                }
+            }
+        }
+        // A run that diverged left every box, even when no output sample shows it.
+        if left_box.is_none()
+            && let Some(d) = &result.metrics.divergence
+        {
+            let (i, k) = (0..network.len())
+                .flat_map(|i| (0..network.order(i)).map(move |k| (i, k)))
+                .find(|&(i, k)| network.state_label(i, k) == d.state)
+                .unwrap_or((0, 0));
+            let b = &state_box.boxes[i];
+            left_box = Some(BoxExit {
+                time: d.time,
+                state: d.state.clone(),
+                value: d.value,
+                range: (b.lower()[k], b.upper()[k]),
+            });
+        }
+    }
+    let maximum = |name: String| trajectory.column(&name).map_or(0.0, |c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+    RunCheck {
+        divergence: result.metrics.divergence.clone(),
+        visited: visited_boxes(network, trajectory, initial_state),
+        left_box,
+        max_weight_norm: (1..=network.len()).map(|i| maximum(format!("theta_norm{i}"))).collect(),
+        max_bounding_parameter: (1..=network.len()).map(|i| maximum(format!("lambda{i}"))).collect(),
+    }
+}
+
+fn non_finite(constant: &'static str, i: usize) -> impl FnOnce(NonFinite) -> BoundsError {
+    move |e| BoundsError::NonFiniteGradient { constant, subsystem: i + 1, point: e.point }
+}
+
+fn subsystem_estimate(maximum: Maximum, method: LipschitzMethod, region: StateBox) -> SubsystemLipschitz {
+    SubsystemLipschitz {
+        value: maximum.value,
+        method,
+        region,
+        point: maximum.point,
+        samples: maximum.samples,
+        evaluations: maximum.evaluations,
+    }
+}
+
+fn constant_estimate(region: StateBox) -> SubsystemLipschitz {
+    SubsystemLipschitz {
+        value: 0.0,
+        method: LipschitzMethod::Constant,
+        region,
+        point: Vec::new(),
+        samples: 0,
+        evaluations: 0,
+    }
+}
+
+fn combine(given: Option<f64>, subsystems: Vec<SubsystemLipschitz>) -> LipschitzEstimate {
+    match given {
+        Some(value) => LipschitzEstimate { value, given: true, subsystems: Vec::new(), attained_by: None },
+        None => {
+            let mut attained_by = 0;
+            for (i, s) in subsystems.iter().enumerate() {
+                if s.value > subsystems[attained_by].value {
+                    attained_by = i;
+                }
+            }
+            LipschitzEstimate {
+                value: subsystems[attained_by].value,
+                given: false,
+                subsystems,
+                attained_by: Some(attained_by),
+            }
+        }
+    }
+}
+
+fn method(exact: bool) -> LipschitzMethod {
+    if exact { LipschitzMethod::ExactGradient } else { LipschitzMethod::CentralDifferences }
+}
+
+/// The four constants: given, or per subsystem the sampled supremum of the gradient norm in its box.
+fn estimate_constants(
+    scenario: &Scenario,
+    overrides: &LipschitzOverrides,
+    boxes: &[StateBox],
+    sampling: &SamplingSettings,
+) -> Result<LipschitzReport, BoundsError> {
+    let network = scenario.system.network();
+    let controllers = scenario.system.controllers();
+    let m = network.len();
+    let mut alpha = Vec::new();
+    let mut beta = Vec::new();
+    let mut pi = Vec::new();
+    let mut omega = Vec::new();
+    for i in 0..m {
+        let dynamics = network.subsystem(i);
+        let n = network.order(i);
+        let mut probe = vec![0.0; n];
+        if overrides.alpha.is_none() {
+            // L_α_i = sup ‖∇α_i‖_∞ over the subsystem's box (Assumption 1).
+            let region = boxes[i].clone();
+            let exact = dynamics.nominal_gradient(&vec![0.0; n], &mut probe);
+            let maximum = if exact {
+                lipschitz_sum_norm(&region, sampling, |x, g| {
+                    dynamics.nominal_gradient(x, g);
+                })
+            } else {
+                lipschitz_sum_norm(&region, sampling, |x, g| central_gradient(|y| dynamics.nominal_dynamics(y), x, g))
+            }
+            .map_err(non_finite("L_alpha", i))?;
+            alpha.push(subsystem_estimate(maximum, method(exact), region));
+        }
+        if overrides.beta.is_none() {
+            // L_β_i = sup ‖∇β_i‖_∞ over the product of the neighbours' boxes: the paper's ℓ1 form over x̄_i (eq. 35)
+            // sums the differences of all neighbour states, so for β_i = Σ_j χ_ij(x_j) the constant is the largest
+            // partial of any χ_ij, not the sum of the χ_ij's own constants.
+            let neighbours = network.neighbours(i);
+            let region = StateBox::product(neighbours.iter().map(|&j| &boxes[j as usize]));
+            if neighbours.is_empty() {
+                beta.push(constant_estimate(region));
+            } else {
+                let offsets = network.state_offsets();
+                let mut flat = vec![0.0; network.state_dimension()];
+                let place = |x: &[f64], flat: &mut [f64]| {
+                    let mut at = 0;
+                    for &j in neighbours {
+                        let block = offsets[j as usize]..offsets[j as usize + 1];
+                        let len = block.len();
+                        flat[block].copy_from_slice(&x[at..at + len]);
+                        at += len;
+                    }
+                };
+                let mut probe = vec![0.0; region.dimension()];
+                let exact = dynamics.interconnection_gradient(&network.neighbour_states(&flat, i), &mut probe);
+                let maximum = if exact {
+                    lipschitz_sum_norm(&region, sampling, |x, g| {
+                        place(x, &mut flat);
+                        dynamics.interconnection_gradient(&network.neighbour_states(&flat, i), g);
+                    })
+                } else {
+                    lipschitz_sum_norm(&region, sampling, |x, g| {
+                        central_gradient(
+                            |y| {
+                                place(y, &mut flat);
+                                dynamics.interconnection(&network.neighbour_states(&flat, i))
+                            },
+                            x,
+                            g,
+                        )
+                    })
+                }
+                .map_err(non_finite("L_beta", i))?;
+                beta.push(subsystem_estimate(maximum, method(exact), region));
+            }
+        }
+        let controller = &controllers[i];
+        if overrides.pi.is_none() {
+            // L_π_i = sup ‖∂π_i/∂x‖₂ (spectral norm) over the subsystem's box (Assumption 2).
+            let basis = controller.basis();
+            let p = basis.len();
+            let region = boxes[i].clone();
+            if p == 0 {
+                pi.push(constant_estimate(region));
+            } else {
+                let mut probe = vec![0.0; p * n];
+                let exact = basis.jacobian(&vec![0.0; n], &mut probe);
+                let maximum = if exact {
+                    lipschitz_euclidean(&region, sampling, p, |x, j| {
+                        basis.jacobian(x, j);
+                    })
+                } else {
+                    lipschitz_euclidean(&region, sampling, p, |x, j| {
+                        central_jacobian(|y, out| basis.evaluate(y, out), p, x, j)
+                    })
+                }
+                .map_err(non_finite("L_pi", i))?;
+                pi.push(subsystem_estimate(maximum, method(exact), region));
+            }
+        }
+        if overrides.omega.is_none() {
+            // L_Ω_i = sup ‖∇Ω_i‖_∞ over the subsystem's box (Assumption 4).
+            let bounding = controller.bounding_function();
+            let region = boxes[i].clone();
+            let exact = bounding.gradient(&vec![0.0; n], &mut probe);
+            let maximum = if exact {
+                lipschitz_sum_norm(&region, sampling, |x, g| {
+                    bounding.gradient(x, g);
+                })
+            } else {
+                lipschitz_sum_norm(&region, sampling, |x, g| central_gradient(|y| bounding.evaluate(y), x, g))
+            }
+            .map_err(non_finite("L_Omega", i))?;
+            omega.push(subsystem_estimate(maximum, method(exact), region));
+        }
+    }
+    Ok(LipschitzReport {
+        alpha: combine(overrides.alpha, alpha),
+        beta: combine(overrides.beta, beta),
+        pi: combine(overrides.pi, pi),
+        omega: combine(overrides.omega, omega),
+    })
+}
+
+fn assumption_checks(
+    scenario: &Scenario,
+    options: &AnalysisOptions,
+    inputs: &BoundInputs,
+    state_box: &BoxReport,
+    run: Option<&RunCheck>,
+    not_applicable: Option<&str>,
+) -> Vec<AssumptionCheck> {
+    let mut checks = Vec::new();
+    let mut check = |assumption: &str, status: CheckStatus, detail: String| {
+        checks.push(AssumptionCheck { assumption: assumption.to_string(), status, detail });
+    };
+    let gamma = inputs.gain;
+    check(
+        "γ > 1 (Theorems 1–2)",
+        if gamma > 1.0 { CheckStatus::Holds } else { CheckStatus::Fails },
+        format!("γ = min_i γ_i = {gamma}"),
+    );
+    match not_applicable {
+        Some(reason) => check("replay anomalies (Section II.B)", CheckStatus::Fails, reason.to_string()),
+        None => check(
+            "replay anomalies (Section II.B)",
+            CheckStatus::Holds,
+            if scenario.schedule.is_empty() {
+                "no anomaly window".into()
+            } else {
+                format!("{} replay windows", scenario.schedule.windows().len())
+            },
+        ),
+    }
+    // ‖θ̂_i‖ < θ̄ and |λ̂_i| < λ̄ (after eq. 13): by projection, or else only as far as the run shows.
+    let controllers = scenario.system.controllers();
+    let (theta_bar, lambda_bar) = (options.theta_bar, options.lambda_bar);
+    let mut failures = Vec::new();
+    let mut unchecked = Vec::new();
+    for (i, controller) in controllers.iter().enumerate() {
+        match controller.projection() {
+            Some(p) => {
+                if p.weight_bound > theta_bar || p.bounding_parameter_bound > lambda_bar {
+                    failures.push(format!(
+                        "subsystem {}: projection keeps ‖θ̂‖ ≤ {} and |λ̂| ≤ {}, above θ̄ = {theta_bar}, λ̄ = {lambda_bar}",
+                        i + 1,
+                        p.weight_bound,
+                        p.bounding_parameter_bound
+                    ));
+                }
+            }
+            None => match run {
+                Some(run) => {
+                    let (weights, bound) = (run.max_weight_norm[i], run.max_bounding_parameter[i]);
+                    if weights >= theta_bar || bound >= lambda_bar {
+                        let initial = controller.initial_weights().iter().map(|w| w * w).sum::<f64>().sqrt();
+                        let already = if initial >= theta_bar {
+                            format!(" (‖θ̂_i(0)‖ = {initial:.4} already)")
+                        } else {
+                            String::new()
+                        };
+                        failures.push(format!(
+                            "subsystem {}: projection off, the run reaches ‖θ̂‖ = {weights:.4}{already}, |λ̂| = {bound:.4}",
+                            i + 1
+                        ));
+                    }
+                }
+                None => unchecked.push(i + 1),
+            },
+        }
+    }
+    let estimates = "‖θ̂_i‖ < θ̄, |λ̂_i| < λ̄ (after eq. 13)";
+    if !failures.is_empty() {
+        check(estimates, CheckStatus::Fails, format!("θ̄ = {theta_bar}, λ̄ = {lambda_bar}; {}", failures.join("; ")));
+    } else if !unchecked.is_empty() {
+        check(
+            estimates,
+            CheckStatus::Unverified,
+            format!("projection off and no run checked (subsystems {unchecked:?})"),
+        );
+    } else {
+        check(estimates, CheckStatus::Holds, format!("θ̄ = {theta_bar}, λ̄ = {lambda_bar}"));
+    }
+    check(
+        "‖θ*_i‖ < θ̄, |λ*_i| < λ̄ (Section II.C)",
+        CheckStatus::Unverified,
+        "θ*_i and λ*_i are the unknown optimal parameters; θ̄ and λ̄ are taken as given".into(),
+    );
+    if let BoxSource::Baseline { divergence: Some(d), .. } = &state_box.source {
+        check(
+            "the baseline run stays bounded (default box)",
+            CheckStatus::Fails,
+            format!("the baseline run {d}; the box holds its path up to there"),
+        );
+    }
+    let region = "the run stays in the box (Assumptions 1, 2, 4 hold on it)";
+    match (&state_box.source, run) {
+        (BoxSource::Unused, _) => {
+            check(region, CheckStatus::Unverified, "every Lipschitz constant was given; no box".into())
+        }
+        (_, None) => check(region, CheckStatus::Unverified, "the run was not checked".into()),
+        (_, Some(run)) => match &run.left_box {
+            Some(exit) => {
+                let value = exit.value.map_or("a non-finite value".to_string(), |v| format!("{v:.4}"));
+                let divergence = run.divergence.as_ref().map(|d| format!("; the run {d}")).unwrap_or_default();
+                check(
+                    region,
+                    CheckStatus::Fails,
+                    format!(
+                        "at t = {:.3} s {} = {value} is outside [{:.4}, {:.4}]{divergence}",
+                        exit.time, exit.state, exit.range.0, exit.range.1
+                    ),
+                )
+            }
+            None => check(
+                region,
+                CheckStatus::Holds,
+                format!("visited {}", run.visited.iter().map(|b| b.to_string()).collect::<Vec<_>>().join("; ")),
+            ),
+        },
+    }
+    checks
+}

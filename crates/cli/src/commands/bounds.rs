@@ -1,0 +1,290 @@
+//! `resilient bounds`: the resilience bounds of Theorems 1–2 for a scenario, every constant, and the checks of
+//! their assumptions.
+
+use std::process::ExitCode;
+
+use resilient_bounds::{
+    AnalysisOptions, Bound, BoundsReport, BoxChoice, BoxSource, LipschitzOverrides, SamplingSettings, StateBox, analyse,
+};
+use resilient_simulation::Scenario;
+
+use crate::cli::BoundsArgs;
+use crate::commands::short;
+use crate::failure::{Failure, input};
+use crate::scenarios;
+
+pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
+    let mut scenario = scenarios::load(&args.scenario)?;
+    args.overrides.apply(&mut scenario)?;
+    let options = options(&args, &scenario)?;
+    let report = analyse(&scenario, &options).map_err(input)?;
+    if args.json {
+        let text = serde_json::to_string_pretty(&report.to_json()).expect("a JSON value serialises");
+        println!("{text}");
+    } else {
+        print_report(&scenario, &report);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn non_negative(flag: &str, value: f64) -> Result<f64, Failure> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(input(format!("{flag} must be a finite number ≥ 0, got {value}")))
+    }
+}
+
+fn options(args: &BoundsArgs, scenario: &Scenario) -> Result<AnalysisOptions, Failure> {
+    let defaults = AnalysisOptions::default();
+    let mut options = AnalysisOptions {
+        theta_bar: args.theta_bar.map(|v| non_negative("--theta-bar", v)).transpose()?.unwrap_or(defaults.theta_bar),
+        lambda_bar: args
+            .lambda_bar
+            .map(|v| non_negative("--lambda-bar", v))
+            .transpose()?
+            .unwrap_or(defaults.lambda_bar),
+        lipschitz: LipschitzOverrides {
+            alpha: args.lipschitz_alpha.map(|v| non_negative("--lipschitz-alpha", v)).transpose()?,
+            beta: args.lipschitz_beta.map(|v| non_negative("--lipschitz-beta", v)).transpose()?,
+            pi: args.lipschitz_pi.map(|v| non_negative("--lipschitz-pi", v)).transpose()?,
+            omega: args.lipschitz_omega.map(|v| non_negative("--lipschitz-omega", v)).transpose()?,
+        },
+        ..defaults
+    };
+    if let Some(vartheta) = &args.vartheta {
+        let m = scenario.system.network().len();
+        if vartheta.len() != 1 && vartheta.len() != m {
+            return Err(input(format!(
+                "--vartheta has {} values; give one value or one per subsystem ({m})",
+                vartheta.len()
+            )));
+        }
+        if let Some(bad) = vartheta.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+            return Err(input(format!("--vartheta values must be finite numbers > 0, got {bad}")));
+        }
+        options.vartheta = vartheta.clone();
+    }
+    if let Some(samples) = args.samples {
+        if samples == 0 {
+            return Err(input("--samples must be at least 1"));
+        }
+        options.sampling = SamplingSettings { samples, ..options.sampling };
+    }
+    if let Some(spec) = &args.state_box {
+        options.state_box = BoxChoice::Given(parse_box(spec, scenario)?);
+    }
+    Ok(options)
+}
+
+/// `H`, `LO:HI,LO:HI` (per coordinate, every subsystem) or `LO:HI,…;LO:HI,…` (per subsystem).
+fn parse_box(spec: &str, scenario: &Scenario) -> Result<Vec<StateBox>, Failure> {
+    let network = scenario.system.network();
+    let m = network.len();
+    let bad = |message: String| input(format!("--box `{spec}`: {message}"));
+    let spec = spec.trim();
+    if !spec.contains(':') {
+        let half_width: f64 = spec
+            .parse()
+            .map_err(|_| bad("expected a half-width H, LO:HI ranges, or groups separated by `;`".into()))?;
+        return (0..m)
+            .map(|i| StateBox::symmetric(network.order(i), half_width).map_err(|e| bad(e.to_string())))
+            .collect();
+    }
+    let ranges = |group: &str| -> Result<Vec<(f64, f64)>, Failure> {
+        group
+            .split(',')
+            .map(|range| {
+                let (low, high) =
+                    range.split_once(':').ok_or_else(|| bad(format!("`{range}` is not a range LO:HI")))?;
+                let number = |text: &str| {
+                    text.trim().parse::<f64>().map_err(|_| bad(format!("`{text}` in `{range}` is not a number")))
+                };
+                Ok((number(low)?, number(high)?))
+            })
+            .collect()
+    };
+    let make = |i: usize, ranges: &[(f64, f64)]| {
+        StateBox::new(ranges.iter().map(|r| r.0).collect(), ranges.iter().map(|r| r.1).collect())
+            .map_err(|e| bad(format!("subsystem {}: {e}", i + 1)))
+    };
+    if spec.contains(';') {
+        let groups: Vec<&str> = spec.split(';').collect();
+        if groups.len() != m {
+            return Err(bad(format!("{} groups for {m} subsystems", groups.len())));
+        }
+        groups
+            .iter()
+            .enumerate()
+            .map(|(i, group)| {
+                let ranges = ranges(group)?;
+                if ranges.len() != network.order(i) {
+                    return Err(bad(format!(
+                        "subsystem {} has order {} but its group has {} ranges",
+                        i + 1,
+                        network.order(i),
+                        ranges.len()
+                    )));
+                }
+                make(i, &ranges)
+            })
+            .collect()
+    } else {
+        let ranges = ranges(spec)?;
+        let n_m = network.max_order();
+        if ranges.len() != n_m {
+            return Err(bad(format!("{} ranges; give one per state coordinate ({n_m})", ranges.len())));
+        }
+        (0..m).map(|i| make(i, &ranges[..network.order(i)])).collect()
+    }
+}
+
+fn list(values: &[f64]) -> String {
+    values.iter().map(|v| short(*v)).collect::<Vec<_>>().join(", ")
+}
+
+fn seconds(bound: &Bound) -> String {
+    match bound {
+        Bound::Positive(m) => format!("{m} s"),
+        other => other.to_string(),
+    }
+}
+
+/// `= 0.01234 s`, `≈ 1.55 × 10^-6 s`, or `: undefined (…)`.
+fn relation(bound: &Bound) -> String {
+    match bound {
+        Bound::Positive(m) if m.to_string().starts_with('≈') => format!("{m} s"),
+        Bound::Positive(m) => format!("= {m} s"),
+        other => format!(": {other}"),
+    }
+}
+
+fn verdict(holds: Option<bool>) -> &'static str {
+    match holds {
+        Some(true) => "yes",
+        Some(false) => "NO",
+        None => "-",
+    }
+}
+
+fn print_report(scenario: &Scenario, report: &BoundsReport) {
+    let inputs = &report.inputs;
+    println!("{} — {}", scenario.name, scenario.description);
+    println!("Resilience bounds: Theorem 1 (eq. 20–24) and Theorem 2 (eq. 91–92), as printed in the paper.");
+    println!();
+    println!("Constants");
+    println!("  M   = {:<10} subsystems", inputs.subsystem_count());
+    println!("  n_m = {:<10} max_i n_i", inputs.max_order());
+    println!("  γ   = {:<10} min_i γ_i (γ_i = {})", short(inputs.gain), list(&report.gains));
+    println!("  c_m = {:<10} max_i c_i,m, eq. 24 (c_i,m = {})", short(inputs.c_max), list(&report.c_max_per_subsystem));
+    println!("  b_m = {:<10} max_i b_i,m, eq. 23 (b_i,m = {})", short(inputs.b_max), list(&report.b_max_per_subsystem));
+    println!(
+        "  θ̄   = {:<10} λ̄ = {}   ϑ_i = {}",
+        short(inputs.theta_bar),
+        short(inputs.lambda_bar),
+        list(&inputs.vartheta)
+    );
+    let z0: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", list(z))).collect();
+    println!("  z_i(0) = T_i x_i(0): {}", z0.join(", "));
+    println!();
+    println!("Lipschitz constants (eq. 22: L_* = max_i L_*i)");
+    println!(
+        "  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}",
+        "", "value", "method", "subsystem", "per subsystem", "samples"
+    );
+    for (_, symbol, estimate) in report.lipschitz.named() {
+        let per_subsystem = list(&estimate.subsystems.iter().map(|s| s.value).collect::<Vec<_>>());
+        let samples = estimate.subsystems.first().map_or("-".to_string(), |s| s.samples.to_string());
+        println!(
+            "  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}",
+            symbol,
+            short(estimate.value),
+            estimate.method_summary(),
+            estimate.attained_by.map_or("-".to_string(), |i| (i + 1).to_string()),
+            if estimate.given { "-".to_string() } else { per_subsystem },
+            samples
+        );
+    }
+    println!("  L_α, L_β, L_Ω: |f(x) − f(y)| ≤ L Σ_k |x_k − y_k|, L = sup ‖∇f‖_∞; L_β over all neighbour states x̄_i");
+    println!(
+        "  together (Assumption 1, eq. 35). L_π: ‖π(x) − π(y)‖₂ ≤ L ‖x − y‖₂, L = sup of the spectral norm of ∂π/∂x."
+    );
+    if report.lipschitz.named().iter().any(|(_, _, e)| !e.given) {
+        println!(
+            "  A sampled estimate is a lower estimate of the supremum over the box (low-discrepancy sample + compass"
+        );
+        println!("  refinement from the best points).");
+    }
+    match &report.state_box.source {
+        BoxSource::Baseline { relative_margin, absolute_margin, divergence } => {
+            println!(
+                "  Box: x(0) and the baseline run (no anomaly), each side grown by {}% of its width + {}{}:",
+                100.0 * relative_margin,
+                absolute_margin,
+                divergence.as_ref().map(|d| format!(" — the baseline run {d}")).unwrap_or_default()
+            );
+        }
+        BoxSource::Given => println!("  Box (--box):"),
+        BoxSource::Unused => println!("  Box: none (every constant was given)."),
+    }
+    for (i, b) in report.state_box.boxes.iter().enumerate() {
+        println!("    subsystem {}: {b}", i + 1);
+    }
+    println!();
+    let duration = &report.duration;
+    println!("Theorem 1 (eq. 20–21)");
+    println!("  w1 = {}", short(duration.w1));
+    println!("  w2 = {}", short(duration.w2));
+    println!(
+        "  w3 = {}{}",
+        short(duration.w3),
+        if duration.estimator_limit { " (c_m(λ̄L_Ω + θ̄L_π) = 0: the limit 1/(M n_m w2) of eq. 21)" } else { "" }
+    );
+    println!("  t_d* {}", relation(&duration.t_d_bound));
+    println!();
+    let resting = &report.resting;
+    println!("Theorem 2 (eq. 91–92)");
+    println!(
+        "  s_i = {}   (Σ s_i = {}, Σ √(2 n_i s_i) = {})",
+        list(&resting.s),
+        short(resting.s_sum),
+        short(resting.root_sum)
+    );
+    println!("  ρ1  = {}", short(resting.rho1));
+    println!("  ρ2  = {}", short(resting.rho2));
+    println!("  κ   = {}", short(resting.kappa));
+    println!();
+    if report.windows.is_empty() {
+        println!("No anomaly window.");
+    } else {
+        println!("Windows");
+        println!(
+            "  {:>3} {:>8} {:>8} {:>9} {:>8} {:>22} {:>9}",
+            "h", "t_h", "t_d,h", "≤ t_d*", "t_r,h", "t_r* (eq. 91)", "≥ t_r*"
+        );
+        for (h, w) in report.windows.iter().enumerate() {
+            println!(
+                "  {:>3} {:>8} {:>8} {:>9} {:>8} {:>22} {:>9}",
+                h + 1,
+                short(w.start),
+                short(w.duration),
+                verdict(w.duration_holds),
+                w.resting_time.map_or("last".to_string(), short),
+                seconds(&w.required_resting_time),
+                verdict(w.resting_holds)
+            );
+        }
+    }
+    if let Some(reason) = &report.not_applicable {
+        println!("  No bound: {reason}.");
+    }
+    println!();
+    println!("Assumptions");
+    for check in &report.checks {
+        let mut parts = check.detail.split("; ");
+        println!("  {:<10} {}: {}", check.status.keyword(), check.assumption, parts.next().unwrap_or_default());
+        for part in parts {
+            println!("  {:<10}   {part}", "");
+        }
+    }
+}
