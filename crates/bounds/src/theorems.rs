@@ -136,7 +136,7 @@ impl BoundInputs {
         } else {
             let denominator = w2 * w3 + w1;
             let argument = (w1 * w3 + w1) / denominator;
-            if denominator == 0.0 || !(argument > 0.0) {
+            if denominator == 0.0 || argument.is_nan() || argument <= 0.0 {
                 Bound::Undefined { reason: format!("the argument of ln in eq. 20 is {argument}, not positive") }
             } else {
                 // ln((w1 w3 + w1)/(w2 w3 + w1)) = ln(1 + (w1 − w2) w3/(w2 w3 + w1)), without rounding the 1 away.

@@ -151,8 +151,8 @@ fn the_constant_of_cos_half_exp_grows_with_the_box() {
         g[0] = -u * u.sin();
     };
     let mut previous = 0.0;
-    for b in [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5] {
-        let truth = sup_u_abs_sin_u(0.5 * (-b as f64).exp(), 0.5 * (b as f64).exp());
+    for b in [0.5f64, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5] {
+        let truth = sup_u_abs_sin_u(0.5 * (-b).exp(), 0.5 * b.exp());
         let estimate = lipschitz_sum_norm(&interval(-b, b), &settings, derivative).unwrap();
         assert_estimates(estimate.value, truth, &format!("cos(0.5 e^x) on [−{b}, {b}]"));
         assert!(estimate.value > previous, "b = {b}: {} does not grow past {previous}", estimate.value);

@@ -179,7 +179,8 @@ fn the_duration_bound_decreases_as_any_lipschitz_constant_grows() {
 
 #[test]
 fn bad_inputs_name_the_field() {
-    let cases: Vec<(fn(&mut BoundInputs), &str)> = vec![
+    type Change = fn(&mut BoundInputs);
+    let cases: Vec<(Change, &str)> = vec![
         (|i| i.gain = 0.0, "`gamma`"),
         (|i| i.gain = f64::NAN, "`gamma`"),
         (|i| i.lipschitz.beta = -1.0, "`L_beta`"),

@@ -11,6 +11,7 @@
 //! | [`simulation`] | `resilient-simulation` | integrators, history, closed loop, metrics (SPEC §5–6) |
 //! | [`cases`] | `resilient-cases` | the paper's four pendulums and scenarios (Section V) |
 //! | [`output`] | `resilient-output` | trajectory CSV, run summaries, atomic writes |
+//! | [`bounds`] | `resilient-bounds` | the resilience bounds of Theorems 1–2, Lipschitz constants over a box |
 //!
 //! ```
 //! use resilient::cases::PaperScenario;
@@ -23,6 +24,7 @@
 //! ```
 
 pub use resilient_anomaly as anomaly;
+pub use resilient_bounds as bounds;
 pub use resilient_cases as cases;
 pub use resilient_controller as controller;
 pub use resilient_model as model;

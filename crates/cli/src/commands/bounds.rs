@@ -209,6 +209,9 @@ fn print_report(scenario: &Scenario, report: &BoundsReport) {
     println!(
         "  together (Assumption 1, eq. 35). L_π: ‖π(x) − π(y)‖₂ ≤ L ‖x − y‖₂, L = sup of the spectral norm of ∂π/∂x."
     );
+    println!(
+        "  L_α_i, L_π_i, L_Ω_i over subsystem i's box; L_β_i over the product of the boxes of its neighbours N_i."
+    );
     if report.lipschitz.named().iter().any(|(_, _, e)| !e.given) {
         println!(
             "  A sampled estimate is a lower estimate of the supremum over the box (low-discrepancy sample + compass"
