@@ -34,7 +34,8 @@ pub struct LipschitzOverrides {
 #[derive(Debug, Clone, PartialEq)]
 pub enum BoxChoice {
     /// The smallest box holding `x(0)` and the output samples of the baseline run (the scenario with
-    /// [`AnomalySchedule::none`]), each side grown by `relative_margin` × its width + `absolute_margin`.
+    /// [`AnomalySchedule::none`], sampled at least 10⁴ times over its horizon), each side grown by
+    /// `relative_margin` × its width + `absolute_margin`.
     Baseline {
         /// Relative margin per side (default 0.1).
         relative_margin: f64,
@@ -185,6 +186,7 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
             }
             let mut baseline = scenario.clone();
             baseline.schedule = AnomalySchedule::none();
+            baseline.settings.sample_interval = dense_sampling(&scenario.settings);
             let result = simulate(&baseline).map_err(|source| BoundsError::Simulation { run: "baseline", source })?;
             let boxes = visited_boxes(network, &result.trajectory, scenario.system.initial_state())
                 .iter()
@@ -195,7 +197,15 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
             BoxReport { source: BoxSource::Baseline { relative_margin, absolute_margin, divergence }, boxes }
         }
     };
-    let lipschitz = estimate_constants(scenario, overrides, &state_box.boxes, &options.sampling)?;
+    let lipschitz =
+        estimate_constants(scenario, overrides, &state_box.boxes, &options.sampling).map_err(|error| {
+            match (&state_box.source, error) {
+                (BoxSource::Baseline { divergence: Some(d), .. }, error @ BoundsError::NonFiniteGradient { .. }) => {
+                    input("box", format!("the default box holds the baseline run, which {d}; {error}"))
+                }
+                (_, error) => error,
+            }
+        })?;
     let constants = LipschitzConstants {
         alpha: lipschitz.alpha.value,
         beta: lipschitz.beta.value,
@@ -243,7 +253,11 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
     let run = if options.check_run {
         let result = match baseline_result {
             Some(result) if schedule.is_empty() => result,
-            _ => simulate(scenario).map_err(|source| BoundsError::Simulation { run: "anomalous", source })?,
+            _ => {
+                let mut run = scenario.clone();
+                run.settings.sample_interval = dense_sampling(&scenario.settings);
+                simulate(&run).map_err(|source| BoundsError::Simulation { run: "anomalous", source })?
+            }
         };
         Some(check_run(network, &result, &state_box, scenario.system.initial_state()))
     } else {
@@ -266,6 +280,13 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
         checks,
         not_applicable,
     })
+}
+
+/// The output sample interval of the runs behind the box and the checks: the scenario's, but at least 10⁴
+/// samples over the horizon (1.5 ms for the paper's 15 s), so that an excursion between two of the scenario's own
+/// samples is not missed (memory stays bounded by the 10⁴ rows).
+fn dense_sampling(settings: &resilient_simulation::SimulationSettings) -> f64 {
+    settings.sample_interval.min(settings.horizon / 1e4)
 }
 
 /// Per subsystem, the smallest box holding `x(0)` and every output sample of `x_i`.

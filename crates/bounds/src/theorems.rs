@@ -131,6 +131,7 @@ impl BoundInputs {
         // cancellation of √(w2² + ε) − w2, and the limit 1/(M n_m w2) when E = 0, where the printed form is 0/0.
         let root = w2.hypot((8.0 * estimator / (m * n_m)).sqrt());
         let w3 = representable("w3", 2.0 / (m * n_m * (root + w2)))?;
+        // w1 − w2 = 2γ + 4 > 0 for valid inputs, so the first two cases below are guards, not expected outcomes.
         let t_d_bound = if w1 == w2 {
             Bound::Undefined { reason: "w1 = w2: eq. 20 divides by zero".into() }
         } else {

@@ -212,10 +212,23 @@ fn the_baseline_stays_in_its_own_box_and_a_given_box_can_be_left() {
     assert!(wider.duration.t_d_bound.value().unwrap() < report.duration.t_d_bound.value().unwrap());
 }
 
-/// A pendulum-like subsystem of order 2 that gives no gradient: α = −sin x1, β = Σ_k c_k(x_{j_k}).
+/// The coupling of a [`Plain`] subsystem to its neighbour j.
+#[derive(Debug, Clone, Copy)]
+enum PlainCoupling {
+    /// cos(0.5 e^{x_j1}).
+    CosineOfExponential,
+    /// x_j1.
+    Linear,
+    /// √(1 − x_j1²): not finite (NaN) where |x_j1| > 1.
+    HalfCircle,
+}
+
+/// A pendulum-like subsystem of order 2 that gives no gradient: α = −sin x1, β one of [`PlainCoupling`], and
+/// optionally an uncertainty η = 10 x1² x2² that the controller cannot keep up with.
 #[derive(Debug)]
 struct Plain {
-    cosine_of_exponential: bool,
+    coupling: PlainCoupling,
+    explosive: bool,
 }
 
 impl SubsystemDynamics for Plain {
@@ -225,22 +238,36 @@ impl SubsystemDynamics for Plain {
     fn nominal_dynamics(&self, x: &[f64]) -> f64 {
         -x[0].sin()
     }
-    fn model_uncertainty(&self, _x: &[f64], _t: f64) -> f64 {
-        0.0
+    fn model_uncertainty(&self, x: &[f64], _t: f64) -> f64 {
+        if self.explosive { 10.0 * x[0] * x[0] * x[1] * x[1] } else { 0.0 }
     }
     fn interconnection(&self, neighbours: &NeighbourStates<'_>) -> f64 {
         let x = neighbours.state(0);
-        if self.cosine_of_exponential { (0.5 * x[0].exp()).cos() } else { x[0] }
+        match self.coupling {
+            PlainCoupling::CosineOfExponential => (0.5 * x[0].exp()).cos(),
+            PlainCoupling::Linear => x[0],
+            PlainCoupling::HalfCircle => (1.0 - x[0] * x[0]).sqrt(),
+        }
     }
 }
 
 fn plain_scenario(schedule: AnomalySchedule) -> Scenario {
+    plain_scenario_with(schedule, [2.0, 3.0], [PlainCoupling::CosineOfExponential, PlainCoupling::Linear], false)
+}
+
+fn plain_scenario_with(
+    schedule: AnomalySchedule,
+    gains: [f64; 2],
+    coupling: [PlainCoupling; 2],
+    explosive: bool,
+) -> Scenario {
     let mut builder = NetworkBuilder::new();
-    builder.add_subsystem("a", Arc::new(Plain { cosine_of_exponential: true }), vec![1]);
-    builder.add_subsystem("b", Arc::new(Plain { cosine_of_exponential: false }), vec![0]);
+    builder.add_subsystem("a", Arc::new(Plain { coupling: coupling[0], explosive }), vec![1]);
+    builder.add_subsystem("b", Arc::new(Plain { coupling: coupling[1], explosive }), vec![0]);
     let network = builder.build().unwrap();
-    let controllers = vec![ControllerSettings::paper(2.0), ControllerSettings::paper(3.0)];
-    let system = ClosedLoopSystem::new(network, controllers, vec![0.5, 0.0, -0.5, 0.2]).unwrap();
+    let controllers = gains.iter().map(|&g| ControllerSettings::paper(g)).collect();
+    let initial = if explosive { vec![3.0, 2.0, 3.0, 2.0] } else { vec![0.5, 0.0, -0.5, 0.2] };
+    let system = ClosedLoopSystem::new(network, controllers, initial).unwrap();
     Scenario {
         name: "plain".into(),
         description: "two subsystems without gradients".into(),
@@ -390,4 +417,35 @@ fn bad_options_name_the_field() {
         AnalysisOptions { state_box: BoxChoice::Given(vec![region.clone(), region]), ..AnalysisOptions::default() };
     let message = analyse(&scenario, &options).unwrap_err().to_string();
     assert!(message.contains("L_beta of subsystem 1") && message.contains("not finite"), "{message}");
+}
+
+#[test]
+fn a_gain_at_most_one_and_a_diverging_baseline_are_flagged() {
+    let linear = [PlainCoupling::Linear; 2];
+    // γ = min(0.8, 3) ≤ 1: the theorems' assumption fails, the numbers are still computed.
+    let scenario = plain_scenario_with(AnomalySchedule::none(), [0.8, 3.0], linear, false);
+    let report = analyse(&scenario, &AnalysisOptions::default()).unwrap();
+    let check = report.checks.iter().find(|c| c.assumption.contains("γ > 1")).unwrap();
+    assert_eq!(check.status, CheckStatus::Fails);
+    assert!(check.detail.contains("0.8"), "{}", check.detail);
+    assert!(report.duration.t_d_bound.value().is_some());
+
+    // η = 10 x1² x2² from x(0) = (3, 2) escapes within milliseconds: the default box then holds a diverging path.
+    let scenario = plain_scenario_with(AnomalySchedule::none(), [2.0, 3.0], linear, true);
+    let report = analyse(&scenario, &AnalysisOptions::default()).unwrap();
+    let Some(BoxSource::Baseline { divergence: Some(d), .. }) = Some(&report.state_box.source) else {
+        panic!("{:?}", report.state_box.source)
+    };
+    assert!(d.time < 0.1, "{d}");
+    let check = report.checks.iter().find(|c| c.assumption.contains("baseline run stays bounded")).unwrap();
+    assert_eq!(check.status, CheckStatus::Fails);
+    // The baseline's samples are at most horizon/10⁴ = 0.2 ms apart, so the box follows the escape past x(0).
+    let b = &report.state_box.boxes[0];
+    assert!(b.upper()[1] - b.lower()[1] > 100.0, "{b}");
+    // When a gradient is not finite inside such a box (√(1 − x²) at x(0) = 3, where the run also fails at once),
+    // the error says the box came from a diverging baseline.
+    let scenario = plain_scenario_with(AnomalySchedule::none(), [2.0, 3.0], [PlainCoupling::HalfCircle; 2], true);
+    let message = analyse(&scenario, &AnalysisOptions::default()).unwrap_err().to_string();
+    assert!(message.contains("`box`") && message.contains("baseline run") && message.contains("diverged"), "{message}");
+    assert!(message.contains("L_beta of subsystem 1"), "{message}");
 }
