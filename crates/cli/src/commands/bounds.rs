@@ -1,6 +1,8 @@
 //! `resilient bounds`: the resilience bounds of Theorems 1–2 for a scenario, every constant, and the checks of
 //! their assumptions.
 
+use std::fmt::Write as _;
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use resilient_bounds::{
@@ -10,7 +12,7 @@ use resilient_simulation::Scenario;
 
 use crate::cli::BoundsArgs;
 use crate::commands::short;
-use crate::failure::{Failure, input};
+use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
 
 pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
@@ -18,13 +20,24 @@ pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
     args.overrides.apply(&mut scenario)?;
     let options = options(&args, &scenario)?;
     let report = analyse(&scenario, &options).map_err(input)?;
-    if args.json {
-        let text = serde_json::to_string_pretty(&report.to_json()).expect("a JSON value serialises");
-        println!("{text}");
+    let text = if args.json {
+        let mut text = serde_json::to_string_pretty(&report.to_json()).expect("a JSON value serialises");
+        text.push('\n');
+        text
     } else {
-        print_report(&scenario, &report);
+        render_report(&scenario, &report)
+    };
+    emit(&text)
+}
+
+/// Writes the report to stdout; a reader that stops early (`| head`) is not an error.
+fn emit(text: &str) -> Result<ExitCode, Failure> {
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        Ok(()) => Ok(ExitCode::SUCCESS),
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
+        Err(error) => Err(run_failure(format!("cannot write the report: {error}"))),
     }
-    Ok(ExitCode::SUCCESS)
 }
 
 fn non_negative(flag: &str, value: f64) -> Result<f64, Failure> {
@@ -167,35 +180,33 @@ fn verdict(holds: Option<bool>) -> &'static str {
     }
 }
 
-fn print_report(scenario: &Scenario, report: &BoundsReport) {
+fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
+    let mut text = String::new();
+    // One line of the report (writing to a String cannot fail).
+    macro_rules! out {
+        () => { text.push('\n') };
+        ($($arg:tt)*) => {{ writeln!(text, $($arg)*).expect("writing to a String") }};
+    }
     let inputs = &report.inputs;
-    println!("{} — {}", scenario.name, scenario.description);
-    println!("Resilience bounds: Theorem 1 (eq. 20–24) and Theorem 2 (eq. 91–92), as printed in the paper.");
-    println!();
-    println!("Constants");
-    println!("  M   = {:<10} subsystems", inputs.subsystem_count());
-    println!("  n_m = {:<10} max_i n_i", inputs.max_order());
-    println!("  γ   = {:<10} min_i γ_i (γ_i = {})", short(inputs.gain), list(&report.gains));
-    println!("  c_m = {:<10} max_i c_i,m, eq. 24 (c_i,m = {})", short(inputs.c_max), list(&report.c_max_per_subsystem));
-    println!("  b_m = {:<10} max_i b_i,m, eq. 23 (b_i,m = {})", short(inputs.b_max), list(&report.b_max_per_subsystem));
-    println!(
-        "  θ̄   = {:<10} λ̄ = {}   ϑ_i = {}",
-        short(inputs.theta_bar),
-        short(inputs.lambda_bar),
-        list(&inputs.vartheta)
-    );
+    out!("{} — {}", scenario.name, scenario.description);
+    out!("Resilience bounds: Theorem 1 (eq. 20–24) and Theorem 2 (eq. 91–92), as printed in the paper.");
+    out!();
+    out!("Constants");
+    out!("  M   = {:<10} subsystems", inputs.subsystem_count());
+    out!("  n_m = {:<10} max_i n_i", inputs.max_order());
+    out!("  γ   = {:<10} min_i γ_i (γ_i = {})", short(inputs.gain), list(&report.gains));
+    out!("  c_m = {:<10} max_i c_i,m, eq. 24 (c_i,m = {})", short(inputs.c_max), list(&report.c_max_per_subsystem));
+    out!("  b_m = {:<10} max_i b_i,m, eq. 23 (b_i,m = {})", short(inputs.b_max), list(&report.b_max_per_subsystem));
+    out!("  θ̄   = {:<10} λ̄ = {}   ϑ_i = {}", short(inputs.theta_bar), short(inputs.lambda_bar), list(&inputs.vartheta));
     let z0: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", list(z))).collect();
-    println!("  z_i(0) = T_i x_i(0): {}", z0.join(", "));
-    println!();
-    println!("Lipschitz constants (eq. 22: L_* = max_i L_*i)");
-    println!(
-        "  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}",
-        "", "value", "method", "subsystem", "per subsystem", "samples"
-    );
+    out!("  z_i(0) = T_i x_i(0): {}", z0.join(", "));
+    out!();
+    out!("Lipschitz constants (eq. 22: L_* = max_i L_*i)");
+    out!("  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}", "", "value", "method", "subsystem", "per subsystem", "samples");
     for (_, symbol, estimate) in report.lipschitz.named() {
         let per_subsystem = list(&estimate.subsystems.iter().map(|s| s.value).collect::<Vec<_>>());
         let samples = estimate.subsystems.first().map_or("-".to_string(), |s| s.samples.to_string());
-        println!(
+        out!(
             "  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}",
             symbol,
             short(estimate.value),
@@ -205,68 +216,68 @@ fn print_report(scenario: &Scenario, report: &BoundsReport) {
             samples
         );
     }
-    println!("  L_α, L_β, L_Ω: |f(x) − f(y)| ≤ L Σ_k |x_k − y_k|, L = sup ‖∇f‖_∞; L_β over all neighbour states x̄_i");
-    println!(
-        "  together (Assumption 1, eq. 35). L_π: ‖π(x) − π(y)‖₂ ≤ L ‖x − y‖₂, L = sup of the spectral norm of ∂π/∂x."
-    );
-    println!(
-        "  L_α_i, L_π_i, L_Ω_i over subsystem i's box; L_β_i over the product of the boxes of its neighbours N_i."
-    );
+    out!("  L_α, L_β, L_Ω: |f(x) − f(y)| ≤ L Σ_k |x_k − y_k|, L = sup ‖∇f‖_∞; L_β over all neighbour states x̄_i");
+    out!("  together (Assumption 1, eq. 35). L_π: ‖π(x) − π(y)‖₂ ≤ L ‖x − y‖₂, L = sup of the spectral norm of ∂π/∂x.");
+    out!("  L_α_i, L_π_i, L_Ω_i over subsystem i's box; L_β_i over the product of the boxes of its neighbours N_i.");
     if report.lipschitz.named().iter().any(|(_, _, e)| !e.given) {
-        println!(
-            "  A sampled estimate is a lower estimate of the supremum over the box (low-discrepancy sample + compass"
-        );
-        println!("  refinement from the best points).");
+        out!("  A sampled estimate is a lower estimate of the supremum over the box (low-discrepancy sample + compass");
+        out!("  refinement from the best points).");
     }
     match &report.state_box.source {
         BoxSource::Baseline { relative_margin, absolute_margin, divergence } => {
-            println!(
+            out!(
                 "  Box: x(0) and the baseline run (no anomaly), each side grown by {}% of its width + {}{}:",
                 100.0 * relative_margin,
                 absolute_margin,
                 divergence.as_ref().map(|d| format!(" — the baseline run {d}")).unwrap_or_default()
             );
         }
-        BoxSource::Given => println!("  Box (--box):"),
-        BoxSource::Unused => println!("  Box: none (every constant was given)."),
+        BoxSource::Given => out!("  Box (--box):"),
+        BoxSource::Unused => out!("  Box: none (every constant was given)."),
     }
     for (i, b) in report.state_box.boxes.iter().enumerate() {
-        println!("    subsystem {}: {b}", i + 1);
+        out!("    subsystem {}: {b}", i + 1);
     }
-    println!();
+    out!();
     let duration = &report.duration;
-    println!("Theorem 1 (eq. 20–21)");
-    println!("  w1 = {}", short(duration.w1));
-    println!("  w2 = {}", short(duration.w2));
-    println!(
+    out!("Theorem 1 (eq. 20–21)");
+    out!("  w1 = {}", short(duration.w1));
+    out!("  w2 = {}", short(duration.w2));
+    out!(
         "  w3 = {}{}",
         short(duration.w3),
         if duration.estimator_limit { " (c_m(λ̄L_Ω + θ̄L_π) = 0: the limit 1/(M n_m w2) of eq. 21)" } else { "" }
     );
-    println!("  t_d* {}", relation(&duration.t_d_bound));
-    println!();
+    out!("  t_d* {}", relation(&duration.t_d_bound));
+    out!();
     let resting = &report.resting;
-    println!("Theorem 2 (eq. 91–92)");
-    println!(
+    out!("Theorem 2 (eq. 91–92)");
+    out!(
         "  s_i = {}   (Σ s_i = {}, Σ √(2 n_i s_i) = {})",
         list(&resting.s),
         short(resting.s_sum),
         short(resting.root_sum)
     );
-    println!("  ρ1  = {}", short(resting.rho1));
-    println!("  ρ2  = {}", short(resting.rho2));
-    println!("  κ   = {}", short(resting.kappa));
-    println!();
+    out!("  ρ1  = {}", short(resting.rho1));
+    out!("  ρ2  = {}", short(resting.rho2));
+    out!("  κ   = {}", short(resting.kappa));
+    out!();
     if report.windows.is_empty() {
-        println!("No anomaly window.");
+        out!("No anomaly window.");
     } else {
-        println!("Windows");
-        println!(
+        out!("Windows");
+        out!(
             "  {:>3} {:>8} {:>8} {:>9} {:>8} {:>22} {:>9}",
-            "h", "t_h", "t_d,h", "≤ t_d*", "t_r,h", "t_r* (eq. 91)", "≥ t_r*"
+            "h",
+            "t_h",
+            "t_d,h",
+            "≤ t_d*",
+            "t_r,h",
+            "t_r* (eq. 91)",
+            "≥ t_r*"
         );
         for (h, w) in report.windows.iter().enumerate() {
-            println!(
+            out!(
                 "  {:>3} {:>8} {:>8} {:>9} {:>8} {:>22} {:>9}",
                 h + 1,
                 short(w.start),
@@ -279,15 +290,16 @@ fn print_report(scenario: &Scenario, report: &BoundsReport) {
         }
     }
     if let Some(reason) = &report.not_applicable {
-        println!("  No bound: {reason}.");
+        out!("  No bound: {reason}.");
     }
-    println!();
-    println!("Assumptions");
+    out!();
+    out!("Assumptions");
     for check in &report.checks {
         let mut parts = check.detail.split("; ");
-        println!("  {:<10} {}: {}", check.status.keyword(), check.assumption, parts.next().unwrap_or_default());
+        out!("  {:<10} {}: {}", check.status.keyword(), check.assumption, parts.next().unwrap_or_default());
         for part in parts {
-            println!("  {:<10}   {part}", "");
+            out!("  {:<10}   {part}", "");
         }
     }
+    text
 }
