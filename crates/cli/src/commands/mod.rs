@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+mod bounds;
 mod simulate;
 
 use std::process::ExitCode;
@@ -13,6 +14,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Bounds(args) => bounds::run(args),
     }
 }
 
