@@ -15,6 +15,13 @@ use clap::Parser;
 static ALLOCATOR: memory::CountingAllocator = memory::CountingAllocator;
 
 fn main() -> ExitCode {
+    // Die quietly when the reader of stdout goes away (`resilient simulate … | head`), as Unix tools do, instead of
+    // panicking on the failed write.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let arguments = cli::Cli::parse();
     match commands::run(arguments) {
         Ok(code) => code,
