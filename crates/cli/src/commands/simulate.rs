@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use resilient_cases::BUILTIN_SCENARIOS;
-use resilient_output::{RunSummary, prepare_directory, trajectory_csv, write_atomic};
+use resilient_output::{Manifest, RunSummary, ScenarioSource, prepare_directory, trajectory_csv, write_atomic};
 use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate};
 
 use crate::cli::SimulateArgs;
@@ -42,7 +42,14 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
         let summary_path = dir.join("summary.json");
         write_atomic(&trajectory, &trajectory_csv(&result.trajectory)).map_err(run_failure)?;
         write_atomic(&summary_path, summary.to_json().as_bytes()).map_err(run_failure)?;
-        println!("wrote {} and {}", trajectory.display(), summary_path.display());
+        let mut manifest = Manifest::new(
+            command_line(),
+            vec![ScenarioSource::builtin(spec)],
+            serde_json::to_value(&summary).expect("a summary serializes"),
+        );
+        manifest.outputs = vec!["trajectory.csv".into(), "summary.json".into()];
+        write_atomic(&dir.join("manifest.json"), manifest.to_json().as_bytes()).map_err(run_failure)?;
+        println!("wrote {}, {} and manifest.json", trajectory.display(), summary_path.display());
     }
     if args.fail_on_divergence && result.metrics.divergence.is_some() {
         return Err(run_failure("the run diverged (--fail-on-divergence)"));

@@ -1,0 +1,84 @@
+//! The run manifest written beside every output (`manifest.json`): what produced it and how to repeat it.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+/// Where the scenario came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioSource {
+    /// The name as given (`paper:bounded-duration`, a file path).
+    pub name: String,
+    /// The file, when the scenario was read from one.
+    pub file: Option<String>,
+    /// SHA-256 of the file's bytes, hex.
+    pub sha256: Option<String>,
+}
+
+impl ScenarioSource {
+    /// A built-in scenario.
+    pub fn builtin(name: &str) -> Self {
+        Self { name: name.to_string(), file: None, sha256: None }
+    }
+
+    /// A scenario read from `path` with contents `bytes`.
+    pub fn file(name: &str, path: &Path, bytes: &[u8]) -> Self {
+        Self { name: name.to_string(), file: Some(path.display().to_string()), sha256: Some(sha256_hex(bytes)) }
+    }
+}
+
+/// SHA-256 of `bytes`, as lowercase hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Version, commit, command, scenario source, every setting and seed of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// `resilient` version.
+    pub version: String,
+    /// Git commit of the build (`-dirty` when built from modified files), or `unknown`.
+    pub git_commit: String,
+    /// The command line.
+    pub command: String,
+    /// What was run.
+    pub scenarios: Vec<ScenarioSource>,
+    /// Every setting, as the command resolved them.
+    pub settings: serde_json::Value,
+    /// Seeds of random draws (sweeps, noisy or lossy channels), if any.
+    pub seeds: Vec<u64>,
+    /// The files written beside the manifest.
+    pub outputs: Vec<String>,
+}
+
+impl Manifest {
+    /// A manifest for this build.
+    pub fn new(command: String, scenarios: Vec<ScenarioSource>, settings: serde_json::Value) -> Self {
+        Self {
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            git_commit: env!("RESILIENT_GIT_COMMIT").to_string(),
+            command,
+            scenarios,
+            settings,
+            seeds: Vec::new(),
+            outputs: Vec::new(),
+        }
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a manifest serializes") + "\n"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sha256_of_known_strings() {
+        assert_eq!(sha256_hex(b""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+        assert_eq!(sha256_hex(b"abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    }
+}
