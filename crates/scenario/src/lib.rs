@@ -1,0 +1,4 @@
+//! Scenario files (work in progress).
+
+pub mod expression;
+mod suggest;
