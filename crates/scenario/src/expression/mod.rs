@@ -153,9 +153,12 @@ impl Compiled {
 }
 
 /// The tree as exmex text: every operation parenthesised, negative numbers as `(-v)`, variables `_s0000`, ….
+/// Non-finite numbers (which only derivatives can fold to, e.g. `d/dx (−2)^x`) are written `(0/0)`, `(1/0)`.
 fn exmex_text(ast: &Ast) -> String {
     fn write(ast: &Ast, out: &mut String) {
         match ast {
+            Ast::Number(v) if v.is_nan() => out.push_str("(0/0)"),
+            Ast::Number(v) if v.is_infinite() => out.push_str(if *v > 0.0 { "(1/0)" } else { "(-(1/0))" }),
             Ast::Number(v) if v.is_sign_negative() => {
                 out.push_str("(-");
                 out.push_str(&format_number(-v));
