@@ -1,0 +1,228 @@
+//! What `resilient check` prints: the subsystems, the neighbour graph, the backstepping constants, the schedule
+//! with its resting times, and the warnings.
+
+use std::fmt::Write;
+
+use resilient_simulation::{IntegratorChoice, Scenario};
+
+use crate::SubsystemExpressions;
+
+/// A number as the shortest text that reads back to it (`-0` printed as `0`).
+fn number(value: f64) -> String {
+    if value == 0.0 { "0".into() } else { format!("{value}") }
+}
+
+fn list(values: &[f64]) -> String {
+    format!("[{}]", values.iter().map(|v| number(*v)).collect::<Vec<_>>().join(", "))
+}
+
+/// A row-major `n × n` matrix as `[a, b; c, d]`.
+fn matrix(values: &[f64], n: usize) -> String {
+    let rows: Vec<String> =
+        values.chunks(n).map(|row| row.iter().map(|v| number(*v)).collect::<Vec<_>>().join(", ")).collect();
+    format!("[{}]", rows.join("; "))
+}
+
+/// The warnings about a scenario that is valid but outside what the theory covers, or that the run will cut short.
+pub fn warnings(scenario: &Scenario) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let network = scenario.system.network();
+    let horizon = scenario.settings.horizon;
+    for (i, controller) in scenario.system.controllers().iter().enumerate() {
+        let gain = controller.design().gain();
+        if gain <= 1.0 {
+            warnings.push(format!(
+                "subsystem {} (`{}`): γ = {} ≤ 1; Theorems 1–2 assume γ > 1, so their resilience bounds do not apply",
+                i + 1,
+                network.name(i),
+                number(gain)
+            ));
+        }
+        let x0 = network.block(scenario.system.initial_state(), i);
+        let omega = controller.bounding_function().evaluate(x0);
+        if omega < 0.0 {
+            warnings.push(format!(
+                "subsystem {} (`{}`): Ω_i(x_i(0)) = {} < 0; a bounding function is non-negative (Assumption 3)",
+                i + 1,
+                network.name(i),
+                number(omega)
+            ));
+        }
+    }
+    for (k, window) in scenario.schedule.windows().iter().enumerate() {
+        if window.end() > horizon {
+            warnings.push(format!(
+                "anomaly window {} [{} s, {} s) ends after the horizon T = {} s; the run covers [{} s, {} s) of it",
+                k + 1,
+                number(window.start),
+                number(window.end()),
+                number(horizon),
+                number(window.start),
+                number(horizon)
+            ));
+        }
+    }
+    warnings
+}
+
+/// The report of `resilient check` for a scenario; `expressions` adds the expressions of a scenario file.
+pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>) -> String {
+    let mut out = String::new();
+    let network = scenario.system.network();
+    let controllers = scenario.system.controllers();
+    let m = network.len();
+    let _ = writeln!(out, "scenario {}", scenario.name);
+    if !scenario.description.is_empty() {
+        let _ = writeln!(out, "  {}", scenario.description);
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "subsystems: M = {m}, plant dimension {}, largest order n_m = {}, {} interconnection edges",
+        network.state_dimension(),
+        network.max_order(),
+        network.edge_count()
+    );
+    let width = network.names().iter().map(|n| n.chars().count()).max().unwrap_or(4).max(4);
+    let _ = writeln!(out, "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<32}  x_i(0)", "#", "name", "order", "γ", "Ω", "basis π");
+    for i in 0..m {
+        let c = &controllers[i];
+        let _ = writeln!(
+            out,
+            "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<32}  {}",
+            i + 1,
+            network.name(i),
+            network.order(i),
+            number(c.design().gain()),
+            c.bounding_function().describe(),
+            c.basis().describe(),
+            list(network.block(scenario.system.initial_state(), i))
+        );
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(out, "neighbour graph (N_i: the channels subsystem i's controller reads besides its own):");
+    for i in 0..m {
+        let neighbours: Vec<&str> = network.neighbours(i).iter().map(|&j| network.name(j as usize)).collect();
+        let readers: Vec<&str> = network.readers(i).iter().map(|&j| network.name(j as usize)).collect();
+        let _ = writeln!(
+            out,
+            "  {:width$}  reads {:<40}  read by {}",
+            network.name(i),
+            if neighbours.is_empty() { "—".to_string() } else { neighbours.join(", ") },
+            if readers.is_empty() { "—".to_string() } else { readers.join(", ") }
+        );
+    }
+    if let Some(expressions) = expressions {
+        let _ = writeln!(out);
+        let _ = writeln!(out, "dynamics, as understood (every operation parenthesised, parameters replaced):");
+        for (i, e) in expressions.iter().enumerate() {
+            let pad = " ".repeat(width);
+            let _ = writeln!(out, "  {:width$}  α = {}", network.name(i), e.dynamics.nominal().understood());
+            let _ = writeln!(out, "  {pad}  η = {}", e.dynamics.uncertainty().understood());
+            let terms = e.dynamics.interconnection_terms();
+            if e.per_neighbour {
+                for (k, term) in terms.iter().enumerate() {
+                    let neighbour = network.name(network.neighbours(i)[k] as usize);
+                    let _ = writeln!(out, "  {pad}  χ from {neighbour} = {}", term.understood());
+                }
+            } else if let Some(term) = terms.first() {
+                let _ = writeln!(out, "  {pad}  β = {}", term.understood());
+            } else {
+                let _ = writeln!(out, "  {pad}  β = 0 (no neighbours)");
+            }
+            if let Some(bound) = &e.bound {
+                let _ = writeln!(out, "  {pad}  Ω = {}", bound.expression().understood());
+            }
+        }
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(out, "backstepping constants (z = T x, x = C z; eq. 19, 23–24):");
+    let (mut c_m, mut b_m) = (0.0f64, 0.0f64);
+    for (i, c) in controllers.iter().enumerate() {
+        let design = c.design();
+        let n = design.order();
+        c_m = c_m.max(design.c_max());
+        b_m = b_m.max(design.b_max());
+        let _ = writeln!(
+            out,
+            "  {:width$}  C_i = {}  b_i = {}  c̄_i = {}  c_i,m = {}  b_i,m = {}",
+            network.name(i),
+            matrix(design.inverse(), n),
+            list(design.feedforward_error()),
+            list(&design.column_sums()),
+            number(design.c_max()),
+            number(design.b_max())
+        );
+    }
+    let gamma = controllers.iter().map(|c| c.design().gain()).fold(f64::INFINITY, f64::min);
+    let _ = writeln!(
+        out,
+        "  network: c_m = {}, b_m = {}, n_m = {}, γ = min γ_i = {}",
+        number(c_m),
+        number(b_m),
+        network.max_order(),
+        number(gamma)
+    );
+    let _ = writeln!(out);
+    let schedule = &scenario.schedule;
+    if schedule.is_empty() {
+        let _ = writeln!(out, "anomaly schedule: none");
+    } else {
+        let windows = schedule.windows();
+        let _ = writeln!(
+            out,
+            "anomaly schedule: {} window{}, replay mode `{}`",
+            windows.len(),
+            if windows.len() == 1 { "" } else { "s" },
+            schedule.replay_mode().keyword()
+        );
+        let resting = schedule.resting_times();
+        let _ = writeln!(
+            out,
+            "  {:>3}  {:>9}  {:>9}  {:>9}  {:<14}  {:<24}  resting time to the next t_r",
+            "#", "start t_h", "end", "t_d", "kind", "channels B_h"
+        );
+        for (k, w) in windows.iter().enumerate() {
+            let kind = match w.delay() {
+                Some(tau) => format!("{} τ = {}", w.kind.name(), number(tau)),
+                None => w.kind.name().to_string(),
+            };
+            let channels: Vec<String> = w.channels.iter().map(|&c| format!("{}", c + 1)).collect();
+            let rest = resting.get(k).map_or(String::new(), |r| number(*r));
+            let _ = writeln!(
+                out,
+                "  {:>3}  {:>9}  {:>9}  {:>9}  {:<14}  {:<24}  {}",
+                k + 1,
+                number(w.start),
+                number(w.end()),
+                number(w.duration),
+                kind,
+                channels.join(" "),
+                rest
+            );
+        }
+    }
+    let settings = &scenario.settings;
+    let integrator = match settings.integrator {
+        IntegratorChoice::Rk4 { dt } => format!("rk4, dt = {} s", number(dt)),
+        IntegratorChoice::Dp5 { rtol, atol } => format!("dp5, rtol = {}, atol = {}", number(rtol), number(atol)),
+    };
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "simulation: {integrator}, horizon T = {} s, samples every {} s{}",
+        number(settings.horizon),
+        number(settings.sample_interval),
+        if settings.record_weights { ", every weight θ̂_ik written" } else { "" }
+    );
+    let warnings = warnings(scenario);
+    let _ = writeln!(out);
+    if warnings.is_empty() {
+        let _ = writeln!(out, "no warnings");
+    } else {
+        for warning in warnings {
+            let _ = writeln!(out, "warning: {warning}");
+        }
+    }
+    out
+}
