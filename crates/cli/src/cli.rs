@@ -21,14 +21,23 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Simulate a scenario (a built-in `paper:…` name) and write its trajectory and summary.
+    /// Simulate a scenario (a built-in `paper:…` name or a scenario file) and write its trajectory and summary.
     Simulate(SimulateArgs),
+    /// Validate a scenario file (or a built-in scenario) and print what it defines.
+    Check(CheckArgs),
+}
+
+/// `resilient check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// A scenario file (`FILE.toml`) or a built-in scenario (`paper:bounded-duration`).
+    pub scenario: String,
 }
 
 /// `resilient simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// A built-in scenario (`paper:bounded-duration`, see --list).
+    /// A built-in scenario (`paper:bounded-duration`, see --list) or a scenario file (`FILE.toml`).
     #[arg(required_unless_present = "list")]
     pub scenario: Option<String>,
     /// Write trajectory.csv and summary.json into this directory (without it, print the table only).

@@ -1,18 +1,41 @@
-//! Finding a scenario by name.
+//! Finding a scenario by name: a built-in one, or a scenario file.
+
+use std::path::Path;
 
 use resilient_cases::{BUILTIN_SCENARIOS, builtin};
+use resilient_scenario::{ScenarioFile, load_file};
 use resilient_simulation::Scenario;
 
 use crate::failure::{Failure, input};
 
-/// Loads a built-in scenario by name.
+/// True when `spec` names a scenario file: it ends in `.toml` or is an existing file.
+pub fn is_file(spec: &str) -> bool {
+    spec.ends_with(".toml") || Path::new(spec).is_file()
+}
+
+/// Loads and validates a scenario file.
+pub fn load_scenario_file(spec: &str) -> Result<ScenarioFile, Failure> {
+    load_file(spec).map_err(input)
+}
+
+/// Loads a built-in scenario by name, or a scenario file (printing its warnings to stderr).
 pub fn load(spec: &str) -> Result<Scenario, Failure> {
+    if is_file(spec) {
+        let file = load_scenario_file(spec)?;
+        for warning in file.warnings() {
+            eprintln!("warning: {warning}");
+        }
+        return Ok(file.scenario);
+    }
     if let Some(scenario) = builtin(spec) {
         return Ok(scenario);
     }
     let names: Vec<&str> = BUILTIN_SCENARIOS.iter().map(|(name, _)| *name).collect();
     let suggestion = closest(spec, &names).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
-    Err(input(format!("unknown scenario `{spec}`{suggestion}; the built-in scenarios are: {}", names.join(", "))))
+    Err(input(format!(
+        "unknown scenario `{spec}`{suggestion}; the built-in scenarios are: {}; a scenario file is named FILE.toml",
+        names.join(", ")
+    )))
 }
 
 /// The candidate closest to `word` by edit distance, if it is close enough to be a plausible typo.

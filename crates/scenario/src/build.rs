@@ -907,6 +907,8 @@ impl Scope<'_> {
                 ),
             };
             let word = value.trim();
+            let token = &value[e.span.start..e.span.end];
+            let is_name = !token.is_empty() && token.split('.').all(is_identifier);
             if !keywords.is_empty() && is_identifier(word) {
                 let list = keywords.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ");
                 error.message = format!("unknown bounding function `{word}`");
@@ -914,7 +916,7 @@ impl Scope<'_> {
                     Some(s) => format!("did you mean `{s}`? omega is {list} or an expression in {}", state_names(self.own_order())),
                     None => format!("omega is {list} or an expression in {}", state_names(self.own_order())),
                 });
-            } else {
+            } else if is_name && e.message.starts_with("unknown name") {
                 error.help = Some(format!("the names allowed in `{}` are {}", field.key(), self.allowed(field)));
             }
             error

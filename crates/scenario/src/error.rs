@@ -142,9 +142,16 @@ impl Source<'_> {
         None
     }
 
-    /// The table a byte offset falls in, from the headers above it: `[[subsystem]] 2`, `[simulation]`, ….
+    /// The table a byte offset falls in, from the headers above it: `[[subsystem]] 2`, `[simulation]`, …; none on
+    /// a header line itself (its key belongs to the top level).
     pub fn enclosing_table(&self, offset: usize) -> Option<String> {
-        let before = &self.text[..offset.min(self.text.len())];
+        let offset = offset.min(self.text.len());
+        let line_start = self.text[..offset].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = self.text[offset..].find('\n').map_or(self.text.len(), |i| offset + i);
+        if self.text[line_start..line_end].trim_start().starts_with('[') {
+            return None;
+        }
+        let before = &self.text[..line_start];
         let mut current: Option<String> = None;
         let mut counts: Vec<(String, usize)> = Vec::new();
         for line in before.lines() {
@@ -244,6 +251,7 @@ mod tests {
         assert_eq!(source.enclosing_table(14).as_deref(), Some("[parameters]"));
         assert_eq!(source.enclosing_table(text.find("\"b\"").unwrap()).as_deref(), Some("[[subsystem]] 2"));
         assert_eq!(source.enclosing_table(text.len()).as_deref(), Some("[simulation]"));
-        assert_eq!(source.enclosing_table(0), None);
+        assert_eq!(source.enclosing_table(0), None, "a header line belongs to the top level");
+        assert_eq!(source.enclosing_table(text.find("simulation").unwrap()), None);
     }
 }

@@ -12,6 +12,13 @@ fn number(value: f64) -> String {
     if value == 0.0 { "0".into() } else { format!("{value}") }
 }
 
+/// A time for tables: rounded to 1e-9 s, trailing zeros dropped (`2.55 + 0.63` shows as `3.18`).
+fn time(value: f64) -> String {
+    let text = format!("{value:.9}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" { "0".into() } else { text.to_string() }
+}
+
 fn list(values: &[f64]) -> String {
     format!("[{}]", values.iter().map(|v| number(*v)).collect::<Vec<_>>().join(", "))
 }
@@ -54,11 +61,11 @@ pub fn warnings(scenario: &Scenario) -> Vec<String> {
             warnings.push(format!(
                 "anomaly window {} [{} s, {} s) ends after the horizon T = {} s; the run covers [{} s, {} s) of it",
                 k + 1,
-                number(window.start),
-                number(window.end()),
-                number(horizon),
-                number(window.start),
-                number(horizon)
+                time(window.start),
+                time(window.end()),
+                time(horizon),
+                time(window.start),
+                time(horizon)
             ));
         }
     }
@@ -179,23 +186,23 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
         let resting = schedule.resting_times();
         let _ = writeln!(
             out,
-            "  {:>3}  {:>9}  {:>9}  {:>9}  {:<14}  {:<24}  resting time to the next t_r",
+            "  {:>3}  {:>9}  {:>9}  {:>9}  {:<16}  {:<24}  resting time to the next t_r",
             "#", "start t_h", "end", "t_d", "kind", "channels B_h"
         );
         for (k, w) in windows.iter().enumerate() {
             let kind = match w.delay() {
-                Some(tau) => format!("{} τ = {}", w.kind.name(), number(tau)),
+                Some(tau) => format!("{} τ = {}", w.kind.name(), time(tau)),
                 None => w.kind.name().to_string(),
             };
             let channels: Vec<String> = w.channels.iter().map(|&c| format!("{}", c + 1)).collect();
-            let rest = resting.get(k).map_or(String::new(), |r| number(*r));
+            let rest = resting.get(k).map_or(String::new(), |r| time(*r));
             let _ = writeln!(
                 out,
-                "  {:>3}  {:>9}  {:>9}  {:>9}  {:<14}  {:<24}  {}",
+                "  {:>3}  {:>9}  {:>9}  {:>9}  {:<16}  {:<24}  {}",
                 k + 1,
-                number(w.start),
-                number(w.end()),
-                number(w.duration),
+                time(w.start),
+                time(w.end()),
+                time(w.duration),
                 kind,
                 channels.join(" "),
                 rest
@@ -211,8 +218,8 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
     let _ = writeln!(
         out,
         "simulation: {integrator}, horizon T = {} s, samples every {} s{}",
-        number(settings.horizon),
-        number(settings.sample_interval),
+        time(settings.horizon),
+        time(settings.sample_interval),
         if settings.record_weights { ", every weight θ̂_ik written" } else { "" }
     );
     let warnings = warnings(scenario);

@@ -1,8 +1,8 @@
 //! "Did you mean": the closest candidate by edit distance.
 
 /// The candidate closest to `word` by edit distance, if it is close enough to be a plausible typo (at most a third
-/// of the candidate's length, and at least 1 and at most 3 edits; one-letter candidates only by case); ties go to the
-/// earlier candidate.
+/// of the candidate's length, at least 1 and at most 3 edits, and fewer edits than the longer word has characters);
+/// ties go to the earlier candidate.
 pub fn closest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
     let lower = word.to_lowercase();
     if let Some(same) = candidates.iter().find(|c| c.to_lowercase() == lower && **c != word) {
@@ -10,9 +10,10 @@ pub fn closest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
     }
     candidates
         .iter()
-        .filter(|c| **c != word && c.chars().count() >= 2)
+        .filter(|c| **c != word)
         .map(|c| (edit_distance(word, c), *c))
-        .filter(|(d, c)| *d <= (c.chars().count() / 3).clamp(1, 3))
+        // Within a third of the length (1 to 3 edits), and not a complete rewrite (`x` is no typo of `t`).
+        .filter(|(d, c)| *d <= (c.chars().count() / 3).clamp(1, 3) && *d < c.chars().count().max(word.chars().count()))
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
 }
@@ -58,5 +59,6 @@ mod tests {
         assert_eq!(closest("initial_stat", &["initial_state", "initial_weights"]), Some("initial_state"));
         assert_eq!(closest("zzz", &["name", "gain"]), None);
         assert_eq!(closest("x", &["t"]), None, "a one-letter name is not a typo of another one-letter name");
+        assert_eq!(closest("aa", &["a", "b"]), Some("a"));
     }
 }

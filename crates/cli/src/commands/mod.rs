@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+mod check;
 mod simulate;
 
 use std::process::ExitCode;
@@ -11,6 +12,7 @@ use crate::failure::Failure;
 pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Check(args) => check::run(args),
     }
 }
 

@@ -21,7 +21,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
     let spec = args.scenario.as_deref().expect("clap requires a scenario without --list");
     let mut scenario = scenarios::load(spec)?;
     args.overrides.apply(&mut scenario)?;
-    scenario.settings.record_weights = args.weights;
+    scenario.settings.record_weights |= args.weights;
     let result = simulate(&scenario).map_err(input)?;
     print_table(&scenario, &result);
     if let Some(dir) = &args.out {
