@@ -195,7 +195,9 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
                 None => w.kind.name().to_string(),
             };
             let channels: Vec<String> = w.channels.iter().map(|&c| format!("{}", c + 1)).collect();
-            let rest = resting.get(k).map_or(String::new(), |r| time(*r));
+            let rest = resting.get(k).map_or(String::new(), |r| {
+                if *r < 0.0 { format!("{} (the next starts before this ends, on other channels)", time(*r)) } else { time(*r) }
+            });
             let _ = writeln!(
                 out,
                 "  {:>3}  {:>9}  {:>9}  {:>9}  {:<16}  {:<24}  {}",

@@ -1,0 +1,156 @@
+//! Scenario files through the real binary: `simulate FILE.toml`, `check`, and the bad-input corpus.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let path = std::env::temp_dir().join(format!("resilient-files-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&path);
+        TempDir(path)
+    }
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn resilient(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn repository() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn file(relative: &str) -> String {
+    repository().join(relative).to_string_lossy().into_owned()
+}
+
+#[test]
+fn every_bad_scenario_exits_with_code_2_and_writes_nothing() {
+    let dir = repository().join("crates/scenario/tests/bad-scenarios");
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        count += 1;
+        let source = std::fs::read_to_string(&path).unwrap();
+        let expected: Vec<&str> = source.lines().filter_map(|l| l.strip_prefix("# expect: ")).collect();
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let out = TempDir::new(&name);
+        let path = path.to_str().unwrap();
+        for args in [vec!["simulate", path, "--out", out.path().to_str().unwrap()], vec!["check", path]] {
+            let run = resilient(&args);
+            let stderr = text(&run.stderr);
+            assert_eq!(run.status.code(), Some(2), "{name} {args:?}: {stderr}");
+            assert!(stderr.starts_with("error: "), "{name}: {stderr}");
+            for fragment in &expected {
+                assert!(stderr.contains(fragment), "{name}: `{fragment}` not in\n{stderr}");
+            }
+            assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+            assert!(text(&run.stdout).is_empty(), "{name}: printed before failing");
+            assert!(!out.path().exists(), "{name}: the output directory was created");
+        }
+    }
+    assert!(count >= 70, "{count} corpus files");
+}
+
+#[test]
+fn a_paper_file_runs_like_the_builtin_and_writes_its_outputs() {
+    let from_file = TempDir::new("paper-file");
+    let builtin = TempDir::new("paper-builtin");
+    let path = file("scenarios/paper/insufficient-resting.toml");
+    let run = resilient(&["simulate", &path, "--out", from_file.path().to_str().unwrap()]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    assert!(text(&run.stdout).contains("verdict:"));
+    let run = resilient(&["simulate", "paper:insufficient-resting", "--out", builtin.path().to_str().unwrap()]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let read = |dir: &TempDir| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap()
+    };
+    let (a, b) = (read(&from_file), read(&builtin));
+    assert_eq!(a["scenario"], path.as_str());
+    for key in ["mse", "final_error", "converged", "diverged", "steps", "schedule", "resting_times", "gains"] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    let csv_a = std::fs::read_to_string(from_file.path().join("trajectory.csv")).unwrap();
+    let csv_b = std::fs::read_to_string(builtin.path().join("trajectory.csv")).unwrap();
+    assert_eq!(csv_a, csv_b, "the trajectories are written identically");
+}
+
+#[test]
+fn check_prints_what_the_file_defines() {
+    let run = resilient(&["check", &file("scenarios/paper/sufficient-resting.toml")]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let stdout = text(&run.stdout);
+    for fragment in [
+        "subsystems: M = 4, plant dimension 8",
+        "pendulum2  reads pendulum1, pendulum3",
+        "α = (-7.6452599388379205 * sin(x1)) - (0.2038735983690112 * x2)",
+        "C_i = [1, 0; -2, 1]  b_i = [4, -2]  c̄_i = [3, 1]  c_i,m = 3  b_i,m = 4",
+        "network: c_m = 3, b_m = 4, n_m = 2, γ = min γ_i = 1.5",
+        "anomaly schedule: 2 windows",
+        "replay τ = 0.18",
+        "5.8",
+        "no warnings",
+        "is valid",
+    ] {
+        assert!(stdout.contains(fragment), "`{fragment}` not in\n{stdout}");
+    }
+    // Third order, γ = 2: C = T⁻¹ with z2 = x2 + 2x1, z3 = x3 + 4x2 + 5x1; b from −5x2 − 4x3 (eq. 19, 23–24).
+    let run = resilient(&["check", &file("scenarios/examples/third-order-arm.toml")]);
+    let stdout = text(&run.stdout);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    assert!(stdout.contains("C_i = [1, 0, 0; -2, 1, 0; 3, -4, 1]  b_i = [-2, 11, -4]  c̄_i = [6, 5, 1]"), "{stdout}");
+    assert!(stdout.contains("network: c_m = 6, b_m = 11, n_m = 3"), "{stdout}");
+    // A built-in name works too.
+    let run = resilient(&["check", "paper:insufficient-resting"]);
+    assert!(run.status.success());
+    assert!(text(&run.stdout).contains("5.5"), "{}", text(&run.stdout));
+}
+
+#[test]
+fn warnings_go_to_stderr_and_output_weights_are_written() {
+    let dir = TempDir::new("weights");
+    std::fs::create_dir_all(dir.path()).unwrap();
+    let scenario = dir.path().join("weak.toml");
+    std::fs::write(
+        &scenario,
+        "[[subsystem]]\nname = \"a\"\norder = 1\ninitial_state = [0.5]\ngain = 0.9\nnominal = \"-x1\"\nbasis = { count = 3 }\n\n\
+         [simulation]\nhorizon = 1\n\n[output]\nweights = true\n",
+    )
+    .unwrap();
+    let out = dir.path().join("run");
+    let scenario = scenario.to_str().unwrap();
+    let run = resilient(&["simulate", scenario, "--out", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    assert!(text(&run.stderr).contains("warning: subsystem 1 (`a`): γ = 0.9 ≤ 1"), "{}", text(&run.stderr));
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().ends_with("J,theta1_1,theta1_2,theta1_3"), "{}", csv.lines().next().unwrap());
+    let run = resilient(&["check", scenario]);
+    assert!(run.status.success());
+    assert!(text(&run.stdout).contains("is valid (1 warning)"), "{}", text(&run.stdout));
+}
+
+#[test]
+fn a_missing_file_is_bad_input() {
+    let run = resilient(&["simulate", "no/such/scenario.toml"]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(text(&run.stderr).contains("no/such/scenario.toml: cannot read the scenario file: no such file"));
+    let run = resilient(&["check", "nothing.toml"]);
+    assert_eq!(run.status.code(), Some(2));
+}
