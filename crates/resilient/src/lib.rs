@@ -11,6 +11,7 @@
 //! | [`simulation`] | `resilient-simulation` | integrators, history, closed loop, metrics (SPEC §5–6) |
 //! | [`cases`] | `resilient-cases` | the paper's four pendulums and scenarios (Section V) |
 //! | [`output`] | `resilient-output` | trajectory CSV, run summaries, atomic writes |
+//! | [`scenario`] | `resilient-scenario` | scenario files: systems and schedules in TOML, with expressions |
 //!
 //! ```
 //! use resilient::cases::PaperScenario;
@@ -27,4 +28,5 @@ pub use resilient_cases as cases;
 pub use resilient_controller as controller;
 pub use resilient_model as model;
 pub use resilient_output as output;
+pub use resilient_scenario as scenario;
 pub use resilient_simulation as simulation;

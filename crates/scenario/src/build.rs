@@ -5,8 +5,7 @@ use std::sync::Arc;
 
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode, ScheduleError};
 use resilient_controller::{
-    BasisChoice, BoundingChoice, CentreLayout, ControllerSettings, GaussianRbfSettings, Projection,
-    StandardBound,
+    BasisChoice, BoundingChoice, CentreLayout, ControllerSettings, GaussianRbfSettings, Projection, StandardBound,
 };
 use resilient_model::NetworkBuilder;
 use resilient_simulation::{ClosedLoopSystem, IntegratorChoice, Scenario, ScenarioError, SimulationSettings};
@@ -17,8 +16,8 @@ use crate::error::{ScenarioFileError, Source};
 use crate::expression::parse::{CONSTANTS, FUNCTIONS, FUNCTIONS2, parse};
 use crate::expression::{Expression, Input, Resolved, Variable};
 use crate::raw::{
-    ChannelReference, Number, Numbers, Parameters, RawAnomaly, RawChannels, RawFile, RawInterconnection,
-    RawSimulation, RawSubsystem,
+    ChannelReference, Number, Numbers, Parameters, RawAnomaly, RawChannels, RawFile, RawInterconnection, RawSimulation,
+    RawSubsystem,
 };
 use crate::suggest::closest;
 use crate::{ScenarioFile, SubsystemExpressions};
@@ -85,7 +84,7 @@ struct Merged<'a> {
 
 impl<'a> Merged<'a> {
     fn get<T>(&self, field: impl Fn(&'a RawSubsystem) -> Option<&'a T>) -> Option<(&'a T, bool)> {
-        field(self.own).map(|v| (v, false)).or_else(|| self.defaults.and_then(|d| field(d)).map(|v| (v, true)))
+        field(self.own).map(|v| (v, false)).or_else(|| self.defaults.and_then(&field).map(|v| (v, true)))
     }
 }
 
@@ -175,7 +174,11 @@ impl Builder<'_> {
                 None
             };
             if let Some(what) = reserved {
-                return Err(self.error(span(name), &here, format!("`{key}` is {what} in expressions; rename the parameter")));
+                return Err(self.error(
+                    span(name),
+                    &here,
+                    format!("`{key}` is {what} in expressions; rename the parameter"),
+                ));
             }
             let value = self.finite(value, &here)?;
             match into.iter_mut().find(|(n, _)| n == key) {
@@ -205,8 +208,9 @@ impl Builder<'_> {
             }
         }
         if raw.subsystem.is_empty() {
-            return Err(ScenarioFileError::whole_file(self.source.file, "the file defines no subsystem")
-                .with_help("add a `[[subsystem]]` block for each subsystem, with name, order, initial_state, gain and nominal"));
+            return Err(ScenarioFileError::whole_file(self.source.file, "the file defines no subsystem").with_help(
+                "add a `[[subsystem]]` block for each subsystem, with name, order, initial_state, gain and nominal",
+            ));
         }
         if raw.subsystem.len() > MAX_SUBSYSTEMS {
             return Err(ScenarioFileError::whole_file(
@@ -244,7 +248,11 @@ impl Builder<'_> {
             let context = field_context(&table, "order", from_defaults);
             let value = *order.get_ref();
             if value < 1 || value > MAX_ORDER as i64 {
-                return Err(self.error(span(order), context, format!("must be between 1 and {MAX_ORDER}, got {value}")));
+                return Err(self.error(
+                    span(order),
+                    context,
+                    format!("must be between 1 and {MAX_ORDER}, got {value}"),
+                ));
             }
             declared.push(Declared { name: text.clone(), order: value as usize });
         }
@@ -285,10 +293,19 @@ impl Builder<'_> {
 
             // α_i, η_i, β_i
             let (nominal, from_defaults) = merged.get(|s| s.nominal.as_ref()).ok_or_else(|| {
-                self.error(span(block), &table, "missing key `nominal` (the nominal dynamics α_i; write \"0\" for none)")
+                self.error(
+                    span(block),
+                    &table,
+                    "missing key `nominal` (the nominal dynamics α_i; write \"0\" for none)",
+                )
             })?;
-            let (nominal, _) =
-                scope.expression(nominal, Field::Nominal, &field_context(&table, "nominal", from_defaults), &[], None)?;
+            let (nominal, _) = scope.expression(
+                nominal,
+                Field::Nominal,
+                &field_context(&table, "nominal", from_defaults),
+                &[],
+                None,
+            )?;
             let uncertainty = match merged.get(|s| s.uncertainty.as_ref()) {
                 Some((text, from_defaults)) => {
                     let context = field_context(&table, "uncertainty", from_defaults);
@@ -318,12 +335,9 @@ impl Builder<'_> {
             None => ReplayMode::Measurements,
             Some(value) => {
                 if windows.is_empty() {
-                    return Err(self.error(
-                        span(value),
-                        "`replay`",
-                        "a replay mode is given but the file has no [[anomaly]] window",
-                    )
-                    .with_help("add an [[anomaly]] block, or remove `replay`"));
+                    return Err(self
+                        .error(span(value), "`replay`", "a replay mode is given but the file has no [[anomaly]] window")
+                        .with_help("add an [[anomaly]] block, or remove `replay`"));
                 }
                 let keyword = self.keyword(value, "`replay`", &["measurements", "controller"])?;
                 ReplayMode::from_keyword(keyword).expect("listed")
@@ -359,14 +373,16 @@ impl Builder<'_> {
         order: usize,
         block: Range<usize>,
     ) -> Result<(ControllerSettings, Option<Arc<ExpressionBound>>)> {
-        let (gain, from_defaults) = merged
-            .get(|s| s.gain.as_ref())
-            .ok_or_else(|| self.error(block.clone(), table, "missing key `gain` (γ_i; set it here or in [defaults])"))?;
+        let (gain, from_defaults) = merged.get(|s| s.gain.as_ref()).ok_or_else(|| {
+            self.error(block.clone(), table, "missing key `gain` (γ_i; set it here or in [defaults])")
+        })?;
         let gain = self.positive(gain, &field_context(table, "gain", from_defaults))?;
 
         let mut basis = GaussianRbfSettings::default();
         // Field-wise: [defaults] basis first, then the subsystem's own keys.
-        for (raw, from_defaults) in [(merged.defaults.and_then(|d| d.basis.as_ref()), true), (merged.own.basis.as_ref(), false)] {
+        for (raw, from_defaults) in
+            [(merged.defaults.and_then(|d| d.basis.as_ref()), true), (merged.own.basis.as_ref(), false)]
+        {
             let Some(raw) = raw else { continue };
             let raw = raw.get_ref();
             let context = |key: &str| field_context(table, &format!("basis.{key}"), from_defaults);
@@ -383,9 +399,14 @@ impl Builder<'_> {
             if let Some(range) = &raw.range {
                 let values = range.get_ref();
                 if values.len() != 2 {
-                    return Err(self.error(span(range), context("range"), format!("give [low, high], got {} values", values.len())));
+                    return Err(self.error(
+                        span(range),
+                        context("range"),
+                        format!("give [low, high], got {} values", values.len()),
+                    ));
                 }
-                let (low, high) = (self.finite(&values[0], &context("range"))?, self.finite(&values[1], &context("range"))?);
+                let (low, high) =
+                    (self.finite(&values[0], &context("range"))?, self.finite(&values[1], &context("range"))?);
                 if high < low {
                     return Err(self.error(span(range), context("range"), format!("low {low} is above high {high}")));
                 }
@@ -404,7 +425,12 @@ impl Builder<'_> {
         let weight_count = match probe.build(order) {
             Ok(controller) => controller.weight_count(),
             Err(e) => {
-                let at = merged.own.basis.as_ref().or(merged.defaults.and_then(|d| d.basis.as_ref())).map_or(block.clone(), span);
+                let at = merged
+                    .own
+                    .basis
+                    .as_ref()
+                    .or(merged.defaults.and_then(|d| d.basis.as_ref()))
+                    .map_or(block.clone(), span);
                 return Err(self.error(at, format!("{table}, `basis`"), e.to_string()));
             }
         };
@@ -414,17 +440,23 @@ impl Builder<'_> {
                 Some(standard) => (BoundingChoice::Standard(standard), None),
                 None => {
                     let context = field_context(table, "omega", from_defaults);
-                    let (expression, _) = scope.expression(text, Field::Omega, &context, &["one", "norm", "norm1"], None)?;
+                    let (expression, _) =
+                        scope.expression(text, Field::Omega, &context, &["one", "norm", "norm1"], None)?;
                     let bound = Arc::new(ExpressionBound::new(expression));
                     (BoundingChoice::Custom(bound.clone()), Some(bound))
                 }
             },
         };
 
-        let vector = |key: &str, numbers: Option<(&Spanned<Numbers>, bool)>, default: f64, non_negative: bool| -> Result<Vec<f64>> {
+        let vector = |key: &str,
+                      numbers: Option<(&Spanned<Numbers>, bool)>,
+                      default: f64,
+                      non_negative: bool|
+         -> Result<Vec<f64>> {
             let Some((numbers, from_defaults)) = numbers else { return Ok(vec![default]) };
             let context = field_context(table, key, from_defaults);
-            let check = |n: &Number| if non_negative { self.non_negative(n, &context) } else { self.finite(n, &context) };
+            let check =
+                |n: &Number| if non_negative { self.non_negative(n, &context) } else { self.finite(n, &context) };
             match numbers.get_ref() {
                 Numbers::Scalar(v) => {
                     let number = Spanned::new(span(numbers), *v);
@@ -487,7 +519,11 @@ impl Builder<'_> {
         Ok((settings, bound))
     }
 
-    fn windows(&self, blocks: &[Spanned<RawAnomaly>], declared: &[Declared]) -> Result<(Vec<AnomalyWindow>, Vec<Origin>)> {
+    fn windows(
+        &self,
+        blocks: &[Spanned<RawAnomaly>],
+        declared: &[Declared],
+    ) -> Result<(Vec<AnomalyWindow>, Vec<Origin>)> {
         let mut windows = Vec::new();
         let mut origins = Vec::new();
         for (block_index, block) in blocks.iter().enumerate() {
@@ -502,13 +538,16 @@ impl Builder<'_> {
                 .as_ref()
                 .ok_or_else(|| self.error(span(block), &table, "missing key `duration` (t_d,h in seconds)"))?;
             let duration = self.positive(duration, &here("duration"))?;
-            let delay = raw
-                .delay
-                .as_ref()
-                .ok_or_else(|| self.error(span(block), &table, "missing key `delay` (the replay delay τ_h in seconds)"))?;
+            let delay = raw.delay.as_ref().ok_or_else(|| {
+                self.error(span(block), &table, "missing key `delay` (the replay delay τ_h in seconds)")
+            })?;
             let delay = self.positive(delay, &here("delay"))?;
             let channels = raw.channels.as_ref().ok_or_else(|| {
-                self.error(span(block), &table, "missing key `channels` (subsystem names or 1-based numbers, or \"all\")")
+                self.error(
+                    span(block),
+                    &table,
+                    "missing key `channels` (subsystem names or 1-based numbers, or \"all\")",
+                )
             })?;
             let channels = self.channels(channels, declared, &here("channels"))?;
 
@@ -525,9 +564,15 @@ impl Builder<'_> {
                 ));
             }
             if raw.first_start.is_none() {
-                for (value, key) in [(raw.count.as_ref().map(span), "count"), (raw.resting_time.as_ref().map(span), "resting_time")] {
+                for (value, key) in
+                    [(raw.count.as_ref().map(span), "count"), (raw.resting_time.as_ref().map(span), "resting_time")]
+                {
                     if let Some(at) = value {
-                        return Err(self.error(at, here(key), format!("`{key}` belongs to a periodic generator: give `first_start` too")));
+                        return Err(self.error(
+                            at,
+                            here(key),
+                            format!("`{key}` belongs to a periodic generator: give `first_start` too"),
+                        ));
                     }
                 }
             }
@@ -537,7 +582,11 @@ impl Builder<'_> {
             }
             if let Some(list) = &raw.starts {
                 if list.get_ref().is_empty() {
-                    return Err(self.error(span(list), here("starts"), "is empty: an anomaly block needs at least one window"));
+                    return Err(self.error(
+                        span(list),
+                        here("starts"),
+                        "is empty: an anomaly block needs at least one window",
+                    ));
                 }
                 for start in list.get_ref() {
                     starts.push((self.non_negative(start, &here("starts"))?, span(start)));
@@ -545,10 +594,9 @@ impl Builder<'_> {
             }
             if let Some(first) = &raw.first_start {
                 let first_value = self.non_negative(first, &here("first_start"))?;
-                let count = raw
-                    .count
-                    .as_ref()
-                    .ok_or_else(|| self.error(span(block), &table, "missing key `count` (how many periodic windows)"))?;
+                let count = raw.count.as_ref().ok_or_else(|| {
+                    self.error(span(block), &table, "missing key `count` (how many periodic windows)")
+                })?;
                 let n = *count.get_ref();
                 if n < 1 || n as u64 > MAX_GENERATED_WINDOWS as u64 {
                     return Err(self.error(
@@ -782,7 +830,10 @@ impl Scope<'_> {
         let mut parts = Vec::new();
         match field {
             Field::Interconnection(Some(j)) => {
-                parts.push(format!("{0}.x1 … {0}.x{1} (the neighbour's states)", self.declared[j].name, self.declared[j].order));
+                parts.push(format!(
+                    "{0}.x1 … {0}.x{1} (the neighbour's states)",
+                    self.declared[j].name, self.declared[j].order
+                ));
             }
             Field::Interconnection(None) => parts.push("<neighbour>.x1, … (the neighbours' states)".into()),
             _ => parts.push(format!("{} (own states)", state_names(self.own_order()))),
@@ -805,8 +856,12 @@ impl Scope<'_> {
         if let Some((subsystem, state)) = name.split_once('.') {
             let Field::Interconnection(only) = field else {
                 return Err(match field {
-                    Field::Nominal => format!("`{name}`: the nominal dynamics α_i(x_i) read the subsystem's own states only (eq. 1); neighbour states belong in `interconnection`"),
-                    Field::Uncertainty => format!("`{name}`: the uncertainty η_i(x_i, t) reads the subsystem's own states and t only (eq. 1); neighbour states belong in `interconnection`"),
+                    Field::Nominal => format!(
+                        "`{name}`: the nominal dynamics α_i(x_i) read the subsystem's own states only (eq. 1); neighbour states belong in `interconnection`"
+                    ),
+                    Field::Uncertainty => format!(
+                        "`{name}`: the uncertainty η_i(x_i, t) reads the subsystem's own states and t only (eq. 1); neighbour states belong in `interconnection`"
+                    ),
                     _ => format!("`{name}`: Ω_i(x_i) reads the subsystem's own states only"),
                 });
             };
@@ -847,18 +902,25 @@ impl Scope<'_> {
             return if k < own.order {
                 Ok(Resolved::Variable(Variable::State(k)))
             } else {
-                Err(format!("`{name}`: the subsystem has order {}, its states are {}", own.order, state_names(own.order)))
+                Err(format!(
+                    "`{name}`: the subsystem has order {}, its states are {}",
+                    own.order,
+                    state_names(own.order)
+                ))
             };
         }
         if name == "t" {
             return if field == Field::Uncertainty {
                 Ok(Resolved::Variable(Variable::Time))
             } else {
-                Err(format!("`t`: {} does not depend on time; only the uncertainty η_i(x_i, t) does (eq. 1)", match field {
-                    Field::Nominal => "the nominal dynamics α_i(x_i)",
-                    Field::Omega => "Ω_i(x_i)",
-                    _ => "the interconnection β_i(x̄_i)",
-                }))
+                Err(format!(
+                    "`t`: {} does not depend on time; only the uncertainty η_i(x_i, t) does (eq. 1)",
+                    match field {
+                        Field::Nominal => "the nominal dynamics α_i(x_i)",
+                        Field::Omega => "Ω_i(x_i)",
+                        _ => "the interconnection β_i(x̄_i)",
+                    }
+                ))
             };
         }
         if let Some((_, value)) = self.parameters.iter().find(|(n, _)| n == name) {
@@ -903,7 +965,11 @@ impl Scope<'_> {
                 None => builder.source.error(
                     span(text),
                     Some(context.to_string()),
-                    format!("{} (at character {} of the expression)", e.message, value[..e.span.start].chars().count() + 1),
+                    format!(
+                        "{} (at character {} of the expression)",
+                        e.message,
+                        value[..e.span.start].chars().count() + 1
+                    ),
                 ),
             };
             let word = value.trim();
@@ -913,7 +979,10 @@ impl Scope<'_> {
                 let list = keywords.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ");
                 error.message = format!("unknown bounding function `{word}`");
                 error.help = Some(match closest(word, keywords) {
-                    Some(s) => format!("did you mean `{s}`? omega is {list} or an expression in {}", state_names(self.own_order())),
+                    Some(s) => format!(
+                        "did you mean `{s}`? omega is {list} or an expression in {}",
+                        state_names(self.own_order())
+                    ),
                     None => format!("omega is {list} or an expression in {}", state_names(self.own_order())),
                 });
             } else if is_name && e.message.starts_with("unknown name") {
@@ -926,7 +995,8 @@ impl Scope<'_> {
             Variable::State(k) => Input::State(k as u32),
             Variable::Time => Input::Time,
             Variable::NeighbourState { subsystem, component } => Input::NeighbourState {
-                neighbour: position.unwrap_or_else(|| neighbours.iter().position(|&j| j == subsystem).expect("listed") as u32),
+                neighbour: position
+                    .unwrap_or_else(|| neighbours.iter().position(|&j| j == subsystem).expect("listed") as u32),
                 component: component as u32,
             },
         })
@@ -949,11 +1019,16 @@ impl Scope<'_> {
 
     /// β_i: the neighbour list N_i and the terms. One expression reads its neighbours in network order; a table
     /// lists them in the file's order, one term each. The flag says which form was used.
-    fn interconnection(&self, value: &Spanned<RawInterconnection>, context: &str) -> Result<(Vec<usize>, Vec<Expression>, bool)> {
+    fn interconnection(
+        &self,
+        value: &Spanned<RawInterconnection>,
+        context: &str,
+    ) -> Result<(Vec<usize>, Vec<Expression>, bool)> {
         match value.get_ref() {
             RawInterconnection::One(text) => {
                 let spanned = Spanned::new(span(value), text.clone());
-                let (expression, neighbours) = self.expression(&spanned, Field::Interconnection(None), context, &[], None)?;
+                let (expression, neighbours) =
+                    self.expression(&spanned, Field::Interconnection(None), context, &[], None)?;
                 Ok((neighbours, vec![expression], false))
             }
             RawInterconnection::PerNeighbour(terms) => {
@@ -966,7 +1041,9 @@ impl Scope<'_> {
                     let Some(j) = names.iter().position(|n| n == name) else {
                         let mut error = self.builder.error(span(key), &here, format!("no subsystem is named `{name}`"));
                         if let Some(s) = closest(name, &names) {
-                            error = error.with_help(format!("did you mean `{s}`? the keys of `interconnection` are neighbour names"));
+                            error = error.with_help(format!(
+                                "did you mean `{s}`? the keys of `interconnection` are neighbour names"
+                            ));
                         }
                         return Err(error);
                     };
@@ -978,7 +1055,8 @@ impl Scope<'_> {
                         ));
                     }
                     let position = neighbours.len() as u32;
-                    let (expression, _) = self.expression(text, Field::Interconnection(Some(j)), &here, &[], Some(position))?;
+                    let (expression, _) =
+                        self.expression(text, Field::Interconnection(Some(j)), &here, &[], Some(position))?;
                     neighbours.push(j);
                     expressions.push(expression);
                 }

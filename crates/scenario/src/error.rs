@@ -9,9 +9,9 @@ use crate::suggest::closest;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Location {
     /// Line, from 1.
-    pub line: usize,
+    pub line: u32,
     /// Column in characters, from 1.
-    pub column: usize,
+    pub column: u32,
 }
 
 /// Why a scenario file was rejected: one message naming the file, the position, the field and the problem.
@@ -27,14 +27,14 @@ pub struct ScenarioFileError {
     pub message: String,
     /// A hint: the closest valid name, the keys allowed here, ….
     pub help: Option<String>,
-    excerpt: Option<Excerpt>,
+    excerpt: Option<Box<Excerpt>>,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
 struct Excerpt {
-    line: usize,
+    line: u32,
     text: String,
-    column: usize,
+    column: u32,
     width: usize,
 }
 
@@ -58,7 +58,7 @@ impl fmt::Display for ScenarioFileError {
                 f,
                 "\n{pad} |\n{number} | {}\n{pad} | {}{}",
                 excerpt.text,
-                " ".repeat(excerpt.column - 1),
+                " ".repeat(excerpt.column as usize - 1),
                 "^".repeat(excerpt.width.max(1))
             )?;
         }
@@ -72,7 +72,14 @@ impl fmt::Display for ScenarioFileError {
 impl ScenarioFileError {
     /// An error about the whole file (no position).
     pub fn whole_file(file: &str, message: impl Into<String>) -> Self {
-        Self { file: file.to_string(), location: None, context: None, message: message.into(), help: None, excerpt: None }
+        Self {
+            file: file.to_string(),
+            location: None,
+            context: None,
+            message: message.into(),
+            help: None,
+            excerpt: None,
+        }
     }
 
     /// Adds a hint.
@@ -98,7 +105,8 @@ impl Source<'_> {
         let before = &self.text[..offset];
         let line = before.matches('\n').count() + 1;
         let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        Location { line, column: self.text[line_start..offset].chars().count() + 1 }
+        let column = self.text[line_start..offset].chars().count() + 1;
+        Location { line: u32::try_from(line).unwrap_or(u32::MAX), column: u32::try_from(column).unwrap_or(u32::MAX) }
     }
 
     /// An error at byte range `span`, in `context`.
@@ -115,7 +123,7 @@ impl Source<'_> {
             context,
             message: message.into(),
             help: None,
-            excerpt: Some(Excerpt { line: location.line, text, column: location.column, width }),
+            excerpt: Some(Box::new(Excerpt { line: location.line, text, column: location.column, width })),
         }
     }
 
@@ -208,7 +216,8 @@ impl Source<'_> {
         if message.contains("expected a sequence") {
             let key = self.text.get(..span.start).and_then(|t| t.lines().last()).unwrap_or_default();
             if message.contains("map") && (key.contains("subsystem") || key.contains("anomaly")) {
-                error = error.with_help("write `[[subsystem]]` / `[[anomaly]]` with double brackets: each is one of a list");
+                error = error
+                    .with_help("write `[[subsystem]]` / `[[anomaly]]` with double brackets: each is one of a list");
             }
         }
         error
@@ -238,7 +247,10 @@ mod tests {
         assert_eq!(source.string_range(4..12, "sin(y)", 4..5), Some(9..10));
         let start = text.find("'''").unwrap();
         let end = text.find("'''\nc").unwrap() + 3;
-        assert_eq!(source.string_range(start..end, "sin(y)", 4..5).map(|r| source.location(r.start)).unwrap(), Location { line: 3, column: 5 });
+        assert_eq!(
+            source.string_range(start..end, "sin(y)", 4..5).map(|r| source.location(r.start)).unwrap(),
+            Location { line: 3, column: 5 }
+        );
         // An escape makes the raw text differ from the value: no exact position.
         let start = text.find("\"sin(\\").unwrap();
         assert_eq!(source.string_range(start..text.len() - 1, "sin(y)", 4..5), None);

@@ -231,9 +231,7 @@ impl<'de> Deserialize<'de> for RawChannels {
                 if v == "all" {
                     Ok(RawChannels::All)
                 } else {
-                    Err(E::custom(format!(
-                        "channels = \"{v}\": write \"all\" or an array, e.g. [\"{v}\"] or [1, 3]"
-                    )))
+                    Err(E::custom(format!("channels = \"{v}\": write \"all\" or an array, e.g. [\"{v}\"] or [1, 3]")))
                 }
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<RawChannels, A::Error> {

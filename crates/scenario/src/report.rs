@@ -91,7 +91,11 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
         network.edge_count()
     );
     let width = network.names().iter().map(|n| n.chars().count()).max().unwrap_or(4).max(4);
-    let _ = writeln!(out, "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<32}  x_i(0)", "#", "name", "order", "γ", "Ω", "basis π");
+    let _ = writeln!(
+        out,
+        "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<32}  x_i(0)",
+        "#", "name", "order", "γ", "Ω", "basis π"
+    );
     for i in 0..m {
         let c = &controllers[i];
         let _ = writeln!(
@@ -196,7 +200,11 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
             };
             let channels: Vec<String> = w.channels.iter().map(|&c| format!("{}", c + 1)).collect();
             let rest = resting.get(k).map_or(String::new(), |r| {
-                if *r < 0.0 { format!("{} (the next starts before this ends, on other channels)", time(*r)) } else { time(*r) }
+                if *r < 0.0 {
+                    format!("{} (the next starts before this ends, on other channels)", time(*r))
+                } else {
+                    time(*r)
+                }
             });
             let _ = writeln!(
                 out,

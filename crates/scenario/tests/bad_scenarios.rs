@@ -43,7 +43,7 @@ fn every_bad_scenario_is_rejected_with_its_message() {
         // Positions point into the file: the reported line exists and holds the caret's text.
         if let Some(location) = error.location {
             let text = std::fs::read_to_string(&path).unwrap();
-            assert!(location.line <= text.lines().count().max(1), "{message}");
+            assert!(location.line as usize <= text.lines().count().max(1), "{message}");
         }
     }
 }

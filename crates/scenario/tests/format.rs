@@ -2,7 +2,6 @@
 
 use resilient_anomaly::ReplayMode;
 use resilient_cases::pendulum::{Coupling, Pendulum, PendulumUncertainty};
-use resilient_controller::BoundingFunction;
 use resilient_model::{NeighbourStates, SubsystemDynamics};
 use resilient_scenario::{ScenarioFile, load_str};
 use resilient_simulation::IntegratorChoice;
@@ -313,10 +312,7 @@ fn simulation_and_output_keys() {
     ));
     let settings = &file.scenario.settings;
     assert_eq!(settings.integrator, IntegratorChoice::Dp5 { rtol: 1e-7, atol: 1e-9 });
-    assert_eq!(
-        (settings.horizon, settings.sample_interval, settings.metric_interval),
-        (4.0, 0.02, 0.002)
-    );
+    assert_eq!((settings.horizon, settings.sample_interval, settings.metric_interval), (4.0, 0.02, 0.002));
     assert_eq!(
         (settings.divergence_threshold, settings.convergence_tolerance, settings.convergence_window),
         (1e3, 0.1, 0.5)
@@ -331,7 +327,8 @@ fn simulation_and_output_keys() {
 
 #[test]
 fn positions_inside_multiline_strings_are_exact() {
-    let text = "[[subsystem]]\nname = \"a\"\norder = 1\ninitial_state = [1]\ngain = 2\nnominal = '''\n-x1\n  + y\n'''\n";
+    let text =
+        "[[subsystem]]\nname = \"a\"\norder = 1\ninitial_state = [1]\ngain = 2\nnominal = '''\n-x1\n  + y\n'''\n";
     let error = load_str(text, "m.toml").unwrap_err();
     let location = error.location.unwrap();
     assert_eq!((location.line, location.column), (8, 5), "{error}");

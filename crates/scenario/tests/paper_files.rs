@@ -7,7 +7,9 @@ use resilient_scenario::load_file;
 use resilient_simulation::simulate;
 
 fn paper_file(scenario: PaperScenario) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper").join(format!("{}.toml", scenario.short_name()))
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios/paper")
+        .join(format!("{}.toml", scenario.short_name()))
 }
 
 #[test]

@@ -41,7 +41,10 @@ pub fn derivative(ast: &Ast, variable: usize) -> Option<Ast> {
                         multiply(multiply(power(a.clone(), b), call(Function::Ln, a)), db)
                     } else {
                         // d(a^b) = a^b·(db·ln a + b·da/a)
-                        let rate = add(multiply(db, call(Function::Ln, a.clone())), divide(multiply(b.clone(), da), a.clone()));
+                        let rate = add(
+                            multiply(db, call(Function::Ln, a.clone())),
+                            divide(multiply(b.clone(), da), a.clone()),
+                        );
                         multiply(power(a, b), rate)
                     }
                 }
@@ -237,11 +240,8 @@ mod tests {
                 let d = derivative(&parsed.ast, variable).unwrap_or_else(|| panic!("{text}"));
                 for (x, y) in points {
                     let at = |dx: f64| {
-                        let mut values: Vec<f64> = parsed
-                            .variables
-                            .iter()
-                            .map(|v| if *v == Variable::State(0) { x } else { y })
-                            .collect();
+                        let mut values: Vec<f64> =
+                            parsed.variables.iter().map(|v| if *v == Variable::State(0) { x } else { y }).collect();
                         values[variable] += dx;
                         values
                     };

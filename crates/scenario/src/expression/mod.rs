@@ -293,7 +293,9 @@ mod tests {
             match input {
                 Input::State(k) => self.0[k as usize],
                 Input::Time => self.0[8],
-                Input::NeighbourState { neighbour, component } => self.0[9 + 2 * neighbour as usize + component as usize],
+                Input::NeighbourState { neighbour, component } => {
+                    self.0[9 + 2 * neighbour as usize + component as usize]
+                }
             }
         }
     }
@@ -411,7 +413,10 @@ mod tests {
                     .prop_map(|(a, op, b)| format!("({a}) {op} ({b})")),
                 inner.clone().prop_map(|a| format!("-{a}")),
                 inner.clone().prop_map(|a| format!("-({a})")),
-                (prop_oneof![Just("sin"), Just("cos"), Just("exp"), Just("tanh"), Just("abs"), Just("sqrt")], inner.clone())
+                (
+                    prop_oneof![Just("sin"), Just("cos"), Just("exp"), Just("tanh"), Just("abs"), Just("sqrt")],
+                    inner.clone()
+                )
                     .prop_map(|(f, a)| format!("{f}({a})")),
                 (prop_oneof![Just("atan2"), Just("min"), Just("max")], inner.clone(), inner)
                     .prop_map(|(f, a, b)| format!("{f}({a}, {b})")),

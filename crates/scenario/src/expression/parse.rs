@@ -509,7 +509,11 @@ fn lex(text: &str) -> Result<Vec<Lexed>, ExpressionError> {
                     let span = Span { start, end: byte_at(j + 1) };
                     return Err(ExpressionError {
                         span,
-                        message: format!("expected a state name after `{}`, e.g. `{}x1`", &text[start..span.end], &text[start..span.end]),
+                        message: format!(
+                            "expected a state name after `{}`, e.g. `{}x1`",
+                            &text[start..span.end],
+                            &text[start..span.end]
+                        ),
                     });
                 }
             }
@@ -519,7 +523,9 @@ fn lex(text: &str) -> Result<Vec<Lexed>, ExpressionError> {
         }
         let span = Span { start, end: start + c.len_utf8() };
         let message = match c {
-            '=' | '<' | '>' | '!' | '&' | '|' => format!("`{c}`: comparisons and logic are not part of the expression language"),
+            '=' | '<' | '>' | '!' | '&' | '|' => {
+                format!("`{c}`: comparisons and logic are not part of the expression language")
+            }
             '[' | ']' | '{' | '}' => format!("`{c}`: group with round parentheses `(` `)`"),
             ';' => "`;`: an expression is a single formula".into(),
             _ => format!("unexpected character `{c}`"),
@@ -529,7 +535,10 @@ fn lex(text: &str) -> Result<Vec<Lexed>, ExpressionError> {
     if tokens.len() > MAX_TOKENS {
         return Err(ExpressionError {
             span: Span { start: 0, end: text.len() },
-            message: format!("the expression has {} tokens, more than the limit of {MAX_TOKENS}; split it", tokens.len()),
+            message: format!(
+                "the expression has {} tokens, more than the limit of {MAX_TOKENS}; split it",
+                tokens.len()
+            ),
         });
     }
     tokens.push(Lexed { token: Token::End, span: Span { start: text.len(), end: text.len() } });
@@ -542,7 +551,10 @@ pub fn parse(text: &str, resolve: &dyn Fn(&str) -> Result<Resolved, String>) -> 
     let tokens = lex(text)?;
     let mut parser = Parser { text, tokens, position: 0, resolve, variables: Vec::new(), names: Vec::new(), depth: 0 };
     if parser.peek().token == Token::End {
-        return Err(ExpressionError { span: Span { start: 0, end: text.len() }, message: "the expression is empty".into() });
+        return Err(ExpressionError {
+            span: Span { start: 0, end: text.len() },
+            message: "the expression is empty".into(),
+        });
     }
     let (ast, _) = parser.expression()?;
     let next = parser.peek();
@@ -690,7 +702,10 @@ impl Parser<'_> {
                 span: next.span,
                 message: format!("unexpected `,`{}", if what.is_empty() { "" } else { " (too many arguments)" }),
             }),
-            _ => Err(ExpressionError { span: next.span, message: format!("expected `)`, found {}", self.describe(next)) }),
+            _ => Err(ExpressionError {
+                span: next.span,
+                message: format!("expected `)`, found {}", self.describe(next)),
+            }),
         }
     }
 
@@ -745,10 +760,9 @@ impl Parser<'_> {
                 span: next.span,
                 message: "the expression ends where a number, a name or `(` should follow".into(),
             }),
-            Token::Close => Err(ExpressionError {
-                span: next.span,
-                message: "expected a number, a name or `(` before `)`".into(),
-            }),
+            Token::Close => {
+                Err(ExpressionError { span: next.span, message: "expected a number, a name or `(` before `)`".into() })
+            }
             _ => Err(ExpressionError {
                 span: next.span,
                 message: format!("expected a number, a name or `(`, found {}", self.describe(next)),
@@ -765,7 +779,10 @@ impl Parser<'_> {
             }
             let (argument, _) = self.expression()?;
             if self.peek().token == Token::Comma {
-                return Err(ExpressionError { span: self.peek().span, message: format!("`{name}` takes one argument") });
+                return Err(ExpressionError {
+                    span: self.peek().span,
+                    message: format!("`{name}` takes one argument"),
+                });
             }
             let close = self.expect_close(open.span, &format!("of `{name}(` "))?;
             self.depth -= 1;
@@ -798,7 +815,8 @@ impl Parser<'_> {
         }
         let mut names: Vec<&str> = FUNCTIONS.iter().map(|(f, _)| *f).collect();
         names.extend(FUNCTIONS2.iter().map(|(f, _)| *f));
-        let suggestion = crate::suggest::closest(name, &names).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+        let suggestion =
+            crate::suggest::closest(name, &names).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
         Err(ExpressionError {
             span: name_span,
             message: format!("unknown function `{name}`{suggestion}; the functions are {}", names.join(", ")),
@@ -903,7 +921,11 @@ mod tests {
                     Box::new(Ast::Number(-k)),
                     Box::new(Ast::Function(Function::Sin, Box::new(Ast::Variable(0))))
                 )),
-                Box::new(Ast::Binary(BinaryOperator::Multiply, Box::new(Ast::Number(2.0 / 9.81)), Box::new(Ast::Variable(1))))
+                Box::new(Ast::Binary(
+                    BinaryOperator::Multiply,
+                    Box::new(Ast::Number(2.0 / 9.81)),
+                    Box::new(Ast::Variable(1))
+                ))
             )
         );
         assert_eq!(parsed.understood(), format!("({} * sin(x1)) - ({} * x2)", -k, 2.0 / 9.81));
