@@ -13,7 +13,7 @@
 //! allocating. A larger tree is split at its root into pieces of at most that size, recombined by the same `f64`
 //! operation, so evaluation never allocates and the order of operations stays the tree's.
 //!
-//! Partial derivatives are taken symbolically on the tree ([`derivative`]) and compiled the same way, so gradients
+//! Partial derivatives are taken symbolically on the tree ([`derivative`](mod@derivative)) and compiled the same way, so gradients
 //! also evaluate without allocation. An expression that applies a discontinuous function (`signum`, `floor`,
 //! `ceil`, `round`, `trunc`) to a variable reports its gradient as not provided.
 
