@@ -2,8 +2,8 @@
 //! makes in its inner loop (and the gradients), for the paper's expressions and for one large enough to be split.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::path::PathBuf;
 use std::cell::Cell;
+use std::path::PathBuf;
 
 use resilient_scenario::{load_file, load_str};
 
