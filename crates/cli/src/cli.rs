@@ -21,18 +21,28 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Simulate a scenario (a built-in `paper:…` name) and write its trajectory and summary.
+    /// Simulate a scenario (a built-in `paper:…` name or a scenario file) and write its trajectory and summary.
     Simulate(SimulateArgs),
     /// Benchmarks that print tables: `scale` (networks of growing size), `precision` (work–precision).
     Bench(crate::commands::bench::BenchArgs),
     /// The resilience bounds of Theorems 1–2 for a scenario, with every constant and the checks of their assumptions.
     Bounds(BoundsArgs),
+    /// Validate a scenario file (or a built-in scenario) and print what it defines.
+    Check(CheckArgs),
+}
+
+/// `resilient check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// A scenario file (`FILE.toml`) or a built-in scenario (`paper:bounded-duration`).
+    pub scenario: String,
 }
 
 /// `resilient simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// A built-in scenario (`paper:bounded-duration`, `network:ring:1000`, see --list).
+    /// A built-in scenario (`paper:bounded-duration`, `network:ring:1000`, see --list) or a scenario file
+    /// (`FILE.toml`).
     #[arg(required_unless_present = "list")]
     pub scenario: Option<String>,
     /// Write trajectory.csv and summary.json into this directory (without it, print the table only).

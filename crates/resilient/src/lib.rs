@@ -12,6 +12,7 @@
 //! | [`cases`] | `resilient-cases` | the paper's four pendulums and scenarios (Section V) |
 //! | [`output`] | `resilient-output` | trajectory CSV, run summaries, atomic writes |
 //! | [`bounds`] | `resilient-bounds` | the resilience bounds of Theorems 1–2, Lipschitz constants over a box |
+//! | [`scenario`] | `resilient-scenario` | scenario files: systems and schedules in TOML, with expressions |
 //!
 //! ```
 //! use resilient::cases::PaperScenario;
@@ -29,4 +30,5 @@ pub use resilient_cases as cases;
 pub use resilient_controller as controller;
 pub use resilient_model as model;
 pub use resilient_output as output;
+pub use resilient_scenario as scenario;
 pub use resilient_simulation as simulation;

@@ -2,6 +2,7 @@
 
 pub mod bench;
 mod bounds;
+mod check;
 mod simulate;
 
 use std::process::ExitCode;
@@ -15,6 +16,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Simulate(args) => simulate::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Bounds(args) => bounds::run(args),
+        Command::Check(args) => check::run(args),
     }
 }
 

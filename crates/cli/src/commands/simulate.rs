@@ -29,7 +29,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
     let spec = args.scenario.as_deref().expect("clap requires a scenario without --list");
     let mut scenario = scenarios::load(spec)?;
     args.overrides.apply(&mut scenario)?;
-    scenario.settings.record_weights = args.weights;
+    scenario.settings.record_weights |= args.weights;
     if let Some(record) = &args.record {
         scenario.settings.recorded_subsystems = parse_record(record, scenario.system.network().len())?;
     }
