@@ -11,9 +11,9 @@ use crate::failure::{Failure, input};
 /// The RK4 step when `--integrator rk4` switches a scenario from dp5.
 pub const DEFAULT_DT: f64 = 1e-3;
 /// The DP5 relative tolerance when `--integrator dp5` switches a scenario from rk4.
-pub const DEFAULT_RTOL: f64 = 1e-6;
+pub const DEFAULT_RTOL: f64 = resilient_scenario::DEFAULT_RTOL;
 /// The DP5 absolute tolerance when `--integrator dp5` switches a scenario from rk4.
-pub const DEFAULT_ATOL: f64 = 1e-9;
+pub const DEFAULT_ATOL: f64 = resilient_scenario::DEFAULT_ATOL;
 
 /// Overrides of a scenario's settings.
 #[derive(Debug, Clone, Default, Args)]
@@ -30,10 +30,10 @@ pub struct Overrides {
     /// RK4 step in seconds (default 1e-3).
     #[arg(long, value_name = "DT", allow_negative_numbers = true)]
     pub dt: Option<f64>,
-    /// DP5 relative tolerance (default 1e-6).
+    /// DP5 relative tolerance (default 1e-8).
     #[arg(long, value_name = "RTOL", allow_negative_numbers = true)]
     pub rtol: Option<f64>,
-    /// DP5 absolute tolerance (default 1e-9).
+    /// DP5 absolute tolerance (default 1e-10).
     #[arg(long, value_name = "ATOL", allow_negative_numbers = true)]
     pub atol: Option<f64>,
     /// Horizon T in seconds.

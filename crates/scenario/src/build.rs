@@ -3,7 +3,10 @@
 use std::ops::Range;
 use std::sync::Arc;
 
-use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode, ScheduleError};
+use resilient_anomaly::{
+    AnomalyKind, AnomalySchedule, AnomalyWindow, Bias, ComponentValues, Hold, Noise, PacketDrop, Ramp, Replay,
+    ReplayMode, Scale, ScheduleError,
+};
 use resilient_controller::{
     BasisChoice, BoundingChoice, CentreLayout, ControllerSettings, GaussianRbfSettings, Projection, StandardBound,
 };
@@ -30,6 +33,12 @@ pub const MAX_SUBSYSTEMS: usize = 100_000;
 
 /// The largest number of windows a generator may produce.
 pub const MAX_GENERATED_WINDOWS: usize = 1_000_000;
+
+/// The anomaly kinds a window may name (`kind`, default `replay`).
+pub const KINDS: &[&str] = &["replay", "hold", "drop", "bias", "ramp", "scale", "noise"];
+
+/// Sampling period of `drop` and redraw period of `noise` when the file gives none, in seconds.
+pub const DEFAULT_PACKET_PERIOD: f64 = 0.01;
 
 /// dp5 tolerances when the file gives none.
 pub const DEFAULT_RTOL: f64 = 1e-8;
@@ -530,18 +539,15 @@ impl Builder<'_> {
             let raw = block.get_ref();
             let table = format!("[[anomaly]] {}", block_index + 1);
             let here = |key: &str| format!("{table}, `{key}`");
-            if let Some(kind) = &raw.kind {
-                self.keyword(kind, &here("kind"), &["replay"])?;
-            }
+            let kind_name = match &raw.kind {
+                Some(kind) => self.keyword(kind, &here("kind"), KINDS)?,
+                None => "replay",
+            };
             let duration = raw
                 .duration
                 .as_ref()
                 .ok_or_else(|| self.error(span(block), &table, "missing key `duration` (t_d,h in seconds)"))?;
             let duration = self.positive(duration, &here("duration"))?;
-            let delay = raw.delay.as_ref().ok_or_else(|| {
-                self.error(span(block), &table, "missing key `delay` (the replay delay τ_h in seconds)")
-            })?;
-            let delay = self.positive(delay, &here("delay"))?;
             let channels = raw.channels.as_ref().ok_or_else(|| {
                 self.error(
                     span(block),
@@ -550,6 +556,8 @@ impl Builder<'_> {
                 )
             })?;
             let channels = self.channels(channels, declared, &here("channels"))?;
+            let orders: Vec<usize> = channels.iter().map(|&c| declared[c].order).collect();
+            let kind = self.anomaly_kind(kind_name, raw, block, &table, &orders)?;
 
             let forms = [raw.start.is_some(), raw.starts.is_some(), raw.first_start.is_some()];
             if forms.iter().filter(|f| **f).count() != 1 {
@@ -616,11 +624,133 @@ impl Builder<'_> {
                 }
             }
             for (k, (start, at)) in starts.into_iter().enumerate() {
-                windows.push(AnomalyWindow::replay(start, duration, delay, channels.clone()));
+                windows.push(AnomalyWindow { start, duration, channels: channels.clone(), kind: kind.clone() });
                 origins.push(Origin { block: block_index, index_in_block: k, start, at });
             }
         }
         Ok((windows, origins))
+    }
+
+    /// The window's kind and its parameters (keys that do not belong to the kind are refused).
+    fn anomaly_kind(
+        &self,
+        kind: &str,
+        raw: &RawAnomaly,
+        block: &Spanned<RawAnomaly>,
+        table: &str,
+        orders: &[usize],
+    ) -> Result<Arc<dyn AnomalyKind>> {
+        let here = |key: &str| format!("{table}, `{key}`");
+        let present: [(&str, Option<Range<usize>>); 8] = [
+            ("delay", raw.delay.as_ref().map(span)),
+            ("probability", raw.probability.as_ref().map(span)),
+            ("period", raw.period.as_ref().map(span)),
+            ("seed", raw.seed.as_ref().map(span)),
+            ("offset", raw.offset.as_ref().map(span)),
+            ("rate", raw.rate.as_ref().map(span)),
+            ("gain", raw.gain.as_ref().map(span)),
+            ("deviation", raw.deviation.as_ref().map(span)),
+        ];
+        let allowed: &[&str] = match kind {
+            "replay" => &["delay"],
+            "hold" => &[],
+            "drop" => &["probability", "period", "seed"],
+            "bias" => &["offset"],
+            "ramp" => &["rate"],
+            "scale" => &["gain"],
+            _ => &["deviation", "period", "seed"],
+        };
+        for (key, at) in &present {
+            if let Some(at) = at
+                && !allowed.contains(key)
+            {
+                let expected = if allowed.is_empty() {
+                    format!("kind `{kind}` takes no parameter")
+                } else {
+                    format!(
+                        "kind `{kind}` takes {}",
+                        allowed.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
+                    )
+                };
+                return Err(self.error(
+                    at.clone(),
+                    here(key),
+                    format!("`{key}` does not apply to this window: {expected}"),
+                ));
+            }
+        }
+        let missing = |key: &str, what: &str| {
+            self.error(span(block), table, format!("missing key `{key}` ({what}) for kind `{kind}`"))
+        };
+        let period = |default: f64| -> Result<f64> {
+            raw.period.as_ref().map_or(Ok(default), |p| self.positive(p, &here("period")))
+        };
+        let seed = || -> Result<u64> {
+            match &raw.seed {
+                None => Ok(1),
+                Some(seed) if *seed.get_ref() >= 0 => Ok(*seed.get_ref() as u64),
+                Some(seed) => Err(self.error(span(seed), here("seed"), format!("must be ≥ 0, got {}", seed.get_ref()))),
+            }
+        };
+        let values = |value: &Option<Spanned<Numbers>>, key: &str, what: &str| -> Result<ComponentValues> {
+            let value = value.as_ref().ok_or_else(|| missing(key, what))?;
+            let numbers = match value.get_ref() {
+                Numbers::Scalar(v) if v.is_finite() => vec![*v],
+                Numbers::Scalar(v) => {
+                    return Err(self.error(span(value), here(key), format!("must be a finite number, got {v}")));
+                }
+                Numbers::Vector(list) => list.iter().map(|n| self.finite(n, &here(key))).collect::<Result<Vec<_>>>()?,
+            };
+            if numbers.is_empty() {
+                return Err(self.error(span(value), here(key), "is empty: give one value or one per state"));
+            }
+            if numbers.len() > 1
+                && let Some(order) = orders.iter().find(|o| **o != numbers.len())
+            {
+                return Err(self.error(
+                    span(value),
+                    here(key),
+                    format!(
+                        "has {} values but an attacked channel has {order} states: give one value or one per state",
+                        numbers.len()
+                    ),
+                ));
+            }
+            Ok(ComponentValues(numbers))
+        };
+        Ok(match kind {
+            "replay" => {
+                let delay = raw.delay.as_ref().ok_or_else(|| missing("delay", "the replay delay τ_h in seconds"))?;
+                Arc::new(Replay { delay: self.positive(delay, &here("delay"))? })
+            }
+            "hold" => Arc::new(Hold),
+            "drop" => {
+                let probability = raw
+                    .probability
+                    .as_ref()
+                    .ok_or_else(|| missing("probability", "the chance that a sample is lost"))?;
+                let p = self.finite(probability, &here("probability"))?;
+                if !(0.0..=1.0).contains(&p) {
+                    return Err(self.error(
+                        span(probability),
+                        here("probability"),
+                        format!("must be in [0, 1], got {p}"),
+                    ));
+                }
+                Arc::new(PacketDrop { probability: p, period: period(DEFAULT_PACKET_PERIOD)?, seed: seed()? })
+            }
+            "bias" => Arc::new(Bias { offsets: values(&raw.offset, "offset", "the injected offset per state")? }),
+            "ramp" => Arc::new(Ramp { rates: values(&raw.rate, "rate", "the offset's growth per second, per state")? }),
+            "scale" => Arc::new(Scale { gains: values(&raw.gain, "gain", "the factor on each delivered state")? }),
+            _ => {
+                let deviations = values(&raw.deviation, "deviation", "the noise's standard deviation per state")?;
+                if let Some(bad) = deviations.0.iter().find(|d| **d < 0.0) {
+                    let at = raw.deviation.as_ref().map(span).unwrap_or_else(|| span(block));
+                    return Err(self.error(at, here("deviation"), format!("must be ≥ 0, got {bad}")));
+                }
+                Arc::new(Noise { deviations, period: period(DEFAULT_PACKET_PERIOD)?, seed: seed()? })
+            }
+        })
     }
 
     fn channels(&self, channels: &Spanned<RawChannels>, declared: &[Declared], context: &str) -> Result<Vec<usize>> {

@@ -83,6 +83,13 @@ pub struct RawAnomaly {
     pub duration: Option<Number>,
     pub delay: Option<Number>,
     pub channels: Option<Spanned<RawChannels>>,
+    pub probability: Option<Number>,
+    pub period: Option<Number>,
+    pub seed: Option<Spanned<i64>>,
+    pub offset: Option<Spanned<Numbers>>,
+    pub rate: Option<Spanned<Numbers>>,
+    pub gain: Option<Spanned<Numbers>>,
+    pub deviation: Option<Spanned<Numbers>>,
 }
 
 /// `[simulation]`.

@@ -51,3 +51,46 @@ fn the_ring_example_runs_and_converges() {
     assert!(result.metrics.converged, "{:?}", result.metrics.tail_error);
     assert_eq!(result.metrics.mse.len(), 10);
 }
+
+/// The per-kind examples on the paper's plant load, run, and deliver what their kind defines.
+#[test]
+fn anomaly_kind_examples_deliver_their_definitions() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/examples");
+    let run = |name: &str| {
+        let file = resilient_scenario::load_file(dir.join(format!("kind-{name}.toml"))).unwrap();
+        let result = resilient_simulation::simulate(&file.scenario).unwrap();
+        assert!(result.metrics.divergence.is_none(), "{name}");
+        result
+    };
+    let inside = |t: f64| (2.3..3.5 - 1e-9).contains(&t);
+    let column = |result: &resilient_simulation::SimulationResult, name: &str| result.trajectory.column(name).unwrap();
+    let bias = run("bias");
+    let (t, x31, r31, x32, r32) = (
+        column(&bias, "t"),
+        column(&bias, "x3_1"),
+        column(&bias, "r3_1"),
+        column(&bias, "x3_2"),
+        column(&bias, "r3_2"),
+    );
+    for k in 0..t.len() {
+        let (d1, d2) = if inside(t[k]) { (0.5, -0.2) } else { (0.0, 0.0) };
+        assert!((r31[k] - x31[k] - d1).abs() < 1e-12 && (r32[k] - x32[k] - d2).abs() < 1e-12, "bias at {}", t[k]);
+    }
+    let scale = run("scale");
+    let (t, x21, r21) = (column(&scale, "t"), column(&scale, "x2_1"), column(&scale, "r2_1"));
+    for k in 0..t.len() {
+        let gain = if inside(t[k]) { 1.5 } else { 1.0 };
+        assert!((r21[k] - gain * x21[k]).abs() < 1e-12, "scale at {}", t[k]);
+    }
+    let hold = run("hold");
+    let (t, x11, r11) = (column(&hold, "t"), column(&hold, "x1_1"), column(&hold, "r1_1"));
+    let start = t.iter().position(|&s| (s - 2.3).abs() < 1e-9).unwrap();
+    for k in 0..t.len() {
+        let expected = if inside(t[k]) { x11[start] } else { x11[k] };
+        assert!((r11[k] - expected).abs() < 1e-12, "hold at {}", t[k]);
+    }
+    for name in ["drop", "ramp", "noise", "mixed"] {
+        let result = run(name);
+        assert!(result.trajectory.rows().all(|row| row.iter().all(|v| v.is_finite())));
+    }
+}
