@@ -1,0 +1,133 @@
+//! A resilience bound of the theorems, as an input to the threshold report and the map overlay.
+//!
+//! The bounds themselves (Theorem 1, eq. 20–24: the admissible anomaly duration `t_d*`; Theorem 2, eq. 91–92: the
+//! required resting time `t_r*`) are computed elsewhere; they can be astronomically small or large (`t_r* ≈
+//! 10^411 s` overflows `f64`), so a bound is carried either as seconds or as its base-10 logarithm.
+
+use serde::Serialize;
+
+/// The value of a bound in seconds, plain or as `log10` of seconds when it does not fit an `f64`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundValue {
+    /// The bound in seconds.
+    Seconds(f64),
+    /// `log10` of the bound in seconds.
+    Log10Seconds(f64),
+}
+
+impl BoundValue {
+    /// `log10` of the bound in seconds (−∞ for a zero bound).
+    pub fn log10(self) -> f64 {
+        match self {
+            BoundValue::Seconds(s) => s.log10(),
+            BoundValue::Log10Seconds(l) => l,
+        }
+    }
+
+    /// The bound in seconds when it is a finite `f64`.
+    pub fn seconds(self) -> Option<f64> {
+        let s = match self {
+            BoundValue::Seconds(s) => s,
+            BoundValue::Log10Seconds(l) => 10f64.powf(l),
+        };
+        (s.is_finite() && s > 0.0).then_some(s)
+    }
+}
+
+impl std::fmt::Display for BoundValue {
+    /// `3.2e-4 s`, `0.6123 s`, or `≈ 10^411 s` when the value is far outside what a plain number shows well.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let log = self.log10();
+        if !log.is_finite() {
+            return f.write_str("0 s");
+        }
+        match self.seconds() {
+            Some(s) if (-30.0..30.0).contains(&log) => write!(f, "{} s", short_number(s)),
+            _ => write!(f, "≈ 10^{} s", log.round() as i64),
+        }
+    }
+}
+
+/// A bound of one of the theorems.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TheoremBound {
+    /// Where it comes from (`Theorem 1`, `Theorem 2`).
+    pub label: String,
+    /// Its symbol (`t_d*`, `t_r*`).
+    pub symbol: String,
+    /// Its value.
+    pub value: BoundValue,
+}
+
+impl TheoremBound {
+    /// A bound of `value` seconds.
+    pub fn seconds(label: impl Into<String>, symbol: impl Into<String>, value: f64) -> Self {
+        Self { label: label.into(), symbol: symbol.into(), value: BoundValue::Seconds(value) }
+    }
+
+    /// A bound of `10^log10` seconds.
+    pub fn log10_seconds(label: impl Into<String>, symbol: impl Into<String>, log10: f64) -> Self {
+        Self { label: label.into(), symbol: symbol.into(), value: BoundValue::Log10Seconds(log10) }
+    }
+}
+
+impl std::fmt::Display for TheoremBound {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} = {} ({})", self.symbol, self.value, self.label)
+    }
+}
+
+/// A number with 4 significant digits, scientific outside [1e-3, 1e5) (`0.6123`, `3.2e-4`, `1.5e7`).
+pub fn short_number(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    let magnitude = value.abs();
+    if !(1e-3..1e5).contains(&magnitude) {
+        let text = format!("{value:.3e}");
+        // 3.200e-4 → 3.2e-4
+        match text.split_once('e') {
+            Some((mantissa, exponent)) if mantissa.contains('.') => {
+                format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => text,
+        }
+    } else {
+        let digits = (3 - magnitude.log10().floor() as i32).clamp(0, 6) as usize;
+        let text = format!("{value:.digits$}");
+        if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
+    }
+}
+
+/// A ratio given by its `log10`: a plain number when moderate (`1913`, `0.25`), `≈ 10^411` otherwise.
+pub fn ratio_text(log10: f64) -> String {
+    if log10.is_finite() && log10.abs() < 6.0 {
+        short_number(10f64.powf(log10))
+    } else {
+        format!("≈ 10^{}", log10.round())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_display_plainly_or_as_powers_of_ten() {
+        assert_eq!(BoundValue::Seconds(3.2e-4).to_string(), "3.2e-4 s");
+        assert_eq!(BoundValue::Seconds(0.61234).to_string(), "0.6123 s");
+        assert_eq!(BoundValue::Log10Seconds(411.2).to_string(), "≈ 10^411 s");
+        assert_eq!(BoundValue::Log10Seconds(411.2).seconds(), None);
+        assert_eq!(BoundValue::Log10Seconds(-2.0).seconds(), Some(0.01));
+        assert_eq!(BoundValue::Seconds(1e-300).to_string(), "≈ 10^-300 s");
+        assert_eq!(BoundValue::Seconds(100.0).log10(), 2.0);
+        let bound = TheoremBound::seconds("Theorem 1", "t_d*", 3.2e-4);
+        assert_eq!(bound.to_string(), "t_d* = 3.2e-4 s (Theorem 1)");
+        assert_eq!(short_number(1913.4), "1913");
+        assert_eq!(short_number(2.0), "2");
+        assert_eq!(short_number(1.5e7), "1.5e7");
+        assert_eq!(ratio_text(3.0), "1000");
+        assert_eq!(ratio_text(410.6), "≈ 10^411");
+    }
+}

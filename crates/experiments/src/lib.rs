@@ -1,0 +1,20 @@
+//! Experiments on the closed loop (issue 6): what researchers do with the method.
+//!
+//! * [`variation`] — changing a scenario's anomaly schedule (durations, resting times, delays, channels, number of
+//!   windows, start), always through a validated [`AnomalySchedule`](resilient_anomaly::AnomalySchedule);
+//! * [`threshold`] — the empirical resilience thresholds of SPEC §6 by bracketing and bisection, beside a theorem's
+//!   bound ([`TheoremBound`]) and their ratio, the conservativeness of the theorem;
+//! * [`sweep`] — grids and seeded random sampling over schedule parameters, run in parallel with rayon,
+//!   deterministic whatever the thread count, split into shards and merged back byte for byte;
+//! * [`map`] — resilience maps over two parameters, as a table and an SVG/PNG heat map with the theorem bounds.
+
+pub mod bound;
+pub mod threshold;
+pub mod variation;
+
+pub use bound::{BoundValue, TheoremBound};
+pub use threshold::{
+    Probe, Search, SearchRange, SearchSettings, ThresholdError, ThresholdOutcome, ThresholdProblem, ThresholdReport,
+    bracket_and_bisect,
+};
+pub use variation::{ScheduleChange, ScheduleParameter, Target, VariationError};

@@ -1,0 +1,111 @@
+//! Threshold searches on the made-up system of `common`, whose thresholds are known in closed form.
+
+mod common;
+
+use resilient_experiments::{
+    ScheduleParameter, SearchSettings, Target, TheoremBound, ThresholdError, ThresholdOutcome, ThresholdProblem,
+};
+use resilient_simulation::simulate;
+
+#[test]
+fn the_closed_form_of_the_made_up_system_matches_the_simulation() {
+    // Window [0.5, 1.5): x falls from e^{-1} to x* − (x* − e^{-1}) e, no divergence; converges afterwards.
+    let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
+    let result = simulate(&scenario).unwrap();
+    assert!(result.metrics.converged);
+    let expected = common::after_window((-1.0f64).exp(), 1.0);
+    let at = result.trajectory.column("t").unwrap().iter().position(|t| (t - 1.5).abs() < 1e-9).unwrap();
+    let x = result.trajectory.column("x1_1").unwrap()[at];
+    assert!((x - expected).abs() < 1e-9, "{x} vs {expected}");
+    // The largest |x| (−4.15 at the window's end) stays below D = 10.
+    assert!((result.metrics.max_abs_state - expected.abs()).abs() < 1e-9);
+}
+
+#[test]
+fn bisection_finds_the_known_duration_threshold() {
+    let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
+    let exact = common::duration_threshold(0.5);
+    assert!((exact - 1.597).abs() < 1e-3, "{exact}");
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+    let settings = SearchSettings { tolerance: 1e-3, points: 16, minimum: None, maximum: Some(3.0) };
+    let report = problem.run(&settings, None).unwrap();
+    let ThresholdOutcome::Found { converges, fails } = report.search.outcome else { panic!("{report:?}") };
+    assert!(converges <= exact + 1e-9 && exact - 1e-9 < fails, "[{converges}, {fails}] misses {exact}");
+    assert!(fails - converges <= 1e-3);
+    assert_eq!(report.empirical, Some(converges));
+    assert!(report.search.converges_again_at.is_empty());
+    // Scan step 3/15 = 0.2 s → ceil(log2(0.2 / 1e-3)) = 8 bisection steps.
+    assert_eq!(report.search.bisection.len(), 8);
+    assert_eq!(report.runs, 16 + 8);
+    let text = report.to_text();
+    assert!(text.contains("theorem bound: (not computed)"), "{text}");
+    assert!(text.contains("empirical threshold: t_d = "), "{text}");
+}
+
+#[test]
+fn bisection_finds_the_known_resting_threshold() {
+    // Window 1: [0.5, 1.5); window 2: 1.2 s long after a resting time; τ = 5 s ≥ every window's end.
+    let scenario = common::scenario(&[(0.5, 1.0), (3.0, 1.2)], 5.0, 10.0);
+    let exact = common::resting_threshold(0.5, 1.0, 1.2);
+    assert!((exact - 0.756).abs() < 1e-3, "{exact}");
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Resting, None).unwrap();
+    assert_eq!(problem.target(), Target::Window(1));
+    let settings = SearchSettings { tolerance: 1e-3, points: 11, minimum: None, maximum: Some(2.0) };
+    let report = problem.run(&settings, None).unwrap();
+    assert_eq!(report.range.low, 0.0);
+    let ThresholdOutcome::Found { converges, fails } = report.search.outcome else { panic!("{report:?}") };
+    assert!(fails < exact + 1e-9 && exact - 1e-9 <= converges, "[{fails}, {converges}] misses {exact}");
+    assert!(converges - fails <= 1e-3);
+}
+
+#[test]
+fn a_theorem_bound_gives_the_conservativeness() {
+    let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+    let settings = SearchSettings { tolerance: 1e-2, points: 8, minimum: None, maximum: Some(3.0) };
+    let bound = TheoremBound::seconds("Theorem 1", "t_d*", 1.6e-3);
+    let report = problem.run(&settings, Some(bound)).unwrap();
+    let comparison = report.comparison.as_ref().unwrap();
+    let empirical = report.empirical.unwrap();
+    assert!((comparison.ratio_log10 - (empirical / 1.6e-3).log10()).abs() < 1e-12);
+    assert_eq!(comparison.relation, "=");
+    let text = report.to_text();
+    assert!(text.contains("theorem bound: t_d* = 0.0016 s (Theorem 1)"), "{text}");
+    assert!(text.contains("the theorem is conservative"), "{text}");
+    let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+    assert_eq!(json["comparison"]["bound"]["value"]["seconds"], 1.6e-3);
+    assert_eq!(json["search"]["outcome"]["kind"], "found");
+}
+
+#[test]
+fn no_threshold_in_range_is_said_plainly() {
+    // Durations up to 1 s never reach D.
+    let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+    let settings = SearchSettings { tolerance: 1e-3, points: 4, minimum: Some(0.1), maximum: Some(1.0) };
+    let report = problem.run(&settings, None).unwrap();
+    assert_eq!(report.search.outcome, ThresholdOutcome::NeverFails { up_to: 1.0 });
+    assert!(report.to_text().contains("never fails up to 1 s"), "{}", report.to_text());
+    assert_eq!(report.empirical, None);
+}
+
+#[test]
+fn the_range_ends_where_a_window_grows_into_the_next() {
+    let scenario = common::scenario(&[(0.5, 0.2), (1.5, 0.2)], 4.0, 8.0);
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+    let range = problem.range(&SearchSettings::default()).unwrap();
+    assert!((range.high - 1.0).abs() < 1e-12, "{range:?}");
+    assert!(range.high_reason.contains("window 1 would grow into window 2 on channel 1"), "{range:?}");
+    let err = problem.range(&SearchSettings { maximum: Some(1.5), ..Default::default() }).unwrap_err();
+    assert!(err.to_string().contains("beyond 1 s, where window 1 would grow into window 2"), "{err}");
+    let err = problem.range(&SearchSettings { tolerance: 0.0, ..Default::default() }).unwrap_err();
+    assert!(matches!(err, ThresholdError::Setting { field: "tolerance", .. }));
+    let err = ThresholdProblem::new(&scenario, ScheduleParameter::Resting, Some(Target::Window(2))).unwrap_err();
+    assert!(err.to_string().contains("window 2 is the last window"), "{err}");
+    let err = ThresholdProblem::new(&scenario, ScheduleParameter::Channels, None).unwrap_err();
+    assert!(matches!(err, ThresholdError::Parameter("channels")));
+    // Delays: from dt (RK4 needs τ ≥ dt) to 10 τ by default.
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Delay, None).unwrap();
+    let range = problem.range(&SearchSettings::default()).unwrap();
+    assert_eq!((range.low, range.high), (1e-3, 40.0));
+}
