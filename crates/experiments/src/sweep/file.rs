@@ -1,0 +1,442 @@
+//! The sweep file (TOML): the base scenario, setting overrides, and a `[grid]` or a `[random]` section.
+//!
+//! ```toml
+//! base = "paper:bounded-duration"   # a scenario, as for `resilient simulate`
+//! seed = 7                          # random sampling only (default 0)
+//!
+//! [settings]                        # optional: the flags of `resilient simulate`
+//! horizon = 15
+//! dt = 0.001
+//!
+//! [grid]                            # every combination; the last parameter below varies fastest
+//! duration = { from = 0.55, to = 0.65, step = 0.01 }
+//! delay = [0.1, 0.18]
+//! channels = [[1, 2, 3], [1, 2, 3, 4]]
+//! ```
+//!
+//! See the README for every key.
+
+use serde::Deserialize;
+
+use super::{Axis, AxisValues, Design, Distribution, SweepError, Targets, field};
+use crate::variation::{ScheduleParameter, Target};
+
+/// Overrides of the base scenario's settings (the flags of `resilient simulate`).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SettingsOverrides {
+    /// Bounding function Ω: `one`, `norm`, `norm1`.
+    pub omega: Option<String>,
+    /// Width σ of the Gaussian bases.
+    pub sigma: Option<f64>,
+    /// RK4 step.
+    pub dt: Option<f64>,
+    /// Horizon T.
+    pub horizon: Option<f64>,
+    /// Trajectory sample interval.
+    pub sample: Option<f64>,
+    /// Replay mode: `measurements` or `controller`.
+    pub replay: Option<String>,
+}
+
+/// A sweep file as written.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// The base scenario (a built-in name or a scenario file).
+    pub base: String,
+    /// The seed of a random sweep.
+    pub seed: Option<u64>,
+    /// Setting overrides.
+    #[serde(default)]
+    pub settings: SettingsOverrides,
+    /// A grid.
+    pub grid: Option<GridSection>,
+    /// Random sampling.
+    pub random: Option<RandomSection>,
+}
+
+/// A list of values or an inclusive range.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Values {
+    /// The values, in order.
+    List(Vec<f64>),
+    /// `{ from, to, step }` or `{ from, to, count }`.
+    Range(RangeSpec),
+}
+
+/// An inclusive range.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RangeSpec {
+    /// First value.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Spacing (values `from + k·step` up to `to`).
+    pub step: Option<f64>,
+    /// Number of evenly spaced values, ends included.
+    pub count: Option<usize>,
+}
+
+/// Window counts: a list or an inclusive range.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Counts {
+    /// The counts.
+    List(Vec<usize>),
+    /// `{ from, to }` (every count in between).
+    Range {
+        /// First count.
+        from: usize,
+        /// Last count.
+        to: usize,
+    },
+}
+
+/// `"all"` or a 1-based window number.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum TargetSpec {
+    /// A window number.
+    Window(usize),
+    /// `"all"`.
+    Word(String),
+}
+
+/// The `[grid]` section.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSection {
+    /// Window counts.
+    pub windows: Option<Counts>,
+    /// Start of the first window.
+    pub start: Option<Values>,
+    /// Durations.
+    pub duration: Option<Values>,
+    /// Resting times.
+    pub resting: Option<Values>,
+    /// Delays.
+    pub delay: Option<Values>,
+    /// Channel sets (1-based).
+    pub channels: Option<Vec<Vec<usize>>>,
+    /// Windows the durations apply to.
+    pub duration_window: Option<TargetSpec>,
+    /// Resting times the value applies to.
+    pub resting_window: Option<TargetSpec>,
+    /// Windows the delays apply to.
+    pub delay_window: Option<TargetSpec>,
+    /// Windows the channel sets apply to.
+    pub channels_window: Option<TargetSpec>,
+}
+
+/// How a random sweep draws seconds.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum SecondsDistribution {
+    /// `{ uniform = [low, high] }`.
+    Uniform([f64; 2]),
+    /// `{ log_uniform = [low, high] }`.
+    LogUniform([f64; 2]),
+    /// `{ choice = [a, b, …] }`.
+    Choice(Vec<f64>),
+}
+
+/// How a random sweep draws window counts.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum CountDistribution {
+    /// `{ integers = [low, high] }`, ends included.
+    Integers([usize; 2]),
+    /// `{ choice = [a, b, …] }`.
+    Choice(Vec<usize>),
+}
+
+/// How a random sweep draws channel sets.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum ChannelDistribution {
+    /// `{ choice = [[1, 2], [1, 2, 3]] }`.
+    Choice(Vec<Vec<usize>>),
+    /// `{ subsets = [low, high] }`: a random set of a size uniform on `low..=high`.
+    Subsets([usize; 2]),
+}
+
+/// The `[random]` section.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomSection {
+    /// Number of runs.
+    pub runs: usize,
+    /// Window counts.
+    pub windows: Option<CountDistribution>,
+    /// Start of the first window.
+    pub start: Option<SecondsDistribution>,
+    /// Durations.
+    pub duration: Option<SecondsDistribution>,
+    /// Resting times.
+    pub resting: Option<SecondsDistribution>,
+    /// Delays.
+    pub delay: Option<SecondsDistribution>,
+    /// Channel sets.
+    pub channels: Option<ChannelDistribution>,
+    /// Windows the durations apply to.
+    pub duration_window: Option<TargetSpec>,
+    /// Resting times the value applies to.
+    pub resting_window: Option<TargetSpec>,
+    /// Windows the delays apply to.
+    pub delay_window: Option<TargetSpec>,
+    /// Windows the channel sets apply to.
+    pub channels_window: Option<TargetSpec>,
+}
+
+/// The largest number of values a range may expand to.
+const MAX_VALUES: usize = 1_000_000;
+
+impl Values {
+    /// The values, a range expanded as `from + k·step` (never by repeated addition).
+    pub fn expand(&self, name: &str) -> Result<Vec<f64>, SweepError> {
+        match self {
+            Values::List(values) => Ok(values.clone()),
+            Values::Range(RangeSpec { from, to, step, count }) => {
+                if !from.is_finite() || !to.is_finite() {
+                    return Err(field(name, format!("`from` and `to` must be finite, got {from} and {to}")));
+                }
+                if from > to {
+                    return Err(field(name, format!("the range from {from} to {to} is empty (`from` > `to`)")));
+                }
+                match (step, count) {
+                    (Some(step), None) => {
+                        if !step.is_finite() || *step <= 0.0 {
+                            return Err(field(name, format!("`step` must be a finite number > 0, got {step}")));
+                        }
+                        let intervals = ((to - from) / step * (1.0 + 1e-12) + 1e-9).floor();
+                        if intervals + 1.0 > MAX_VALUES as f64 {
+                            return Err(field(name, format!("the range has more than {MAX_VALUES} values")));
+                        }
+                        Ok((0..=intervals as usize).map(|k| (from + k as f64 * step).min(*to)).collect())
+                    }
+                    (None, Some(count)) => {
+                        if *count == 0 || *count > MAX_VALUES {
+                            return Err(field(
+                                name,
+                                format!("`count` must be between 1 and {MAX_VALUES}, got {count}"),
+                            ));
+                        }
+                        if *count == 1 {
+                            return if from == to {
+                                Ok(vec![*from])
+                            } else {
+                                Err(field(name, "`count = 1` needs `from` = `to`"))
+                            };
+                        }
+                        let span = to - from;
+                        Ok((0..*count)
+                            .map(|k| if k + 1 == *count { *to } else { from + span * k as f64 / (count - 1) as f64 })
+                            .collect())
+                    }
+                    _ => Err(field(name, "a range needs exactly one of `step` and `count`")),
+                }
+            }
+        }
+    }
+}
+
+fn target(name: &str, spec: &Option<TargetSpec>, parameter: ScheduleParameter) -> Result<Target, SweepError> {
+    match spec {
+        None => Ok(parameter.default_target()),
+        Some(TargetSpec::Word(word)) if word == "all" => Ok(Target::All),
+        Some(TargetSpec::Window(k)) if *k >= 1 => Ok(Target::Window(*k)),
+        Some(TargetSpec::Window(k)) => Err(field(name, format!("windows are numbered from 1, got {k}"))),
+        Some(TargetSpec::Word(word)) => Err(field(name, format!("must be \"all\" or a window number, got \"{word}\""))),
+    }
+}
+
+fn zero_based(name: &str, sets: &[Vec<usize>]) -> Result<Vec<Vec<usize>>, SweepError> {
+    sets.iter()
+        .map(|set| {
+            set.iter()
+                .map(|&c| {
+                    c.checked_sub(1).ok_or_else(|| field(name, "channels are numbered from 1, got 0".to_string()))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+impl SweepFile {
+    /// Parses a sweep file; errors carry TOML's line and column.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        toml::from_str(text).map_err(|e| e.to_string())
+    }
+
+    /// The design and the targets the file describes (values checked by [`SweepPlan::new`](super::SweepPlan::new)).
+    pub fn design(&self) -> Result<(Design, Targets), SweepError> {
+        match (&self.grid, &self.random) {
+            (Some(_), Some(_)) => Err(field("grid", "a sweep has either a [grid] or a [random] section, not both")),
+            (None, None) => Err(field("grid", "the sweep needs a [grid] or a [random] section")),
+            (Some(grid), None) => {
+                if self.seed.is_some() {
+                    return Err(field("seed", "applies to [random] sweeps only; a grid has no random draw"));
+                }
+                let targets = Targets {
+                    duration: target("grid.duration_window", &grid.duration_window, ScheduleParameter::Duration)?,
+                    resting: target("grid.resting_window", &grid.resting_window, ScheduleParameter::Resting)?,
+                    delay: target("grid.delay_window", &grid.delay_window, ScheduleParameter::Delay)?,
+                    channels: target("grid.channels_window", &grid.channels_window, ScheduleParameter::Channels)?,
+                };
+                let mut axes = Vec::new();
+                if let Some(counts) = &grid.windows {
+                    let values = match counts {
+                        Counts::List(v) => v.clone(),
+                        Counts::Range { from, to } => {
+                            if from > to {
+                                return Err(field("grid.windows", format!("the range from {from} to {to} is empty")));
+                            }
+                            (*from..=*to).collect()
+                        }
+                    };
+                    axes.push(Axis { parameter: ScheduleParameter::Windows, values: AxisValues::Counts(values) });
+                }
+                for (parameter, values) in [
+                    (ScheduleParameter::Start, &grid.start),
+                    (ScheduleParameter::Duration, &grid.duration),
+                    (ScheduleParameter::Resting, &grid.resting),
+                    (ScheduleParameter::Delay, &grid.delay),
+                ] {
+                    if let Some(values) = values {
+                        let name = format!("grid.{}", parameter.keyword());
+                        axes.push(Axis { parameter, values: AxisValues::Seconds(values.expand(&name)?) });
+                    }
+                }
+                if let Some(sets) = &grid.channels {
+                    let sets = zero_based("grid.channels", sets)?;
+                    axes.push(Axis { parameter: ScheduleParameter::Channels, values: AxisValues::Channels(sets) });
+                }
+                Ok((Design::Grid(axes), targets))
+            }
+            (None, Some(random)) => {
+                let targets = Targets {
+                    duration: target("random.duration_window", &random.duration_window, ScheduleParameter::Duration)?,
+                    resting: target("random.resting_window", &random.resting_window, ScheduleParameter::Resting)?,
+                    delay: target("random.delay_window", &random.delay_window, ScheduleParameter::Delay)?,
+                    channels: target("random.channels_window", &random.channels_window, ScheduleParameter::Channels)?,
+                };
+                let mut distributions = Vec::new();
+                if let Some(windows) = &random.windows {
+                    distributions.push((
+                        ScheduleParameter::Windows,
+                        match windows {
+                            CountDistribution::Integers([low, high]) => Distribution::Integers(*low, *high),
+                            CountDistribution::Choice(values) => Distribution::CountChoice(values.clone()),
+                        },
+                    ));
+                }
+                for (parameter, spec) in [
+                    (ScheduleParameter::Start, &random.start),
+                    (ScheduleParameter::Duration, &random.duration),
+                    (ScheduleParameter::Resting, &random.resting),
+                    (ScheduleParameter::Delay, &random.delay),
+                ] {
+                    if let Some(spec) = spec {
+                        distributions.push((
+                            parameter,
+                            match spec {
+                                SecondsDistribution::Uniform([a, b]) => Distribution::Uniform(*a, *b),
+                                SecondsDistribution::LogUniform([a, b]) => Distribution::LogUniform(*a, *b),
+                                SecondsDistribution::Choice(values) => Distribution::Choice(values.clone()),
+                            },
+                        ));
+                    }
+                }
+                if let Some(channels) = &random.channels {
+                    distributions.push((
+                        ScheduleParameter::Channels,
+                        match channels {
+                            ChannelDistribution::Choice(sets) => {
+                                Distribution::ChannelChoice(zero_based("random.channels", sets)?)
+                            }
+                            ChannelDistribution::Subsets([low, high]) => Distribution::Subsets(*low, *high),
+                        },
+                    ));
+                }
+                Ok((Design::Random { runs: random.runs, seed: self.seed.unwrap_or(0), distributions }, targets))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_expand_by_multiplication_with_inclusive_ends() {
+        let r = Values::Range(RangeSpec { from: 0.5, to: 0.7, step: Some(0.05), count: None });
+        assert_eq!(r.expand("d").unwrap(), vec![0.5, 0.55, 0.6, 0.65, 0.7]);
+        // 0.1 · 3 = 0.30000000000000004 must still include the end, clipped to it.
+        let r = Values::Range(RangeSpec { from: 0.0, to: 0.3, step: Some(0.1), count: None });
+        assert_eq!(r.expand("d").unwrap(), vec![0.0, 0.1, 0.2, 0.3]);
+        let r = Values::Range(RangeSpec { from: 1.0, to: 2.0, step: None, count: Some(3) });
+        assert_eq!(r.expand("d").unwrap(), vec![1.0, 1.5, 2.0]);
+        let r = Values::Range(RangeSpec { from: 2.0, to: 1.0, step: Some(0.1), count: None });
+        assert!(r.expand("grid.duration").unwrap_err().to_string().starts_with("grid.duration: the range from 2 to 1"));
+        let r = Values::Range(RangeSpec { from: 0.0, to: 1.0, step: Some(0.0), count: None });
+        assert!(r.expand("d").unwrap_err().to_string().contains("`step` must be"));
+        let r = Values::Range(RangeSpec { from: 0.0, to: 1.0, step: Some(0.1), count: Some(3) });
+        assert!(r.expand("d").unwrap_err().to_string().contains("exactly one of"));
+    }
+
+    #[test]
+    fn files_parse_into_designs() {
+        let file = SweepFile::parse(
+            r#"
+            base = "paper:bounded-duration"
+            [settings]
+            horizon = 3
+            [grid]
+            duration = [0.5, 0.6]
+            channels = [[1, 2], [3]]
+            duration_window = 2
+            "#,
+        )
+        .unwrap();
+        assert_eq!(file.settings.horizon, Some(3.0));
+        let (design, targets) = file.design().unwrap();
+        assert_eq!(targets.duration, Target::Window(2));
+        assert_eq!(targets.resting, Target::Window(1));
+        let Design::Grid(axes) = design else { panic!() };
+        assert_eq!(axes[0].values, AxisValues::Seconds(vec![0.5, 0.6]));
+        assert_eq!(axes[1].values, AxisValues::Channels(vec![vec![0, 1], vec![2]]));
+        let file = SweepFile::parse(
+            r#"
+            base = "x"
+            seed = 3
+            [random]
+            runs = 10
+            delay = { log_uniform = [0.01, 1] }
+            channels = { subsets = [1, 2] }
+            "#,
+        )
+        .unwrap();
+        let (design, _) = file.design().unwrap();
+        assert_eq!(
+            design,
+            Design::Random {
+                runs: 10,
+                seed: 3,
+                distributions: vec![
+                    (ScheduleParameter::Delay, Distribution::LogUniform(0.01, 1.0)),
+                    (ScheduleParameter::Channels, Distribution::Subsets(1, 2)),
+                ]
+            }
+        );
+        let err = SweepFile::parse("base = \"x\"\n[grid]\ndurations = [1]\n").unwrap_err();
+        assert!(err.contains("unknown field `durations`"), "{err}");
+        let both = SweepFile::parse("base = \"x\"\n[grid]\nduration = [1]\n[random]\nruns = 1\n").unwrap();
+        assert!(both.design().unwrap_err().to_string().contains("not both"));
+        let bad = SweepFile::parse("base = \"x\"\n[grid]\nduration_window = \"first\"\nduration = [1]\n").unwrap();
+        assert!(bad.design().unwrap_err().to_string().contains("grid.duration_window: must be \"all\""));
+    }
+}

@@ -1,0 +1,442 @@
+//! The results table (one row per run), its metadata, merging shards, and Parquet (feature `parquet`).
+//!
+//! The CSV text is canonical: every number is written in the shortest form that reads back as the same `f64`, so
+//! a table is a pure function of the sweep, and merging shards only reorders whole lines.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::{RunRecord, Shard, SweepPlan};
+use resilient_output::format_number;
+
+/// The table's file name inside a sweep directory.
+pub const RESULTS_CSV: &str = "results.csv";
+/// The metadata's file name inside a sweep directory.
+pub const METADATA_JSON: &str = "sweep.json";
+/// The Parquet copy's file name inside a sweep directory.
+pub const RESULTS_PARQUET: &str = "results.parquet";
+/// The metadata format tag.
+pub const FORMAT: &str = "resilient-sweep/1";
+
+/// The type of a table column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableColumn {
+    /// Unsigned integers (`run`, `windows`, `steps`).
+    Integer,
+    /// Real numbers, empty when absent.
+    Real,
+    /// `true` / `false`.
+    Boolean,
+    /// Text, empty when absent (`channels`, `diverged_state`).
+    Text,
+}
+
+/// The type of the column called `name`.
+pub fn column_kind(name: &str) -> TableColumn {
+    match name {
+        "run" | "windows" | "steps" => TableColumn::Integer,
+        "converged" => TableColumn::Boolean,
+        "channels" | "diverged_state" => TableColumn::Text,
+        _ => TableColumn::Real,
+    }
+}
+
+/// The column names of a sweep's table.
+pub fn columns(plan: &SweepPlan) -> Vec<String> {
+    let mut columns = vec!["run".to_string()];
+    columns.extend(plan.varied().iter().map(|p| p.keyword().to_string()));
+    columns.extend(
+        ["converged", "diverged_at", "diverged_state", "end_time", "max_abs_state", "tail_error"].map(String::from),
+    );
+    columns.extend((1..=plan.subsystems()).map(|i| format!("mse{i}")));
+    columns.push("steps".into());
+    columns
+}
+
+fn optional(value: Option<f64>) -> String {
+    value.map(format_number).unwrap_or_default()
+}
+
+/// One record as a CSV line (no newline).
+fn record_line(plan: &SweepPlan, record: &RunRecord) -> String {
+    let mut fields = vec![record.run.to_string()];
+    fields.extend(plan.varied().iter().map(|&p| record.point.text(p).unwrap_or_default()));
+    fields.push(record.converged.to_string());
+    fields.push(optional(record.diverged_at));
+    fields.push(record.diverged_state.clone().unwrap_or_default());
+    fields.push(format_number(record.end_time));
+    fields.push(format_number(record.max_abs_state));
+    fields.push(optional(record.tail_error));
+    fields.extend(record.mse.iter().map(|v| format_number(*v)));
+    fields.push(record.steps.to_string());
+    fields.join(",")
+}
+
+/// The records as a table.
+pub fn records_csv(plan: &SweepPlan, records: &[RunRecord]) -> SweepTable {
+    SweepTable {
+        header: columns(plan).join(","),
+        rows: records.iter().map(|r| (r.run, record_line(plan, r))).collect(),
+    }
+}
+
+/// A results table: the header and one line per run, with its run index.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepTable {
+    /// The header line.
+    pub header: String,
+    /// `(run, line)` per run, in table order.
+    pub rows: Vec<(usize, String)>,
+}
+
+/// Why a table cannot be read or written.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TableError {
+    /// The text is not a sweep table.
+    #[error("{path}, line {line}: {message}")]
+    Malformed {
+        /// The file.
+        path: String,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// Parquet could not be written.
+    #[error("Parquet: {0}")]
+    Parquet(String),
+}
+
+impl SweepTable {
+    /// The column names.
+    pub fn columns(&self) -> Vec<&str> {
+        self.header.split(',').collect()
+    }
+
+    /// The table as CSV text.
+    pub fn to_csv(&self) -> Vec<u8> {
+        let mut out =
+            String::with_capacity(self.header.len() + 1 + self.rows.iter().map(|r| r.1.len() + 1).sum::<usize>());
+        out.push_str(&self.header);
+        out.push('\n');
+        for (_, line) in &self.rows {
+            out.push_str(line);
+            out.push('\n');
+        }
+        out.into_bytes()
+    }
+
+    /// Reads a table written by [`to_csv`](Self::to_csv); `path` names it in errors.
+    pub fn parse(text: &str, path: &str) -> Result<Self, TableError> {
+        let malformed = |line: usize, message: String| TableError::Malformed { path: path.to_string(), line, message };
+        let mut lines = text.lines();
+        let header = lines.next().ok_or_else(|| malformed(1, "the file is empty".into()))?.to_string();
+        if !header.starts_with("run,") {
+            return Err(malformed(
+                1,
+                format!("not a sweep table: the header should start with `run,`, got `{header}`"),
+            ));
+        }
+        let width = header.split(',').count();
+        let mut rows = Vec::new();
+        for (k, line) in lines.enumerate() {
+            let fields = line.split(',').count();
+            if fields != width {
+                return Err(malformed(k + 2, format!("{fields} fields where the header has {width}")));
+            }
+            let run = line.split(',').next().unwrap_or_default();
+            let run: usize =
+                run.parse().map_err(|_| malformed(k + 2, format!("the run index `{run}` is not a whole number")))?;
+            rows.push((run, line.to_string()));
+        }
+        Ok(Self { header, rows })
+    }
+}
+
+/// What `sweep.json` says of a table: which sweep, which shard, and a summary.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepMetadata {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// The version of `resilient` that wrote it.
+    pub version: String,
+    /// The sweep file (or a description of the map).
+    pub sweep: String,
+    /// A fingerprint of the sweep's definition: shards merge only with shards of the same sweep.
+    pub fingerprint: String,
+    /// The base scenario.
+    pub base: String,
+    /// Runs in the whole sweep.
+    pub total_runs: usize,
+    /// The shard, or null for a whole sweep.
+    pub shard: Option<Shard>,
+    /// Runs in this table.
+    pub runs: usize,
+    /// The table's columns.
+    pub columns: Vec<String>,
+    /// Runs that converged.
+    pub converged: usize,
+    /// Runs that diverged.
+    pub diverged: usize,
+    /// Runs that stayed bounded but did not converge.
+    pub not_converged: usize,
+    /// Worker threads.
+    pub threads: usize,
+    /// Wall-clock seconds of the runs.
+    pub wall_seconds: f64,
+    /// The command that wrote it.
+    pub command: String,
+}
+
+impl SweepMetadata {
+    /// The metadata of `records`, a part (`shard`) or the whole of `plan`.
+    pub fn new(
+        plan: &SweepPlan,
+        records: &[RunRecord],
+        sweep: String,
+        fingerprint: String,
+        shard: Option<Shard>,
+        threads: usize,
+        wall_seconds: f64,
+        command: String,
+    ) -> Self {
+        let converged = records.iter().filter(|r| r.converged).count();
+        let diverged = records.iter().filter(|r| r.diverged_at.is_some()).count();
+        Self {
+            format: FORMAT.into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            sweep,
+            fingerprint,
+            base: plan.base().name.clone(),
+            total_runs: plan.len(),
+            shard,
+            runs: records.len(),
+            columns: columns(plan),
+            converged,
+            diverged,
+            not_converged: records.len() - converged - diverged,
+            threads,
+            wall_seconds,
+            command,
+        }
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("metadata serializes") + "\n"
+    }
+}
+
+/// A fingerprint of a sweep's definition (FNV-1a, 64 bits, as 16 hex digits).
+pub fn fingerprint(parts: &[&[u8]]) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for part in parts {
+        for &byte in *part {
+            hash ^= byte as u64;
+            hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        hash ^= 0xff;
+        hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{hash:016x}")
+}
+
+/// Why shards cannot be merged.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MergeError {
+    /// A shard's file cannot be read or is malformed.
+    #[error("{path}: {message}")]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The shards do not make one sweep.
+    #[error("{0}")]
+    Shards(String),
+}
+
+/// Reads the table and metadata of a sweep directory.
+pub fn read_shard(directory: &Path) -> Result<(SweepMetadata, SweepTable), MergeError> {
+    let read = |name: &str| {
+        let path = directory.join(name);
+        std::fs::read_to_string(&path)
+            .map_err(|e| MergeError::File { path: path.clone(), message: e.to_string() })
+            .map(|text| (path, text))
+    };
+    let (meta_path, meta_text) = read(METADATA_JSON)?;
+    let metadata: SweepMetadata = serde_json::from_str(&meta_text)
+        .map_err(|e| MergeError::File { path: meta_path.clone(), message: format!("not sweep metadata: {e}") })?;
+    if metadata.format != FORMAT {
+        return Err(MergeError::File {
+            path: meta_path,
+            message: format!("format `{}`, expected `{FORMAT}`", metadata.format),
+        });
+    }
+    let (csv_path, csv_text) = read(RESULTS_CSV)?;
+    let table = SweepTable::parse(&csv_text, &csv_path.display().to_string())
+        .map_err(|e| MergeError::File { path: csv_path.clone(), message: e.to_string() })?;
+    if table.rows.len() != metadata.runs {
+        return Err(MergeError::File {
+            path: csv_path,
+            message: format!("{} rows where {METADATA_JSON} says {}", table.rows.len(), metadata.runs),
+        });
+    }
+    Ok((metadata, table))
+}
+
+/// Merges the shards of one sweep (each `(directory, metadata, table)`) into the whole table, in run order: the
+/// same bytes as the unsharded run. Checks that every shard belongs to the same sweep and that shards `1..=N` are
+/// each present once.
+pub fn merge_shards(
+    shards: &[(PathBuf, SweepMetadata, SweepTable)],
+) -> Result<(SweepMetadata, SweepTable), MergeError> {
+    let (first_dir, first, first_table) = shards.first().ok_or_else(|| MergeError::Shards("no shard given".into()))?;
+    let count = match first.shard {
+        Some(shard) => shard.count,
+        None => 1,
+    };
+    let mut seen: Vec<Option<&Path>> = vec![None; count];
+    for (dir, meta, table) in shards {
+        let differs = |what: &str, a: &dyn std::fmt::Display, b: &dyn std::fmt::Display| {
+            MergeError::Shards(format!(
+                "{} and {} are not shards of the same sweep: {what} {a} vs {b}",
+                first_dir.display(),
+                dir.display()
+            ))
+        };
+        if meta.fingerprint != first.fingerprint {
+            return Err(differs("fingerprint", &meta.fingerprint, &first.fingerprint));
+        }
+        if meta.version != first.version {
+            return Err(differs("version", &meta.version, &first.version));
+        }
+        if meta.total_runs != first.total_runs {
+            return Err(differs("total runs", &meta.total_runs, &first.total_runs));
+        }
+        if table.header != first_table.header {
+            return Err(differs("columns", &table.header, &first_table.header));
+        }
+        let shard = meta.shard.unwrap_or(Shard { index: 1, count: 1 });
+        if shard.count != count {
+            return Err(differs("shard count", &shard.count, &count));
+        }
+        if let Some(other) = seen[shard.index - 1] {
+            return Err(MergeError::Shards(format!(
+                "shard {shard} is given twice: {} and {}",
+                other.display(),
+                dir.display()
+            )));
+        }
+        seen[shard.index - 1] = Some(dir);
+        let expected = shard.runs(meta.total_runs);
+        let runs: Vec<usize> = table.rows.iter().map(|r| r.0).collect();
+        if runs != expected {
+            return Err(MergeError::File {
+                path: dir.join(RESULTS_CSV),
+                message: format!("does not hold exactly the runs of shard {shard} in order"),
+            });
+        }
+    }
+    let missing: Vec<String> =
+        seen.iter().enumerate().filter(|(_, s)| s.is_none()).map(|(k, _)| format!("{}/{count}", k + 1)).collect();
+    if !missing.is_empty() {
+        return Err(MergeError::Shards(format!("shards missing: {}", missing.join(", "))));
+    }
+    let mut rows: Vec<(usize, String)> = shards.iter().flat_map(|s| s.2.rows.iter().cloned()).collect();
+    rows.sort_by_key(|r| r.0);
+    let mut metadata = first.clone();
+    metadata.shard = None;
+    metadata.runs = rows.len();
+    metadata.converged = shards.iter().map(|s| s.1.converged).sum();
+    metadata.diverged = shards.iter().map(|s| s.1.diverged).sum();
+    metadata.not_converged = shards.iter().map(|s| s.1.not_converged).sum();
+    metadata.threads = shards.iter().map(|s| s.1.threads).max().unwrap_or(0);
+    metadata.wall_seconds = shards.iter().map(|s| s.1.wall_seconds).sum();
+    Ok((metadata, SweepTable { header: first_table.header.clone(), rows }))
+}
+
+/// True when this build writes Parquet (the `parquet` feature).
+pub const PARQUET_AVAILABLE: bool = cfg!(feature = "parquet");
+
+#[cfg(feature = "parquet")]
+impl SweepTable {
+    /// The table as Parquet (Snappy-compressed, one row group), typed by [`column_kind`]; absent values are nulls.
+    pub fn to_parquet(&self) -> Result<Vec<u8>, TableError> {
+        use std::sync::Arc;
+
+        use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
+        use arrow_schema::{DataType, Field, Schema};
+        use parquet::arrow::ArrowWriter;
+        use parquet::basic::Compression;
+        use parquet::file::properties::WriterProperties;
+
+        let names = self.columns();
+        let cells: Vec<Vec<&str>> = self.rows.iter().map(|(_, line)| line.split(',').collect()).collect();
+        let bad = |row: usize, name: &str, text: &str| {
+            TableError::Parquet(format!("row {row}, column `{name}`: cannot read `{text}`"))
+        };
+        let mut fields = Vec::with_capacity(names.len());
+        let mut arrays: Vec<ArrayRef> = Vec::with_capacity(names.len());
+        for (c, name) in names.iter().enumerate() {
+            let column = cells.iter().map(|row| row[c]);
+            let kind = column_kind(name);
+            let (data_type, array): (DataType, ArrayRef) = match kind {
+                TableColumn::Integer => {
+                    let values: Result<Vec<Option<u64>>, _> = column
+                        .enumerate()
+                        .map(
+                            |(r, t)| {
+                                if t.is_empty() { Ok(None) } else { t.parse().map(Some).map_err(|_| bad(r, name, t)) }
+                            },
+                        )
+                        .collect();
+                    (DataType::UInt64, Arc::new(UInt64Array::from(values?)))
+                }
+                TableColumn::Real => {
+                    let values: Result<Vec<Option<f64>>, _> = column
+                        .enumerate()
+                        .map(
+                            |(r, t)| {
+                                if t.is_empty() { Ok(None) } else { t.parse().map(Some).map_err(|_| bad(r, name, t)) }
+                            },
+                        )
+                        .collect();
+                    (DataType::Float64, Arc::new(Float64Array::from(values?)))
+                }
+                TableColumn::Boolean => {
+                    let values: Result<Vec<Option<bool>>, _> = column
+                        .enumerate()
+                        .map(|(r, t)| match t {
+                            "true" => Ok(Some(true)),
+                            "false" => Ok(Some(false)),
+                            "" => Ok(None),
+                            _ => Err(bad(r, name, t)),
+                        })
+                        .collect();
+                    (DataType::Boolean, Arc::new(BooleanArray::from(values?)))
+                }
+                TableColumn::Text => {
+                    let values: Vec<Option<&str>> = column.map(|t| (!t.is_empty()).then_some(t)).collect();
+                    (DataType::Utf8, Arc::new(StringArray::from(values)))
+                }
+            };
+            fields.push(Field::new(*name, data_type, true));
+            arrays.push(array);
+        }
+        let schema = Arc::new(Schema::new(fields));
+        let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| TableError::Parquet(e.to_string()))?;
+        let properties = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_created_by(format!("resilient {}", env!("CARGO_PKG_VERSION")))
+            .build();
+        let mut buffer = Vec::new();
+        let mut writer = ArrowWriter::try_new(&mut buffer, schema, Some(properties))
+            .map_err(|e| TableError::Parquet(e.to_string()))?;
+        writer.write(&batch).map_err(|e| TableError::Parquet(e.to_string()))?;
+        writer.close().map_err(|e| TableError::Parquet(e.to_string()))?;
+        Ok(buffer)
+    }
+}
