@@ -23,6 +23,17 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a scenario (a built-in `paper:…` name) and write its trajectory and summary.
     Simulate(SimulateArgs),
+    /// Find the empirical resilience threshold (largest duration, smallest resting time or largest delay for
+    /// which the run still converges) by bracketing and bisection, beside the theorem's bound.
+    Threshold(ThresholdArgs),
+    /// Run a sweep file (a grid or seeded random sampling over schedule parameters) in parallel.
+    Sweep(SweepArgs),
+    /// Join the shard directories of one sweep into the full table.
+    Merge(MergeArgs),
+    /// Draw a resilience map over two schedule parameters (table, SVG and PNG heat map).
+    Map(MapArgs),
+    /// Measure sweep throughput on the paper's system: runs per second on 1 and 2 threads, parallel efficiency.
+    BenchSweep(BenchSweepArgs),
 }
 
 /// `resilient simulate`.
@@ -49,4 +60,137 @@ pub struct SimulateArgs {
     /// Changes to the scenario's settings.
     #[command(flatten)]
     pub overrides: Overrides,
+}
+
+/// `resilient threshold`.
+#[derive(Debug, Args)]
+pub struct ThresholdArgs {
+    /// A scenario (`paper:bounded-duration`, see `resilient simulate --list`).
+    pub scenario: String,
+    /// What to search: duration (largest, starts kept), resting (smallest, later windows shifted) or delay (largest).
+    #[arg(long, value_name = "duration|resting|delay")]
+    pub vary: String,
+    /// Vary only window K (1-based, in start order); for resting, the resting time after window K (default 1).
+    #[arg(long, value_name = "K")]
+    pub window: Option<usize>,
+    /// Bisect until the bracket is at most this wide, in seconds.
+    #[arg(long, value_name = "S", default_value_t = 1e-3, allow_negative_numbers = true)]
+    pub tol: f64,
+    /// Points of the bracketing scan (ends included).
+    #[arg(long, value_name = "N", default_value_t = 32)]
+    pub points: usize,
+    /// Lower end of the searched range, in seconds.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub min: Option<f64>,
+    /// Upper end of the searched range, in seconds.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub max: Option<f64>,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Print the report as JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Changes to the scenario's settings.
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// `resilient sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The sweep file (TOML; see the README).
+    pub file: PathBuf,
+    /// Write results.csv and sweep.json (and results.parquet with --parquet) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Overwrite the files of an existing non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Run only the K-th of N deterministic slices (runs r with r mod N = K − 1); join them with `resilient merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Also write results.parquet (needs a build with the `parquet` feature).
+    #[arg(long)]
+    pub parquet: bool,
+    /// Start a large sweep without asking.
+    #[arg(long)]
+    pub yes: bool,
+}
+
+/// `resilient merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard directories (each written by `resilient sweep --shard K/N`).
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+    /// Write the full results.csv and sweep.json (and results.parquet with --parquet) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Overwrite the files of an existing non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Also write results.parquet (needs a build with the `parquet` feature).
+    #[arg(long)]
+    pub parquet: bool,
+}
+
+/// `resilient map`.
+#[derive(Debug, Args)]
+pub struct MapArgs {
+    /// A scenario (`paper:sufficient-resting`, see `resilient simulate --list`).
+    pub scenario: String,
+    /// The parameter along x: duration, resting, delay or start.
+    #[arg(long, value_name = "PARAMETER", default_value = "duration")]
+    pub x: String,
+    /// The parameter along y: resting, delay, duration or start.
+    #[arg(long, value_name = "PARAMETER")]
+    pub y: String,
+    /// The x values: FROM:TO or FROM:TO:COUNT (default: the threshold search's range, 24 values).
+    #[arg(long, value_name = "FROM:TO[:COUNT]")]
+    pub x_range: Option<String>,
+    /// The y values: FROM:TO or FROM:TO:COUNT.
+    #[arg(long, value_name = "FROM:TO[:COUNT]")]
+    pub y_range: Option<String>,
+    /// Change only window K (for resting: the resting time after window K; default 1).
+    #[arg(long, value_name = "K")]
+    pub window: Option<usize>,
+    /// Write map.csv, map.svg and map.png into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Overwrite the files of an existing non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Start a large map without asking.
+    #[arg(long)]
+    pub yes: bool,
+    /// Changes to the scenario's settings.
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// `resilient bench-sweep`.
+#[derive(Debug, Args)]
+pub struct BenchSweepArgs {
+    /// The base scenario; the benchmark varies its first resting time over a grid (all runs go the full horizon).
+    #[arg(long, value_name = "SCENARIO", default_value = "paper:sufficient-resting")]
+    pub scenario: String,
+    /// Runs per measurement.
+    #[arg(long, value_name = "N", default_value_t = 32)]
+    pub runs: usize,
+    /// Measurements per thread count (the median is reported).
+    #[arg(long, value_name = "N", default_value_t = 5)]
+    pub repeats: usize,
+    /// RK4 step in seconds.
+    #[arg(long, value_name = "DT", default_value_t = 1e-3, allow_negative_numbers = true)]
+    pub dt: f64,
+    /// Horizon T in seconds (default: the scenario's).
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub horizon: Option<f64>,
 }

@@ -146,8 +146,11 @@ impl ResilienceMap {
             logs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
         if logs.is_empty() {
             (low, high) = (0.0, 1.0);
-        } else if high - low < 1e-9 {
-            (low, high) = (low - 0.5, high + 0.5);
+        } else if high - low < 1.0 {
+            // At least one decade: a narrow spread of MSEs keeps a narrow spread of colours rather than being
+            // stretched over the whole scale.
+            let middle = 0.5 * (low + high);
+            (low, high) = (middle - 0.5, middle + 0.5);
         }
         let cells = self
             .records
@@ -222,7 +225,7 @@ impl ResilienceMap {
             cells,
             legend: vec![("diverged".into(), DIVERGED), ("bounded, not converged".into(), NOT_CONVERGED)],
             colour_bar: (converged > 0).then(|| ColourBar {
-                label: "converged: max_i MSE_i".into(),
+                label: "converged: largest MSE_i".into(),
                 scale,
                 low,
                 high,
@@ -282,10 +285,22 @@ mod tests {
         let scale = ColourScale::viridis();
         // Converged MSEs 0.01 and 1: log10 −2 … 0, the bar's ends.
         assert_eq!(heat.cells, vec![scale.at(0.0), DIVERGED, scale.at(1.0), NOT_CONVERGED]);
+        assert_eq!(heat.colour_bar.as_ref().unwrap().label, "converged: largest MSE_i");
         let bar = heat.colour_bar.unwrap();
         assert_eq!((bar.low, bar.high), (-2.0, 0.0));
         assert!(heat.notes.iter().any(|n| n == "Theorem bounds: not computed."));
         assert!(heat.notes.iter().any(|n| n.contains("2 converged, 1 diverged, 1 bounded but not converged")));
+    }
+
+    #[test]
+    fn a_narrow_spread_of_mse_keeps_a_decade_of_colour_scale() {
+        let mut narrow = map();
+        narrow.records = vec![record(0, true, false, 0.39), record(1, true, false, 0.396)];
+        narrow.x.values = vec![0.1, 0.2];
+        narrow.y.values = vec![1.0];
+        let bar = narrow.heat_map(&[]).colour_bar.unwrap();
+        let middle = 0.5 * (0.39f64.log10() + 0.396f64.log10());
+        assert!((bar.low - (middle - 0.5)).abs() < 1e-12 && (bar.high - (middle + 0.5)).abs() < 1e-12);
     }
 
     #[test]

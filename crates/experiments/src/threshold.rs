@@ -352,13 +352,18 @@ impl<'a> ThresholdProblem<'a> {
                             }
                         }
                     }
+                    // A window that starts inside the convergence window (or after the horizon) reaches it at any
+                    // duration: it sets no limit here.
                     let limit = settled - windows[a].start;
-                    if limit < soft.0 {
+                    if limit > 0.0 && limit < soft.0 {
                         soft =
                             (limit, format!("where window {} would reach the convergence window {window_text}", a + 1));
                     }
                 }
-                let default_high = if soft.0 < hard.0 { soft.clone() } else { hard.clone() };
+                let mut default_high = if soft.0 < hard.0 { soft.clone() } else { hard.clone() };
+                if !default_high.0.is_finite() {
+                    default_high = (settings.horizon, "the horizon".into());
+                }
                 Ok(Limits {
                     hard_low: (0.0, "durations are > 0".into()),
                     low_is_open: true,

@@ -198,8 +198,8 @@ impl HeatMap {
             bottom - (t * span) as i32
         };
         let mut ticks: Vec<(f64, String)> = Vec::new();
-        if bar.log10 && bar.high - bar.low >= 1.0 {
-            let (first, last) = (bar.low.ceil() as i32, bar.high.floor() as i32);
+        let (first, last) = (bar.low.ceil() as i32, bar.high.floor() as i32);
+        if bar.log10 && last > first {
             let stride = ((last - first) / 6 + 1).max(1);
             let mut e = first;
             while e <= last {
@@ -209,7 +209,7 @@ impl HeatMap {
         } else {
             for v in [bar.low, 0.5 * (bar.low + bar.high), bar.high] {
                 let shown = if bar.log10 { 10f64.powf(v) } else { v };
-                ticks.push((v, tick_label(shown)));
+                ticks.push((v, significant(shown, 3)));
             }
         }
         let tick_style = text.pos(Pos::new(HPos::Left, VPos::Center));
@@ -222,9 +222,21 @@ impl HeatMap {
     }
 }
 
+/// `value` with `digits` significant digits, trailing zeros dropped (`0.391`, `12.3`, `1.5e-7`).
+fn significant(value: f64, digits: usize) -> String {
+    let rounded: f64 = format!("{value:.*e}", digits.saturating_sub(1)).parse().unwrap_or(value);
+    tick_label(rounded)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn colour_bar_labels_are_short() {
+        assert_eq!(significant(0.890668, 3), "0.891");
+        assert_eq!(significant(0.39, 3), "0.39");
+    }
 
     #[test]
     fn edges_surround_the_centres() {

@@ -1,6 +1,12 @@
 //! One module per subcommand.
 
+mod bench_sweep;
+mod map;
+mod merge;
+mod parallel;
 mod simulate;
+mod sweep;
+mod threshold;
 
 use std::process::ExitCode;
 
@@ -11,6 +17,11 @@ use crate::failure::Failure;
 pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Threshold(args) => threshold::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Merge(args) => merge::run(args),
+        Command::Map(args) => map::run(args),
+        Command::BenchSweep(args) => bench_sweep::run(args),
     }
 }
 

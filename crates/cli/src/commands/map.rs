@@ -1,0 +1,111 @@
+//! `resilient map`: a resilience map over two schedule parameters.
+
+use std::process::ExitCode;
+
+use resilient_experiments::map::{MapAxis, ResilienceMap, default_range, linspace, map_plan};
+use resilient_experiments::sweep::{Targets, records_csv};
+use resilient_experiments::{ScheduleParameter, Target};
+use resilient_output::{prepare_directory, write_atomic};
+
+use crate::cli::MapArgs;
+use crate::commands::parallel::{pool, run_estimated};
+use crate::commands::threshold::{parameter, window};
+use crate::failure::{Failure, input, output, run as run_failure};
+use crate::scenarios;
+
+/// Values per axis when the range gives no count.
+pub const DEFAULT_COUNT: usize = 24;
+
+/// Parses `FROM:TO` or `FROM:TO:COUNT`.
+fn parse_range(flag: &str, text: &str) -> Result<(f64, f64, usize), Failure> {
+    let bad = || input(format!("{flag} must be FROM:TO or FROM:TO:COUNT with FROM < TO and COUNT ≥ 2, got `{text}`"));
+    let parts: Vec<&str> = text.split(':').collect();
+    if !(2..=3).contains(&parts.len()) {
+        return Err(bad());
+    }
+    let from: f64 = parts[0].trim().parse().map_err(|_| bad())?;
+    let to: f64 = parts[1].trim().parse().map_err(|_| bad())?;
+    let count = match parts.get(2) {
+        Some(c) => c.trim().parse().map_err(|_| bad())?,
+        None => DEFAULT_COUNT,
+    };
+    if !from.is_finite() || !to.is_finite() || from >= to || !(2..=1000).contains(&count) {
+        return Err(bad());
+    }
+    Ok((from, to, count))
+}
+
+pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
+    let axes =
+        [ScheduleParameter::Duration, ScheduleParameter::Resting, ScheduleParameter::Delay, ScheduleParameter::Start];
+    let x_parameter = parameter(&args.x, "--x", &axes)?;
+    let y_parameter = parameter(&args.y, "--y", &axes)?;
+    if x_parameter == y_parameter {
+        return Err(input(format!("--x and --y are both `{}`; choose two different parameters", args.x)));
+    }
+    let target = window(args.window)?;
+    let mut scenario = scenarios::load(&args.scenario)?;
+    args.overrides.apply(&mut scenario)?;
+    let mut targets = Targets::default();
+    if let Some(target) = target {
+        for p in [x_parameter, y_parameter] {
+            match p {
+                ScheduleParameter::Duration => targets.duration = target,
+                ScheduleParameter::Resting => targets.resting = target,
+                ScheduleParameter::Delay => targets.delay = target,
+                _ => {}
+            }
+        }
+    }
+    let target_of = |p: ScheduleParameter| -> Option<Target> {
+        match p {
+            ScheduleParameter::Duration => Some(targets.duration),
+            ScheduleParameter::Resting => Some(targets.resting),
+            ScheduleParameter::Delay => Some(targets.delay),
+            _ => None,
+        }
+    };
+    let axis = |p: ScheduleParameter, flag: &str, range: &Option<String>| -> Result<MapAxis, Failure> {
+        let (low, high, count) = match range {
+            Some(text) => parse_range(flag, text)?,
+            None if p == ScheduleParameter::Start => {
+                return Err(input(format!("{flag}: give the range of start times with {flag}-range FROM:TO[:COUNT]")));
+            }
+            None => {
+                let (low, high) = default_range(&scenario, p, target_of(p))
+                    .map_err(|e| input(format!("{flag}: {e}; give {flag}-range FROM:TO[:COUNT]")))?;
+                (low, high, DEFAULT_COUNT)
+            }
+        };
+        Ok(MapAxis { parameter: p, values: linspace(low, high, count) })
+    };
+    let x = axis(x_parameter, "--x", &args.x_range)?;
+    let y = axis(y_parameter, "--y", &args.y_range)?;
+    let plan = map_plan(scenario, &x, &y, targets).map_err(|e| input(format!("the map: {e}")))?;
+    let pool = pool(args.threads)?;
+    prepare_directory(&args.out, args.force).map_err(output)?;
+    println!(
+        "map of {}: {} × {} = {} runs ({} × {})",
+        plan.base().name,
+        x.values.len(),
+        y.values.len(),
+        plan.len(),
+        x_parameter.keyword(),
+        y_parameter.keyword()
+    );
+    let runs: Vec<usize> = (0..plan.len()).collect();
+    let (records, _) = run_estimated(&plan, &runs, &pool, args.yes)?;
+    let table = records_csv(&plan, &records);
+    let map = ResilienceMap::new(&plan, x, y, records);
+    // The theorem bounds come from the bounds module once it is wired in; until then the map notes their absence.
+    let heat = map.heat_map(&[]);
+    let (converged, diverged, bounded) = map.counts();
+    write_atomic(&args.out.join("map.csv"), &table.to_csv()).map_err(run_failure)?;
+    resilient_plot::write_figure(&heat, &args.out.join("map.svg"), &args.out.join("map.png")).map_err(run_failure)?;
+    println!("{converged} converged, {diverged} diverged, {bounded} bounded but not converged");
+    for note in heat.notes.iter().skip(2) {
+        println!("{note}");
+    }
+    println!("wrote {} (map.csv, map.svg, map.png)", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,113 @@
+//! What the experiment commands share: the thread pool, the progress bar, the run-count estimate and the
+//! confirmation of large sweeps.
+
+use std::io::{BufRead, IsTerminal, Write};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use resilient_experiments::sweep::{Progress, RunRecord, SweepPlan, run_sweep};
+
+use crate::failure::{Failure, input, run as run_failure};
+
+/// Sweeps with more runs than this need `--yes` (or a "y" on a terminal).
+pub const LARGE_SWEEP: usize = 1000;
+
+/// A rayon pool of `threads` workers (default: one per core).
+pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 || n > 1024 {
+            return Err(input(format!("--threads must be between 1 and 1024, got {n}")));
+        }
+        builder = builder.num_threads(n);
+    }
+    builder.build().map_err(|e| run_failure(format!("cannot start the worker threads: {e}")))
+}
+
+/// A progress bar with ETA on a terminal's standard error, hidden otherwise.
+pub fn progress_bar(total: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(total as u64);
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed} elapsed, ETA {eta}") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Counts finished runs on a progress bar.
+pub struct Bar(pub ProgressBar);
+
+impl Progress for Bar {
+    fn finished(&self, _record: &RunRecord) {
+        self.0.inc(1);
+    }
+}
+
+/// `40 ms`, `45.0 s`, `3 min 20 s`, `2.5 h`.
+pub fn duration_text(seconds: f64) -> String {
+    if seconds < 1.0 {
+        format!("{:.0} ms", 1e3 * seconds)
+    } else if seconds < 90.0 {
+        format!("{seconds:.1} s")
+    } else if seconds < 5400.0 {
+        format!("{} min {} s", (seconds / 60.0).floor(), (seconds % 60.0).round())
+    } else {
+        format!("{:.1} h", seconds / 3600.0)
+    }
+}
+
+/// Runs `runs` of `plan` on `pool`: one run alone first to estimate the time (its result is kept), the estimate
+/// printed, a large sweep confirmed (`yes`, or a "y" typed on a terminal), then the rest in parallel with a
+/// progress bar. Returns the records in run order and the wall-clock seconds.
+pub fn run_estimated(
+    plan: &SweepPlan,
+    runs: &[usize],
+    pool: &rayon::ThreadPool,
+    yes: bool,
+) -> Result<(Vec<RunRecord>, f64), Failure> {
+    let start = Instant::now();
+    let threads = pool.current_num_threads();
+    if runs.is_empty() {
+        return Ok((vec![], 0.0));
+    }
+    let first = run_sweep(plan, &runs[..1], &()).map_err(run_failure)?;
+    let one = start.elapsed().as_secs_f64();
+    let estimate = one * (runs.len() - 1) as f64 / threads.min(runs.len()).max(1) as f64;
+    println!(
+        "{} runs on {threads} thread{}; estimated {} (from one run of {})",
+        runs.len(),
+        if threads == 1 { "" } else { "s" },
+        duration_text(one + estimate),
+        duration_text(one)
+    );
+    if runs.len() > LARGE_SWEEP && !yes {
+        confirm(runs.len(), one + estimate)?;
+    }
+    let bar = progress_bar(runs.len());
+    bar.inc(1);
+    let progress = Bar(bar);
+    let mut rest = pool.install(|| run_sweep(plan, &runs[1..], &progress)).map_err(run_failure)?;
+    progress.0.finish_and_clear();
+    let mut records = first;
+    records.append(&mut rest);
+    Ok((records, start.elapsed().as_secs_f64()))
+}
+
+fn confirm(runs: usize, seconds: f64) -> Result<(), Failure> {
+    let refusal = || {
+        input(format!(
+            "this sweep has {runs} runs (estimated {}), more than {LARGE_SWEEP}; pass --yes to start it",
+            duration_text(seconds)
+        ))
+    };
+    if !(std::io::stdin().is_terminal() && std::io::stderr().is_terminal()) {
+        return Err(refusal());
+    }
+    eprint!("{runs} runs, estimated {}. Start? [y/N] ", duration_text(seconds));
+    let _ = std::io::stderr().flush();
+    let mut answer = String::new();
+    std::io::stdin().lock().read_line(&mut answer).map_err(|e| input(format!("reading the answer: {e}")))?;
+    if matches!(answer.trim(), "y" | "Y" | "yes") { Ok(()) } else { Err(refusal()) }
+}

@@ -1,0 +1,257 @@
+//! The experiment commands (threshold, sweep, merge, map, bench-sweep), driven through the real binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let path = std::env::temp_dir().join(format!("resilient-experiments-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&path);
+        std::fs::create_dir_all(&path).unwrap();
+        TempDir(path)
+    }
+    fn join(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn resilient(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+const SHORT: [&str; 4] = ["--horizon", "4", "--dt", "0.002"];
+
+#[test]
+fn threshold_reports_the_empirical_value_and_the_missing_bound() {
+    let mut args = vec![
+        "threshold",
+        "paper:bounded-duration",
+        "--vary",
+        "duration",
+        "--points",
+        "8",
+        "--tol",
+        "0.01",
+        "--dt",
+        "0.005",
+    ];
+    let out = resilient(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("varying the duration of every window (starts kept)"), "{stdout}");
+    assert!(stdout.contains("where window 2 would grow into window 3 on channel 1"), "{stdout}");
+    assert!(stdout.contains("empirical threshold: t_d = "), "{stdout}");
+    assert!(stdout.contains("theorem bound: (not computed)"), "{stdout}");
+    args.push("--json");
+    let out = resilient(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(&text(&out.stdout)).unwrap();
+    assert_eq!(json["parameter"], "duration");
+    assert_eq!(json["search"]["scan"].as_array().unwrap().len(), 8);
+    assert!(json["comparison"].is_null());
+    let outcome = &json["search"]["outcome"];
+    assert_eq!(outcome["kind"], "found");
+    let (converges, fails) = (outcome["converges"].as_f64().unwrap(), outcome["fails"].as_f64().unwrap());
+    assert!(converges < fails && fails - converges <= 0.01);
+    assert_eq!(json["empirical"].as_f64().unwrap(), converges);
+}
+
+#[test]
+fn threshold_refuses_bad_input_with_code_2() {
+    for (extra, fragment) in [
+        (vec!["--vary", "channels"], "--vary must be duration, resting, delay"),
+        (vec!["--vary", "duration", "--max", "3"], "--max: t_d = 3 s is beyond 1.44 s, where window 2 would grow"),
+        (vec!["--vary", "duration", "--window", "9"], "window 9 does not exist"),
+        (vec!["--vary", "resting", "--window", "6"], "window 6 is the last window"),
+        (vec!["--vary", "delay", "--tol", "0"], "--tol: must be a finite number > 0"),
+        (vec!["--vary", "duration", "--min", "0"], "--min: t_d = 0 s is below the smallest possible value"),
+    ] {
+        let mut args = vec!["threshold", "paper:bounded-duration"];
+        args.extend(extra.iter().copied());
+        let out = resilient(&args);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {}", text(&out.stdout));
+        assert!(text(&out.stderr).contains(fragment), "{extra:?}: {}", text(&out.stderr));
+    }
+}
+
+const SWEEP: &str = r#"
+base = "paper:bounded-duration"
+seed = 5
+
+[settings]
+horizon = 3
+dt = 0.002
+
+[random]
+runs = 7
+duration = { uniform = [0.2, 0.6] }
+delay = { choice = [0.1, 0.18] }
+channels = { subsets = [1, 4] }
+"#;
+
+#[test]
+fn sweep_shards_merge_into_the_unsharded_table_byte_for_byte() {
+    let dir = TempDir::new("sweep");
+    let file = dir.join("sweep.toml");
+    std::fs::write(&file, SWEEP).unwrap();
+    let whole = dir.join("whole");
+    let out = resilient(&["sweep", path(&file), "--out", path(&whole), "--threads", "2"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("7 runs over duration × delay × channels"), "{}", text(&out.stdout));
+    let mut shards = Vec::new();
+    for (k, threads) in [(1, "1"), (2, "2"), (3, "1")] {
+        let shard = dir.join(&format!("shard{k}"));
+        let spec = format!("{k}/3");
+        let out = resilient(&["sweep", path(&file), "--out", path(&shard), "--shard", &spec, "--threads", threads]);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        shards.push(shard);
+    }
+    let merged = dir.join("merged");
+    let out = resilient(&["merge", path(&shards[2]), path(&shards[0]), path(&shards[1]), "--out", path(&merged)]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let table = std::fs::read(whole.join("results.csv")).unwrap();
+    assert_eq!(std::fs::read(merged.join("results.csv")).unwrap(), table);
+    let text_table = String::from_utf8(table).unwrap();
+    assert_eq!(text_table.lines().count(), 8);
+    assert!(text_table.starts_with("run,duration,delay,channels,converged,diverged_at,"));
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(merged.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(meta["total_runs"], 7);
+    assert!(meta["shard"].is_null());
+    let shard_meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(shards[1].join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(shard_meta["shard"]["index"], 2);
+    assert_eq!(shard_meta["runs"], 2);
+    // A missing shard is named.
+    let out = resilient(&["merge", path(&shards[0]), path(&shards[2]), "--out", path(&dir.join("partial"))]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("shards missing: 2/3"), "{}", text(&out.stderr));
+    // Parquet needs the feature (CI builds default features only).
+    let out = resilient(&["merge", path(&shards[0]), "--out", path(&dir.join("pq")), "--parquet"]);
+    if cfg!(feature = "parquet") {
+        assert_eq!(out.status.code(), Some(2), "shards missing");
+    } else {
+        assert_eq!(out.status.code(), Some(2));
+        assert!(text(&out.stderr).contains("no Parquet support"), "{}", text(&out.stderr));
+        assert!(!dir.join("pq").exists());
+    }
+}
+
+#[test]
+fn a_sweep_over_a_bad_range_is_rejected_before_any_run_starts() {
+    let dir = TempDir::new("bad-sweep");
+    let file = dir.join("bad.toml");
+    // Durations up to 2 s: from 1.44 s on, window 2 grows into window 3 on channel 1.
+    std::fs::write(
+        &file,
+        "base = \"paper:bounded-duration\"\n[grid]\nduration = { from = 0.5, to = 2.0, step = 0.25 }\n",
+    )
+    .unwrap();
+    let out_dir = dir.join("out");
+    let out = resilient(&["sweep", path(&file), "--out", path(&out_dir)]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("bad.toml: 3 of 7 runs cannot be made, so no run was started"), "{stderr}");
+    assert!(stderr.contains("run 4 (duration = 1.5)"), "{stderr}");
+    assert!(!out_dir.exists(), "nothing is written");
+    for (body, fragment) in [
+        ("[grid]\ndelay = [0.0005]\n", "longer than the smallest replay delay"),
+        ("[grid]\nduration = [-1]\n", "grid.duration: durations must be finite and > 0"),
+        ("[grid]\nduration = [1]\n[settings]\ndt = -1\n", "[settings]: --dt must be a finite number > 0"),
+        ("[grid]\nwindow = [1]\n", "unknown field `window`"),
+    ] {
+        std::fs::write(&file, format!("base = \"paper:bounded-duration\"\n{body}")).unwrap();
+        let out = resilient(&["sweep", path(&file), "--out", path(&out_dir)]);
+        assert_eq!(out.status.code(), Some(2), "{body}");
+        assert!(text(&out.stderr).contains(fragment), "{body}: {}", text(&out.stderr));
+        assert!(!out_dir.exists());
+    }
+    std::fs::write(&file, "base = \"paper:nothing\"\n[grid]\nduration = [1]\n").unwrap();
+    let out = resilient(&["sweep", path(&file), "--out", path(&out_dir)]);
+    assert!(text(&out.stderr).contains("bad.toml: base: unknown scenario `paper:nothing`"), "{}", text(&out.stderr));
+}
+
+#[test]
+fn a_large_sweep_needs_yes_when_not_interactive() {
+    let dir = TempDir::new("large");
+    let file = dir.join("large.toml");
+    std::fs::write(
+        &file,
+        "base = \"paper:bounded-duration\"\n[settings]\nhorizon = 0.05\n[grid]\ndelay = { from = 0.01, to = 0.2, count = 1001 }\n",
+    )
+    .unwrap();
+    let out = resilient(&["sweep", path(&file), "--out", path(&dir.join("out"))]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stdout).contains("1001 runs on"), "{}", text(&out.stdout));
+    assert!(text(&out.stderr).contains("more than 1000; pass --yes to start it"), "{}", text(&out.stderr));
+    let out = resilient(&["sweep", path(&file), "--out", path(&dir.join("out")), "--force", "--yes"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(std::fs::read_to_string(dir.join("out/results.csv")).unwrap().lines().count(), 1002);
+}
+
+#[test]
+fn map_writes_the_grid_and_the_heat_map() {
+    let dir = TempDir::new("map");
+    let out_dir = dir.join("map");
+    let mut args = vec![
+        "map",
+        "paper:bounded-duration",
+        "--x",
+        "duration",
+        "--y",
+        "delay",
+        "--x-range",
+        "0.1:0.6:3",
+        "--y-range",
+        "0.05:0.3:3",
+        "--out",
+        path(&out_dir),
+    ];
+    args.extend(SHORT);
+    let out = resilient(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("3 × 3 = 9 runs (duration × delay)"), "{stdout}");
+    assert!(stdout.contains("Theorem bounds: not computed."), "{stdout}");
+    let csv = std::fs::read_to_string(out_dir.join("map.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 10);
+    assert!(csv.starts_with("run,duration,delay,converged,"));
+    // Run j·3 + i is x value i, y value j.
+    assert!(csv.lines().nth(2).unwrap().starts_with("1,0.35,0.05,"), "{csv}");
+    let svg = std::fs::read_to_string(out_dir.join("map.svg")).unwrap();
+    assert!(svg.contains("Resilience map: paper:bounded-duration") && svg.contains("replay delay τ (s)"));
+    assert_eq!(&std::fs::read(out_dir.join("map.png")).unwrap()[..4], b"\x89PNG");
+    let out = resilient(&["map", "paper:bounded-duration", "--y", "duration", "--out", path(&dir.join("x"))]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("both `duration`"), "{}", text(&out.stderr));
+    let out = resilient(&["map", "paper:bounded-duration", "--y", "delay", "--x-range", "1:0", "--out", "x"]);
+    assert!(text(&out.stderr).contains("--x must be FROM:TO or FROM:TO:COUNT"), "{}", text(&out.stderr));
+}
+
+#[test]
+fn bench_sweep_prints_throughput_and_efficiency() {
+    let out = resilient(&["bench-sweep", "--runs", "2", "--repeats", "1", "--horizon", "0.5"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("runs/s") && stdout.contains("efficiency"), "{stdout}");
+    assert_eq!(
+        stdout.lines().filter(|l| l.trim_start().starts_with('1') || l.trim_start().starts_with('2')).count(),
+        2
+    );
+}
