@@ -142,14 +142,23 @@ fn sweep_shards_merge_into_the_unsharded_table_byte_for_byte() {
     let out = resilient(&["merge", path(&shards[0]), path(&shards[2]), "--out", path(&dir.join("partial"))]);
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("shards missing: 2/3"), "{}", text(&out.stderr));
-    // Parquet needs the feature (CI builds default features only).
-    let out = resilient(&["merge", path(&shards[0]), "--out", path(&dir.join("pq")), "--parquet"]);
+    // Parquet needs the feature (CI builds default features only); with it, the merged copy is identical too.
+    let pq = dir.join("pq");
+    let out =
+        resilient(&["merge", path(&shards[0]), path(&shards[1]), path(&shards[2]), "--out", path(&pq), "--parquet"]);
     if cfg!(feature = "parquet") {
-        assert_eq!(out.status.code(), Some(2), "shards missing");
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let whole_pq = dir.join("whole-pq");
+        let out = resilient(&["sweep", path(&file), "--out", path(&whole_pq), "--parquet"]);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_eq!(
+            std::fs::read(pq.join("results.parquet")).unwrap(),
+            std::fs::read(whole_pq.join("results.parquet")).unwrap()
+        );
     } else {
         assert_eq!(out.status.code(), Some(2));
         assert!(text(&out.stderr).contains("no Parquet support"), "{}", text(&out.stderr));
-        assert!(!dir.join("pq").exists());
+        assert!(!pq.exists());
     }
 }
 

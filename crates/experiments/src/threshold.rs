@@ -482,7 +482,7 @@ impl<'a> ThresholdProblem<'a> {
             }
             None => limits.default_high.clone(),
         };
-        if !(high > low) {
+        if high <= low {
             return Err(ThresholdError::Setting {
                 field: "range",
                 message: format!(
