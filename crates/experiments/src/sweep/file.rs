@@ -57,8 +57,7 @@ pub struct SweepFile {
 }
 
 /// A list of values or an inclusive range.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Values {
     /// The values, in order.
     List(Vec<f64>),
@@ -67,8 +66,7 @@ pub enum Values {
 }
 
 /// An inclusive range.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RangeSpec {
     /// First value.
     pub from: f64,
@@ -81,8 +79,7 @@ pub struct RangeSpec {
 }
 
 /// Window counts: a list or an inclusive range.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Counts {
     /// The counts.
     List(Vec<usize>),
@@ -96,13 +93,89 @@ pub enum Counts {
 }
 
 /// `"all"` or a 1-based window number.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum TargetSpec {
     /// A window number.
     Window(usize),
     /// `"all"`.
     Word(String),
+}
+
+fn number(value: &toml::Value) -> Result<f64, String> {
+    match value {
+        toml::Value::Float(v) => Ok(*v),
+        toml::Value::Integer(v) => Ok(*v as f64),
+        other => Err(format!("expected a number, got {}", other.type_str())),
+    }
+}
+
+fn whole(value: &toml::Value) -> Result<usize, String> {
+    match value {
+        toml::Value::Integer(v) if *v >= 0 => Ok(*v as usize),
+        other => Err(format!("expected a whole number ≥ 0, got {other}")),
+    }
+}
+
+const VALUES_HELP: &str =
+    "expected a list of numbers like [0.5, 0.6] or a range like { from = 0.5, to = 0.7, step = 0.05 } (or `count`)";
+
+impl<'de> Deserialize<'de> for Values {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        match toml::Value::deserialize(deserializer)? {
+            toml::Value::Array(items) => {
+                items.iter().map(number).collect::<Result<_, _>>().map(Values::List).map_err(D::Error::custom)
+            }
+            toml::Value::Table(table) => {
+                if let Some(key) = table.keys().find(|k| !matches!(k.as_str(), "from" | "to" | "step" | "count")) {
+                    return Err(D::Error::custom(format!("unknown key `{key}`; {VALUES_HELP}")));
+                }
+                let get = |key: &str| table.get(key).map(number).transpose().map_err(|e| format!("`{key}`: {e}"));
+                let from =
+                    get("from").map_err(D::Error::custom)?.ok_or_else(|| D::Error::custom("a range needs `from`"))?;
+                let to = get("to").map_err(D::Error::custom)?.ok_or_else(|| D::Error::custom("a range needs `to`"))?;
+                let step = get("step").map_err(D::Error::custom)?;
+                let count =
+                    table.get("count").map(whole).transpose().map_err(|e| D::Error::custom(format!("`count`: {e}")))?;
+                Ok(Values::Range(RangeSpec { from, to, step, count }))
+            }
+            other => Err(D::Error::custom(format!("{VALUES_HELP}; got {}", other.type_str()))),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Counts {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let help = "expected a list of window counts like [1, 2, 4] or a range like { from = 1, to = 6 }";
+        match toml::Value::deserialize(deserializer)? {
+            toml::Value::Array(items) => {
+                items.iter().map(whole).collect::<Result<_, _>>().map(Counts::List).map_err(D::Error::custom)
+            }
+            toml::Value::Table(table) => {
+                if let Some(key) = table.keys().find(|k| !matches!(k.as_str(), "from" | "to")) {
+                    return Err(D::Error::custom(format!("unknown key `{key}`; {help}")));
+                }
+                let get = |key: &str| match table.get(key) {
+                    Some(v) => whole(v).map_err(|e| D::Error::custom(format!("`{key}`: {e}"))),
+                    None => Err(D::Error::custom(format!("a range needs `{key}`"))),
+                };
+                Ok(Counts::Range { from: get("from")?, to: get("to")? })
+            }
+            other => Err(D::Error::custom(format!("{help}; got {}", other.type_str()))),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for TargetSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        match toml::Value::deserialize(deserializer)? {
+            toml::Value::String(word) => Ok(TargetSpec::Word(word)),
+            toml::Value::Integer(k) if k >= 0 => Ok(TargetSpec::Window(k as usize)),
+            other => Err(D::Error::custom(format!("expected \"all\" or a window number (1, 2, …), got {other}"))),
+        }
+    }
 }
 
 /// The `[grid]` section.
@@ -432,6 +505,16 @@ mod tests {
                 ]
             }
         );
+        for (text, fragment) in [
+            ("duration = \"abc\"", "expected a list of numbers like [0.5, 0.6] or a range"),
+            ("duration = { from = 1, to = 2, stp = 0.1 }", "unknown key `stp`"),
+            ("duration = [0.5, \"x\"]", "expected a number, got string"),
+            ("windows = { from = 1 }", "a range needs `to`"),
+            ("duration_window = 1.5", "expected \"all\" or a window number"),
+        ] {
+            let err = SweepFile::parse(&format!("base = \"x\"\n[grid]\n{text}\n")).unwrap_err();
+            assert!(err.contains(fragment) && err.contains("line 3"), "{err}");
+        }
         let err = SweepFile::parse("base = \"x\"\n[grid]\ndurations = [1]\n").unwrap_err();
         assert!(err.contains("unknown field `durations`"), "{err}");
         let both = SweepFile::parse("base = \"x\"\n[grid]\nduration = [1]\n[random]\nruns = 1\n").unwrap();
