@@ -199,7 +199,12 @@ impl ResilienceMap {
                     "{}: {} bounds the {}, which is on neither axis.",
                     bound.label,
                     bound_text(bound),
-                    parameter.keyword()
+                    match parameter {
+                        ScheduleParameter::Duration => "anomaly duration",
+                        ScheduleParameter::Resting => "resting time",
+                        ScheduleParameter::Delay => "replay delay",
+                        _ => parameter.keyword(),
+                    }
                 )),
                 Some((along_x, lo, hi)) => {
                     let value = seconds.unwrap_or(if bound.value.log10() > 0.0 { f64::INFINITY } else { 0.0 });
@@ -325,6 +330,12 @@ mod tests {
         let heat = map().heat_map(&inside);
         assert_eq!(heat.horizontal_markers, vec![Marker { value: 1.5, label: "t_r* = 1.5 s (Theorem 2)".into() }]);
         let elsewhere = [(ScheduleParameter::Delay, TheoremBound::seconds("Theorem 1", "τ*", 0.1))];
-        assert!(map().heat_map(&elsewhere).notes.iter().any(|n| n.contains("which is on neither axis")));
+        assert!(
+            map()
+                .heat_map(&elsewhere)
+                .notes
+                .iter()
+                .any(|n| n.contains("bounds the replay delay, which is on neither axis"))
+        );
     }
 }

@@ -139,30 +139,32 @@ impl Figure for HeatMap {
         let halo = ShapeStyle { color: WHITE.mix(0.9), filled: false, stroke_width: 5 };
         let dash = ShapeStyle { color: BLACK.to_rgba(), filled: false, stroke_width: 2 };
         let marker_font = TextStyle::from((FONT, 15).into_font()).color(&BLACK);
+        // Labels go on a light box, in pixels, so they stay readable over any cell colour.
+        let mut labels: Vec<(String, (i32, i32), bool)> = Vec::new();
         for marker in &self.vertical_markers {
             let line = [(marker.value, y0), (marker.value, y1)];
             chart.draw_series(LineSeries::new(line, halo)).map_err(draw_error)?;
             chart.draw_series(DashedLineSeries::new(line, 8, 6, dash)).map_err(draw_error)?;
             let right_half = marker.value > 0.5 * (x0 + x1);
-            let anchor = if right_half { HPos::Right } else { HPos::Left };
-            let shift = 0.01 * (x1 - x0) * if right_half { -1.0 } else { 1.0 };
-            let style = marker_font.pos(Pos::new(anchor, VPos::Top));
-            chart
-                .draw_series(std::iter::once(Text::new(marker.label.clone(), (marker.value + shift, y1), style)))
-                .map_err(draw_error)?;
+            labels.push((marker.label.clone(), chart.backend_coord(&(marker.value, y1)), right_half));
         }
         for marker in &self.horizontal_markers {
             let line = [(x0, marker.value), (x1, marker.value)];
             chart.draw_series(LineSeries::new(line, halo)).map_err(draw_error)?;
             chart.draw_series(DashedLineSeries::new(line, 8, 6, dash)).map_err(draw_error)?;
-            let style = marker_font.pos(Pos::new(HPos::Left, VPos::Bottom));
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    marker.label.clone(),
-                    (x0 + 0.01 * (x1 - x0), marker.value),
-                    style,
-                )))
+            let (px, py) = chart.backend_coord(&(x0, marker.value));
+            labels.push((marker.label.clone(), (px, py - 24), false));
+        }
+        for (label, (px, py), leftwards) in labels {
+            let (w, h) = root.estimate_text_size(&label, &marker_font).map_err(draw_error)?;
+            let (w, h) = (w as i32 + 8, h as i32 + 6);
+            let left = if leftwards { px - 6 - w } else { px + 6 };
+            let top = py + 4;
+            root.draw(&Rectangle::new([(left, top), (left + w, top + h)], WHITE.mix(0.88).filled()))
                 .map_err(draw_error)?;
+            root.draw(&Rectangle::new([(left, top), (left + w, top + h)], BLACK.stroke_width(1)))
+                .map_err(draw_error)?;
+            root.draw_text(&label, &marker_font, (left + 4, top + 3)).map_err(draw_error)?;
         }
         self.draw_panel(&panel)
     }
