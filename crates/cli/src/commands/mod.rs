@@ -1,9 +1,15 @@
 //! One module per subcommand.
 
 pub mod bench;
+mod bench_sweep;
 mod bounds;
 mod check;
+mod map;
+mod merge;
+mod parallel;
 mod simulate;
+mod sweep;
+mod threshold;
 
 use std::process::ExitCode;
 
@@ -17,6 +23,11 @@ pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Bench(args) => bench::run(args),
         Command::Bounds(args) => bounds::run(args),
         Command::Check(args) => check::run(args),
+        Command::Threshold(args) => threshold::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Merge(args) => merge::run(args),
+        Command::Map(args) => map::run(args),
+        Command::BenchSweep(args) => bench_sweep::run(args),
     }
 }
 
