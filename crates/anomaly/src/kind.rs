@@ -74,6 +74,18 @@ pub trait AnomalyKind: Send + Sync + Debug {
     /// The kind's parameters, as `(name, value)`; per-component values are named `name1`, `name2`, … (1-based).
     fn parameters(&self) -> Vec<(String, f64)>;
 
+    /// The kind's magnitude — the one parameter that says how strong it is (bias offset, ramp rate, scale gain,
+    /// noise deviation, loss probability) — with its name; for per-component values the largest in magnitude.
+    /// `None` for replay (its delay τ is varied on its own) and hold. Experiments vary it (`--vary magnitude`).
+    fn magnitude(&self) -> Option<(&'static str, f64)> {
+        None
+    }
+
+    /// The same kind with magnitude `value` on every component; `None` when the kind has no magnitude.
+    fn with_magnitude(&self, _value: f64) -> Option<std::sync::Arc<dyn AnomalyKind>> {
+        None
+    }
+
     /// Checks the kind against the order of an attacked channel (e.g. one offset per state). Default: fine.
     fn check_order(&self, _order: usize) -> Result<(), String> {
         Ok(())

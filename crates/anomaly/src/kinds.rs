@@ -15,6 +15,8 @@
 //! Random kinds draw from a counter-based generator keyed by (seed, window, channel, component, packet), so a run is
 //! reproducible and independent of evaluation order.
 
+use std::sync::Arc;
+
 use crate::kind::{AnomalyKind, ChannelSource, CorruptionContext, DeliveryContext};
 
 /// One value for every component, or one per component.
@@ -34,6 +36,11 @@ impl ComponentValues {
         } else {
             self.0.iter().enumerate().map(|(k, v)| (format!("{name}{}", k + 1), *v)).collect()
         }
+    }
+
+    /// The largest value in magnitude (keeping its sign).
+    pub fn largest(&self) -> f64 {
+        self.0.iter().copied().fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a })
     }
 
     fn check(&self, name: &str, order: usize) -> Result<(), String> {
@@ -108,6 +115,12 @@ impl AnomalyKind for PacketDrop {
     fn name(&self) -> &'static str {
         "drop"
     }
+    fn magnitude(&self) -> Option<(&'static str, f64)> {
+        Some(("probability", self.probability))
+    }
+    fn with_magnitude(&self, value: f64) -> Option<Arc<dyn AnomalyKind>> {
+        Some(Arc::new(PacketDrop { probability: value, ..*self }))
+    }
     fn source(&self) -> ChannelSource {
         ChannelSource::Held
     }
@@ -149,6 +162,12 @@ impl AnomalyKind for Bias {
     fn name(&self) -> &'static str {
         "bias"
     }
+    fn magnitude(&self) -> Option<(&'static str, f64)> {
+        Some(("offset", self.offsets.largest()))
+    }
+    fn with_magnitude(&self, value: f64) -> Option<Arc<dyn AnomalyKind>> {
+        Some(Arc::new(Bias { offsets: ComponentValues(vec![value]) }))
+    }
     fn source(&self) -> ChannelSource {
         ChannelSource::Current
     }
@@ -175,6 +194,12 @@ impl AnomalyKind for Ramp {
     fn name(&self) -> &'static str {
         "ramp"
     }
+    fn magnitude(&self) -> Option<(&'static str, f64)> {
+        Some(("rate", self.rates.largest()))
+    }
+    fn with_magnitude(&self, value: f64) -> Option<Arc<dyn AnomalyKind>> {
+        Some(Arc::new(Ramp { rates: ComponentValues(vec![value]) }))
+    }
     fn source(&self) -> ChannelSource {
         ChannelSource::Current
     }
@@ -200,6 +225,12 @@ pub struct Scale {
 impl AnomalyKind for Scale {
     fn name(&self) -> &'static str {
         "scale"
+    }
+    fn magnitude(&self) -> Option<(&'static str, f64)> {
+        Some(("gain", self.gains.largest()))
+    }
+    fn with_magnitude(&self, value: f64) -> Option<Arc<dyn AnomalyKind>> {
+        Some(Arc::new(Scale { gains: ComponentValues(vec![value]) }))
     }
     fn source(&self) -> ChannelSource {
         ChannelSource::Current
@@ -240,6 +271,12 @@ impl Noise {
 impl AnomalyKind for Noise {
     fn name(&self) -> &'static str {
         "noise"
+    }
+    fn magnitude(&self) -> Option<(&'static str, f64)> {
+        Some(("deviation", self.deviations.largest()))
+    }
+    fn with_magnitude(&self, value: f64) -> Option<Arc<dyn AnomalyKind>> {
+        Some(Arc::new(Noise { deviations: ComponentValues(vec![value]), ..self.clone() }))
     }
     fn source(&self) -> ChannelSource {
         ChannelSource::Current

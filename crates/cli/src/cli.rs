@@ -127,8 +127,10 @@ pub struct BoundsArgs {
 pub struct ThresholdArgs {
     /// A scenario (`paper:bounded-duration`, see `resilient simulate --list`).
     pub scenario: String,
-    /// What to search: duration (largest, starts kept), resting (smallest, later windows shifted) or delay (largest).
-    #[arg(long, value_name = "duration|resting|delay")]
+    /// What to search: duration (largest, starts kept), resting (smallest, later windows shifted), delay (largest),
+    /// or magnitude (largest; bias offset, ramp rate, scale gain, noise deviation, loss probability) — also named by
+    /// kind: bias, ramp, scale, noise, drop.
+    #[arg(long, value_name = "duration|resting|delay|magnitude|bias|ramp|scale|noise|drop")]
     pub vary: String,
     /// Vary only window K (1-based, in start order); for resting, the resting time after window K (default 1).
     #[arg(long, value_name = "K")]

@@ -38,7 +38,7 @@ fn path(p: &Path) -> &str {
 const SHORT: [&str; 4] = ["--horizon", "4", "--dt", "0.002"];
 
 #[test]
-fn threshold_reports_the_empirical_value_and_the_missing_bound() {
+fn threshold_reports_the_empirical_value_beside_the_theorem_bound() {
     let mut args = vec![
         "threshold",
         "paper:bounded-duration",
@@ -57,14 +57,17 @@ fn threshold_reports_the_empirical_value_and_the_missing_bound() {
     assert!(stdout.contains("varying the duration of every window (starts kept)"), "{stdout}");
     assert!(stdout.contains("where window 2 would grow into window 3 on channel 1"), "{stdout}");
     assert!(stdout.contains("empirical threshold: t_d = "), "{stdout}");
-    assert!(stdout.contains("theorem bound: (not computed)"), "{stdout}");
+    // Theorem 1 for the paper's case with the default box: t_d* ≈ 1.55e-6 s (see `resilient bounds`).
+    assert!(stdout.contains("theorem bound: t_d* = 1.552e-6 s (Theorem 1)"), "{stdout}");
+    assert!(stdout.contains("ratio (empirical / bound) = "), "{stdout}");
     args.push("--json");
     let out = resilient(&args);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let json: serde_json::Value = serde_json::from_str(&text(&out.stdout)).unwrap();
     assert_eq!(json["parameter"], "duration");
     assert_eq!(json["search"]["scan"].as_array().unwrap().len(), 8);
-    assert!(json["comparison"].is_null());
+    assert_eq!(json["comparison"]["bound"]["symbol"], "t_d*");
+    assert!(json["comparison"]["ratio_log10"].as_f64().unwrap() > 4.0, "the theorem is conservative by > 10^4");
     let outcome = &json["search"]["outcome"];
     assert_eq!(outcome["kind"], "found");
     let (converges, fails) = (outcome["converges"].as_f64().unwrap(), outcome["fails"].as_f64().unwrap());
@@ -237,7 +240,7 @@ fn map_writes_the_grid_and_the_heat_map() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
     assert!(stdout.contains("3 × 3 = 9 runs (duration × delay)"), "{stdout}");
-    assert!(stdout.contains("Theorem bounds: not computed."), "{stdout}");
+    assert!(stdout.contains("theorem bound on the duration: t_d* = 1.552e-6 s (Theorem 1)"), "{stdout}");
     let csv = std::fs::read_to_string(out_dir.join("map.csv")).unwrap();
     assert_eq!(csv.lines().count(), 10);
     assert!(csv.starts_with("run,duration,delay,converged,"));
@@ -263,4 +266,29 @@ fn bench_sweep_prints_throughput_and_efficiency() {
         stdout.lines().filter(|l| l.trim_start().starts_with('1') || l.trim_start().starts_with('2')).count(),
         2
     );
+}
+
+#[test]
+fn threshold_explains_why_a_parameter_has_no_theorem_bound() {
+    let mut args = vec!["threshold", "paper:bounded-duration", "--vary", "delay", "--points", "6", "--tol", "0.02"];
+    args.extend(SHORT);
+    let out = resilient(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("theorem bound: none — Theorems 1–2 do not depend on the delay τ"), "{stdout}");
+}
+
+#[test]
+fn threshold_varies_the_magnitude_of_a_kind() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/examples/kind-bias.toml");
+    let mut args = vec!["threshold", file, "--vary", "bias", "--points", "4", "--max", "2", "--tol", "0.5"];
+    args.extend(SHORT);
+    let out = resilient(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("searched: m from 0 (no corruption) to 2 (the maximum given)"), "{stdout}");
+    assert!(stdout.contains("Theorems 1–2 apply to replay anomalies only"), "{stdout}");
+    let wrong = resilient(&["threshold", file, "--vary", "noise"]);
+    assert_eq!(wrong.status.code(), Some(2));
+    assert!(text(&wrong.stderr).contains("the scenario has no `noise` window"), "{}", text(&wrong.stderr));
 }

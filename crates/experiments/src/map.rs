@@ -57,7 +57,7 @@ pub fn map_plan(base: Scenario, x: &MapAxis, y: &MapAxis, targets: Targets) -> R
         if matches!(axis.parameter, ScheduleParameter::Windows | ScheduleParameter::Channels) {
             return Err(SweepError::Field {
                 field: format!("map.{name}"),
-                message: "a map axis is start, duration, resting or delay".into(),
+                message: "a map axis is start, duration, resting, delay or magnitude".into(),
             });
         }
         if axis.values.windows(2).any(|p| p[1] <= p[0]) {
@@ -118,6 +118,7 @@ impl ResilienceMap {
             ScheduleParameter::Duration => plan.targets().duration,
             ScheduleParameter::Resting => plan.targets().resting,
             ScheduleParameter::Delay => plan.targets().delay,
+            ScheduleParameter::Magnitude => plan.targets().magnitude,
             _ => Target::All,
         };
         Self {
@@ -203,6 +204,7 @@ impl ResilienceMap {
                         ScheduleParameter::Duration => "anomaly duration",
                         ScheduleParameter::Resting => "resting time",
                         ScheduleParameter::Delay => "replay delay",
+                        ScheduleParameter::Magnitude => "anomaly magnitude",
                         _ => parameter.keyword(),
                     }
                 )),

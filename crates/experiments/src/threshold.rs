@@ -33,7 +33,7 @@ pub enum ThresholdError {
     #[error(transparent)]
     Variation(#[from] VariationError),
     /// A run could not be carried out.
-    #[error("the run at {symbol} = {value} s: {source}")]
+    #[error("the run at {symbol} = {value}: {source}")]
     Simulation {
         /// The parameter's symbol.
         symbol: &'static str,
@@ -220,6 +220,8 @@ pub struct ThresholdReport {
     pub empirical: Option<f64>,
     /// The theorem's bound and the comparison, when a bound was given.
     pub comparison: Option<Comparison>,
+    /// Why there is no theorem bound to compare with, when there is none (e.g. the theorems do not bound τ).
+    pub bound_note: Option<String>,
     /// Number of runs.
     pub runs: usize,
     /// Wall-clock seconds.
@@ -242,7 +244,13 @@ impl<'a> ThresholdProblem<'a> {
         parameter: ScheduleParameter,
         target: Option<Target>,
     ) -> Result<Self, ThresholdError> {
-        if !matches!(parameter, ScheduleParameter::Duration | ScheduleParameter::Resting | ScheduleParameter::Delay) {
+        if !matches!(
+            parameter,
+            ScheduleParameter::Duration
+                | ScheduleParameter::Resting
+                | ScheduleParameter::Delay
+                | ScheduleParameter::Magnitude
+        ) {
             return Err(ThresholdError::Parameter(parameter.keyword()));
         }
         let problem = Self { base, parameter, target: target.unwrap_or(parameter.default_target()) };
@@ -272,6 +280,7 @@ impl<'a> ThresholdProblem<'a> {
         match self.parameter {
             ScheduleParameter::Duration => ScheduleChange { duration: pair, ..Default::default() },
             ScheduleParameter::Resting => ScheduleChange { resting: pair, ..Default::default() },
+            ScheduleParameter::Magnitude => ScheduleChange { magnitude: pair, ..Default::default() },
             _ => ScheduleChange { delay: pair, ..Default::default() },
         }
     }
@@ -295,6 +304,7 @@ impl<'a> ThresholdProblem<'a> {
             return Err(VariationError::NoWindows(match self.parameter {
                 ScheduleParameter::Duration => "duration",
                 ScheduleParameter::Resting => "resting time",
+                ScheduleParameter::Magnitude => "magnitude",
                 _ => "delay",
             }));
         }
@@ -307,6 +317,12 @@ impl<'a> ThresholdProblem<'a> {
             (ScheduleParameter::Resting, Target::All) => pick(self.base.schedule.resting_times()).max(0.0),
             (ScheduleParameter::Resting, Target::Window(k)) => {
                 self.base.schedule.resting_times().get(k.wrapping_sub(1)).copied().unwrap_or(0.0).max(0.0)
+            }
+            (ScheduleParameter::Magnitude, Target::All) => {
+                pick(windows.iter().filter_map(|w| w.kind.magnitude().map(|m| m.1.abs())).collect()).max(0.0)
+            }
+            (ScheduleParameter::Magnitude, Target::Window(k)) => {
+                windows.get(k.wrapping_sub(1)).and_then(|w| w.kind.magnitude()).map_or(0.0, |m| m.1.abs())
             }
             (_, Target::All) => self.base.schedule.max_delay(),
             (_, Target::Window(k)) => windows.get(k.wrapping_sub(1)).and_then(|w| w.delay()).unwrap_or(0.0),
@@ -423,6 +439,35 @@ impl<'a> ThresholdProblem<'a> {
                     })
                 }
             },
+            ScheduleParameter::Magnitude => {
+                // A loss probability cannot exceed 1; other magnitudes are unbounded.
+                let probability = windows
+                    .iter()
+                    .enumerate()
+                    .filter(|(h, w)| self.selected(*h) && w.kind.magnitude().is_some_and(|m| m.0 == "probability"))
+                    .count()
+                    > 0;
+                let current = self.current_value()?;
+                let hard_high = if probability {
+                    (1.0, "a loss probability is at most 1".to_string())
+                } else {
+                    (f64::INFINITY, String::new())
+                };
+                let default_high = if probability {
+                    hard_high.clone()
+                } else if current > 0.0 {
+                    (10.0 * current, format!("the default: 10 × the scenario's magnitude of {}", short_number(current)))
+                } else {
+                    (1.0, "the default: 1".to_string())
+                };
+                Ok(Limits {
+                    hard_low: (0.0, "magnitudes are ≥ 0".into()),
+                    low_is_open: false,
+                    hard_high,
+                    default_low: (0.0, "no corruption".into()),
+                    default_high,
+                })
+            }
             _ => {
                 let (low, reason) = match settings.integrator {
                     IntegratorChoice::Rk4 { dt } => (dt, format!("the step dt = {dt} s: RK4 needs τ ≥ dt")),
@@ -449,6 +494,7 @@ impl<'a> ThresholdProblem<'a> {
         check_settings(settings)?;
         let limits = self.limits(settings.tolerance)?;
         let symbol = self.parameter.symbol();
+        let unit = self.parameter.unit();
         let (low, low_reason) = match settings.minimum {
             Some(minimum) => {
                 let below = if limits.low_is_open { minimum <= limits.hard_low.0 } else { minimum < limits.hard_low.0 };
@@ -456,7 +502,7 @@ impl<'a> ThresholdProblem<'a> {
                     return Err(ThresholdError::Setting {
                         field: "minimum",
                         message: format!(
-                            "{symbol} = {minimum} s is below the smallest possible value {} s ({})",
+                            "{symbol} = {minimum}{unit} is below the smallest possible value {}{unit} ({})",
                             short_number(limits.hard_low.0),
                             limits.hard_low.1
                         ),
@@ -472,7 +518,7 @@ impl<'a> ThresholdProblem<'a> {
                     return Err(ThresholdError::Setting {
                         field: "maximum",
                         message: format!(
-                            "{symbol} = {maximum} s is beyond {} s, {}",
+                            "{symbol} = {maximum}{unit} is beyond {}{unit}, {}",
                             short_number(limits.hard_high.0),
                             limits.hard_high.1
                         ),
@@ -486,7 +532,7 @@ impl<'a> ThresholdProblem<'a> {
             return Err(ThresholdError::Setting {
                 field: "range",
                 message: format!(
-                    "is empty: {symbol} from {} s ({low_reason}) to {} s ({high_reason})",
+                    "is empty: {symbol} from {}{unit} ({low_reason}) to {}{unit} ({high_reason})",
                     short_number(low),
                     short_number(high)
                 ),
@@ -570,6 +616,7 @@ impl<'a> ThresholdProblem<'a> {
             search,
             empirical,
             comparison,
+            bound_note: None,
             wall_seconds: start.elapsed().as_secs_f64(),
         })
     }
@@ -610,7 +657,8 @@ impl ThresholdReport {
     /// The report as text for a terminal.
     pub fn to_text(&self) -> String {
         let symbol = self.parameter.symbol();
-        let s = |v: f64| format!("{} s", short_number(v));
+        let unit = self.parameter.unit();
+        let s = |v: f64| format!("{}{unit}", short_number(v));
         let mut out = String::new();
         let mut line = |text: String| {
             out.push_str(&text);
@@ -661,12 +709,15 @@ impl ThresholdReport {
             let values: Vec<String> = self.search.converges_again_at.iter().map(|v| short_number(*v)).collect();
             line(format!(
                 "warning: the outcome is not monotone in {symbol}: after the first failure the run converges again at \
-                 {} s; the threshold above is the first failure",
+                 {}{unit}; the threshold above is the first failure",
                 values.join(", ")
             ));
         }
         match &self.comparison {
-            None => line("theorem bound: (not computed)".to_string()),
+            None => line(match &self.bound_note {
+                Some(note) => format!("theorem bound: none — {note}"),
+                None => "theorem bound: (not computed)".to_string(),
+            }),
             Some(c) => {
                 line(format!("theorem bound: {}", c.bound));
                 let what = if self.parameter == ScheduleParameter::Resting {

@@ -46,17 +46,21 @@ pub enum ScheduleParameter {
     Delay,
     /// The attacked channel sets `B_h`.
     Channels,
+    /// The magnitude of non-replay windows: the kind's strength parameter (bias offset, ramp rate, scale gain,
+    /// noise deviation, loss probability; see [`AnomalyKind::magnitude`](resilient_anomaly::AnomalyKind::magnitude)).
+    Magnitude,
 }
 
 impl ScheduleParameter {
     /// Every parameter, in the order a [`ScheduleChange`] applies them (and sweep tables list them).
-    pub const ALL: [ScheduleParameter; 6] = [
+    pub const ALL: [ScheduleParameter; 7] = [
         ScheduleParameter::Windows,
         ScheduleParameter::Start,
         ScheduleParameter::Duration,
         ScheduleParameter::Resting,
         ScheduleParameter::Delay,
         ScheduleParameter::Channels,
+        ScheduleParameter::Magnitude,
     ];
 
     /// The name used in sweep files, on the command line and as a table column.
@@ -68,6 +72,18 @@ impl ScheduleParameter {
             ScheduleParameter::Resting => "resting",
             ScheduleParameter::Delay => "delay",
             ScheduleParameter::Channels => "channels",
+            ScheduleParameter::Magnitude => "magnitude",
+        }
+    }
+
+    /// The unit appended to values in messages (` s` for times, nothing for counts and magnitudes).
+    pub fn unit(self) -> &'static str {
+        match self {
+            ScheduleParameter::Start
+            | ScheduleParameter::Duration
+            | ScheduleParameter::Resting
+            | ScheduleParameter::Delay => " s",
+            _ => "",
         }
     }
 
@@ -85,6 +101,7 @@ impl ScheduleParameter {
             ScheduleParameter::Resting => "t_r",
             ScheduleParameter::Delay => "τ",
             ScheduleParameter::Channels => "B",
+            ScheduleParameter::Magnitude => "m",
         }
     }
 
@@ -97,6 +114,7 @@ impl ScheduleParameter {
             ScheduleParameter::Resting => "resting time t_r (s)",
             ScheduleParameter::Delay => "replay delay τ (s)",
             ScheduleParameter::Channels => "attacked channels B",
+            ScheduleParameter::Magnitude => "anomaly magnitude m (offset, rate, gain, deviation or loss probability)",
         }
     }
 
@@ -117,6 +135,7 @@ impl ScheduleParameter {
                 | ScheduleParameter::Resting
                 | ScheduleParameter::Delay
                 | ScheduleParameter::Channels
+                | ScheduleParameter::Magnitude
         )
     }
 
@@ -137,6 +156,10 @@ impl ScheduleParameter {
             (ScheduleParameter::Delay, Target::Window(k)) => format!("the delay τ of window {k}"),
             (ScheduleParameter::Channels, Target::All) => "the attacked channels of every window".into(),
             (ScheduleParameter::Channels, Target::Window(k)) => format!("the attacked channels of window {k}"),
+            (ScheduleParameter::Magnitude, Target::All) => {
+                "the magnitude of every window that has one (bias, ramp, scale, noise, drop)".into()
+            }
+            (ScheduleParameter::Magnitude, Target::Window(k)) => format!("the magnitude of window {k}"),
         }
     }
 }
@@ -178,6 +201,21 @@ pub enum VariationError {
     /// No window replays.
     #[error("delay: no window of the scenario is a replay, so there is no delay τ to change")]
     NoReplayWindow,
+    /// A magnitude was asked of a window whose kind has none.
+    #[error(
+        "magnitude: window {window} is a `{kind}` window, which has no magnitude (bias, ramp, scale, noise and drop do)"
+    )]
+    NoMagnitude {
+        /// The 1-based window.
+        window: usize,
+        /// Its kind.
+        kind: &'static str,
+    },
+    /// No window has a magnitude.
+    #[error(
+        "magnitude: no window of the scenario is a bias, ramp, scale, noise or drop window, so there is no magnitude to change"
+    )]
+    NoMagnitudeWindow,
     /// The number of windows is zero.
     #[error("windows: the number of windows must be at least 1, got 0")]
     ZeroWindows,
@@ -219,6 +257,8 @@ pub struct ScheduleChange {
     pub delay: Option<(f64, Target)>,
     /// The attacked channels (0-based) and the windows they apply to.
     pub channels: Option<(Vec<usize>, Target)>,
+    /// The magnitude of non-replay windows and the windows it applies to.
+    pub magnitude: Option<(f64, Target)>,
 }
 
 fn check_window(parameter: &'static str, target: Target, count: usize) -> Result<(), VariationError> {
@@ -349,6 +389,29 @@ impl ScheduleChange {
                 }
             }
         }
+        if let Some((magnitude, target)) = self.magnitude {
+            if windows.is_empty() {
+                return Err(VariationError::NoWindows("magnitude"));
+            }
+            check_window("magnitude", target, windows.len())?;
+            let mut changed = 0;
+            for (h, window) in windows.iter_mut().enumerate() {
+                if !selected(target, h) {
+                    continue;
+                }
+                match window.kind.with_magnitude(magnitude) {
+                    Some(kind) => {
+                        window.kind = kind;
+                        changed += 1;
+                    }
+                    None if target == Target::All => {}
+                    None => return Err(VariationError::NoMagnitude { window: h + 1, kind: window.kind.name() }),
+                }
+            }
+            if changed == 0 {
+                return Err(VariationError::NoMagnitudeWindow);
+            }
+        }
         Ok(AnomalySchedule::new(windows, base.replay_mode(), channel_count)?)
     }
 }
@@ -378,6 +441,37 @@ mod tests {
 
     fn starts(s: &AnomalySchedule) -> Vec<f64> {
         s.windows().iter().map(|w| w.start).collect()
+    }
+
+    #[test]
+    fn magnitudes_change_the_windows_that_have_one() {
+        use resilient_anomaly::{Bias, ComponentValues, Hold};
+        let windows = vec![
+            AnomalyWindow::replay(1.0, 0.5, 0.2, vec![0]),
+            AnomalyWindow {
+                start: 2.0,
+                duration: 0.5,
+                channels: vec![1],
+                kind: Arc::new(Bias { offsets: ComponentValues(vec![0.1, -0.3]) }),
+            },
+            AnomalyWindow { start: 3.0, duration: 0.5, channels: vec![0], kind: Arc::new(Hold) },
+        ];
+        let base = AnomalySchedule::new(windows, ReplayMode::Measurements, 2).unwrap();
+        assert_eq!(base.windows()[1].kind.magnitude(), Some(("offset", -0.3)), "the largest in magnitude");
+        let changed =
+            ScheduleChange { magnitude: Some((0.7, Target::All)), ..Default::default() }.apply(&base, 2).unwrap();
+        assert_eq!(changed.windows()[1].kind.magnitude(), Some(("offset", 0.7)));
+        assert_eq!(changed.windows()[1].kind.parameters(), vec![("offset".to_string(), 0.7)]);
+        assert_eq!(changed.windows()[0].delay(), Some(0.2), "the replay is untouched");
+        let err = ScheduleChange { magnitude: Some((0.7, Target::Window(3))), ..Default::default() }
+            .apply(&base, 2)
+            .unwrap_err();
+        assert_eq!(err, VariationError::NoMagnitude { window: 3, kind: "hold" });
+        let replay_only = schedule();
+        let err = ScheduleChange { magnitude: Some((0.7, Target::All)), ..Default::default() }
+            .apply(&replay_only, 3)
+            .unwrap_err();
+        assert_eq!(err, VariationError::NoMagnitudeWindow);
     }
 
     #[test]

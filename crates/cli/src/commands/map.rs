@@ -9,6 +9,7 @@ use resilient_output::{prepare_directory, write_atomic};
 
 use crate::cli::MapArgs;
 use crate::commands::parallel::{pool, run_estimated};
+use crate::commands::theorem;
 use crate::commands::threshold::{parameter, window};
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::scenarios;
@@ -36,8 +37,13 @@ fn parse_range(flag: &str, text: &str) -> Result<(f64, f64, usize), Failure> {
 }
 
 pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
-    let axes =
-        [ScheduleParameter::Duration, ScheduleParameter::Resting, ScheduleParameter::Delay, ScheduleParameter::Start];
+    let axes = [
+        ScheduleParameter::Duration,
+        ScheduleParameter::Resting,
+        ScheduleParameter::Delay,
+        ScheduleParameter::Start,
+        ScheduleParameter::Magnitude,
+    ];
     let x_parameter = parameter(&args.x, "--x", &axes)?;
     let y_parameter = parameter(&args.y, "--y", &axes)?;
     if x_parameter == y_parameter {
@@ -53,6 +59,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
                 ScheduleParameter::Duration => targets.duration = target,
                 ScheduleParameter::Resting => targets.resting = target,
                 ScheduleParameter::Delay => targets.delay = target,
+                ScheduleParameter::Magnitude => targets.magnitude = target,
                 _ => {}
             }
         }
@@ -62,6 +69,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
             ScheduleParameter::Duration => Some(targets.duration),
             ScheduleParameter::Resting => Some(targets.resting),
             ScheduleParameter::Delay => Some(targets.delay),
+            ScheduleParameter::Magnitude => Some(targets.magnitude),
             _ => None,
         }
     };
@@ -97,8 +105,27 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     let (records, _) = run_estimated(&plan, &runs, &pool, args.yes)?;
     let table = records_csv(&plan, &records);
     let map = ResilienceMap::new(&plan, x, y, records);
-    // The theorem bounds come from the bounds module once it is wired in; until then the map notes their absence.
-    let heat = map.heat_map(&[]);
+    let mut overlays = Vec::new();
+    match theorem::bounds(plan.base()) {
+        Ok(bounds) => {
+            for parameter in [x_parameter, y_parameter] {
+                let target = target_of(parameter).unwrap_or(Target::All);
+                if let Ok(bound) = bounds.for_parameter(parameter, target) {
+                    overlays.push((parameter, bound));
+                }
+            }
+            if let Ok(bound) = &bounds.duration
+                && !overlays.iter().any(|(p, _)| *p == ScheduleParameter::Duration)
+            {
+                overlays.push((ScheduleParameter::Duration, bound.clone()));
+            }
+        }
+        Err(reason) => println!("theorem bounds: none — {reason}"),
+    }
+    for (parameter, bound) in &overlays {
+        println!("theorem bound on the {}: {bound}", parameter.keyword());
+    }
+    let heat = map.heat_map(&overlays);
     let (converged, diverged, bounded) = map.counts();
     write_atomic(&args.out.join("map.csv"), &table.to_csv()).map_err(run_failure)?;
     resilient_plot::write_figure(&heat, &args.out.join("map.svg"), &args.out.join("map.png")).map_err(run_failure)?;

@@ -9,6 +9,7 @@ mod merge;
 mod parallel;
 mod simulate;
 mod sweep;
+mod theorem;
 mod threshold;
 
 use std::process::ExitCode;

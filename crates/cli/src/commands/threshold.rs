@@ -6,6 +6,7 @@ use resilient_experiments::{ScheduleParameter, SearchSettings, Target, Threshold
 
 use crate::cli::ThresholdArgs;
 use crate::commands::parallel::pool;
+use crate::commands::theorem;
 use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
 
@@ -27,12 +28,44 @@ pub fn window(window: Option<usize>) -> Result<Option<Target>, Failure> {
 }
 
 pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
-    let searchable = [ScheduleParameter::Duration, ScheduleParameter::Resting, ScheduleParameter::Delay];
-    let parameter = parameter(&args.vary, "--vary", &searchable)?;
+    // `--vary bias|ramp|scale|noise|drop` is the magnitude of the windows of that kind.
+    let kind = ["bias", "ramp", "scale", "noise", "drop"].into_iter().find(|k| *k == args.vary);
+    let searchable = [
+        ScheduleParameter::Duration,
+        ScheduleParameter::Resting,
+        ScheduleParameter::Delay,
+        ScheduleParameter::Magnitude,
+    ];
+    let parameter = match kind {
+        Some(_) => ScheduleParameter::Magnitude,
+        None => parameter(&args.vary, "--vary", &searchable).map_err(|_| {
+            input(format!(
+                "--vary must be duration, resting, delay, magnitude or a kind's magnitude (bias, ramp, scale, noise, \
+                 drop), got `{}`",
+                args.vary
+            ))
+        })?,
+    };
     let target = window(args.window)?;
     let mut scenario = scenarios::load(&args.scenario)?;
     args.overrides.apply(&mut scenario)?;
     scenario.settings.validate(&scenario.schedule, scenario.system.network().len()).map_err(input)?;
+    if let Some(kind) = kind {
+        let windows = scenario.schedule.windows();
+        let matching = match target {
+            Some(Target::Window(k)) => windows.get(k - 1).is_some_and(|w| w.kind.name() == kind),
+            _ => windows.iter().any(|w| w.kind.name() == kind),
+        };
+        if !matching {
+            return Err(input(format!("--vary {kind}: the scenario has no `{kind}` window to vary")));
+        }
+        if windows.iter().any(|w| w.kind.magnitude().is_some() && w.kind.name() != kind) && target.is_none() {
+            return Err(input(format!(
+                "--vary {kind}: the scenario also has windows of other kinds with a magnitude; name the window with \
+                 --window K (or use --vary magnitude for all of them)"
+            )));
+        }
+    }
     let flag = |e: ThresholdError| match e {
         ThresholdError::Setting { field, message } => {
             let flag = match field {
@@ -52,8 +85,10 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
     // Check the range before starting the workers, so bad input fails fast.
     problem.range(&settings).map_err(flag)?;
     let pool = pool(args.threads)?;
-    // The theorem bounds come from the bounds module once it is wired in; until then there is none to compare.
-    let report = pool.install(|| problem.run(&settings, None)).map_err(flag)?;
+    let bound =
+        theorem::bounds(&scenario).and_then(|bounds| bounds.for_parameter(problem.parameter(), problem.target()));
+    let mut report = pool.install(|| problem.run(&settings, bound.clone().ok())).map_err(flag)?;
+    report.bound_note = bound.err();
     if args.json {
         print!("{}", report.to_json());
     } else {

@@ -194,6 +194,8 @@ pub struct GridSection {
     pub delay: Option<Values>,
     /// Channel sets (1-based).
     pub channels: Option<Vec<Vec<usize>>>,
+    /// Magnitudes of the non-replay windows (bias offset, ramp rate, scale gain, noise deviation, loss probability).
+    pub magnitude: Option<Values>,
     /// Windows the durations apply to.
     pub duration_window: Option<TargetSpec>,
     /// Resting times the value applies to.
@@ -202,6 +204,8 @@ pub struct GridSection {
     pub delay_window: Option<TargetSpec>,
     /// Windows the channel sets apply to.
     pub channels_window: Option<TargetSpec>,
+    /// Windows the magnitudes apply to.
+    pub magnitude_window: Option<TargetSpec>,
 }
 
 /// How a random sweep draws seconds.
@@ -254,6 +258,8 @@ pub struct RandomSection {
     pub delay: Option<SecondsDistribution>,
     /// Channel sets.
     pub channels: Option<ChannelDistribution>,
+    /// Magnitudes of the non-replay windows.
+    pub magnitude: Option<SecondsDistribution>,
     /// Windows the durations apply to.
     pub duration_window: Option<TargetSpec>,
     /// Resting times the value applies to.
@@ -262,6 +268,8 @@ pub struct RandomSection {
     pub delay_window: Option<TargetSpec>,
     /// Windows the channel sets apply to.
     pub channels_window: Option<TargetSpec>,
+    /// Windows the magnitudes apply to.
+    pub magnitude_window: Option<TargetSpec>,
 }
 
 /// The largest number of values a range may expand to.
@@ -358,6 +366,7 @@ impl SweepFile {
                     resting: target("grid.resting_window", &grid.resting_window, ScheduleParameter::Resting)?,
                     delay: target("grid.delay_window", &grid.delay_window, ScheduleParameter::Delay)?,
                     channels: target("grid.channels_window", &grid.channels_window, ScheduleParameter::Channels)?,
+                    magnitude: target("grid.magnitude_window", &grid.magnitude_window, ScheduleParameter::Magnitude)?,
                 };
                 let mut axes = Vec::new();
                 if let Some(counts) = &grid.windows {
@@ -377,6 +386,7 @@ impl SweepFile {
                     (ScheduleParameter::Duration, &grid.duration),
                     (ScheduleParameter::Resting, &grid.resting),
                     (ScheduleParameter::Delay, &grid.delay),
+                    (ScheduleParameter::Magnitude, &grid.magnitude),
                 ] {
                     if let Some(values) = values {
                         let name = format!("grid.{}", parameter.keyword());
@@ -395,6 +405,11 @@ impl SweepFile {
                     resting: target("random.resting_window", &random.resting_window, ScheduleParameter::Resting)?,
                     delay: target("random.delay_window", &random.delay_window, ScheduleParameter::Delay)?,
                     channels: target("random.channels_window", &random.channels_window, ScheduleParameter::Channels)?,
+                    magnitude: target(
+                        "random.magnitude_window",
+                        &random.magnitude_window,
+                        ScheduleParameter::Magnitude,
+                    )?,
                 };
                 let mut distributions = Vec::new();
                 if let Some(windows) = &random.windows {
@@ -411,6 +426,7 @@ impl SweepFile {
                     (ScheduleParameter::Duration, &random.duration),
                     (ScheduleParameter::Resting, &random.resting),
                     (ScheduleParameter::Delay, &random.delay),
+                    (ScheduleParameter::Magnitude, &random.magnitude),
                 ] {
                     if let Some(spec) = spec {
                         distributions.push((

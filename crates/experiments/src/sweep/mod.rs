@@ -152,6 +152,8 @@ pub struct Targets {
     pub delay: Target,
     /// Channel sets (default: every window).
     pub channels: Target,
+    /// Magnitudes (default: every window that has one).
+    pub magnitude: Target,
 }
 
 impl Default for Targets {
@@ -161,6 +163,7 @@ impl Default for Targets {
             resting: ScheduleParameter::Resting.default_target(),
             delay: ScheduleParameter::Delay.default_target(),
             channels: ScheduleParameter::Channels.default_target(),
+            magnitude: ScheduleParameter::Magnitude.default_target(),
         }
     }
 }
@@ -180,6 +183,8 @@ pub struct RunPoint {
     pub delay: Option<f64>,
     /// Attacked channels (0-based).
     pub channels: Option<Vec<usize>>,
+    /// Magnitude of the non-replay windows.
+    pub magnitude: Option<f64>,
 }
 
 impl RunPoint {
@@ -193,6 +198,7 @@ impl RunPoint {
             ScheduleParameter::Resting => seconds(self.resting),
             ScheduleParameter::Delay => seconds(self.delay),
             ScheduleParameter::Channels => self.channels.as_deref().map(channels_text),
+            ScheduleParameter::Magnitude => seconds(self.magnitude),
         }
     }
 
@@ -205,6 +211,7 @@ impl RunPoint {
             ScheduleParameter::Delay => self.delay,
             ScheduleParameter::Windows => self.windows.map(|n| n as f64),
             ScheduleParameter::Channels => None,
+            ScheduleParameter::Magnitude => self.magnitude,
         }
     }
 
@@ -385,6 +392,7 @@ impl SweepPlan {
             resting: point.resting.map(|r| (r, self.targets.resting)),
             delay: point.delay.map(|d| (d, self.targets.delay)),
             channels: point.channels.clone().map(|c| (c, self.targets.channels)),
+            magnitude: point.magnitude.map(|m| (m, self.targets.magnitude)),
         }
     }
 
@@ -455,6 +463,7 @@ fn set_seconds(point: &mut RunPoint, parameter: ScheduleParameter, value: f64) {
         ScheduleParameter::Delay => point.delay = Some(value),
         ScheduleParameter::Windows => point.windows = Some(value as usize),
         ScheduleParameter::Channels => {}
+        ScheduleParameter::Magnitude => point.magnitude = Some(value),
     }
 }
 
