@@ -15,22 +15,6 @@ fn dp5(rtol: f64, atol: f64, horizon: f64) -> SimulationSettings {
     }
 }
 
-/// x(t) for x'(t) = −x(t − τ), x = x0 on t ≤ 0 (method of steps in closed form).
-fn delay_solution_from_constant(x0: f64, tau: f64, t: f64) -> f64 {
-    let terms = (t / tau).floor() as i32 + 1;
-    let (mut sum, mut factorial) = (0.0, 1.0);
-    for k in 0..=terms {
-        if k > 0 {
-            factorial *= k as f64;
-        }
-        let base = t - (k - 1) as f64 * tau;
-        if base > 0.0 || k == 0 {
-            sum += (-1f64).powi(k) * base.powi(k) / factorial;
-        }
-    }
-    x0 * sum
-}
-
 /// x' = −x(t − 1) for t ∈ [0, 6) (a replay window from 0 with τ = 1 and the plain controller of gain 1), then
 /// x' = −x: at tight tolerance DP5 follows the closed form to 1e-10 along the whole run.
 #[test]
