@@ -40,6 +40,55 @@ pub enum Command {
     BenchSweep(BenchSweepArgs),
     /// Validate a scenario file (or a built-in scenario) and print what it defines.
     Check(CheckArgs),
+    /// Reproduce the paper's case study (Section V): every scenario under every reading, its figures, Tables I–II
+    /// beside ours, the bounds, the empirical thresholds and a claim-by-claim verdict in DIR/report.md and .html.
+    Paper(PaperArgs),
+    /// Draw the paper's figures (anomaly flag J(t), state trajectories) of a `resilient simulate --out` directory.
+    Plot(PlotArgs),
+}
+
+/// `resilient paper`.
+#[derive(Debug, Args)]
+pub struct PaperArgs {
+    /// Write the report (report.md, report.html, figures, tables, every run's files) into this directory. A
+    /// previous report there is replaced; any other non-empty directory needs --force.
+    #[arg(long, value_name = "DIR", default_value = "paper-report")]
+    pub out: PathBuf,
+    /// Write into a non-empty directory that does not hold a previous report.
+    #[arg(long)]
+    pub force: bool,
+    /// The readings besides the defaults: a comma-separated list of one, norm1, controller (default: all three);
+    /// `default` alone runs the defaults only.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub readings: Option<Vec<String>>,
+    /// A shorter horizon T in seconds, for quick checks (the report says its numbers are not the paper's setting).
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub horizon: Option<f64>,
+    /// Another RK4 step in seconds (default 1e-3).
+    #[arg(long, value_name = "DT", allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+    /// Bisection tolerance of the threshold searches, in seconds.
+    #[arg(long, value_name = "S", default_value_t = 1e-3, allow_negative_numbers = true)]
+    pub tol: f64,
+    /// Points of each threshold search's bracketing scan.
+    #[arg(long, value_name = "N", default_value_t = 32)]
+    pub points: usize,
+    /// Skip the threshold searches.
+    #[arg(long)]
+    pub no_thresholds: bool,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// `resilient plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A directory written by `resilient simulate SCENARIO --out DIR` (trajectory.csv and summary.json).
+    pub run: PathBuf,
+    /// Write the figures here instead of into the run's directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 /// `resilient check`.

@@ -13,6 +13,7 @@
 //! | [`output`] | `resilient-output` | trajectory CSV, run summaries, atomic writes |
 //! | [`bounds`] | `resilient-bounds` | the resilience bounds of Theorems 1–2, Lipschitz constants over a box |
 //! | [`scenario`] | `resilient-scenario` | scenario files: systems and schedules in TOML, with expressions |
+//! | [`report`] | `resilient-report` | the paper reproduced: figures, Tables I–II, bounds, thresholds, verdicts |
 //!
 //! ```
 //! use resilient::cases::PaperScenario;
@@ -30,5 +31,6 @@ pub use resilient_cases as cases;
 pub use resilient_controller as controller;
 pub use resilient_model as model;
 pub use resilient_output as output;
+pub use resilient_report as report;
 pub use resilient_scenario as scenario;
 pub use resilient_simulation as simulation;

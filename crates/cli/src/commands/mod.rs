@@ -6,7 +6,9 @@ mod bounds;
 mod check;
 mod map;
 mod merge;
+mod paper;
 mod parallel;
+mod plot;
 mod simulate;
 mod sweep;
 mod threshold;
@@ -28,6 +30,8 @@ pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Merge(args) => merge::run(args),
         Command::Map(args) => map::run(args),
         Command::BenchSweep(args) => bench_sweep::run(args),
+        Command::Paper(args) => paper::run(args),
+        Command::Plot(args) => plot::run(args),
     }
 }
 
