@@ -266,6 +266,16 @@ fn values_check(report: &PaperReport, reading: Reading, scenarios: [PaperScenari
     ClaimCheck { reading, verdict, evidence: format!("{agreeing} of {total} within 10%; {}", parts.join("; ")) }
 }
 
+/// What a search varies, in a few words: `every window's duration, starts kept`.
+pub fn search_words(parameter: ScheduleParameter) -> &'static str {
+    match parameter {
+        ScheduleParameter::Duration => "every window's duration, starts kept",
+        ScheduleParameter::Resting => "the resting time after window 1, later windows shifted",
+        ScheduleParameter::Delay => "every window's delay τ",
+        _ => "a schedule parameter",
+    }
+}
+
 fn threshold_evidence(
     report: &PaperReport,
     paper: PaperScenario,
@@ -274,9 +284,9 @@ fn threshold_evidence(
 ) -> String {
     report.threshold_of(paper, parameter, reading).map_or("threshold not searched".into(), |t| {
         format!(
-            "empirical threshold ({} of {}): {}",
-            parameter.describe(t.spec.target),
+            "empirical threshold of the {} schedule ({}): {}",
             paper.short_name(),
+            search_words(parameter),
             t.threshold_text()
         )
     })

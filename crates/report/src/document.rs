@@ -157,7 +157,7 @@ fn html_block(block: &Block, out: &mut String) {
     match block {
         Block::Heading(level, text) => {
             let level = (*level).clamp(1, 6);
-            out.push_str(&format!("<h{level}>{}</h{level}>\n", inline_html(text)));
+            out.push_str(&format!("<h{level} id=\"{}\">{}</h{level}>\n", slug(text), inline_html(text)));
         }
         Block::Paragraph(text) => out.push_str(&format!("<p>{}</p>\n", inline_html(text))),
         Block::Bullets(items) => {
@@ -201,6 +201,18 @@ fn html_block(block: &Block, out: &mut String) {
             out.push_str("</details>\n");
         }
     }
+}
+
+/// A heading's anchor as GitHub makes it: lower case, spaces to `-`, other punctuation dropped (`## Files` →
+/// `files`).
+pub fn slug(text: &str) -> String {
+    text.chars()
+        .filter_map(|c| match c {
+            ' ' => Some('-'),
+            c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c.to_lowercase().next().unwrap_or(c)),
+            _ => None,
+        })
+        .collect()
 }
 
 /// Escapes `& < > "` for HTML.
@@ -324,6 +336,7 @@ mod tests {
         assert!(md.contains("- one"));
         let html = document.to_html();
         assert!(html.contains("<td>diverged at t = 2.921 s</td>"));
+        assert!(html.contains("<h2 id=\"table-i\">Table I</h2>"));
         assert!(html.contains("data:image/png;base64,Zm9v"));
         assert!(html.contains("<details>") && html.ends_with("</html>\n"));
     }

@@ -156,6 +156,12 @@ impl RunPlot {
     }
 }
 
+/// A tick label; a tick within a millionth of the axis span of zero is `0` (plotters' ticks carry rounding
+/// residues such as `-1.1e-16`).
+pub fn axis_label(value: f64, span: f64) -> String {
+    if value.abs() <= 1e-6 * span.abs() { "0".into() } else { tick_label(value) }
+}
+
 /// The units of the paper's pendulum states: angle x_i1 in rad, angular velocity x_i2 in rad/s.
 pub fn pendulum_units() -> Vec<String> {
     vec!["rad".into(), "rad/s".into()]
@@ -213,9 +219,10 @@ pub fn schedule_text(windows: &[WindowSummary]) -> String {
     }
     let mut groups: Vec<(String, Vec<f64>, usize)> = Vec::new();
     for w in windows {
-        let key = format!("{} ({}) on channel{} {}", w.kind, parameters_text(w), plural(w.channels.len()), {
-            channels_text(&w.channels)
-        });
+        let parameters = parameters_text(w);
+        let parameters = if parameters.is_empty() { String::new() } else { format!(" ({parameters})") };
+        let key =
+            format!("{}{parameters} on channel{} {}", w.kind, plural(w.channels.len()), channels_text(&w.channels));
         match groups.iter_mut().find(|g| g.0 == key) {
             Some(group) => {
                 group.1.push(w.duration);
@@ -681,7 +688,9 @@ impl Figure for StatesFigure<'_> {
                 .y_label_area_size(Y_LABELS)
                 .build_cartesian_2d(0.0..horizon, range.low..range.high)
                 .map_err(draw_error)?;
-            let formatter = |v: &f64| tick_label(*v);
+            let span = range.high - range.low;
+            let y_formatter = |v: &f64| axis_label(*v, span);
+            let x_formatter = |v: &f64| axis_label(*v, horizon);
             let mut mesh = chart.configure_mesh();
             mesh.disable_x_mesh()
                 .bold_line_style(RGBColor(225, 225, 225).stroke_width(1))
@@ -690,8 +699,8 @@ impl Figure for StatesFigure<'_> {
                 .axis_desc_style((FONT, TEXT_FONT))
                 .x_labels(9)
                 .y_labels(8)
-                .x_label_formatter(&formatter)
-                .y_label_formatter(&formatter);
+                .x_label_formatter(&x_formatter)
+                .y_label_formatter(&y_formatter);
             if last {
                 mesh.x_desc("time t (s)");
             }
@@ -862,7 +871,7 @@ impl Figure for AnomalyFlagFigure<'_> {
             .y_label_area_size(Y_LABELS - 10)
             .build_cartesian_2d(0.0..horizon, low..high)
             .map_err(draw_error)?;
-        let x_formatter = |v: &f64| tick_label(*v);
+        let x_formatter = |v: &f64| axis_label(*v, horizon);
         chart
             .configure_mesh()
             .disable_mesh()
@@ -962,6 +971,9 @@ mod tests {
 
     #[test]
     fn symbols_and_texts() {
+        assert_eq!(axis_label(-1.11e-16, 1.0), "0");
+        assert_eq!(axis_label(0.2, 1.0), "0.2");
+        assert_eq!(axis_label(-2.0, 100.0), "-2");
         assert_eq!(state_symbol(1, 2), "x₁₂");
         assert_eq!(state_symbol(10, 1), "x₁₀,₁");
         assert_eq!(channels_text(&[1, 2, 3]), "1–3");

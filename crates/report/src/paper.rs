@@ -6,7 +6,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use resilient_bounds::{AnalysisOptions, Bound, BoundsReport, analyse};
 use resilient_cases::PaperScenario;
-use resilient_experiments::bound::{ratio_text, short_number};
+use resilient_experiments::bound::short_number;
 use resilient_experiments::{
     ScheduleParameter, SearchSettings, Target, TheoremBound, ThresholdOutcome, ThresholdProblem, ThresholdReport,
 };
@@ -307,8 +307,14 @@ impl ThresholdEntry {
             return self.bound_note.clone().map_or("–".into(), |n| format!("– ({n})"));
         };
         if comparison.ratio_log10.is_finite() {
-            let relation = if comparison.relation == "=" { "" } else { comparison.relation };
-            format!("{relation}{}", ratio_text(comparison.ratio_log10))
+            let relation =
+                if comparison.relation == "=" { "≈ ".to_string() } else { format!("{} ", comparison.relation) };
+            let ratio = if comparison.ratio_log10.abs() < 300.0 {
+                crate::claims::paper_number(10f64.powf(comparison.ratio_log10))
+            } else {
+                format!("10^{}", comparison.ratio_log10.round())
+            };
+            format!("{relation}{ratio}")
         } else {
             "unbounded: the run converges at every resting time down to 0 s".into()
         }

@@ -451,19 +451,33 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
             row.push(text);
         }
         table.push(row);
-        for p in [
-            PaperScenario::LongDuration,
-            PaperScenario::BoundedDuration,
-            PaperScenario::InsufficientResting,
-            PaperScenario::SufficientResting,
-        ] {
-            if let Some(b) = report.bounds_of(p, reading) {
-                for c in b.checks.iter().filter(|c| c.status == resilient_bounds::CheckStatus::Fails) {
-                    let detail = c.detail.split("; ").next().unwrap_or_default();
-                    failing.push(format!("`{}`, {}: {} — {}", reading.keyword(), p.short_name(), c.assumption, detail));
+    }
+    // Failing assumptions, grouped: which runs, and the first run's details.
+    let mut groups: Vec<(String, Vec<String>, String)> = Vec::new();
+    let mut analysed = 0;
+    for &reading in &report.settings.readings {
+        for p in PaperScenario::ALL.iter().skip(1) {
+            let Some(b) = report.bounds_of(*p, reading) else { continue };
+            analysed += 1;
+            for c in b.checks.iter().filter(|c| c.status == resilient_bounds::CheckStatus::Fails) {
+                let run = format!("`{}` {}", reading.keyword(), p.short_name());
+                match groups.iter_mut().find(|g| g.0 == c.assumption) {
+                    Some(group) => group.1.push(run),
+                    None => {
+                        let detail = c.detail.split("; ").take(2).collect::<Vec<_>>().join("; ");
+                        groups.push((c.assumption.clone(), vec![run], detail));
+                    }
                 }
             }
         }
+    }
+    for (assumption, runs, detail) in groups {
+        let which = if runs.len() == analysed {
+            format!("in every analysed run ({analysed})")
+        } else {
+            format!("in {}", runs.join(", "))
+        };
+        failing.push(format!("**{assumption}** fails {which}; e.g. {detail}"));
     }
     (table, failing)
 }
@@ -496,7 +510,11 @@ fn thresholds_table(report: &PaperReport, readings: &[Reading]) -> Table {
         for spec in THRESHOLD_SPECS {
             let Some(entry) = report.threshold_of(spec.paper, spec.parameter, reading) else { continue };
             let bound = match (&entry.bound, &entry.bound_note) {
-                (Some(b), _) => format!("{} = {} ({})", b.symbol, b.value, b.label),
+                (Some(b), _) => {
+                    let value = b.value.to_string();
+                    let relation = if value.starts_with('≈') { "" } else { "= " };
+                    format!("{} {relation}{value} ({})", b.symbol, b.label)
+                }
                 (None, Some(note)) => format!("– ({note})"),
                 (None, None) => "–".into(),
             };
@@ -552,10 +570,10 @@ fn discussion(report: &PaperReport) -> Vec<String> {
                 && let Some(th) = t.empirical()
             {
                 text.push_str(&format!(
-                    " The schedule survives windows up to t_d = {} s only: both of the paper's durations lie {} times \
-                     beyond it, so the 0.01 s difference between them cannot separate stable from unstable.",
+                    " The schedule survives windows up to t_d = {} s only: both of the paper's durations are about {:.1} \
+                     times as long, so the 0.01 s between them cannot separate stable from unstable.",
                     short_number(th),
-                    paper_number(0.63 / th)
+                    0.63 / th
                 ));
             }
             out.push(text);
@@ -622,33 +640,36 @@ fn discussion(report: &PaperReport) -> Vec<String> {
             .filter(|(_, o)| matches!(o, Outcome::Bounded { .. }))
             .map(|(p, o)| format!("{} ({})", p.short_name(), o.short_text()))
             .collect();
-        let mut text = format!("Under `{}` ({}): ", reading.keyword(), reading.label());
+        let mut sentences: Vec<String> = Vec::new();
         if let Some(Outcome::Bounded { tail_error }) =
             outcomes.iter().find(|(p, _)| *p == PaperScenario::Baseline).map(|(_, o)| o.clone())
         {
-            text.push_str(&format!(
-                "even the baseline misses the convergence test (its largest Σ_k |z_ik| over the last second is {} \
+            sentences.push(format!(
+                "Even the baseline misses the convergence test (its largest Σ_k |z_ik| over the last second is {} \
                  against the tolerance 0.05), so under this reading \"converged\" is decided by that margin and the \
-                 threshold searches say little. ",
+                 threshold searches say little.",
                 short_number(tail_error)
             ));
         }
         if all_converge {
-            text.push_str(
-                "every scenario converges, the long-duration one included, so Table I's contrast is absent \
-                           here too, from the other side.",
+            sentences.push(
+                "Every scenario converges, the long-duration one included, so Table I's contrast is absent here too, \
+                 from the other side."
+                    .into(),
             );
         } else {
-            if diverging.is_empty() {
-                text.push_str("no scenario diverges");
+            let mut sentence = if diverging.is_empty() {
+                "No scenario diverges".to_string()
             } else {
-                text.push_str(&format!("diverging: {}", diverging.join(", ")));
-            }
+                format!("Diverging: {}", diverging.join(", "))
+            };
             if !not_converged.is_empty() {
-                text.push_str(&format!("; bounded without converging: {}", not_converged.join(", ")));
+                sentence.push_str(&format!("; bounded without converging: {}", not_converged.join(", ")));
             }
-            text.push('.');
+            sentence.push('.');
+            sentences.push(sentence);
         }
+        let text = format!("Under `{}` ({}). {}", reading.keyword(), reading.label(), sentences.join(" "));
         out.push(text);
     }
     out
@@ -685,7 +706,11 @@ fn runs_table(report: &PaperReport) -> Table {
             format!("`{}`", run.reading.keyword()),
             run.paper.short_name().to_string(),
             run.outcome().short_text(),
-            numbers(run.mse()),
+            if run.outcome().is_bounded() {
+                numbers(run.mse())
+            } else {
+                format!("{} (until the divergence)", numbers(run.mse()))
+            },
             format!("[{dir}/]({dir}/summary.json)"),
             format!("`{}`", run.command),
         ]);
@@ -887,8 +912,8 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
             {
                 doc.push(Block::Paragraph(format!(
                     "Under the defaults Theorem 1 admits anomalies of {} s; the bounded-duration schedule survives \
-                     {} s: the bound is conservative by a factor of about {}. Theorem 2's t_r* ({}) is beyond any \
-                     horizon, while {}.",
+                     {} s: the bound is conservative by a factor of about {}. After the first 1.2 s window of the \
+                     resting-time schedule Theorem 2 asks for {} of rest, while {}.",
                     paper_number(10f64.powf(log)),
                     short_number(th),
                     paper_number(10f64.powf(th.log10() - log)),
@@ -899,7 +924,7 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
                     report
                         .threshold_of(PaperScenario::SufficientResting, ScheduleParameter::Resting, Reading::Defaults)
                         .map_or("the resting-time search did not run".into(), |t| format!(
-                            "the resting-time search gives {}",
+                            "the resting-time search finds {}",
                             t.threshold_text()
                         ))
                 )));
@@ -918,17 +943,13 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
     ));
     doc.push(Block::Table(runs_table(report)));
     doc.push(Block::Heading(2, "Reproduce".into()));
+    let flags = settings.simulate_flags().iter().map(|f| format!(" {f}")).collect::<String>();
     doc.push(Block::Code(format!(
-        "cargo run --release -- paper{}                 # this report\n\
-         cargo run --release -- simulate paper:bounded-duration --out run   # one run\n\
-         cargo run --release -- plot run                                   # its figures\n\
-         cargo run --release -- bounds paper:bounded-duration              # Theorems 1-2, every constant\n\
-         cargo run --release -- threshold paper:bounded-duration --vary duration",
-        if settings.simulate_flags().is_empty() {
-            String::new()
-        } else {
-            format!(" {}", settings.simulate_flags().join(" "))
-        }
+        "cargo run --release -- paper{flags}\n\
+         cargo run --release -- simulate paper:bounded-duration --out run\n\
+         cargo run --release -- plot run\n\
+         cargo run --release -- bounds paper:bounded-duration\n\
+         cargo run --release -- threshold paper:bounded-duration --vary duration"
     )));
     doc
 }
