@@ -745,7 +745,7 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
     };
     let settings = &report.settings;
     let defaults =
-        report.run(PaperScenario::Baseline, Reading::Defaults).map(|r| settings_text(&r.summary)).unwrap_or_default();
+        report.run(PaperScenario::Baseline, Reading::Defaults).map(|r| integrator_text(&r.summary)).unwrap_or_default();
     doc.push(Block::Paragraph(format!(
         "Written by `{}` (resilient {}, commit `{}`). {} Every number below comes from the runs in this directory \
          ([files](#files)); the paper's numbers are those of its Tables I–II (SPEC §8).",
@@ -756,7 +756,7 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
     )));
     doc.push(Block::Paragraph(format!(
         "Setting: the four coupled pendulums of Section V (SPEC §8), x_i(0) = (3, 2), γ = (2, 1.5, 1.5, 2), τ = 0.18 s; \
-         {defaults}; MSE_i = mean of x_i1² on a 1 ms grid over [0, T] (up to the divergence time if any); \
+         {defaults}; Ω and the replay mode per reading (below); MSE_i = mean of x_i1² on a 1 ms grid over [0, T] (up to the divergence time if any); \
          converged = not diverged and max Σ_k |z_ik| < 0.05 over the last second; diverged = some |x| > 10⁶ or a \
          non-finite value."
     )));
