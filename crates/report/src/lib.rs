@@ -11,7 +11,7 @@
 //!   run, windows shaded by kind, divergences marked;
 //! * [`run_figures`] — the figures of any `resilient simulate --out` directory (`resilient plot`);
 //! * [`document`] — one document model rendered as Markdown and as a self-contained HTML page;
-//! * [`write`] — [`write_report`]: every file of the report, atomically.
+//! * [`write`](mod@write) — [`write_report`]: every file of the report, atomically.
 //!
 //! ```no_run
 //! use resilient_report::{PaperReport, ReportSettings, write_report};
