@@ -5,9 +5,11 @@
 //! * [`ColourScale`] — a perceptually ordered sequential scale (viridis), and [`superscript_power`] for log axes;
 //! * [`Figure`] — anything drawable on a plotters area; [`render_svg`], [`render_png`] and [`write_figure`] (both
 //!   files rendered first, then written atomically, so a failure leaves no half-written figure);
+//! * [`LogLogChart`] — point series on log–log axes (a work–precision diagram);
 //! * [`HeatMap`] — a cell grid with categorical colours, a colour bar, legend swatches, marker lines and notes.
 
 mod heatmap;
+mod loglog;
 
 use std::path::Path;
 use std::sync::Once;
@@ -16,6 +18,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use heatmap::{ColourBar, HeatMap, Marker};
+pub use loglog::{LogLogChart, Series};
 pub use plotters::style::RGBColor;
 
 /// The embedded font (DejaVu Sans; see `assets/fonts/LICENSE-DejaVu.txt`).

@@ -65,6 +65,9 @@ pub struct PrecisionArgs {
     /// Repetitions per setting (the median is reported).
     #[arg(long, default_value_t = 7)]
     pub repeat: usize,
+    /// Also draw the work–precision diagram into DIR (precision.svg, precision.png, precision.csv).
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<std::path::PathBuf>,
 }
 
 pub fn run(args: BenchArgs) -> Result<ExitCode, Failure> {
@@ -184,13 +187,18 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
         .map(|dt| (format!("dt={dt}"), IntegratorChoice::Rk4 { dt }))
         .collect();
     settings.extend(
-        [1e-4, 1e-6, 1e-8, 1e-10]
+        [1e-4, 1e-6, 1e-8, 1e-10, 1e-12]
             .into_iter()
             .map(|rtol| (format!("rtol={rtol:e}"), IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 })),
     );
+    if let Some(dir) = &args.plot {
+        resilient_output::prepare_directory(dir, true).map_err(crate::failure::output)?;
+    }
+    let mut rows: Vec<(IntegratorChoice, String, f64, f64)> = Vec::new();
     for (label, integrator) in settings {
         let scenario = with(integrator);
         let (result, wall) = timed(&scenario, args.repeat)?;
+        rows.push((integrator, label.clone(), 1e3 * wall, max_error(&result, &reference)));
         println!(
             "{:>6} {:>10} {:>8} {:>10} {:>12.3} {:>12}",
             integrator.keyword(),
@@ -201,5 +209,46 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
             short(max_error(&result, &reference))
         );
     }
+    if let Some(dir) = &args.plot {
+        draw_precision(dir, &args, &rows)?;
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The work–precision diagram (error against median wall time, both logarithmic) and its table.
+fn draw_precision(
+    dir: &std::path::Path,
+    args: &PrecisionArgs,
+    rows: &[(IntegratorChoice, String, f64, f64)],
+) -> Result<(), Failure> {
+    use resilient_plot::{LogLogChart, RGBColor, Series};
+    let series = |keyword: &str, name: &str, colour: RGBColor| Series {
+        name: name.to_string(),
+        colour,
+        points: rows.iter().filter(|r| r.0.keyword() == keyword).map(|r| (r.2, r.3.max(1e-16))).collect(),
+        labels: rows.iter().filter(|r| r.0.keyword() == keyword).map(|r| format!(" {}", r.1)).collect(),
+    };
+    let chart = LogLogChart {
+        size: (1000, 720),
+        title: format!("Work–precision: {} over [0, {}] s", args.scenario, args.horizon),
+        subtitle: format!(
+            "max |x − x_ref| over the samples against the median wall time of {} runs; reference DP5 rtol 1e-13",
+            args.repeat
+        ),
+        x_label: "wall time (ms)".into(),
+        y_label: "max error".into(),
+        series: vec![
+            series("rk4", "RK4 (fixed step dt)", RGBColor(0, 90, 170)),
+            series("dp5", "DP5 (rtol; atol = 1e-3 rtol)", RGBColor(200, 60, 20)),
+        ],
+    };
+    let mut csv = String::from("method,setting,wall_ms,max_error\n");
+    for (integrator, label, wall, error) in rows {
+        csv.push_str(&format!("{},{label},{wall},{error}\n", integrator.keyword()));
+    }
+    resilient_output::write_atomic(&dir.join("precision.csv"), csv.as_bytes()).map_err(crate::failure::output)?;
+    resilient_plot::write_figure(&chart, &dir.join("precision.svg"), &dir.join("precision.png"))
+        .map_err(|e| crate::failure::run(e))?;
+    println!("wrote {} (precision.svg, precision.png, precision.csv)", dir.display());
+    Ok(())
 }

@@ -1,0 +1,129 @@
+//! A log–log chart of a few point series joined by lines (e.g. a work–precision diagram).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::{FONT, Figure, PlotError, draw_error, superscript_power};
+
+/// One series: a name, its colour and its points `(x, y)`, both positive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// The legend entry.
+    pub name: String,
+    /// The colour.
+    pub colour: RGBColor,
+    /// The points, in the order they are joined.
+    pub points: Vec<(f64, f64)>,
+    /// A label drawn beside each point (e.g. the setting), or empty.
+    pub labels: Vec<String>,
+}
+
+/// A log–log chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogLogChart {
+    /// Width and height in pixels.
+    pub size: (u32, u32),
+    /// The title.
+    pub title: String,
+    /// The x axis label.
+    pub x_label: String,
+    /// The y axis label.
+    pub y_label: String,
+    /// The series.
+    pub series: Vec<Series>,
+    /// A line of text under the title.
+    pub subtitle: String,
+}
+
+impl LogLogChart {
+    /// The decade-rounded ranges covering every positive finite point.
+    fn ranges(&self) -> ((f64, f64), (f64, f64)) {
+        let points = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|(x, y)| x.is_finite() && y.is_finite() && *x > 0.0 && *y > 0.0);
+        let (mut x, mut y) = ((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY));
+        for &(a, b) in points {
+            x = (x.0.min(a), x.1.max(a));
+            y = (y.0.min(b), y.1.max(b));
+        }
+        let decades = |(low, high): (f64, f64)| {
+            if !low.is_finite() {
+                return (1.0, 10.0);
+            }
+            let (low, high) = (10f64.powf(low.log10().floor()), 10f64.powf(high.log10().ceil()));
+            if high > low { (low, high) } else { (low, low * 10.0) }
+        };
+        (decades(x), decades(y))
+    }
+}
+
+fn power_label(value: &f64) -> String {
+    let exponent = value.log10().round();
+    if (value.log10() - exponent).abs() < 1e-9 { superscript_power(exponent as i32) } else { String::new() }
+}
+
+impl Figure for LogLogChart {
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        root.fill(&WHITE).map_err(draw_error)?;
+        let (title_area, rest) = root.split_vertically(70);
+        title_area.draw_text(&self.title, &(FONT, 26).into_font().color(&BLACK), (20, 8)).map_err(draw_error)?;
+        title_area
+            .draw_text(&self.subtitle, &(FONT, 17).into_font().color(&RGBColor(80, 80, 80)), (20, 42))
+            .map_err(draw_error)?;
+        let ((x_low, x_high), (y_low, y_high)) = self.ranges();
+        let mut chart = ChartBuilder::on(&rest)
+            .margin(20)
+            .x_label_area_size(55)
+            .y_label_area_size(80)
+            .build_cartesian_2d((x_low..x_high).log_scale(), (y_low..y_high).log_scale())
+            .map_err(draw_error)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .x_label_formatter(&power_label)
+            .y_label_formatter(&power_label)
+            .label_style((FONT, 17))
+            .axis_desc_style((FONT, 19))
+            .light_line_style(RGBColor(235, 235, 235))
+            .bold_line_style(RGBColor(205, 205, 205))
+            .draw()
+            .map_err(draw_error)?;
+        for series in &self.series {
+            let colour = series.colour;
+            chart
+                .draw_series(LineSeries::new(series.points.iter().copied(), colour.stroke_width(2)))
+                .map_err(draw_error)?
+                .label(series.name.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3)));
+            chart.draw_series(series.points.iter().map(|&p| Circle::new(p, 5, colour.filled()))).map_err(draw_error)?;
+            for (point, label) in series.points.iter().zip(&series.labels) {
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        label.clone(),
+                        *point,
+                        (FONT, 14).into_font().color(&colour).pos(plotters::style::text_anchor::Pos::new(
+                            plotters::style::text_anchor::HPos::Left,
+                            plotters::style::text_anchor::VPos::Bottom,
+                        )),
+                    )))
+                    .map_err(draw_error)?;
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(160, 160, 160))
+            .label_font((FONT, 18))
+            .draw()
+            .map_err(draw_error)?;
+        Ok(())
+    }
+}
