@@ -248,7 +248,7 @@ fn draw_precision(
     }
     resilient_output::write_atomic(&dir.join("precision.csv"), csv.as_bytes()).map_err(crate::failure::output)?;
     resilient_plot::write_figure(&chart, &dir.join("precision.svg"), &dir.join("precision.png"))
-        .map_err(|e| crate::failure::run(e))?;
+        .map_err(crate::failure::run)?;
     println!("wrote {} (precision.svg, precision.png, precision.csv)", dir.display());
     Ok(())
 }
