@@ -6,6 +6,7 @@ mod failure;
 mod memory;
 mod overrides;
 mod scenarios;
+mod signals;
 
 use std::process::ExitCode;
 
@@ -22,6 +23,7 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    signals::install();
     let arguments = cli::Cli::parse();
     match commands::run(arguments) {
         Ok(code) => code,

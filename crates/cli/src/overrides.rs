@@ -45,6 +45,10 @@ pub struct Overrides {
     /// Replay mode: measurements (replayed states, current estimates) or controller (eq. 25 literally).
     #[arg(long, value_name = "measurements|controller")]
     pub replay: Option<String>,
+    /// Largest trajectory table one run may hold in memory (samples × columns × 8 bytes), e.g. 512M, 16G
+    /// (default 4GiB); a run above it is refused before it starts.
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
 }
 
 fn positive(flag: &str, value: f64) -> Result<f64, Failure> {
@@ -115,6 +119,10 @@ impl Overrides {
             let mode = ReplayMode::from_keyword(replay)
                 .ok_or_else(|| input(format!("--replay must be measurements or controller, got `{replay}`")))?;
             scenario.set_replay_mode(mode);
+        }
+        if let Some(size) = &self.max_memory {
+            scenario.settings.max_trajectory_bytes =
+                resilient_cli::values::parse_bytes("--max-memory", size).map_err(input)?;
         }
         Ok(())
     }

@@ -208,8 +208,10 @@ fn a_large_sweep_needs_yes_when_not_interactive() {
     let out = resilient(&["sweep", path(&file), "--out", path(&dir.join("out"))]);
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stdout).contains("1001 runs on"), "{}", text(&out.stdout));
-    assert!(text(&out.stderr).contains("more than 1000; pass --yes to start it"), "{}", text(&out.stderr));
-    let out = resilient(&["sweep", path(&file), "--out", path(&dir.join("out")), "--force", "--yes"]);
+    assert!(text(&out.stderr).contains("this sweep has 1001 runs, estimated"), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("pass --yes to start it"), "{}", text(&out.stderr));
+    assert!(!dir.join("out").exists(), "a refused sweep creates no output directory");
+    let out = resilient(&["sweep", path(&file), "--out", path(&dir.join("out")), "--yes"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(std::fs::read_to_string(dir.join("out/results.csv")).unwrap().lines().count(), 1002);
 }

@@ -1,7 +1,13 @@
 //! Atomic writes and output directories.
+//!
+//! Every output file is written to a temporary file beside it (`.NAME.tmp-PID-N`) and renamed into place, so a
+//! reader sees the old file or the complete new one, never a part. The temporaries in progress are registered, so
+//! that a process interrupted by a signal can remove them ([`remove_temporaries`]) before it exits.
 
-use std::io::Write;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Why an output could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -26,8 +32,10 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     move |source| OutputError::Io { path: path.to_path_buf(), source }
 }
 
-/// Makes `dir` ready for outputs: creates it, or accepts an existing empty one, or (with `force`) a non-empty one.
-pub fn prepare_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
+/// Checks that `dir` can take outputs, without creating anything: it does not exist, or is an empty directory, or
+/// (with `force`) any directory. Commands call this before they start working, and [`prepare_directory`] only
+/// when they write, so that bad input or an interrupted run never leaves an output directory behind.
+pub fn check_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
     if dir.exists() {
         if !dir.is_dir() {
             return Err(OutputError::NotADirectory(dir.to_path_buf()));
@@ -36,27 +44,88 @@ pub fn prepare_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
         if entries.next().is_some() && !force {
             return Err(OutputError::Exists(dir.to_path_buf()));
         }
-        Ok(())
-    } else {
-        std::fs::create_dir_all(dir).map_err(io(dir))
+        return Ok(());
     }
+    // A path under an existing file can never become a directory.
+    let mut ancestor = dir.parent();
+    while let Some(path) = ancestor.filter(|p| !p.as_os_str().is_empty()) {
+        if path.exists() {
+            if !path.is_dir() {
+                return Err(OutputError::NotADirectory(path.to_path_buf()));
+            }
+            break;
+        }
+        ancestor = path.parent();
+    }
+    Ok(())
+}
+
+/// Makes `dir` ready for outputs: creates it, or accepts an existing empty one, or (with `force`) a non-empty one.
+pub fn prepare_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
+    check_directory(dir, force)?;
+    if dir.exists() { Ok(()) } else { std::fs::create_dir_all(dir).map_err(io(dir)) }
+}
+
+/// The temporaries being written now, for [`remove_temporaries`].
+static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Makes temporary names unique within the process.
+static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+fn registry() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    TEMPORARIES.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Removes every temporary file that is being written now and keeps new ones from being created; returns how many
+/// were removed. For a signal handler that is about to end the process: afterwards no output file is half-written
+/// and no temporary is left behind (a rename that has not happened yet fails, as the temporary is gone).
+pub fn remove_temporaries() -> usize {
+    let mut temporaries = registry();
+    let mut removed = 0;
+    for path in temporaries.drain(..) {
+        if std::fs::remove_file(&path).is_ok() {
+            removed += 1;
+        }
+    }
+    // Keep the lock: a writer blocked on it never creates its temporary. The process is about to exit.
+    std::mem::forget(temporaries);
+    removed
 }
 
 /// Writes `contents` to `path` through a temporary file in the same directory and a rename, so readers see the
 /// old file or the complete new one, never a part.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), OutputError> {
+    write_atomic_with(path, |writer| writer.write_all(contents))
+}
+
+/// Like [`write_atomic`], with the contents streamed by `write` into a buffered writer (no copy of a large output
+/// in memory).
+pub fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), OutputError> {
     let directory = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let temporary = directory.join(format!(".{name}.tmp-{}", std::process::id()));
+    let unique = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let temporary = directory.join(format!(".{name}.tmp-{}-{unique}", std::process::id()));
+    let file = {
+        // Registered before it exists, under the lock: a signal handler that holds the lock sees every temporary.
+        let mut temporaries = registry();
+        let file = std::fs::File::create(&temporary).map_err(io(&temporary))?;
+        temporaries.push(temporary.clone());
+        file
+    };
     let result = (|| {
-        let mut file = std::fs::File::create(&temporary).map_err(io(&temporary))?;
-        file.write_all(contents).map_err(io(&temporary))?;
+        let mut writer = BufWriter::with_capacity(1 << 16, file);
+        write(&mut writer).map_err(io(&temporary))?;
+        let file = writer.into_inner().map_err(|e| OutputError::Io { path: temporary.clone(), source: e.into_error() })?;
         file.sync_all().map_err(io(&temporary))?;
+        drop(file);
         std::fs::rename(&temporary, path).map_err(io(path))
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&temporary);
     }
+    registry().retain(|p| p != &temporary);
     result
 }
 
@@ -68,6 +137,8 @@ mod tests {
     fn atomic_write_and_directory_rules() {
         let base = std::env::temp_dir().join(format!("resilient-output-test-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&base);
+        check_directory(&base, false).unwrap();
+        assert!(!base.exists(), "checking creates nothing");
         prepare_directory(&base, false).unwrap();
         let file = base.join("a.txt");
         write_atomic(&file, b"hello").unwrap();
@@ -76,8 +147,29 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&file).unwrap(), "world");
         assert_eq!(std::fs::read_dir(&base).unwrap().count(), 1, "no temporary file left behind");
         assert!(matches!(prepare_directory(&base, false), Err(OutputError::Exists(_))));
+        assert!(matches!(check_directory(&base, false), Err(OutputError::Exists(_))));
         prepare_directory(&base, true).unwrap();
         assert!(matches!(prepare_directory(&file, true), Err(OutputError::NotADirectory(_))));
+        // Under a file: refused by the check already.
+        assert!(matches!(check_directory(&file.join("sub/dir"), false), Err(OutputError::NotADirectory(_))));
+        std::fs::remove_dir_all(&base).unwrap();
+    }
+
+    #[test]
+    fn a_failed_write_leaves_the_old_file_and_no_temporary() {
+        let base = std::env::temp_dir().join(format!("resilient-output-fail-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&base);
+        prepare_directory(&base, false).unwrap();
+        let file = base.join("table.csv");
+        write_atomic(&file, b"old\n").unwrap();
+        let result = write_atomic_with(&file, |w| {
+            w.write_all(b"half of a new ")?;
+            Err(std::io::Error::other("interrupted"))
+        });
+        assert!(matches!(result, Err(OutputError::Io { .. })));
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "old\n");
+        assert_eq!(std::fs::read_dir(&base).unwrap().count(), 1, "the temporary is removed");
+        assert!(!registry().iter().any(|p| p.starts_with(&base)));
         std::fs::remove_dir_all(&base).unwrap();
     }
 }

@@ -2,7 +2,9 @@
 
 use std::path::Path;
 
+use resilient_simulation::{IntegratorChoice, Scenario};
 use serde::{Deserialize, Serialize};
+use serde_json::json;
 use sha2::{Digest, Sha256};
 
 /// Where the scenario came from.
@@ -70,6 +72,71 @@ impl Manifest {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a manifest serializes") + "\n"
     }
+}
+
+/// The name of the manifest file.
+pub const MANIFEST_JSON: &str = "manifest.json";
+
+/// Every setting of a scenario that decides its runs, as JSON: integrator, horizon, sampling, metric and
+/// convergence settings, replay mode, the controllers (γ, Ω, basis) and the schedule with its kinds' parameters and
+/// resting times. For manifests of commands that run many variants of one scenario (sweeps, maps).
+pub fn scenario_settings(scenario: &Scenario) -> serde_json::Value {
+    let settings = &scenario.settings;
+    let integrator = match settings.integrator {
+        IntegratorChoice::Rk4 { dt } => json!({ "kind": "rk4", "dt": dt }),
+        IntegratorChoice::Dp5 { rtol, atol } => json!({ "kind": "dp5", "rtol": rtol, "atol": atol }),
+    };
+    let controllers = scenario.system.controllers();
+    let windows: Vec<serde_json::Value> = scenario
+        .schedule
+        .windows()
+        .iter()
+        .map(|w| {
+            let parameters: std::collections::BTreeMap<String, f64> = w.kind.parameters().into_iter().collect();
+            json!({
+                "start": w.start,
+                "duration": w.duration,
+                "kind": w.kind.name(),
+                "parameters": parameters,
+                "channels": w.channels.iter().map(|c| c + 1).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({
+        "scenario": scenario.name,
+        "description": scenario.description,
+        "subsystems": scenario.system.network().len(),
+        "integrator": integrator,
+        "horizon": settings.horizon,
+        "sample": settings.sample_interval,
+        "metric_interval": settings.metric_interval,
+        "divergence_threshold": settings.divergence_threshold,
+        "convergence_tolerance": settings.convergence_tolerance,
+        "convergence_window": settings.convergence_window,
+        "record_weights": settings.record_weights,
+        "recorded_subsystems": settings.recorded_subsystems.as_ref().map(|r| r.iter().map(|i| i + 1).collect::<Vec<_>>()),
+        "max_trajectory_bytes": settings.max_trajectory_bytes,
+        "replay": scenario.schedule.replay_mode().keyword(),
+        "gains": controllers.iter().map(|c| c.design().gain()).collect::<Vec<_>>(),
+        "omega": controllers.iter().map(|c| c.bounding_function().describe()).collect::<Vec<_>>(),
+        "basis": controllers.iter().map(|c| c.basis().describe()).collect::<Vec<_>>(),
+        "schedule": windows,
+        "resting_times": scenario.schedule.resting_times(),
+    })
+}
+
+/// The seeds of a scenario's random anomaly kinds (packet drop, noise), in window order, without repeats.
+pub fn schedule_seeds(scenario: &Scenario) -> Vec<u64> {
+    let mut seeds = Vec::new();
+    for window in scenario.schedule.windows() {
+        for (name, value) in window.kind.parameters() {
+            let seed = value as u64;
+            if name == "seed" && !seeds.contains(&seed) {
+                seeds.push(seed);
+            }
+        }
+    }
+    seeds
 }
 
 #[cfg(test)]

@@ -14,24 +14,33 @@ pub fn format_number(value: f64) -> String {
 
 /// The trajectory as CSV: a header row of column names, then one row per sample.
 pub fn trajectory_csv(trajectory: &Trajectory) -> Vec<u8> {
-    let mut out = String::with_capacity(16 * trajectory.columns().len() * (trajectory.len() + 1));
-    out.push_str(&trajectory.columns().join(","));
-    out.push('\n');
+    let mut out = Vec::with_capacity(16 * trajectory.columns().len() * (trajectory.len() + 1));
+    write_trajectory_csv(trajectory, &mut out).expect("writing into memory cannot fail");
+    out
+}
+
+/// Streams the trajectory as CSV (the text of [`trajectory_csv`]) into `out`, row by row.
+pub fn write_trajectory_csv(trajectory: &Trajectory, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+    out.write_all(trajectory.columns().join(",").as_bytes())?;
+    out.write_all(b"\n")?;
     let mut buffer = ryu::Buffer::new();
+    let mut line = String::with_capacity(24 * trajectory.columns().len());
     for row in trajectory.rows() {
+        line.clear();
         for (k, value) in row.iter().enumerate() {
             if k > 0 {
-                out.push(',');
+                line.push(',');
             }
             if *value == value.trunc() && value.abs() < 1e15 {
-                out.push_str(itoa(*value as i64).as_str());
+                line.push_str(itoa(*value as i64).as_str());
             } else {
-                out.push_str(buffer.format(*value));
+                line.push_str(buffer.format(*value));
             }
         }
-        out.push('\n');
+        line.push('\n');
+        out.write_all(line.as_bytes())?;
     }
-    out.into_bytes()
+    Ok(())
 }
 
 fn itoa(value: i64) -> String {

@@ -31,8 +31,15 @@ pub const MAX_ORDER: usize = 64;
 /// The largest number of subsystems a file may declare.
 pub const MAX_SUBSYSTEMS: usize = 100_000;
 
-/// The largest number of windows a generator may produce.
+/// The largest number of windows a generator may produce, and a schedule may hold over all its blocks.
 pub const MAX_GENERATED_WINDOWS: usize = 1_000_000;
+
+/// The largest number of (window, attacked channel) pairs a schedule may hold, over all `[[anomaly]]` blocks: the
+/// memory and the work of the channel layer grow with it.
+pub const MAX_WINDOW_CHANNELS: usize = 10_000_000;
+
+/// The largest seed of a random kind (2^53: every seed up to it is exact as an f64, as summaries record it).
+pub const MAX_SEED: i64 = 1 << 53;
 
 /// The anomaly kinds a window may name (`kind`, default `replay`).
 pub const KINDS: &[&str] = &["replay", "hold", "drop", "bias", "ramp", "scale", "noise"];
@@ -535,6 +542,7 @@ impl Builder<'_> {
     ) -> Result<(Vec<AnomalyWindow>, Vec<Origin>)> {
         let mut windows = Vec::new();
         let mut origins = Vec::new();
+        let mut pair_count = 0usize;
         for (block_index, block) in blocks.iter().enumerate() {
             let raw = block.get_ref();
             let table = format!("[[anomaly]] {}", block_index + 1);
@@ -623,6 +631,32 @@ impl Builder<'_> {
                     starts.push((first_value + k as f64 * period, span(first)));
                 }
             }
+            let total = windows.len() + starts.len();
+            if total > MAX_GENERATED_WINDOWS {
+                return Err(self.error(
+                    span(block),
+                    &table,
+                    format!(
+                        "the schedule has {total} windows with this block's {}, more than the limit of \
+                         {MAX_GENERATED_WINDOWS} windows in all",
+                        starts.len()
+                    ),
+                ));
+            }
+            let pairs = pair_count + starts.len().saturating_mul(channels.len());
+            if pairs > MAX_WINDOW_CHANNELS {
+                return Err(self.error(
+                    span(block),
+                    &table,
+                    format!(
+                        "the schedule attacks {pairs} (window, channel) pairs with this block's {} windows on {} \
+                         channels, more than the limit of {MAX_WINDOW_CHANNELS}",
+                        starts.len(),
+                        channels.len()
+                    ),
+                ));
+            }
+            pair_count = pairs;
             for (k, (start, at)) in starts.into_iter().enumerate() {
                 windows.push(AnomalyWindow { start, duration, channels: channels.clone(), kind: kind.clone() });
                 origins.push(Origin { block: block_index, index_in_block: k, start, at });
@@ -688,7 +722,13 @@ impl Builder<'_> {
         let seed = || -> Result<u64> {
             match &raw.seed {
                 None => Ok(1),
-                Some(seed) if *seed.get_ref() >= 0 => Ok(*seed.get_ref() as u64),
+                // Summaries and manifests record parameters as f64: seeds above 2^53 would print rounded.
+                Some(seed) if (0..=MAX_SEED).contains(seed.get_ref()) => Ok(*seed.get_ref() as u64),
+                Some(seed) if *seed.get_ref() > MAX_SEED => Err(self.error(
+                    span(seed),
+                    here("seed"),
+                    format!("must be at most 2^53 = {MAX_SEED} (summaries record it exactly), got {}", seed.get_ref()),
+                )),
                 Some(seed) => Err(self.error(span(seed), here("seed"), format!("must be ≥ 0, got {}", seed.get_ref()))),
             }
         };

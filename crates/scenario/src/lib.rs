@@ -58,7 +58,7 @@ use std::sync::Arc;
 
 use resilient_simulation::Scenario;
 
-pub use build::{DEFAULT_ATOL, DEFAULT_RTOL, MAX_GENERATED_WINDOWS, MAX_ORDER, MAX_SUBSYSTEMS};
+pub use build::{DEFAULT_ATOL, DEFAULT_RTOL, MAX_GENERATED_WINDOWS, MAX_ORDER, MAX_SUBSYSTEMS, MAX_WINDOW_CHANNELS};
 pub use dynamics::{ExpressionBound, ExpressionSubsystem};
 pub use error::{Location, ScenarioFileError};
 pub use report::{report, warnings};

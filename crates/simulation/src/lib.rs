@@ -25,7 +25,10 @@ pub use history::{History, MAX_COEFFICIENTS, hermite, hermite_coefficients};
 pub use integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 pub use metrics::{Divergence, Metrics};
 pub use rk4::Rk4;
-pub use scenario::{ClosedLoopSystem, IntegratorChoice, MAX_SAMPLES, Scenario, ScenarioError, SimulationSettings};
+pub use scenario::{
+    ClosedLoopSystem, DEFAULT_MAX_TRAJECTORY_BYTES, IntegratorChoice, MAX_SAMPLES, Scenario, ScenarioError, SimulationSettings,
+    bytes_text,
+};
 pub use simulator::{SimulationError, SimulationResult, simulate};
 pub use system::DelaySystem;
 pub use trajectory::Trajectory;

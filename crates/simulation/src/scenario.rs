@@ -249,7 +249,13 @@ pub struct SimulationSettings {
     pub record_weights: bool,
     /// The subsystems (0-based) whose signals the trajectory holds; `None` = all. Metrics always cover all.
     pub recorded_subsystems: Option<Vec<usize>>,
+    /// A run whose trajectory table (samples × columns × 8 bytes) would be larger than this is refused before it
+    /// starts (default [`DEFAULT_MAX_TRAJECTORY_BYTES`]); see [`Scenario::trajectory_shape`].
+    pub max_trajectory_bytes: u64,
 }
+
+/// The default limit on the trajectory table of one run: 4 GiB.
+pub const DEFAULT_MAX_TRAJECTORY_BYTES: u64 = 4 << 30;
 
 impl Default for SimulationSettings {
     fn default() -> Self {
@@ -263,6 +269,7 @@ impl Default for SimulationSettings {
             convergence_window: 1.0,
             record_weights: false,
             recorded_subsystems: None,
+            max_trajectory_bytes: DEFAULT_MAX_TRAJECTORY_BYTES,
         }
     }
 }
@@ -364,7 +371,61 @@ pub struct Scenario {
     pub settings: SimulationSettings,
 }
 
+/// `1.5 GB`, `640 kB`, `12 B`: a byte count for messages (decimal units).
+pub fn bytes_text(bytes: f64) -> String {
+    const UNITS: [(&str, f64); 5] = [("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3), ("B", 1.0)];
+    let (unit, size) = UNITS.iter().find(|(_, size)| bytes >= *size).copied().unwrap_or(("B", 1.0));
+    if size == 1.0 { format!("{bytes:.0} {unit}") } else { format!("{:.1} {unit}", bytes / size) }
+}
+
 impl Scenario {
+    /// The trajectory table a run writes: (samples, columns). Samples are `k · sample_interval` up to the horizon;
+    /// the columns are `t`, then per recorded subsystem its states, received states, `u`, λ̂, ‖θ̂‖ (and every θ̂_ik
+    /// with `record_weights`), and `J`.
+    pub fn trajectory_shape(&self) -> (u64, u64) {
+        let settings = &self.settings;
+        let samples = (settings.horizon / settings.sample_interval + 1e-9).floor();
+        let samples = if samples.is_finite() && samples >= 0.0 { samples.min(u64::MAX as f64) as u64 + 1 } else { u64::MAX };
+        let network = self.system.network();
+        let controllers = self.system.controllers();
+        let column = |i: usize| -> u64 {
+            let weights = if settings.record_weights { controllers[i].weight_count() as u64 } else { 0 };
+            2 * network.order(i) as u64 + 3 + weights
+        };
+        let columns = 2 + match &settings.recorded_subsystems {
+            Some(recorded) => recorded.iter().filter(|&&i| i < network.len()).map(|&i| column(i)).sum::<u64>(),
+            None => (0..network.len()).map(column).sum::<u64>(),
+        };
+        (samples, columns)
+    }
+
+    /// Bytes of the trajectory table of a run (samples × columns × 8).
+    pub fn trajectory_bytes(&self) -> f64 {
+        let (samples, columns) = self.trajectory_shape();
+        samples as f64 * columns as f64 * 8.0
+    }
+
+    /// Refuses a run whose trajectory table would exceed `settings.max_trajectory_bytes`.
+    pub fn check_memory(&self) -> Result<(), ScenarioError> {
+        let (samples, columns) = self.trajectory_shape();
+        let bytes = self.trajectory_bytes();
+        let limit = self.settings.max_trajectory_bytes;
+        if bytes > limit as f64 {
+            return Err(ScenarioError::Setting {
+                field: "sample",
+                message: format!(
+                    "{} s gives a trajectory of {samples} samples × {columns} columns = {} in memory, above the \
+                     limit of {}; sample less often (--sample), record fewer subsystems (--record), or raise the \
+                     limit (--max-memory)",
+                    self.settings.sample_interval,
+                    bytes_text(bytes),
+                    bytes_text(limit as f64)
+                ),
+            });
+        }
+        Ok(())
+    }
+
     /// Sets the replay mode.
     pub fn set_replay_mode(&mut self, mode: ReplayMode) {
         self.schedule.set_replay_mode(mode);

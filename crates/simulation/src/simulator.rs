@@ -52,6 +52,7 @@ pub const MIN_STEP_FRACTION: f64 = 1e-9;
 /// Runs a scenario.
 pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError> {
     scenario.settings.validate(&scenario.schedule, scenario.system.network().len())?;
+    scenario.check_memory()?;
     let network = scenario.system.network();
     let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
     scenario.schedule.check_orders(&orders).map_err(ScenarioError::Schedule)?;

@@ -90,66 +90,11 @@ fn options(args: &BoundsArgs, scenario: &Scenario) -> Result<AnalysisOptions, Fa
     Ok(options)
 }
 
-/// `H`, `LO:HI,LO:HI` (per coordinate, every subsystem) or `LO:HI,…;LO:HI,…` (per subsystem).
+/// `--box`, checked against the scenario's subsystems (see [`resilient_cli::values::parse_box`]).
 fn parse_box(spec: &str, scenario: &Scenario) -> Result<Vec<StateBox>, Failure> {
     let network = scenario.system.network();
-    let m = network.len();
-    let bad = |message: String| input(format!("--box `{spec}`: {message}"));
-    let spec = spec.trim();
-    if !spec.contains(':') {
-        let half_width: f64 = spec
-            .parse()
-            .map_err(|_| bad("expected a half-width H, LO:HI ranges, or groups separated by `;`".into()))?;
-        return (0..m)
-            .map(|i| StateBox::symmetric(network.order(i), half_width).map_err(|e| bad(e.to_string())))
-            .collect();
-    }
-    let ranges = |group: &str| -> Result<Vec<(f64, f64)>, Failure> {
-        group
-            .split(',')
-            .map(|range| {
-                let (low, high) =
-                    range.split_once(':').ok_or_else(|| bad(format!("`{range}` is not a range LO:HI")))?;
-                let number = |text: &str| {
-                    text.trim().parse::<f64>().map_err(|_| bad(format!("`{text}` in `{range}` is not a number")))
-                };
-                Ok((number(low)?, number(high)?))
-            })
-            .collect()
-    };
-    let make = |i: usize, ranges: &[(f64, f64)]| {
-        StateBox::new(ranges.iter().map(|r| r.0).collect(), ranges.iter().map(|r| r.1).collect())
-            .map_err(|e| bad(format!("subsystem {}: {e}", i + 1)))
-    };
-    if spec.contains(';') {
-        let groups: Vec<&str> = spec.split(';').collect();
-        if groups.len() != m {
-            return Err(bad(format!("{} groups for {m} subsystems", groups.len())));
-        }
-        groups
-            .iter()
-            .enumerate()
-            .map(|(i, group)| {
-                let ranges = ranges(group)?;
-                if ranges.len() != network.order(i) {
-                    return Err(bad(format!(
-                        "subsystem {} has order {} but its group has {} ranges",
-                        i + 1,
-                        network.order(i),
-                        ranges.len()
-                    )));
-                }
-                make(i, &ranges)
-            })
-            .collect()
-    } else {
-        let ranges = ranges(spec)?;
-        let n_m = network.max_order();
-        if ranges.len() != n_m {
-            return Err(bad(format!("{} ranges; give one per state coordinate ({n_m})", ranges.len())));
-        }
-        (0..m).map(|i| make(i, &ranges[..network.order(i)])).collect()
-    }
+    let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
+    resilient_cli::values::parse_box(spec, &orders).map_err(input)
 }
 
 fn list(values: &[f64]) -> String {

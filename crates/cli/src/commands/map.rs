@@ -5,10 +5,11 @@ use std::process::ExitCode;
 use resilient_experiments::map::{MapAxis, ResilienceMap, default_range, linspace, map_plan};
 use resilient_experiments::sweep::{Targets, records_csv};
 use resilient_experiments::{ScheduleParameter, Target};
-use resilient_output::{prepare_directory, write_atomic};
+use resilient_output::{check_directory, scenario_settings, schedule_seeds, write_atomic};
 
 use crate::cli::MapArgs;
 use crate::commands::parallel::{pool, run_estimated};
+use crate::commands::{begin_outputs, write_manifest};
 use crate::commands::threshold::{parameter, window};
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::scenarios;
@@ -44,7 +45,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
         return Err(input(format!("--x and --y are both `{}`; choose two different parameters", args.x)));
     }
     let target = window(args.window)?;
-    let mut scenario = scenarios::load(&args.scenario)?;
+    let (mut scenario, source) = scenarios::load_with_source(&args.scenario)?;
     args.overrides.apply(&mut scenario)?;
     let mut targets = Targets::default();
     if let Some(target) = target {
@@ -83,7 +84,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     let y = axis(y_parameter, "--y", &args.y_range)?;
     let plan = map_plan(scenario, &x, &y, targets).map_err(|e| input(format!("the map: {e}")))?;
     let pool = pool(args.threads)?;
-    prepare_directory(&args.out, args.force).map_err(output)?;
+    check_directory(&args.out, args.force).map_err(output)?;
     println!(
         "map of {}: {} × {} = {} runs ({} × {})",
         plan.base().name,
@@ -100,8 +101,18 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     // The theorem bounds come from the bounds module once it is wired in; until then the map notes their absence.
     let heat = map.heat_map(&[]);
     let (converged, diverged, bounded) = map.counts();
+    begin_outputs(&args.out, args.force)?;
     write_atomic(&args.out.join("map.csv"), &table.to_csv()).map_err(run_failure)?;
     resilient_plot::write_figure(&heat, &args.out.join("map.svg"), &args.out.join("map.png")).map_err(run_failure)?;
+    let axis_json = |axis: &MapAxis| serde_json::json!({ "parameter": axis.parameter.keyword(), "values": axis.values });
+    let settings = serde_json::json!({
+        "base": scenario_settings(plan.base()),
+        "x": axis_json(&map.x),
+        "y": axis_json(&map.y),
+        "window": args.window,
+        "threads": pool.current_num_threads(),
+    });
+    write_manifest(&args.out, vec![source], settings, schedule_seeds(plan.base()), &["map.csv", "map.svg", "map.png"])?;
     println!("{converged} converged, {diverged} diverged, {bounded} bounded but not converged");
     for note in heat.notes.iter().skip(2) {
         println!("{note}");

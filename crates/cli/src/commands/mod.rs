@@ -11,10 +11,13 @@ mod simulate;
 mod sweep;
 mod threshold;
 
+use std::path::Path;
 use std::process::ExitCode;
 
+use resilient_output::{MANIFEST_JSON, Manifest, ScenarioSource, prepare_directory, write_atomic};
+
 use crate::cli::{Cli, Command};
-use crate::failure::Failure;
+use crate::failure::{Failure, output, run as run_failure};
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
@@ -46,4 +49,31 @@ pub fn short(value: f64) -> String {
 /// The command line as typed, for summaries.
 pub fn command_line() -> String {
     std::env::args().map(|a| if a.contains(' ') { format!("'{a}'") } else { a }).collect::<Vec<_>>().join(" ")
+}
+
+/// Makes `dir` ready for a new set of outputs (the command checked it with `check_directory` before it started):
+/// creates it, and removes the manifest of an earlier run (with `--force`) before any output is replaced, so that a
+/// directory holds a `manifest.json` only beside a complete set of outputs.
+pub fn begin_outputs(dir: &Path, force: bool) -> Result<(), Failure> {
+    prepare_directory(dir, force).map_err(output)?;
+    let manifest = dir.join(MANIFEST_JSON);
+    if manifest.exists() {
+        std::fs::remove_file(&manifest).map_err(|e| run_failure(format!("{}: {e}", manifest.display())))?;
+    }
+    Ok(())
+}
+
+/// Writes `dir/manifest.json` (atomically, after every output it lists): version, git commit, command line,
+/// scenario sources with their SHA-256, every setting, the seeds and the outputs.
+pub fn write_manifest(
+    dir: &Path,
+    scenarios: Vec<ScenarioSource>,
+    settings: serde_json::Value,
+    seeds: Vec<u64>,
+    outputs: &[&str],
+) -> Result<(), Failure> {
+    let mut manifest = Manifest::new(command_line(), scenarios, settings);
+    manifest.seeds = seeds;
+    manifest.outputs = outputs.iter().map(|s| s.to_string()).collect();
+    write_atomic(&dir.join(MANIFEST_JSON), manifest.to_json().as_bytes()).map_err(run_failure)
 }

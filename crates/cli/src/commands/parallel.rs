@@ -6,11 +6,26 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use resilient_experiments::sweep::{Progress, RunRecord, SweepPlan, run_sweep};
+use resilient_simulation::bytes_text;
 
 use crate::failure::{Failure, input, run as run_failure};
 
 /// Sweeps with more runs than this need `--yes` (or a "y" on a terminal).
 pub const LARGE_SWEEP: usize = 1000;
+/// Sweeps estimated to take longer than this (seconds) need `--yes` too.
+pub const LONG_SWEEP: f64 = 3600.0;
+/// Sweeps estimated to need more memory than this (bytes) need `--yes` too.
+pub const BIG_SWEEP: f64 = 4e9;
+
+/// The memory a sweep needs at its peak, estimated: each worker holds one run's trajectory table
+/// ([`resilient_simulation::Scenario::trajectory_bytes`]), and the table of results grows by one record per run
+/// (kept as numbers, then as CSV text).
+pub fn estimated_memory(plan: &SweepPlan, runs: usize, threads: usize) -> f64 {
+    let per_run = plan.base().trajectory_bytes();
+    let columns = (plan.subsystems() + plan.varied().len() + 8) as f64;
+    let per_record = 96.0 + 8.0 * columns + 24.0 * columns;
+    threads.min(runs).max(1) as f64 * per_run + runs as f64 * per_record
+}
 
 /// A rayon pool of `threads` workers (default: one per core).
 pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
@@ -75,15 +90,17 @@ pub fn run_estimated(
     let first = run_sweep(plan, &runs[..1], &()).map_err(run_failure)?;
     let one = start.elapsed().as_secs_f64();
     let estimate = one * (runs.len() - 1) as f64 / threads.min(runs.len()).max(1) as f64;
+    let memory = estimated_memory(plan, runs.len(), threads);
     println!(
-        "{} runs on {threads} thread{}; estimated {} (from one run of {})",
+        "{} runs on {threads} thread{}; estimated {} (from one run of {}) and {} of memory",
         runs.len(),
         if threads == 1 { "" } else { "s" },
         duration_text(one + estimate),
-        duration_text(one)
+        duration_text(one),
+        bytes_text(memory)
     );
-    if runs.len() > LARGE_SWEEP && !yes {
-        confirm(runs.len(), one + estimate)?;
+    if (runs.len() > LARGE_SWEEP || one + estimate > LONG_SWEEP || memory > BIG_SWEEP) && !yes {
+        confirm(runs.len(), one + estimate, memory)?;
     }
     let bar = progress_bar(runs.len());
     bar.inc(1);
@@ -95,17 +112,21 @@ pub fn run_estimated(
     Ok((records, start.elapsed().as_secs_f64()))
 }
 
-fn confirm(runs: usize, seconds: f64) -> Result<(), Failure> {
+fn confirm(runs: usize, seconds: f64, memory: f64) -> Result<(), Failure> {
     let refusal = || {
         input(format!(
-            "this sweep has {runs} runs (estimated {}), more than {LARGE_SWEEP}; pass --yes to start it",
-            duration_text(seconds)
+            "this sweep has {runs} runs, estimated {} and {} of memory (sweeps of more than {LARGE_SWEEP} runs, \
+             {} h or {} need confirming); pass --yes to start it",
+            duration_text(seconds),
+            bytes_text(memory),
+            LONG_SWEEP / 3600.0,
+            bytes_text(BIG_SWEEP)
         ))
     };
     if !(std::io::stdin().is_terminal() && std::io::stderr().is_terminal()) {
         return Err(refusal());
     }
-    eprint!("{runs} runs, estimated {}. Start? [y/N] ", duration_text(seconds));
+    eprint!("{runs} runs, estimated {} and {} of memory. Start? [y/N] ", duration_text(seconds), bytes_text(memory));
     let _ = std::io::stderr().flush();
     let mut answer = String::new();
     std::io::stdin().lock().read_line(&mut answer).map_err(|e| input(format!("reading the answer: {e}")))?;

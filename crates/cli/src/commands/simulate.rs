@@ -3,12 +3,14 @@
 use std::process::ExitCode;
 
 use resilient_cases::BUILTIN_SCENARIOS;
-use resilient_output::{Manifest, RunSummary, ScenarioSource, prepare_directory, trajectory_csv, write_atomic};
+use resilient_output::{
+    MANIFEST_JSON, RunSummary, check_directory, scenario_settings, schedule_seeds, write_atomic, write_atomic_with, write_trajectory_csv,
+};
 use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate};
 
 use crate::cli::SimulateArgs;
-use crate::commands::{command_line, short};
-use crate::failure::{Failure, input, run as run_failure};
+use crate::commands::{begin_outputs, command_line, short, write_manifest};
+use crate::failure::{Failure, input, output, run as run_failure};
 use crate::scenarios;
 
 pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
@@ -27,29 +29,34 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
         return Ok(ExitCode::SUCCESS);
     }
     let spec = args.scenario.as_deref().expect("clap requires a scenario without --list");
-    let mut scenario = scenarios::load(spec)?;
+    let (mut scenario, source) = scenarios::load_with_source(spec)?;
     args.overrides.apply(&mut scenario)?;
     scenario.settings.record_weights |= args.weights;
     if let Some(record) = &args.record {
-        scenario.settings.recorded_subsystems = parse_record(record, scenario.system.network().len())?;
+        scenario.settings.recorded_subsystems =
+            resilient_cli::values::parse_record(record, scenario.system.network().len()).map_err(input)?;
+    }
+    // Refuse an output directory before the run, not after it.
+    if let Some(dir) = &args.out {
+        check_directory(dir, args.force).map_err(output)?;
     }
     let result = simulate(&scenario).map_err(input)?;
     print_table(&scenario, &result);
     if let Some(dir) = &args.out {
-        prepare_directory(dir, args.force).map_err(crate::failure::output)?;
+        begin_outputs(dir, args.force)?;
         let summary = RunSummary::new(&scenario, &result, command_line());
         let trajectory = dir.join("trajectory.csv");
         let summary_path = dir.join("summary.json");
-        write_atomic(&trajectory, &trajectory_csv(&result.trajectory)).map_err(run_failure)?;
+        write_atomic_with(&trajectory, |out| write_trajectory_csv(&result.trajectory, out)).map_err(run_failure)?;
         write_atomic(&summary_path, summary.to_json().as_bytes()).map_err(run_failure)?;
-        let mut manifest = Manifest::new(
-            command_line(),
-            vec![ScenarioSource::builtin(spec)],
-            serde_json::to_value(&summary).expect("a summary serializes"),
-        );
-        manifest.outputs = vec!["trajectory.csv".into(), "summary.json".into()];
-        write_atomic(&dir.join("manifest.json"), manifest.to_json().as_bytes()).map_err(run_failure)?;
-        println!("wrote {}, {} and manifest.json", trajectory.display(), summary_path.display());
+        write_manifest(
+            dir,
+            vec![source],
+            scenario_settings(&scenario),
+            schedule_seeds(&scenario),
+            &["trajectory.csv", "summary.json"],
+        )?;
+        println!("wrote {}, {} and {MANIFEST_JSON}", trajectory.display(), summary_path.display());
     }
     if args.fail_on_divergence && result.metrics.divergence.is_some() {
         return Err(run_failure("the run diverged (--fail-on-divergence)"));
@@ -129,23 +136,4 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         result.segments,
         1e3 * result.wall_seconds
     );
-}
-
-/// `all` → every subsystem; `1,3,4` → those (1-based).
-fn parse_record(text: &str, count: usize) -> Result<Option<Vec<usize>>, Failure> {
-    if text == "all" {
-        return Ok(None);
-    }
-    let mut list = Vec::new();
-    for part in text.split(',') {
-        let number: usize = part
-            .trim()
-            .parse()
-            .map_err(|_| input(format!("--record: `{part}` is not a subsystem number (give all or e.g. 1,2,5)")))?;
-        if number == 0 || number > count {
-            return Err(input(format!("--record: subsystem {number} does not exist (1–{count})")));
-        }
-        list.push(number - 1);
-    }
-    Ok(Some(list))
 }

@@ -7,10 +7,10 @@ use resilient_experiments::sweep::{
     METADATA_JSON, PARQUET_AVAILABLE, RESULTS_CSV, RESULTS_PARQUET, Shard, SweepFile, SweepMetadata, SweepPlan,
     SweepTable, fingerprint, records_csv,
 };
-use resilient_output::{prepare_directory, write_atomic};
+use resilient_output::{ScenarioSource, check_directory, scenario_settings, schedule_seeds, write_atomic};
 
 use crate::cli::SweepArgs;
-use crate::commands::command_line;
+use crate::commands::{begin_outputs, command_line, write_manifest};
 use crate::commands::parallel::{duration_text, pool, run_estimated};
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::overrides::Overrides;
@@ -26,17 +26,32 @@ pub fn check_parquet(parquet: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Writes the table (CSV, and Parquet when asked) and the metadata into `dir`, each atomically.
-pub fn write_table(dir: &Path, table: &SweepTable, metadata: &SweepMetadata, parquet: bool) -> Result<(), Failure> {
+/// Writes the table (CSV, and Parquet when asked) and the metadata into `dir`, each atomically, then the run
+/// manifest (`sources`, `settings`, `seeds`) last.
+pub fn write_table(
+    dir: &Path,
+    force: bool,
+    table: &SweepTable,
+    metadata: &SweepMetadata,
+    parquet: bool,
+    (sources, settings, seeds): (Vec<ScenarioSource>, serde_json::Value, Vec<u64>),
+) -> Result<(), Failure> {
     let csv = dir.join(RESULTS_CSV);
     let parquet_bytes = if parquet { Some(to_parquet(table)?) } else { None };
+    begin_outputs(dir, force)?;
     write_atomic(&csv, &table.to_csv()).map_err(run_failure)?;
     if let Some(bytes) = parquet_bytes {
         write_atomic(&dir.join(RESULTS_PARQUET), &bytes).map_err(run_failure)?;
     }
     write_atomic(&dir.join(METADATA_JSON), metadata.to_json().as_bytes()).map_err(run_failure)?;
+    let mut outputs = vec![RESULTS_CSV];
+    if parquet {
+        outputs.push(RESULTS_PARQUET);
+    }
+    outputs.push(METADATA_JSON);
+    write_manifest(dir, sources, settings, seeds, &outputs)?;
     let extra = if parquet { format!(", {RESULTS_PARQUET}") } else { String::new() };
-    println!("wrote {} ({RESULTS_CSV}{extra}, {METADATA_JSON})", dir.display());
+    println!("wrote {} ({RESULTS_CSV}{extra}, {METADATA_JSON}, manifest.json)", dir.display());
     Ok(())
 }
 
@@ -59,14 +74,15 @@ fn base_spec(file: &Path, base: &str) -> String {
     if Path::new(base).is_relative() && relative.exists() { relative.display().to_string() } else { base.to_string() }
 }
 
-/// Reads and validates a sweep file into a plan; every error names the file.
-pub fn load_plan(path: &Path) -> Result<(SweepPlan, Vec<u8>), Failure> {
+/// Reads and validates a sweep file into a plan; every error names the file. Also returns the file's bytes and
+/// where the base scenario came from.
+pub fn load_plan(path: &Path) -> Result<(SweepPlan, Vec<u8>, ScenarioSource), Failure> {
     let name = path.display();
     let bytes = std::fs::read(path).map_err(|e| input(format!("{name}: {e}")))?;
     let text = std::str::from_utf8(&bytes).map_err(|_| input(format!("{name}: not UTF-8 text")))?;
     let file = SweepFile::parse(text).map_err(|e| input(format!("{name}: {e}")))?;
-    let mut scenario =
-        scenarios::load(&base_spec(path, &file.base)).map_err(|e| input(format!("{name}: base: {e}")))?;
+    let (mut scenario, base_source) =
+        scenarios::load_with_source(&base_spec(path, &file.base)).map_err(|e| input(format!("{name}: base: {e}")))?;
     let settings = &file.settings;
     Overrides {
         omega: settings.omega.clone(),
@@ -81,19 +97,27 @@ pub fn load_plan(path: &Path) -> Result<(SweepPlan, Vec<u8>), Failure> {
     .map_err(|e| input(format!("{name}: [settings]: {e}")))?;
     let (design, targets) = file.design().map_err(|e| input(format!("{name}: {e}")))?;
     let plan = SweepPlan::new(scenario, design, targets).map_err(|e| input(format!("{name}: {e}")))?;
-    Ok((plan, bytes))
+    Ok((plan, bytes, base_source))
+}
+
+/// The seed of a random sweep (none for a grid).
+fn sweep_seed(plan: &SweepPlan) -> Vec<u64> {
+    match plan.design() {
+        resilient_experiments::sweep::Design::Random { seed, .. } => vec![*seed],
+        _ => Vec::new(),
+    }
 }
 
 pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
     check_parquet(args.parquet)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose().map_err(input)?;
-    let (plan, bytes) = load_plan(&args.file)?;
+    let (plan, bytes, base_source) = load_plan(&args.file)?;
     let pool = pool(args.threads)?;
     let runs: Vec<usize> = match shard {
         Some(shard) => shard.runs(plan.len()),
         None => (0..plan.len()).collect(),
     };
-    prepare_directory(&args.out, args.force).map_err(output)?;
+    check_directory(&args.out, args.force).map_err(output)?;
     let varied: Vec<&str> = plan.varied().iter().map(|p| p.keyword()).collect();
     let part = shard.map(|s| format!(", shard {s}: {} runs", runs.len())).unwrap_or_default();
     println!(
@@ -124,6 +148,14 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         metadata.diverged,
         metadata.not_converged
     );
-    write_table(&args.out, &table, &metadata, args.parquet)?;
+    let settings = serde_json::json!({
+        "base": scenario_settings(plan.base()),
+        "sweep": { "fingerprint": metadata.fingerprint, "total_runs": plan.len(), "shard": shard, "threads": metadata.threads },
+    });
+    let mut seeds = sweep_seed(&plan);
+    seeds.extend(schedule_seeds(plan.base()).into_iter().filter(|s| !seeds.contains(s)).collect::<Vec<_>>());
+    let sweep_source = ScenarioSource::file(&args.file.display().to_string(), &args.file, &bytes);
+    let manifest = (vec![sweep_source, base_source], settings, seeds);
+    write_table(&args.out, args.force, &table, &metadata, args.parquet, manifest)?;
     Ok(ExitCode::SUCCESS)
 }
