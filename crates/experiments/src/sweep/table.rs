@@ -294,10 +294,34 @@ pub fn merge_shards(
     shards: &[(PathBuf, SweepMetadata, SweepTable)],
 ) -> Result<(SweepMetadata, SweepTable), MergeError> {
     let (first_dir, first, first_table) = shards.first().ok_or_else(|| MergeError::Shards("no shard given".into()))?;
+    // The metadata was read from files: check it before it sizes anything.
+    for (dir, meta, _) in shards {
+        let bad = |message: String| MergeError::File { path: dir.join(METADATA_JSON), message };
+        if let Some(shard) = meta.shard
+            && !(1 <= shard.index && shard.index <= shard.count)
+        {
+            return Err(bad(format!("shard {}/{} is not a shard K/N with 1 ≤ K ≤ N", shard.index, shard.count)));
+        }
+        if meta.total_runs > super::MAX_RUNS {
+            return Err(bad(format!("{} runs in all, more than a sweep may have ({})", meta.total_runs, super::MAX_RUNS)));
+        }
+    }
     let count = match first.shard {
         Some(shard) => shard.count,
         None => 1,
     };
+    if count > shards.len() {
+        let given: Vec<usize> = shards.iter().map(|s| s.1.shard.map_or(1, |shard| shard.index)).collect();
+        let missing: Vec<String> =
+            (1..=count).filter(|k| !given.contains(k)).take(10).map(|k| format!("{k}/{count}")).collect();
+        let more = count - given.len().min(count);
+        return Err(MergeError::Shards(format!(
+            "the sweep has {count} shards, {} given; shards missing: {}{}",
+            shards.len(),
+            missing.join(", "),
+            if more > missing.len() { format!(" and {} more", more - missing.len()) } else { String::new() }
+        )));
+    }
     let mut seen: Vec<Option<&Path>> = vec![None; count];
     for (dir, meta, table) in shards {
         let differs = |what: &str, a: &dyn std::fmt::Display, b: &dyn std::fmt::Display| {
@@ -331,9 +355,9 @@ pub fn merge_shards(
             )));
         }
         seen[shard.index - 1] = Some(dir);
-        let expected = shard.runs(meta.total_runs);
-        let runs: Vec<usize> = table.rows.iter().map(|r| r.0).collect();
-        if runs != expected {
+        // Compared run by run, without listing the shard's runs.
+        let expected = (shard.index - 1..meta.total_runs).step_by(shard.count);
+        if !table.rows.iter().map(|r| r.0).eq(expected) {
             return Err(MergeError::File {
                 path: dir.join(RESULTS_CSV),
                 message: format!("does not hold exactly the runs of shard {shard} in order"),
