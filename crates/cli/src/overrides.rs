@@ -121,7 +121,7 @@ impl Overrides {
             scenario.set_replay_mode(mode);
         }
         if let Some(size) = &self.max_memory {
-            scenario.settings.max_trajectory_bytes =
+            scenario.settings.max_memory_bytes =
                 resilient_cli::values::parse_bytes("--max-memory", size).map_err(input)?;
         }
         Ok(())

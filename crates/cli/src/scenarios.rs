@@ -35,7 +35,11 @@ pub fn load_with_source(spec: &str) -> Result<(Scenario, ScenarioSource), Failur
                 (file, ScenarioSource::file(spec, Path::new(spec), text.as_bytes()))
             }
             // Unreadable or not UTF-8: the file loader says which, with the file's name.
-            None => return Err(load_scenario_file(spec).err().unwrap_or_else(|| input(format!("{spec}: changed while read")))),
+            None => {
+                return Err(load_scenario_file(spec)
+                    .err()
+                    .unwrap_or_else(|| input(format!("{spec}: changed while read"))));
+            }
         };
         for warning in file.warnings() {
             eprintln!("warning: {warning}");

@@ -34,8 +34,9 @@ pub fn parse_box(spec: &str, orders: &[usize]) -> Result<Vec<StateBox>, String> 
     let bad = |message: String| format!("--box `{spec}`: {message}");
     let spec = spec.trim();
     if !spec.contains(':') {
-        let half_width: f64 =
-            spec.parse().map_err(|_| bad("expected a half-width H, LO:HI ranges, or groups separated by `;`".into()))?;
+        let half_width: f64 = spec
+            .parse()
+            .map_err(|_| bad("expected a half-width H, LO:HI ranges, or groups separated by `;`".into()))?;
         return orders
             .iter()
             .map(|&order| StateBox::symmetric(order, half_width).map_err(|e| bad(e.to_string())))

@@ -64,11 +64,9 @@ fn huge_counts_in_a_shard_file_allocate_nothing() {
 
 #[test]
 fn valid_shards_still_merge() {
-    let merged = merge(vec![
-        (Some(Shard { index: 2, count: 2 }), 3, &[1]),
-        (Some(Shard { index: 1, count: 2 }), 3, &[0, 2]),
-    ])
-    .unwrap();
+    let merged =
+        merge(vec![(Some(Shard { index: 2, count: 2 }), 3, &[1]), (Some(Shard { index: 1, count: 2 }), 3, &[0, 2])])
+            .unwrap();
     assert_eq!(merged, 3);
     let error = merge(vec![(Some(Shard { index: 1, count: 2 }), 3, &[0, 1])]).unwrap_err().to_string();
     assert!(error.contains("shards missing: 2/2"), "{error}");

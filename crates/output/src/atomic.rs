@@ -117,7 +117,8 @@ pub fn write_atomic_with(
     let result = (|| {
         let mut writer = BufWriter::with_capacity(1 << 16, file);
         write(&mut writer).map_err(io(&temporary))?;
-        let file = writer.into_inner().map_err(|e| OutputError::Io { path: temporary.clone(), source: e.into_error() })?;
+        let file =
+            writer.into_inner().map_err(|e| OutputError::Io { path: temporary.clone(), source: e.into_error() })?;
         file.sync_all().map_err(io(&temporary))?;
         drop(file);
         std::fs::rename(&temporary, path).map_err(io(path))

@@ -115,7 +115,7 @@ pub fn scenario_settings(scenario: &Scenario) -> serde_json::Value {
         "convergence_window": settings.convergence_window,
         "record_weights": settings.record_weights,
         "recorded_subsystems": settings.recorded_subsystems.as_ref().map(|r| r.iter().map(|i| i + 1).collect::<Vec<_>>()),
-        "max_trajectory_bytes": settings.max_trajectory_bytes,
+        "max_memory_bytes": settings.max_memory_bytes,
         "replay": scenario.schedule.replay_mode().keyword(),
         "gains": controllers.iter().map(|c| c.design().gain()).collect::<Vec<_>>(),
         "omega": controllers.iter().map(|c| c.bounding_function().describe()).collect::<Vec<_>>(),

@@ -26,8 +26,8 @@ pub use integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOut
 pub use metrics::{Divergence, Metrics};
 pub use rk4::Rk4;
 pub use scenario::{
-    ClosedLoopSystem, DEFAULT_MAX_TRAJECTORY_BYTES, IntegratorChoice, MAX_SAMPLES, Scenario, ScenarioError, SimulationSettings,
-    bytes_text,
+    ClosedLoopSystem, DEFAULT_MAX_MEMORY_BYTES, IntegratorChoice, MAX_SAMPLES, Scenario, ScenarioError,
+    SimulationSettings, bytes_text,
 };
 pub use simulator::{SimulationError, SimulationResult, simulate};
 pub use system::DelaySystem;

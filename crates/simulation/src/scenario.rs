@@ -249,13 +249,14 @@ pub struct SimulationSettings {
     pub record_weights: bool,
     /// The subsystems (0-based) whose signals the trajectory holds; `None` = all. Metrics always cover all.
     pub recorded_subsystems: Option<Vec<usize>>,
-    /// A run whose trajectory table (samples × columns × 8 bytes) would be larger than this is refused before it
-    /// starts (default [`DEFAULT_MAX_TRAJECTORY_BYTES`]); see [`Scenario::trajectory_shape`].
-    pub max_trajectory_bytes: u64,
+    /// A run whose trajectory table (samples × columns × 8 bytes, see [`Scenario::trajectory_shape`]) or whose
+    /// replay history (RK4: the steps within τ_max, each holding every replayed component) would be larger than
+    /// this is refused before it starts (default [`DEFAULT_MAX_MEMORY_BYTES`]).
+    pub max_memory_bytes: u64,
 }
 
-/// The default limit on the trajectory table of one run: 4 GiB.
-pub const DEFAULT_MAX_TRAJECTORY_BYTES: u64 = 4 << 30;
+/// The default limit on the trajectory table, and on the replay history, of one run: 4 GiB.
+pub const DEFAULT_MAX_MEMORY_BYTES: u64 = 4 << 30;
 
 impl Default for SimulationSettings {
     fn default() -> Self {
@@ -269,7 +270,7 @@ impl Default for SimulationSettings {
             convergence_window: 1.0,
             record_weights: false,
             recorded_subsystems: None,
-            max_trajectory_bytes: DEFAULT_MAX_TRAJECTORY_BYTES,
+            max_memory_bytes: DEFAULT_MAX_MEMORY_BYTES,
         }
     }
 }
@@ -385,7 +386,8 @@ impl Scenario {
     pub fn trajectory_shape(&self) -> (u64, u64) {
         let settings = &self.settings;
         let samples = (settings.horizon / settings.sample_interval + 1e-9).floor();
-        let samples = if samples.is_finite() && samples >= 0.0 { samples.min(u64::MAX as f64) as u64 + 1 } else { u64::MAX };
+        let samples =
+            if samples.is_finite() && samples >= 0.0 { samples.min(u64::MAX as f64) as u64 + 1 } else { u64::MAX };
         let network = self.system.network();
         let controllers = self.system.controllers();
         let column = |i: usize| -> u64 {
@@ -405,11 +407,11 @@ impl Scenario {
         samples as f64 * columns as f64 * 8.0
     }
 
-    /// Refuses a run whose trajectory table would exceed `settings.max_trajectory_bytes`.
+    /// Refuses a run whose trajectory table would exceed `settings.max_memory_bytes`.
     pub fn check_memory(&self) -> Result<(), ScenarioError> {
         let (samples, columns) = self.trajectory_shape();
         let bytes = self.trajectory_bytes();
-        let limit = self.settings.max_trajectory_bytes;
+        let limit = self.settings.max_memory_bytes;
         if bytes > limit as f64 {
             return Err(ScenarioError::Setting {
                 field: "sample",

@@ -10,7 +10,7 @@ use crate::history::History;
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::metrics::{Divergence, Metrics};
 use crate::rk4::Rk4;
-use crate::scenario::{IntegratorChoice, Scenario, ScenarioError};
+use crate::scenario::{IntegratorChoice, Scenario, ScenarioError, bytes_text};
 use crate::system::DelaySystem;
 use crate::trajectory::Trajectory;
 
@@ -61,10 +61,29 @@ pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError
             let start = Instant::now();
             let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, scenario.settings.horizon);
             let mut integrator = Rk4::new(dt, closed_loop.recorded_components());
-            // Segments alive at once: the steps within τ_max, plus the short steps the breakpoints inside τ_max add.
-            let tau = scenario.schedule.max_delay();
-            let capacity =
-                (tau / dt).ceil() as usize + most_breakpoints_within(closed_loop.plan().boundaries(), tau) + 3;
+            // Segments alive at once: the steps within τ_max (no more than the run has), plus the short steps the
+            // breakpoints inside τ_max add.
+            let reach = scenario.schedule.max_delay().min(scenario.settings.horizon);
+            let segments =
+                (reach / dt).ceil() + most_breakpoints_within(closed_loop.plan().boundaries(), reach) as f64 + 3.0;
+            let width = closed_loop.recorded_components().len();
+            let bytes = segments * (2 + width * integrator.history_coefficients()) as f64 * 8.0;
+            let limit = scenario.settings.max_memory_bytes;
+            if width > 0 && bytes > limit as f64 {
+                return Err(ScenarioError::Setting {
+                    field: "delay",
+                    message: format!(
+                        "τ = {} s at dt = {dt} s keeps {segments:.0} steps of {width} replayed components in the \
+                         replay history, {} in memory, above the limit of {}; use a larger --dt, a shorter delay, \
+                         or raise the limit (--max-memory)",
+                        scenario.schedule.max_delay(),
+                        bytes_text(bytes),
+                        bytes_text(limit as f64)
+                    ),
+                }
+                .into());
+            }
+            let capacity = segments as usize;
             let mut result = run(scenario, &mut closed_loop, &mut integrator, capacity)?;
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)

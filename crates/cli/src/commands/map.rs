@@ -9,8 +9,8 @@ use resilient_output::{check_directory, scenario_settings, schedule_seeds, write
 
 use crate::cli::MapArgs;
 use crate::commands::parallel::{pool, run_estimated};
-use crate::commands::{begin_outputs, write_manifest};
 use crate::commands::threshold::{parameter, window};
+use crate::commands::{begin_outputs, write_manifest};
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::scenarios;
 
@@ -104,7 +104,8 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     begin_outputs(&args.out, args.force)?;
     write_atomic(&args.out.join("map.csv"), &table.to_csv()).map_err(run_failure)?;
     resilient_plot::write_figure(&heat, &args.out.join("map.svg"), &args.out.join("map.png")).map_err(run_failure)?;
-    let axis_json = |axis: &MapAxis| serde_json::json!({ "parameter": axis.parameter.keyword(), "values": axis.values });
+    let axis_json =
+        |axis: &MapAxis| serde_json::json!({ "parameter": axis.parameter.keyword(), "values": axis.values });
     let settings = serde_json::json!({
         "base": scenario_settings(plan.base()),
         "x": axis_json(&map.x),

@@ -4,7 +4,8 @@ use std::process::ExitCode;
 
 use resilient_cases::BUILTIN_SCENARIOS;
 use resilient_output::{
-    MANIFEST_JSON, RunSummary, check_directory, scenario_settings, schedule_seeds, write_atomic, write_atomic_with, write_trajectory_csv,
+    MANIFEST_JSON, RunSummary, check_directory, scenario_settings, schedule_seeds, write_atomic, write_atomic_with,
+    write_trajectory_csv,
 };
 use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate};
 

@@ -10,8 +10,8 @@ use resilient_experiments::sweep::{
 use resilient_output::{ScenarioSource, check_directory, scenario_settings, schedule_seeds, write_atomic};
 
 use crate::cli::SweepArgs;
-use crate::commands::{begin_outputs, command_line, write_manifest};
 use crate::commands::parallel::{duration_text, pool, run_estimated};
+use crate::commands::{begin_outputs, command_line, write_manifest};
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::overrides::Overrides;
 use crate::scenarios;

@@ -303,7 +303,11 @@ pub fn merge_shards(
             return Err(bad(format!("shard {}/{} is not a shard K/N with 1 ≤ K ≤ N", shard.index, shard.count)));
         }
         if meta.total_runs > super::MAX_RUNS {
-            return Err(bad(format!("{} runs in all, more than a sweep may have ({})", meta.total_runs, super::MAX_RUNS)));
+            return Err(bad(format!(
+                "{} runs in all, more than a sweep may have ({})",
+                meta.total_runs,
+                super::MAX_RUNS
+            )));
         }
     }
     let count = match first.shard {
