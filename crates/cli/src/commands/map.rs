@@ -68,7 +68,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     };
     let axis = |p: ScheduleParameter, flag: &str, range: &Option<String>| -> Result<MapAxis, Failure> {
         let (low, high, count) = match range {
-            Some(text) => parse_range(flag, text)?,
+            Some(text) => parse_range(&format!("{flag}-range"), text)?,
             None if p == ScheduleParameter::Start => {
                 return Err(input(format!("{flag}: give the range of start times with {flag}-range FROM:TO[:COUNT]")));
             }
