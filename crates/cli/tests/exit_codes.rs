@@ -1,0 +1,287 @@
+//! Exit codes of every command through the real binary (0 success, 1 the run failed, 2 bad input), the run
+//! manifest beside every output, and interrupted runs (SIGTERM) that leave no half-written file.
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let path = std::env::temp_dir().join(format!("resilient-exit-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&path);
+        std::fs::create_dir_all(&path).unwrap();
+        TempDir(path)
+    }
+    fn join(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn resilient(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
+}
+
+fn p(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+fn repository(relative: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").join(relative).to_string_lossy().into_owned()
+}
+
+fn code(output: &Output) -> Option<i32> {
+    output.status.code()
+}
+
+fn manifest(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("manifest.json")).expect("a manifest.json");
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+/// The files of `dir`, sorted; none may be a temporary.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    assert!(names.iter().all(|n| !n.contains(".tmp-")), "a temporary file was left: {names:?}");
+    names
+}
+
+fn sha256(path: &str) -> String {
+    let out = Command::new("sha256sum").arg(path).output().expect("sha256sum runs");
+    String::from_utf8_lossy(&out.stdout).split_whitespace().next().unwrap().to_string()
+}
+
+#[test]
+fn every_command_exits_0_on_success() {
+    let dir = TempDir::new("success");
+    let sweep = repository("tests/bad-inputs/files/sweep-ok.toml");
+    let runs: Vec<(&str, Vec<String>)> = vec![
+        ("help", vec!["--help".into()]),
+        ("version", vec!["--version".into()]),
+        ("check", vec!["check".into(), "paper:baseline".into()]),
+        ("check file", vec!["check".into(), repository("scenarios/examples/third-order-arm.toml")]),
+        ("simulate", vec!["simulate".into(), "paper:baseline".into(), "--horizon".into(), "0.05".into()]),
+        ("simulate --list", vec!["simulate".into(), "--list".into()]),
+        (
+            "bounds",
+            vec!["bounds".into(), "paper:baseline".into(), "--box".into(), "2".into(), "--samples".into(), "64".into()],
+        ),
+        (
+            "threshold",
+            [
+                "threshold",
+                "paper:bounded-duration",
+                "--vary",
+                "duration",
+                "--horizon",
+                "1",
+                "--points",
+                "3",
+                "--tol",
+                "0.1",
+            ]
+            .map(String::from)
+            .to_vec(),
+        ),
+        ("sweep", vec!["sweep".into(), sweep.clone(), "--out".into(), p(&dir.join("sweep")).into()]),
+        (
+            "map",
+            [
+                "map",
+                "paper:bounded-duration",
+                "--x",
+                "duration",
+                "--y",
+                "delay",
+                "--x-range",
+                "0.1:0.2:2",
+                "--y-range",
+                "0.1:0.2:2",
+                "--horizon",
+                "0.05",
+                "--out",
+                p(&dir.join("map")),
+            ]
+            .map(String::from)
+            .to_vec(),
+        ),
+        ("bench scale", ["bench", "scale", "--sizes", "10", "--horizon", "0.05"].map(String::from).to_vec()),
+        ("bench precision", ["bench", "precision", "--horizon", "0.05", "--repeat", "1"].map(String::from).to_vec()),
+        (
+            "bench-sweep",
+            ["bench-sweep", "--runs", "2", "--repeats", "1", "--horizon", "0.05"].map(String::from).to_vec(),
+        ),
+    ];
+    for (name, args) in &runs {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = resilient(&args);
+        assert_eq!(code(&out), Some(0), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    // Shards and their merge.
+    for k in ["1/2", "2/2"] {
+        let shard = dir.join(&format!("shard{}", &k[..1]));
+        let out = resilient(&["sweep", &sweep, "--shard", k, "--out", p(&shard)]);
+        assert_eq!(code(&out), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let out = resilient(&["merge", p(&dir.join("shard1")), p(&dir.join("shard2")), "--out", p(&dir.join("merged"))]);
+    assert_eq!(code(&out), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        std::fs::read(dir.join("merged/results.csv")).unwrap(),
+        std::fs::read(dir.join("sweep/results.csv")).unwrap()
+    );
+    // A manifest beside every output, listing it, naming the inputs with their hashes, with settings and seeds.
+    for (out_dir, outputs) in [
+        ("sweep", vec!["results.csv", "sweep.json"]),
+        ("shard1", vec!["results.csv", "sweep.json"]),
+        ("merged", vec!["results.csv", "sweep.json"]),
+        ("map", vec!["map.csv", "map.svg", "map.png"]),
+    ] {
+        let path = dir.join(out_dir);
+        let mut expected: Vec<String> = outputs.iter().map(|s| s.to_string()).collect();
+        expected.push("manifest.json".into());
+        expected.sort();
+        assert_eq!(listing(&path), expected, "{out_dir}");
+        let manifest = manifest(&path);
+        assert_eq!(manifest["version"], env!("CARGO_PKG_VERSION"));
+        assert!(manifest["git_commit"].as_str().is_some_and(|c| !c.is_empty()));
+        assert!(manifest["command"].as_str().unwrap().contains(out_dir));
+        assert_eq!(manifest["outputs"].as_array().unwrap().len(), outputs.len(), "{out_dir}");
+        assert!(manifest["seeds"].is_array());
+    }
+    let sweep_manifest = manifest(&dir.join("sweep"));
+    assert_eq!(sweep_manifest["scenarios"][0]["sha256"], sha256(&sweep).as_str());
+    assert_eq!(sweep_manifest["scenarios"][1]["name"], "paper:bounded-duration");
+    assert_eq!(sweep_manifest["settings"]["base"]["horizon"], 0.02);
+    assert_eq!(sweep_manifest["settings"]["sweep"]["total_runs"], 3);
+    let merged = manifest(&dir.join("merged"));
+    assert_eq!(merged["scenarios"][0]["sha256"], sha256(p(&dir.join("shard1/results.csv"))).as_str());
+    let map = manifest(&dir.join("map"));
+    assert_eq!(map["settings"]["x"]["values"], serde_json::json!([0.1, 0.2]));
+    assert_eq!(map["settings"]["base"]["integrator"]["dt"], 0.001);
+}
+
+#[test]
+fn simulate_writes_a_manifest_with_the_file_hash_and_seeds_and_replaces_it_with_force() {
+    let dir = TempDir::new("manifest");
+    let file = repository("scenarios/examples/kind-noise.toml");
+    let out_dir = dir.join("run");
+    let out = resilient(&["simulate", &file, "--horizon", "3", "--out", p(&out_dir)]);
+    assert_eq!(code(&out), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(listing(&out_dir), ["manifest.json", "summary.json", "trajectory.csv"]);
+    let first = manifest(&out_dir);
+    assert_eq!(first["scenarios"][0]["sha256"], sha256(&file).as_str());
+    assert_eq!(first["settings"]["horizon"], 3.0);
+    assert_eq!(first["settings"]["schedule"][0]["kind"], "noise");
+    assert!(!first["seeds"].as_array().unwrap().is_empty(), "the noise kind's seed");
+    // Without --force: refused before the run (exit 2), nothing changed.
+    let before = std::fs::read(out_dir.join("trajectory.csv")).unwrap();
+    let out = resilient(&["simulate", "paper:baseline", "--horizon", "0.05", "--out", p(&out_dir)]);
+    assert_eq!(code(&out), Some(2));
+    assert!(String::from_utf8_lossy(&out.stdout).is_empty(), "refused before the run");
+    assert_eq!(std::fs::read(out_dir.join("trajectory.csv")).unwrap(), before);
+    // With --force: every file replaced, the manifest too.
+    let out = resilient(&["simulate", "paper:baseline", "--horizon", "0.05", "--out", p(&out_dir), "--force"]);
+    assert_eq!(code(&out), Some(0));
+    let second = manifest(&out_dir);
+    assert_eq!(second["scenarios"][0]["name"], "paper:baseline");
+    assert!(second["scenarios"][0]["sha256"].is_null());
+    assert_ne!(std::fs::read(out_dir.join("trajectory.csv")).unwrap(), before);
+}
+
+#[test]
+fn a_failed_run_exits_1_and_bad_input_exits_2() {
+    let out = resilient(&["simulate", "paper:bounded-duration", "--horizon", "3.5", "--fail-on-divergence"]);
+    assert_eq!(code(&out), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("DIVERGED"));
+    let out = resilient(&["simulate", "paper:bounded-duration", "--horizon", "3.5"]);
+    assert_eq!(code(&out), Some(0), "divergence alone is a result, not a failure");
+    for args in [vec!["simulate"], vec!["frobnicate"], vec!["sweep", "x.toml"], vec!["threshold", "paper:baseline"]] {
+        assert_eq!(code(&resilient(&args)), Some(2), "{args:?}");
+    }
+}
+
+/// Starts `args`, waits for a line of its standard output containing `marker`, sends SIGTERM after `delay`.
+#[cfg(unix)]
+fn interrupt(args: &[&str], marker: &str, delay: std::time::Duration) -> (Option<i32>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_resilient"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    let seen = lines.by_ref().map_while(Result::ok).any(|line| line.contains(marker));
+    assert!(seen, "`{marker}` never printed");
+    std::thread::sleep(delay);
+    let killed = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().expect("kill runs");
+    assert!(killed.success());
+    let output = child.wait_with_output().unwrap();
+    (output.status.code(), String::from_utf8_lossy(&output.stderr).into_owned())
+}
+
+#[cfg(unix)]
+#[test]
+fn an_interrupted_sweep_leaves_no_output_directory() {
+    let dir = TempDir::new("interrupt-sweep");
+    let file = dir.join("long.toml");
+    std::fs::write(
+        &file,
+        "base = \"paper:sufficient-resting\"\n[grid]\ndelay = { from = 0.1, to = 0.2, count = 400 }\n",
+    )
+    .unwrap();
+    let out_dir = dir.join("out");
+    let (code, stderr) = interrupt(
+        &["sweep", p(&file), "--out", p(&out_dir), "--yes"],
+        "runs on",
+        std::time::Duration::from_millis(200),
+    );
+    assert_eq!(code, Some(143), "{stderr}");
+    assert!(stderr.contains("interrupted by SIGTERM"), "{stderr}");
+    assert!(!out_dir.exists(), "the output directory is created only when the results are written");
+}
+
+#[cfg(unix)]
+#[test]
+fn an_interrupted_write_leaves_complete_files_or_none_and_no_temporary() {
+    let dir = TempDir::new("interrupt-write");
+    // 150001 rows of 9 columns (~24 MB): SIGTERM at several moments of the writing.
+    let mut caught_writing = 0;
+    for (attempt, millis) in [0u64, 2, 5, 10, 20, 40].into_iter().enumerate() {
+        let out_dir = dir.join(&format!("run{attempt}"));
+        let args = ["simulate", "paper:baseline", "--sample", "1e-4", "--record", "1", "--out", p(&out_dir)];
+        let (code, stderr) = interrupt(&args, "RHS evaluations", std::time::Duration::from_millis(millis));
+        let names = if out_dir.exists() { listing(&out_dir) } else { Vec::new() };
+        match code {
+            Some(143) => {
+                assert!(stderr.contains("interrupted by SIGTERM"), "{stderr}");
+                caught_writing += usize::from(stderr.contains("removed 1 unfinished temporary file"));
+            }
+            Some(0) => assert_eq!(names, ["manifest.json", "summary.json", "trajectory.csv"]),
+            other => panic!("exit {other:?}: {stderr}"),
+        }
+        if let Some(text) = names
+            .contains(&"trajectory.csv".to_string())
+            .then(|| std::fs::read_to_string(out_dir.join("trajectory.csv")).unwrap())
+        {
+            assert!(text.ends_with('\n'));
+            assert_eq!(text.lines().count(), 150_002, "a trajectory is complete or absent");
+        }
+        if names.contains(&"manifest.json".to_string()) {
+            assert_eq!(
+                names,
+                ["manifest.json", "summary.json", "trajectory.csv"],
+                "a manifest only beside every output"
+            );
+        }
+    }
+    assert!(caught_writing > 0, "no attempt was interrupted while a file was being written");
+}
