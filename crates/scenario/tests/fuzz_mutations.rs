@@ -13,6 +13,11 @@ use std::sync::LazyLock;
 use proptest::prelude::*;
 use resilient_scenario::load_str;
 
+#[path = "support/mutate.rs"]
+mod mutate;
+
+use mutate::{EXTREMES, KEYS, Mutation, apply, mutation};
+
 /// Inputs of all the tests of this file together.
 pub const TOTAL: u32 = CASES_PER_TEST * 4;
 const CASES_PER_TEST: u32 = 3000;
@@ -59,235 +64,6 @@ static SHIPPED: LazyLock<usize> = LazyLock::new(|| {
     assert!(count >= 14, "{count} shipped scenario files");
     count
 });
-
-const EXTREMES: &[&str] = &[
-    "0",
-    "-0",
-    "-0.0",
-    "1e308",
-    "-1e308",
-    "1.7976931348623157e308",
-    "1e-308",
-    "5e-324",
-    "inf",
-    "-inf",
-    "nan",
-    "+nan",
-    "1e400",
-    "9223372036854775807",
-    "-9223372036854775808",
-    "18446744073709551616",
-    "4294967297",
-    "1000000",
-    "-1",
-    "0.5",
-    "1e-12",
-    "\"x\"",
-    "[]",
-    "{}",
-    "true",
-];
-
-const KEYS: &[&str] = &[
-    "name",
-    "order",
-    "initial_state",
-    "gain",
-    "nominal",
-    "uncertainty",
-    "interconnection",
-    "omega",
-    "basis",
-    "count",
-    "width",
-    "range",
-    "layout",
-    "start",
-    "starts",
-    "first_start",
-    "resting_time",
-    "duration",
-    "delay",
-    "channels",
-    "kind",
-    "probability",
-    "period",
-    "seed",
-    "offset",
-    "rate",
-    "deviation",
-    "integrator",
-    "dt",
-    "horizon",
-    "sample",
-    "replay",
-    "projection",
-    "initial_weights",
-    "weights",
-];
-
-#[derive(Debug, Clone)]
-enum Mutation {
-    FlipByte(usize, u8),
-    DeleteBytes(usize, usize),
-    InsertByte(usize, u8),
-    DuplicateLine(usize),
-    DeleteLine(usize),
-    SwapLines(usize, usize),
-    ReplaceNumber(usize, usize),
-    RenameKey(usize, usize),
-    TypoKey(usize),
-}
-
-fn mutation() -> impl Strategy<Value = Mutation> {
-    let interesting = prop_oneof![
-        Just(b'['),
-        Just(b']'),
-        Just(b'"'),
-        Just(b'='),
-        Just(b'('),
-        Just(b')'),
-        Just(b'-'),
-        Just(b'.'),
-        Just(b','),
-        Just(b'\n'),
-        Just(b'#'),
-        Just(b'{'),
-        Just(b'}'),
-        Just(b'/'),
-        Just(b'^'),
-        Just(b'e'),
-        Just(b'0'),
-        Just(b'9'),
-        any::<u8>(),
-    ];
-    prop_oneof![
-        (any::<usize>(), 0u8..8).prop_map(|(at, bit)| Mutation::FlipByte(at, bit)),
-        (any::<usize>(), 1usize..40).prop_map(|(at, n)| Mutation::DeleteBytes(at, n)),
-        (any::<usize>(), interesting).prop_map(|(at, b)| Mutation::InsertByte(at, b)),
-        any::<usize>().prop_map(Mutation::DuplicateLine),
-        any::<usize>().prop_map(Mutation::DeleteLine),
-        (any::<usize>(), any::<usize>()).prop_map(|(a, b)| Mutation::SwapLines(a, b)),
-        (any::<usize>(), 0..EXTREMES.len()).prop_map(|(k, e)| Mutation::ReplaceNumber(k, e)),
-        (any::<usize>(), 0..KEYS.len()).prop_map(|(k, key)| Mutation::RenameKey(k, key)),
-        any::<usize>().prop_map(Mutation::TypoKey),
-    ]
-}
-
-/// Byte ranges of the numbers in `text` (digits with an optional sign, point and exponent).
-fn numbers(text: &[u8]) -> Vec<(usize, usize)> {
-    let mut found = Vec::new();
-    let mut k = 0;
-    while k < text.len() {
-        let starts =
-            text[k].is_ascii_digit() && (k == 0 || !(text[k - 1].is_ascii_alphanumeric() || text[k - 1] == b'_'));
-        if !starts {
-            k += 1;
-            continue;
-        }
-        let begin = if k > 0 && text[k - 1] == b'-' { k - 1 } else { k };
-        let mut end = k;
-        while end < text.len() && (text[end].is_ascii_digit() || text[end] == b'.') {
-            end += 1;
-        }
-        if end < text.len() && (text[end] == b'e' || text[end] == b'E') {
-            end += 1;
-            if end < text.len() && (text[end] == b'-' || text[end] == b'+') {
-                end += 1;
-            }
-            while end < text.len() && text[end].is_ascii_digit() {
-                end += 1;
-            }
-        }
-        found.push((begin, end));
-        k = end;
-    }
-    found
-}
-
-/// Byte ranges of the keys at the start of lines (`key =`).
-fn keys(text: &[u8]) -> Vec<(usize, usize)> {
-    let mut found = Vec::new();
-    let mut line_start = 0;
-    for (k, &b) in text.iter().enumerate().chain(std::iter::once((text.len(), &b'\n'))) {
-        if b == b'\n' {
-            let line = &text[line_start..k];
-            let begin = line.iter().position(|c| !c.is_ascii_whitespace()).unwrap_or(line.len());
-            let mut end = begin;
-            while end < line.len() && (line[end].is_ascii_alphanumeric() || line[end] == b'_') {
-                end += 1;
-            }
-            if end > begin && line[end..].iter().find(|c| !c.is_ascii_whitespace()) == Some(&b'=') {
-                found.push((line_start + begin, line_start + end));
-            }
-            line_start = k + 1;
-        }
-    }
-    found
-}
-
-fn lines(text: &[u8]) -> Vec<Vec<u8>> {
-    text.split(|&b| b == b'\n').map(<[u8]>::to_vec).collect()
-}
-
-fn apply(text: Vec<u8>, mutation: &Mutation) -> Vec<u8> {
-    let mut text = text;
-    let n = text.len();
-    match *mutation {
-        Mutation::FlipByte(at, bit) if n > 0 => text[at % n] ^= 1 << bit,
-        Mutation::DeleteBytes(at, count) if n > 0 => {
-            let at = at % n;
-            text.drain(at..(at + count).min(n));
-        }
-        Mutation::InsertByte(at, byte) => text.insert(at % (n + 1), byte),
-        Mutation::DuplicateLine(k) => {
-            let mut all = lines(&text);
-            let k = k % all.len();
-            all.insert(k, all[k].clone());
-            text = all.join(&b'\n');
-        }
-        Mutation::DeleteLine(k) => {
-            let mut all = lines(&text);
-            all.remove(k % all.len());
-            text = all.join(&b'\n');
-        }
-        Mutation::SwapLines(a, b) => {
-            let mut all = lines(&text);
-            let len = all.len();
-            all.swap(a % len, b % len);
-            text = all.join(&b'\n');
-        }
-        Mutation::ReplaceNumber(k, extreme) => {
-            let found = numbers(&text);
-            if !found.is_empty() {
-                let (begin, end) = found[k % found.len()];
-                text.splice(begin..end, EXTREMES[extreme].bytes());
-            }
-        }
-        Mutation::RenameKey(k, key) => {
-            let found = keys(&text);
-            if !found.is_empty() {
-                let (begin, end) = found[k % found.len()];
-                text.splice(begin..end, KEYS[key].bytes());
-            }
-        }
-        Mutation::TypoKey(k) => {
-            let found = keys(&text);
-            if !found.is_empty() {
-                let (begin, end) = found[k % found.len()];
-                match k % 3 {
-                    0 => text.insert(end, b's'),
-                    1 => text[begin] = text[begin].to_ascii_uppercase(),
-                    _ => {
-                        text.remove(end - 1);
-                    }
-                }
-            }
-        }
-        _ => {}
-    }
-    text
-}
 
 /// The property: a valid scenario, or one error that names the file.
 fn check(base: usize, mutations: &[Mutation]) -> Result<(), TestCaseError> {
@@ -380,11 +156,9 @@ proptest! {
 #[test]
 fn the_mutators_find_numbers_and_keys() {
     let text = b"gain = 2\n  delay = 1e-3 # x\nnominal = \"-0.5*x1\"\n[a]\n";
-    assert_eq!(numbers(text).len(), 3, "2, 1e-3 and -0.5; the 1 of x1 is not a number");
-    assert_eq!(
-        keys(text).iter().map(|&(b, e)| &text[b..e]).collect::<Vec<_>>(),
-        vec![&b"gain"[..], b"delay", b"nominal"]
-    );
+    assert_eq!(mutate::numbers(text).len(), 3, "2, 1e-3 and -0.5; the 1 of x1 is not a number");
+    let keys: Vec<&[u8]> = mutate::keys(text).iter().map(|&(b, e)| &text[b..e]).collect();
+    assert_eq!(keys, vec![&b"gain"[..], b"delay", b"nominal"]);
     let replaced = apply(text.to_vec(), &Mutation::ReplaceNumber(1, 8));
     assert!(String::from_utf8(replaced).unwrap().contains("delay = inf"));
 }

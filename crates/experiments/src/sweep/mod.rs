@@ -27,6 +27,10 @@ pub use table::{
 /// The largest number of runs a sweep may have.
 pub const MAX_RUNS: usize = 10_000_000;
 
+/// The most windows a run's schedule may have (`windows = N` lays out copies of the last window): the limit of
+/// scenario files, so that a count like 10¹⁸ is refused instead of exhausting memory.
+pub const MAX_WINDOWS: usize = 1_000_000;
+
 /// Why a sweep cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SweepError {
@@ -547,8 +551,9 @@ fn check_axis(name: &str, axis: &Axis, channel_count: usize) -> Result<(), Sweep
         (AxisValues::Seconds(v), p) if !matches!(p, ScheduleParameter::Windows | ScheduleParameter::Channels) => {
             check_seconds(name, p, v)
         }
-        (AxisValues::Counts(v), ScheduleParameter::Windows) => match v.iter().find(|&&n| n == 0) {
-            Some(_) => Err(field(name, "the number of windows must be at least 1, got 0")),
+        (AxisValues::Counts(v), ScheduleParameter::Windows) => match v.iter().find(|&&n| n == 0 || n > MAX_WINDOWS) {
+            Some(0) => Err(field(name, "the number of windows must be at least 1, got 0")),
+            Some(n) => Err(field(name, format!("{n} windows are more than a schedule may hold ({MAX_WINDOWS})"))),
             None => Ok(()),
         },
         (AxisValues::Channels(sets), ScheduleParameter::Channels) => {
@@ -589,11 +594,17 @@ fn check_distribution(
             if low > high {
                 return Err(field(name, format!("the range [{low}, {high}] is empty (low > high)")));
             }
+            if *high > MAX_WINDOWS {
+                return Err(field(name, format!("{high} windows are more than a schedule may hold ({MAX_WINDOWS})")));
+            }
             Ok(())
         }
         Distribution::CountChoice(values) if parameter == ScheduleParameter::Windows => {
             if values.is_empty() || values.contains(&0) {
                 return Err(field(name, "choice needs window counts of at least 1"));
+            }
+            if let Some(n) = values.iter().find(|&&n| n > MAX_WINDOWS) {
+                return Err(field(name, format!("{n} windows are more than a schedule may hold ({MAX_WINDOWS})")));
             }
             Ok(())
         }
