@@ -72,7 +72,7 @@ fn work(design: &Design) -> usize {
 
 fn check(base: usize, mutations: &[Mutation]) -> Result<(), TestCaseError> {
     let text = &BASES[base % BASES.len()];
-    let bytes = mutations.iter().fold(text.clone().into_bytes(), |t, m| apply(t, m));
+    let bytes = mutations.iter().fold(text.clone().into_bytes(), apply);
     let text = String::from_utf8_lossy(&bytes);
     let file = match SweepFile::parse(&text) {
         Ok(file) => file,

@@ -68,7 +68,7 @@ static SHIPPED: LazyLock<usize> = LazyLock::new(|| {
 /// The property: a valid scenario, or one error that names the file.
 fn check(base: usize, mutations: &[Mutation]) -> Result<(), TestCaseError> {
     let (name, text) = &BASES[base % BASES.len()];
-    let bytes = mutations.iter().fold(text.clone().into_bytes(), |t, m| apply(t, m));
+    let bytes = mutations.iter().fold(text.clone().into_bytes(), apply);
     // Files are read as UTF-8 (`load_file` refuses other bytes with its own message); mutate on the text.
     let text = String::from_utf8_lossy(&bytes);
     let file = format!("mutated-{name}");
