@@ -57,6 +57,30 @@ fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     files
 }
 
+/// A case that takes longer than this has lost its way (bad input is refused before anything long runs).
+const TIMEOUT: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// Runs the binary from the corpus directory; `None` (and the process killed) when it outlives [`TIMEOUT`].
+fn run_with_timeout(args: &[String]) -> Option<std::process::Output> {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_resilient"))
+        .args(args)
+        .current_dir(corpus_dir())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let started = std::time::Instant::now();
+    while child.try_wait().expect("waiting works").is_none() {
+        if started.elapsed() > TIMEOUT {
+            let _ = child.kill();
+            let _ = child.wait();
+            return None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    Some(child.wait_with_output().expect("the output is read"))
+}
+
 #[test]
 fn every_bad_input_exits_with_its_code_and_message_and_writes_nothing() {
     let cases = cases();
@@ -78,11 +102,10 @@ fn every_bad_input_exits_with_its_code_and_message_and_writes_nothing() {
             .split_whitespace()
             .map(|a| a.replace("{out}", out.to_str().unwrap()).replace("{full}", full.to_str().unwrap()))
             .collect();
-        let run = Command::new(env!("CARGO_BIN_EXE_resilient"))
-            .args(&args)
-            .current_dir(corpus_dir())
-            .output()
-            .expect("the binary runs");
+        let Some(run) = run_with_timeout(&args) else {
+            failures.push(format!("{}: still running after {} s\n  args: {}", case.name, TIMEOUT.as_secs(), case.args));
+            continue;
+        };
         let stderr = String::from_utf8_lossy(&run.stderr);
         let mut problems = Vec::new();
         if run.status.code() != Some(case.exit) {
