@@ -252,7 +252,7 @@ fn map_writes_the_grid_and_the_heat_map() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("both `duration`"), "{}", text(&out.stderr));
     let out = resilient(&["map", "paper:bounded-duration", "--y", "delay", "--x-range", "1:0", "--out", "x"]);
-    assert!(text(&out.stderr).contains("--x must be FROM:TO or FROM:TO:COUNT"), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("--x-range must be FROM:TO or FROM:TO:COUNT"), "{}", text(&out.stderr));
 }
 
 #[test]

@@ -54,8 +54,8 @@ fn huge_counts_in_a_shard_file_allocate_nothing() {
     // 10^18 shards: refused because only one is given, listing a few missing ones.
     let error =
         merge(vec![(Some(Shard { index: 1, count: 1_000_000_000_000_000_000 }), 3, &[0])]).unwrap_err().to_string();
-    assert!(error.contains("the sweep has 1000000000000000000 shards, 1 given"), "{error}");
-    assert!(error.contains("2/1000000000000000000, 3/1000000000000000000"), "{error}");
+    assert!(error.starts_with("shards missing: 2/1000000000000000000, 3/1000000000000000000"), "{error}");
+    assert!(error.ends_with("and 999999999999999989 more (1 of 1000000000000000000 given)"), "{error}");
     assert!(error.len() < 1000, "the message stays short: {}", error.len());
     // 10^18 runs in all: refused before the runs are compared.
     let error = merge(vec![(None, 1_000_000_000_000_000_000, &[0])]).unwrap_err().to_string();

@@ -320,10 +320,13 @@ pub fn merge_shards(
             (1..=count).filter(|k| !given.contains(k)).take(10).map(|k| format!("{k}/{count}")).collect();
         let more = count - given.len().min(count);
         return Err(MergeError::Shards(format!(
-            "the sweep has {count} shards, {} given; shards missing: {}{}",
-            shards.len(),
+            "shards missing: {}{}",
             missing.join(", "),
-            if more > missing.len() { format!(" and {} more", more - missing.len()) } else { String::new() }
+            if more > missing.len() {
+                format!(" and {} more ({} of {count} given)", more - missing.len(), given.len())
+            } else {
+                String::new()
+            }
         )));
     }
     let mut seen: Vec<Option<&Path>> = vec![None; count];
