@@ -9,7 +9,7 @@ use crate::overrides::Overrides;
 /// Resilient distributed control for uncertain nonlinear interconnected systems under network anomaly.
 ///
 /// Exit codes: 0 success, 1 the run failed (e.g. diverged with --fail-on-divergence, an output could not be
-/// written), 2 bad input.
+/// written), 2 bad input, 128 + N interrupted by signal N (130 Ctrl-C, 143 SIGTERM).
 #[derive(Debug, Parser)]
 #[command(name = "resilient", version, about, long_about = None)]
 pub struct Cli {

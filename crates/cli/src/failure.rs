@@ -1,4 +1,4 @@
-//! Exit codes: 0 success, 1 the run itself failed, 2 bad input.
+//! Exit codes: 0 success, 1 the run itself failed, 2 bad input (128 + N after signal N: see `signals`).
 
 use std::fmt;
 use std::process::ExitCode;
