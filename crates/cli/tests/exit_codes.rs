@@ -264,6 +264,7 @@ fn an_interrupted_write_leaves_complete_files_or_none_and_no_temporary() {
             Some(143) => {
                 assert!(stderr.contains("interrupted by SIGTERM"), "{stderr}");
                 caught_writing += usize::from(stderr.contains("removed 1 unfinished temporary file"));
+                assert!(!names.is_empty() || !out_dir.exists(), "an empty output directory was left behind");
             }
             Some(0) => assert_eq!(names, ["manifest.json", "summary.json", "trajectory.csv"]),
             other => panic!("exit {other:?}: {stderr}"),

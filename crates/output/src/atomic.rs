@@ -61,9 +61,25 @@ pub fn check_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
 }
 
 /// Makes `dir` ready for outputs: creates it, or accepts an existing empty one, or (with `force`) a non-empty one.
+/// The directories it creates are registered: [`remove_temporaries`] removes those still empty.
 pub fn prepare_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
     check_directory(dir, force)?;
-    if dir.exists() { Ok(()) } else { std::fs::create_dir_all(dir).map_err(io(dir)) }
+    if dir.exists() {
+        return Ok(());
+    }
+    // The levels that do not exist yet, innermost first.
+    let missing: Vec<PathBuf> =
+        dir.ancestors().take_while(|p| !p.as_os_str().is_empty() && !p.exists()).map(Path::to_path_buf).collect();
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    created().extend(missing);
+    Ok(())
+}
+
+/// Directories [`prepare_directory`] created, innermost first within each call.
+static CREATED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn created() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    CREATED.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 /// The temporaries being written now, for [`remove_temporaries`].
@@ -76,7 +92,7 @@ fn registry() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 }
 
 /// Removes every temporary file that is being written now and keeps new ones from being created; returns how many
-/// were removed. For a signal handler that is about to end the process: afterwards no output file is half-written
+/// were removed. Output directories created by [`prepare_directory`] that are still empty are removed too. For a signal handler that is about to end the process: afterwards no output file is half-written
 /// and no temporary is left behind (a rename that has not happened yet fails, as the temporary is gone).
 pub fn remove_temporaries() -> usize {
     let mut temporaries = registry();
@@ -85,6 +101,10 @@ pub fn remove_temporaries() -> usize {
         if std::fs::remove_file(&path).is_ok() {
             removed += 1;
         }
+    }
+    // Directories this process created and left empty go too (`remove_dir` refuses a non-empty one).
+    for dir in created().iter() {
+        let _ = std::fs::remove_dir(dir);
     }
     // Keep the lock: a writer blocked on it never creates its temporary. The process is about to exit.
     std::mem::forget(temporaries);

@@ -11,6 +11,9 @@ fn an_interruption_during_a_write_leaves_neither_the_file_nor_its_temporary() {
     let dir = std::env::temp_dir().join(format!("resilient-output-interrupt-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
+    // An output directory this process creates and leaves empty is removed too; one with files stays.
+    let empty = dir.join("empty/run");
+    resilient_output::prepare_directory(&empty, false).unwrap();
     let done = dir.join("done.csv");
     write_atomic(&done, b"complete\n").unwrap();
     let path = dir.join("table.csv");
@@ -36,9 +39,12 @@ fn an_interruption_during_a_write_leaves_neither_the_file_nor_its_temporary() {
         names.sort();
         names
     };
-    assert_eq!(names(&dir).len(), 2, "the finished file and the temporary: {:?}", names(&dir));
+    assert_eq!(names(&dir).len(), 3, "the finished file, the empty directory and the temporary: {:?}", names(&dir));
+    let before = names(&dir);
+    assert!(before.contains(&"done.csv".to_string()) && before.contains(&"empty".to_string()), "{before:?}");
+    assert!(before.iter().any(|n| n.starts_with(".table.csv.tmp-")), "{before:?}");
     assert_eq!(remove_temporaries(), 1);
-    assert_eq!(names(&dir), ["done.csv"]);
+    assert_eq!(names(&dir), ["done.csv"], "the temporary and the empty directories are gone");
     resume.send(()).unwrap();
     // The writer's rename finds no temporary; nothing else appears.
     std::thread::sleep(std::time::Duration::from_millis(200));
