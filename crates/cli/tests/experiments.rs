@@ -211,8 +211,10 @@ fn a_large_sweep_needs_yes_when_not_interactive() {
     let out = resilient(&["sweep", path(&file), "--out", path(&dir.join("out"))]);
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stdout).contains("1001 runs on"), "{}", text(&out.stdout));
-    assert!(text(&out.stderr).contains("more than 1000; pass --yes to start it"), "{}", text(&out.stderr));
-    let out = resilient(&["sweep", path(&file), "--out", path(&dir.join("out")), "--force", "--yes"]);
+    assert!(text(&out.stderr).contains("this sweep has 1001 runs, estimated"), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("pass --yes to start it"), "{}", text(&out.stderr));
+    assert!(!dir.join("out").exists(), "a refused sweep creates no output directory");
+    let out = resilient(&["sweep", path(&file), "--out", path(&dir.join("out")), "--yes"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(std::fs::read_to_string(dir.join("out/results.csv")).unwrap().lines().count(), 1002);
 }
@@ -253,7 +255,7 @@ fn map_writes_the_grid_and_the_heat_map() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("both `duration`"), "{}", text(&out.stderr));
     let out = resilient(&["map", "paper:bounded-duration", "--y", "delay", "--x-range", "1:0", "--out", "x"]);
-    assert!(text(&out.stderr).contains("--x must be FROM:TO or FROM:TO:COUNT"), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("--x-range must be FROM:TO or FROM:TO:COUNT"), "{}", text(&out.stderr));
 }
 
 #[test]
