@@ -39,9 +39,13 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
     let parameter = match kind {
         Some(_) => ScheduleParameter::Magnitude,
         None => parameter(&args.vary, "--vary", &searchable).map_err(|_| {
+            let words = ["duration", "resting", "delay", "magnitude", "bias", "ramp", "scale", "noise", "drop"];
+            let suggestion = crate::scenarios::closest(&args.vary, &words)
+                .map(|s| format!(" (did you mean `{s}`?)"))
+                .unwrap_or_default();
             input(format!(
                 "--vary must be duration, resting, delay, magnitude or a kind's magnitude (bias, ramp, scale, noise, \
-                 drop), got `{}`",
+                 drop), got `{}`{suggestion}",
                 args.vary
             ))
         })?,
