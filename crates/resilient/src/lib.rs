@@ -13,7 +13,13 @@
 //! | [`output`] | `resilient-output` | trajectory CSV, run summaries, atomic writes |
 //! | [`bounds`] | `resilient-bounds` | the resilience bounds of Theorems 1–2, Lipschitz constants over a box |
 //! | [`scenario`] | `resilient-scenario` | scenario files: systems and schedules in TOML, with expressions |
+//! | [`experiments`] | `resilient-experiments` | empirical thresholds, sweeps, shards, resilience maps |
+//! | [`plot`] | `resilient-plot` | embedded font, colour scales, heat maps, log–log charts, SVG + PNG |
 //! | [`report`] | `resilient-report` | the paper reproduced: figures, Tables I–II, bounds, thresholds, verdicts |
+//!
+//! Worked programs are in `crates/resilient/examples/` (`cargo run --release -p resilient --example …`):
+//! `custom_subsystem` (your own dynamics, a mixed anomaly schedule, the bounds), `threshold` (how long the paper's
+//! system survives, beside Theorem 1), `scenario_file` (a TOML scenario from Rust).
 //!
 //! ```
 //! use resilient::cases::PaperScenario;
@@ -29,8 +35,10 @@ pub use resilient_anomaly as anomaly;
 pub use resilient_bounds as bounds;
 pub use resilient_cases as cases;
 pub use resilient_controller as controller;
+pub use resilient_experiments as experiments;
 pub use resilient_model as model;
 pub use resilient_output as output;
+pub use resilient_plot as plot;
 pub use resilient_report as report;
 pub use resilient_scenario as scenario;
 pub use resilient_simulation as simulation;
