@@ -1,42 +1,6 @@
 //! Scenario files through the real binary: `simulate FILE.toml`, `check`, and the bad-input corpus.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let path = std::env::temp_dir().join(format!("resilient-files-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&path);
-        TempDir(path)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn resilient(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn repository() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn file(relative: &str) -> String {
-    repository().join(relative).to_string_lossy().into_owned()
-}
+use crate::util::*;
 
 #[test]
 fn every_bad_scenario_exits_with_code_2_and_writes_nothing() {

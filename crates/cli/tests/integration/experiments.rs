@@ -1,39 +1,6 @@
 //! The experiment commands (threshold, sweep, merge, map, bench-sweep), driven through the real binary.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let path = std::env::temp_dir().join(format!("resilient-experiments-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&path);
-        std::fs::create_dir_all(&path).unwrap();
-        TempDir(path)
-    }
-    fn join(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn resilient(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn path(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use crate::util::*;
 
 const SHORT: [&str; 4] = ["--horizon", "4", "--dt", "0.002"];
 
@@ -110,7 +77,7 @@ channels = { subsets = [1, 4] }
 
 #[test]
 fn sweep_shards_merge_into_the_unsharded_table_byte_for_byte() {
-    let dir = TempDir::new("sweep");
+    let dir = TempDir::created("sweep");
     let file = dir.join("sweep.toml");
     std::fs::write(&file, SWEEP).unwrap();
     let whole = dir.join("whole");
@@ -167,7 +134,7 @@ fn sweep_shards_merge_into_the_unsharded_table_byte_for_byte() {
 
 #[test]
 fn a_sweep_over_a_bad_range_is_rejected_before_any_run_starts() {
-    let dir = TempDir::new("bad-sweep");
+    let dir = TempDir::created("bad-sweep");
     let file = dir.join("bad.toml");
     // Durations up to 2 s: from 1.44 s on, window 2 grows into window 3 on channel 1.
     std::fs::write(
@@ -201,7 +168,7 @@ fn a_sweep_over_a_bad_range_is_rejected_before_any_run_starts() {
 
 #[test]
 fn a_large_sweep_needs_yes_when_not_interactive() {
-    let dir = TempDir::new("large");
+    let dir = TempDir::created("large");
     let file = dir.join("large.toml");
     std::fs::write(
         &file,
@@ -221,7 +188,7 @@ fn a_large_sweep_needs_yes_when_not_interactive() {
 
 #[test]
 fn map_writes_the_grid_and_the_heat_map() {
-    let dir = TempDir::new("map");
+    let dir = TempDir::created("map");
     let out_dir = dir.join("map");
     let mut args = vec![
         "map",

@@ -1,37 +1,6 @@
 //! `resilient paper` (shortened) and `resilient plot` through the real binary.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let path = std::env::temp_dir().join(format!("resilient-cli-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&path);
-        TempDir(path)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-    fn arg(&self) -> &str {
-        self.0.to_str().unwrap()
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn resilient(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use crate::util::*;
 
 const SHORT: [&str; 8] = ["--horizon", "3", "--dt", "0.005", "--points", "3", "--tol", "0.25"];
 

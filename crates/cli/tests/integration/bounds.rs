@@ -1,14 +1,6 @@
 //! `resilient bounds`, driven through the real binary.
 
-use std::process::{Command, Output};
-
-fn resilient(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use crate::util::*;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = resilient(args);

@@ -7,8 +7,7 @@ use resilient_cases::networks::NetworkSpec;
 use resilient_cli::values::{parse_box, parse_bytes, parse_record};
 use resilient_experiments::sweep::Shard;
 
-/// Inputs of all the tests of this file together.
-pub const TOTAL: u32 = 5 * CASES;
+/// Inputs per test; the five tests of this file feed 5 × CASES inputs together.
 const CASES: u32 = 1000;
 
 fn number() -> impl Strategy<Value = String> {

@@ -1,41 +1,11 @@
 //! Exit codes of every command through the real binary (0 success, 1 the run failed, 2 bad input), the run
 //! manifest beside every output, and interrupted runs (SIGTERM) that leave no half-written file.
 
+use crate::util::*;
+
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
-
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let path = std::env::temp_dir().join(format!("resilient-exit-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&path);
-        std::fs::create_dir_all(&path).unwrap();
-        TempDir(path)
-    }
-    fn join(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn resilient(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
-}
-
-fn p(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
-
-fn repository(relative: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").join(relative).to_string_lossy().into_owned()
-}
 
 fn code(output: &Output) -> Option<i32> {
     output.status.code()
@@ -62,13 +32,13 @@ fn sha256(path: &str) -> String {
 
 #[test]
 fn every_command_exits_0_on_success() {
-    let dir = TempDir::new("success");
-    let sweep = repository("tests/bad-inputs/files/sweep-ok.toml");
+    let dir = TempDir::created("success");
+    let sweep = repository_file("tests/bad-inputs/files/sweep-ok.toml");
     let runs: Vec<(&str, Vec<String>)> = vec![
         ("help", vec!["--help".into()]),
         ("version", vec!["--version".into()]),
         ("check", vec!["check".into(), "paper:baseline".into()]),
-        ("check file", vec!["check".into(), repository("scenarios/examples/third-order-arm.toml")]),
+        ("check file", vec!["check".into(), repository_file("scenarios/examples/third-order-arm.toml")]),
         ("simulate", vec!["simulate".into(), "paper:baseline".into(), "--horizon".into(), "0.05".into()]),
         ("simulate --list", vec!["simulate".into(), "--list".into()]),
         (
@@ -92,7 +62,7 @@ fn every_command_exits_0_on_success() {
             .map(String::from)
             .to_vec(),
         ),
-        ("sweep", vec!["sweep".into(), sweep.clone(), "--out".into(), p(&dir.join("sweep")).into()]),
+        ("sweep", vec!["sweep".into(), sweep.clone(), "--out".into(), path(&dir.join("sweep")).into()]),
         (
             "map",
             [
@@ -109,7 +79,7 @@ fn every_command_exits_0_on_success() {
                 "--horizon",
                 "0.05",
                 "--out",
-                p(&dir.join("map")),
+                path(&dir.join("map")),
             ]
             .map(String::from)
             .to_vec(),
@@ -129,10 +99,11 @@ fn every_command_exits_0_on_success() {
     // Shards and their merge.
     for k in ["1/2", "2/2"] {
         let shard = dir.join(&format!("shard{}", &k[..1]));
-        let out = resilient(&["sweep", &sweep, "--shard", k, "--out", p(&shard)]);
+        let out = resilient(&["sweep", &sweep, "--shard", k, "--out", path(&shard)]);
         assert_eq!(code(&out), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     }
-    let out = resilient(&["merge", p(&dir.join("shard1")), p(&dir.join("shard2")), "--out", p(&dir.join("merged"))]);
+    let out =
+        resilient(&["merge", path(&dir.join("shard1")), path(&dir.join("shard2")), "--out", path(&dir.join("merged"))]);
     assert_eq!(code(&out), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(
         std::fs::read(dir.join("merged/results.csv")).unwrap(),
@@ -163,7 +134,7 @@ fn every_command_exits_0_on_success() {
     assert_eq!(sweep_manifest["settings"]["base"]["horizon"], 0.02);
     assert_eq!(sweep_manifest["settings"]["sweep"]["total_runs"], 3);
     let merged = manifest(&dir.join("merged"));
-    assert_eq!(merged["scenarios"][0]["sha256"], sha256(p(&dir.join("shard1/results.csv"))).as_str());
+    assert_eq!(merged["scenarios"][0]["sha256"], sha256(path(&dir.join("shard1/results.csv"))).as_str());
     let map = manifest(&dir.join("map"));
     assert_eq!(map["settings"]["x"]["values"], serde_json::json!([0.1, 0.2]));
     assert_eq!(map["settings"]["base"]["integrator"]["dt"], 0.001);
@@ -171,10 +142,10 @@ fn every_command_exits_0_on_success() {
 
 #[test]
 fn simulate_writes_a_manifest_with_the_file_hash_and_seeds_and_replaces_it_with_force() {
-    let dir = TempDir::new("manifest");
-    let file = repository("scenarios/examples/kind-noise.toml");
+    let dir = TempDir::created("manifest");
+    let file = repository_file("scenarios/examples/kind-noise.toml");
     let out_dir = dir.join("run");
-    let out = resilient(&["simulate", &file, "--horizon", "3", "--out", p(&out_dir)]);
+    let out = resilient(&["simulate", &file, "--horizon", "3", "--out", path(&out_dir)]);
     assert_eq!(code(&out), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(listing(&out_dir), ["manifest.json", "summary.json", "trajectory.csv"]);
     let first = manifest(&out_dir);
@@ -184,12 +155,12 @@ fn simulate_writes_a_manifest_with_the_file_hash_and_seeds_and_replaces_it_with_
     assert!(!first["seeds"].as_array().unwrap().is_empty(), "the noise kind's seed");
     // Without --force: refused before the run (exit 2), nothing changed.
     let before = std::fs::read(out_dir.join("trajectory.csv")).unwrap();
-    let out = resilient(&["simulate", "paper:baseline", "--horizon", "0.05", "--out", p(&out_dir)]);
+    let out = resilient(&["simulate", "paper:baseline", "--horizon", "0.05", "--out", path(&out_dir)]);
     assert_eq!(code(&out), Some(2));
     assert!(String::from_utf8_lossy(&out.stdout).is_empty(), "refused before the run");
     assert_eq!(std::fs::read(out_dir.join("trajectory.csv")).unwrap(), before);
     // With --force: every file replaced, the manifest too.
-    let out = resilient(&["simulate", "paper:baseline", "--horizon", "0.05", "--out", p(&out_dir), "--force"]);
+    let out = resilient(&["simulate", "paper:baseline", "--horizon", "0.05", "--out", path(&out_dir), "--force"]);
     assert_eq!(code(&out), Some(0));
     let second = manifest(&out_dir);
     assert_eq!(second["scenarios"][0]["name"], "paper:baseline");
@@ -231,7 +202,7 @@ fn interrupt(args: &[&str], marker: &str, delay: std::time::Duration) -> (Option
 #[cfg(unix)]
 #[test]
 fn an_interrupted_sweep_leaves_no_output_directory() {
-    let dir = TempDir::new("interrupt-sweep");
+    let dir = TempDir::created("interrupt-sweep");
     let file = dir.join("long.toml");
     std::fs::write(
         &file,
@@ -240,7 +211,7 @@ fn an_interrupted_sweep_leaves_no_output_directory() {
     .unwrap();
     let out_dir = dir.join("out");
     let (code, stderr) = interrupt(
-        &["sweep", p(&file), "--out", p(&out_dir), "--yes"],
+        &["sweep", path(&file), "--out", path(&out_dir), "--yes"],
         "runs on",
         std::time::Duration::from_millis(200),
     );
@@ -252,12 +223,12 @@ fn an_interrupted_sweep_leaves_no_output_directory() {
 #[cfg(unix)]
 #[test]
 fn an_interrupted_write_leaves_complete_files_or_none_and_no_temporary() {
-    let dir = TempDir::new("interrupt-write");
+    let dir = TempDir::created("interrupt-write");
     // 150001 rows of 9 columns (~24 MB): SIGTERM at several moments of the writing.
     let mut caught_writing = 0;
     for (attempt, millis) in [0u64, 2, 5, 10, 20, 40].into_iter().enumerate() {
         let out_dir = dir.join(&format!("run{attempt}"));
-        let args = ["simulate", "paper:baseline", "--sample", "1e-4", "--record", "1", "--out", p(&out_dir)];
+        let args = ["simulate", "paper:baseline", "--sample", "1e-4", "--record", "1", "--out", path(&out_dir)];
         let (code, stderr) = interrupt(&args, "RHS evaluations", std::time::Duration::from_millis(millis));
         let names = if out_dir.exists() { listing(&out_dir) } else { Vec::new() };
         match code {

@@ -1,0 +1,12 @@
+//! The `resilient` binary driven as a user would: one test binary (one link) for every CLI test, with one harness.
+
+mod util;
+
+mod bad_inputs;
+mod bounds;
+mod exit_codes;
+mod experiments;
+mod fuzz_values;
+mod paper;
+mod scenario_files;
+mod simulate;

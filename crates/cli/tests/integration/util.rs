@@ -1,0 +1,79 @@
+//! The harness every CLI test uses: the real binary, temporary directories, repository paths.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+/// A temporary directory removed when dropped; unique per test (name, process and a counter), because every test of
+/// this binary shares one process.
+pub struct TempDir(PathBuf);
+
+impl TempDir {
+    /// A fresh path that does not exist yet.
+    pub fn new(name: &str) -> Self {
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let path = std::env::temp_dir().join(format!("resilient-cli-{name}-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&path);
+        TempDir(path)
+    }
+
+    /// A fresh, existing, empty directory.
+    pub fn created(name: &str) -> Self {
+        let dir = Self::new(name);
+        std::fs::create_dir_all(&dir.0).unwrap();
+        dir
+    }
+
+    /// Its path.
+    pub fn path(&self) -> &Path {
+        &self.0
+    }
+
+    /// Its path as a command-line argument.
+    pub fn arg(&self) -> &str {
+        self.0.to_str().unwrap()
+    }
+
+    /// A path inside it.
+    pub fn join(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Runs the real binary.
+pub fn resilient(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
+}
+
+/// Bytes as text.
+pub fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// A path as a command-line argument.
+pub fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The repository's root.
+pub fn repository() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A file of the repository as a command-line argument.
+pub fn file(relative: &str) -> String {
+    repository().join(relative).to_string_lossy().into_owned()
+}
+
+/// Same as [`file`] (the name the exit-code tests use).
+pub fn repository_file(relative: &str) -> String {
+    file(relative)
+}
