@@ -31,10 +31,15 @@ fn paper_scenario_dp5<const SCENARIO: usize>(bencher: divan::Bencher, rtol: f64)
 }
 
 /// The floor: a minimal hand-written RK4 loop over the same baseline equations (fixed arrays, no outputs but the
-/// MSE), to compare with `paper_scenario_rk4(baseline)`.
-#[divan::bench(sample_count = 20)]
-fn handwritten_rk4_baseline() -> [f64; 4] {
-    handwritten::run(divan::black_box(1e-3), 15.0).0
+/// MSE), to compare with `engine_rk4_baseline_metrics_only`. `recurrence = false` evaluates the basis by its
+/// formula (ten exponentials per subsystem); `true` by the engine's own recurrence (two): the same-algorithm floor.
+#[divan::bench(args = [false, true], sample_count = 20)]
+fn handwritten_rk4_baseline(recurrence: bool) -> [f64; 4] {
+    if recurrence {
+        handwritten::run_recurrence(divan::black_box(1e-3), 15.0).0
+    } else {
+        handwritten::run(divan::black_box(1e-3), 15.0).0
+    }
 }
 
 /// The engine on the baseline without output samples (one sample at the end), the fair comparison with the

@@ -27,3 +27,16 @@ fn the_engine_reproduces_a_hand_written_loop() {
         }
     }
 }
+
+/// The benchmark's same-algorithm floor (basis by recurrence) computes the same run as the direct formula.
+#[test]
+fn the_recurrence_floor_computes_the_same_run() {
+    let (direct, direct_last) = handwritten::run(1e-3, 5.0);
+    let (recurrence, recurrence_last) = handwritten::run_recurrence(1e-3, 5.0);
+    for i in 0..4 {
+        assert!((direct[i] - recurrence[i]).abs() <= 1e-12 * direct[i], "MSE {i}: {} vs {}", direct[i], recurrence[i]);
+        for j in 0..2 {
+            assert!((direct_last.x[i][j] - recurrence_last.x[i][j]).abs() < 1e-12);
+        }
+    }
+}

@@ -56,7 +56,31 @@ fn uncertainty(i: usize, x: &[f64; 2]) -> f64 {
     }
 }
 
-fn rhs(s: &State) -> State {
+/// The ten basis values straight from the formula: ten exponentials.
+fn basis_direct(x1: f64, x2: f64, pi: &mut [f64; 10]) {
+    for (k, value) in pi.iter_mut().enumerate() {
+        let c = -1.0 + 2.0 * k as f64 / 9.0;
+        *value = (-((x1 - c).powi(2) + (x2 - c).powi(2)) / (2.0 * WIDTH * WIDTH)).exp();
+    }
+}
+
+/// The same values by the recurrence the engine uses for evenly spaced diagonal centres (two exponentials):
+/// π_k+1/π_k = exp(Δ(S − 2c_k − Δ)/σ²), and consecutive ratios differ by exp(−2Δ²/σ²). Walked upwards from
+/// k = 0, which is exact enough for the bounded baseline run (π_0 ≥ e^−50 there).
+fn basis_recurrence(x1: f64, x2: f64, pi: &mut [f64; 10]) {
+    let delta = 2.0 / 9.0;
+    let inverse = 1.0 / (WIDTH * WIDTH);
+    let mut value = (-((x1 + 1.0).powi(2) + (x2 + 1.0).powi(2)) * 0.5 * inverse).exp();
+    let mut ratio = (delta * (x1 + x2 + 2.0 - delta) * inverse).exp();
+    let factor = (-2.0 * delta * delta * inverse).exp();
+    for entry in pi.iter_mut() {
+        *entry = value;
+        value *= ratio;
+        ratio *= factor;
+    }
+}
+
+fn rhs<const RECURRENCE: bool>(s: &State) -> State {
     let mut out = *s;
     for i in 0..4 {
         let [x1, x2] = s.x[i];
@@ -66,12 +90,12 @@ fn rhs(s: &State) -> State {
             -(MASSES[i] * GRAVITY * LENGTHS[i] / REFERENCE_GRAVITY) * x1.sin() - DAMPING / REFERENCE_GRAVITY * x2;
         let beta = interconnection(i, &s.x);
         let mut pi = [0.0; 10];
-        let mut approximation = 0.0;
-        for (k, value) in pi.iter_mut().enumerate() {
-            let c = -1.0 + 2.0 * k as f64 / 9.0;
-            *value = (-((x1 - c).powi(2) + (x2 - c).powi(2)) / (2.0 * WIDTH * WIDTH)).exp();
-            approximation += s.theta[i][k] * *value;
+        if RECURRENCE {
+            basis_recurrence(x1, x2, &mut pi);
+        } else {
+            basis_direct(x1, x2, &mut pi);
         }
+        let approximation: f64 = s.theta[i].iter().zip(&pi).map(|(w, p)| w * p).sum();
         let omega = (x1 * x1 + x2 * x2).sqrt();
         let u = -gamma * z2 - z1 - nominal - beta - gamma * x2 - approximation - s.lambda[i] * omega;
         out.x[i] = [x2, nominal + u + uncertainty(i, &s.x[i]) + beta];
@@ -84,8 +108,18 @@ fn rhs(s: &State) -> State {
 }
 
 /// Runs classical RK4 with step `dt` to `horizon` (a multiple of `dt`); returns the MSE of x_i1 over the step
-/// points (which are the metric grid when dt = 1e-3) and the final state.
+/// points (which are the metric grid when dt = 1e-3) and the final state. The basis comes straight from its
+/// formula (the independent reference).
 pub fn run(dt: f64, horizon: f64) -> ([f64; 4], State) {
+    run_with::<false>(dt, horizon)
+}
+
+/// [`run`] with the basis by the engine's recurrence (the same algorithm as the engine: the fair speed floor).
+pub fn run_recurrence(dt: f64, horizon: f64) -> ([f64; 4], State) {
+    run_with::<true>(dt, horizon)
+}
+
+fn run_with<const RECURRENCE: bool>(dt: f64, horizon: f64) -> ([f64; 4], State) {
     let steps = (horizon / dt).round() as usize;
     let mut y = State::initial();
     let mut sums = [0.0; 4];
@@ -93,10 +127,10 @@ pub fn run(dt: f64, horizon: f64) -> ([f64; 4], State) {
         sums[i] += y.x[i][0] * y.x[i][0];
     }
     for _ in 0..steps {
-        let k1 = rhs(&y);
-        let k2 = rhs(&y.axpy(0.5 * dt, &k1));
-        let k3 = rhs(&y.axpy(0.5 * dt, &k2));
-        let k4 = rhs(&y.axpy(dt, &k3));
+        let k1 = rhs::<RECURRENCE>(&y);
+        let k2 = rhs::<RECURRENCE>(&y.axpy(0.5 * dt, &k1));
+        let k3 = rhs::<RECURRENCE>(&y.axpy(0.5 * dt, &k2));
+        let k4 = rhs::<RECURRENCE>(&y.axpy(dt, &k3));
         y = y.axpy(dt / 6.0, &k1).axpy(dt / 3.0, &k2).axpy(dt / 3.0, &k3).axpy(dt / 6.0, &k4);
         for i in 0..4 {
             sums[i] += y.x[i][0] * y.x[i][0];
