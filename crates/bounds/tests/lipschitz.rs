@@ -1,5 +1,8 @@
 //! Lipschitz estimates against constants known in closed form.
 
+mod common;
+
+use common::sup_u_abs_sin_u;
 use resilient_bounds::lipschitz::{central_gradient, central_jacobian, lipschitz_euclidean, lipschitz_sum_norm};
 use resilient_bounds::{SamplingSettings, StateBox};
 use resilient_controller::{Basis, GaussianRbf};
@@ -111,34 +114,6 @@ fn gaussian_radial_basis_vectors() {
         lipschitz_euclidean(&line, &settings, 3, |x, j| central_jacobian(|y, out| spaced.evaluate(y, out), 3, x, j))
             .unwrap();
     assert!((differences.value - (-0.5f64).exp() / sigma).abs() < 1e-6 * (-0.5f64).exp() / sigma);
-}
-
-/// sup of g(u) = u |sin u| over [low, high] (0 < low): at an end, or at a critical point. g' = 0 where
-/// h(u) = sin u + u cos u = 0 (sin u ≠ 0); h changes sign on every ((k − ½)π, kπ) (h = ±1 at the left end,
-/// h = ±kπ with the opposite sign at the right end) and nowhere else (sin u and cos u share a sign on
-/// (kπ, (k + ½)π)), so there is exactly one critical point per such interval, found by bisection.
-fn sup_u_abs_sin_u(low: f64, high: f64) -> f64 {
-    let g = |u: f64| u * u.sin().abs();
-    let h = |u: f64| u.sin() + u * u.cos();
-    let mut best = g(low).max(g(high));
-    let mut k = 1.0;
-    while (k - 0.5) * std::f64::consts::PI < high {
-        let (mut a, mut b) = ((k - 0.5) * std::f64::consts::PI, k * std::f64::consts::PI);
-        for _ in 0..200 {
-            let middle = 0.5 * (a + b);
-            if h(middle).signum() == h(a).signum() {
-                a = middle;
-            } else {
-                b = middle;
-            }
-        }
-        let root = 0.5 * (a + b);
-        if (low..=high).contains(&root) {
-            best = best.max(g(root));
-        }
-        k += 1.0;
-    }
-    best
 }
 
 #[test]

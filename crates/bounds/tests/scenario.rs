@@ -1,5 +1,7 @@
 //! `analyse` on the paper's case and on small made-up networks: every constant against its derivation.
 
+mod common;
+
 use std::sync::Arc;
 
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
@@ -11,31 +13,7 @@ use resilient_controller::{ControllerSettings, Projection};
 use resilient_model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
 use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
 
-/// sup of u |sin u| over [low, high] (0 < low): an end or the one critical point (sin u + u cos u = 0) in each
-/// ((k − ½)π, kπ), found by bisection (see tests/lipschitz.rs for the argument).
-fn sup_u_abs_sin_u(low: f64, high: f64) -> f64 {
-    let g = |u: f64| u * u.sin().abs();
-    let h = |u: f64| u.sin() + u * u.cos();
-    let mut best = g(low).max(g(high));
-    let mut k = 1.0;
-    while (k - 0.5) * std::f64::consts::PI < high {
-        let (mut a, mut b) = ((k - 0.5) * std::f64::consts::PI, k * std::f64::consts::PI);
-        for _ in 0..200 {
-            let middle = 0.5 * (a + b);
-            if h(middle).signum() == h(a).signum() {
-                a = middle;
-            } else {
-                b = middle;
-            }
-        }
-        let root = 0.5 * (a + b);
-        if (low..=high).contains(&root) {
-            best = best.max(g(root));
-        }
-        k += 1.0;
-    }
-    best
-}
+use common::sup_u_abs_sin_u;
 
 /// sup |cos x| over [low, high].
 fn sup_abs_cos(low: f64, high: f64) -> f64 {
