@@ -3,11 +3,14 @@
 //! Run with `cargo bench -p resilient --bench engine`.
 
 use resilient::cases::PaperScenario;
-use resilient::simulation::{ClosedLoop, DelaySystem, History, IntegratorChoice, simulate};
+use resilient::simulation::{IntegratorChoice, simulate};
 
 #[path = "../tests/support/handwritten.rs"]
 #[allow(dead_code)]
 mod handwritten;
+
+#[path = "support/rhs.rs"]
+mod rhs;
 
 fn main() {
     divan::main();
@@ -55,18 +58,5 @@ fn engine_rk4_baseline_metrics_only(bencher: divan::Bencher) {
 /// inside a replay window.
 #[divan::bench(args = [false, true])]
 fn rhs_evaluation(bencher: divan::Bencher, inside_window: bool) {
-    let scenario = PaperScenario::BoundedDuration.scenario();
-    let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, 15.0);
-    let y = closed_loop.initial_state();
-    let recorded: Vec<f64> = closed_loop.recorded_components().iter().map(|&c| y[c]).collect();
-    let history = History::new(0.0, recorded, 4, 0.18, 16);
-    let t = if inside_window { 1.0 } else { 0.3 };
-    let segment = closed_loop.plan().segment_at(t);
-    closed_loop.begin_segment(segment, &y);
-    let mut scratch = closed_loop.scratch();
-    let mut dydt = vec![0.0; closed_loop.dimension()];
-    bencher.bench_local(|| {
-        closed_loop.rhs(t, divan::black_box(&y), &history, &mut scratch, &mut dydt);
-        divan::black_box(&dydt);
-    });
+    rhs::bench(bencher, &PaperScenario::BoundedDuration.scenario(), inside_window);
 }

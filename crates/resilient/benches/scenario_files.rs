@@ -8,7 +8,10 @@ use std::path::PathBuf;
 
 use resilient::cases::PaperScenario;
 use resilient::scenario::load_file;
-use resilient::simulation::{ClosedLoop, DelaySystem, History, Scenario, simulate};
+use resilient::simulation::{Scenario, simulate};
+
+#[path = "support/rhs.rs"]
+mod rhs;
 
 fn main() {
     divan::main();
@@ -40,32 +43,16 @@ fn run_file(bencher: divan::Bencher, scenario: PaperScenario) {
     bencher.bench(|| simulate(divan::black_box(&scenario)).unwrap());
 }
 
-fn rhs(bencher: divan::Bencher, scenario: &Scenario, inside_window: bool) {
-    let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, 15.0);
-    let y = closed_loop.initial_state();
-    let recorded: Vec<f64> = closed_loop.recorded_components().iter().map(|&c| y[c]).collect();
-    let history = History::new(0.0, recorded, 4, 0.18, 16);
-    let t = if inside_window { 1.0 } else { 0.3 };
-    let segment = closed_loop.plan().segment_at(t);
-    closed_loop.begin_segment(segment, &y);
-    let mut scratch = closed_loop.scratch();
-    let mut dydt = vec![0.0; closed_loop.dimension()];
-    bencher.bench_local(|| {
-        closed_loop.rhs(t, divan::black_box(&y), &history, &mut scratch, &mut dydt);
-        divan::black_box(&dydt);
-    });
-}
-
 /// One right-hand-side evaluation of the native paper system, outside and inside a replay window.
 #[divan::bench(args = [false, true])]
 fn rhs_native(bencher: divan::Bencher, inside_window: bool) {
-    rhs(bencher, &PaperScenario::BoundedDuration.scenario(), inside_window);
+    rhs::bench(bencher, &PaperScenario::BoundedDuration.scenario(), inside_window);
 }
 
 /// The same evaluation with the file's expression-defined pendulums.
 #[divan::bench(args = [false, true])]
 fn rhs_file(bencher: divan::Bencher, inside_window: bool) {
-    rhs(bencher, &from_file(PaperScenario::BoundedDuration), inside_window);
+    rhs::bench(bencher, &from_file(PaperScenario::BoundedDuration), inside_window);
 }
 
 /// Reading, parsing and validating one paper file (TOML, expressions, network, controllers, schedule).
