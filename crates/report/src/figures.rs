@@ -570,12 +570,13 @@ fn percent(fraction: f64) -> String {
     format!("{}%", short_number((1000.0 * fraction).round() / 10.0))
 }
 
-/// `x₂₂ became non-finite` / `x₃₁ = 1.2e6` / `the adaptive step collapsed`.
+/// `x₃₂ escaped` / `x₂₂ became non-finite` / `x₃₁ = 1.2e6` / `the adaptive step collapsed`.
 fn divergence_cause(d: &DivergenceSummary) -> String {
     let signal = state_column(&d.state).map_or(d.state.clone(), |(i, k)| state_symbol(i, k));
     match d.value {
         _ if d.state == "step size" => "the adaptive step size collapsed".into(),
         Some(v) => format!("{signal} = {}", short_number(v)),
+        None if d.largest_state.as_deref() == Some(d.state.as_str()) => format!("{signal} escaped"),
         None => format!("{signal} became non-finite"),
     }
 }

@@ -7,7 +7,8 @@ pub struct Divergence {
     /// The time in seconds.
     pub time: f64,
     /// The offending signal: `x3_1`, `theta2_5`, `lambda1`, `u4`, … or `step size` when the adaptive integrator's
-    /// step collapsed (then `value` is the step size).
+    /// step collapsed (then `value` is the step size). When values became non-finite, the plant state that escaped:
+    /// of those non-finite, the one largest at the last finite state.
     pub state: String,
     /// Its value when finite (above the threshold), `None` when it became NaN or infinite.
     pub value: Option<f64>,
@@ -27,13 +28,19 @@ impl std::fmt::Display for Divergence {
                 write!(f, ")")
             }
             Some(v) => write!(f, "diverged at t = {:.4} s ({} = {:.3e})", self.time, self.state, v),
-            None => {
-                write!(f, "diverged at t = {:.4} s ({} became non-finite", self.time, self.state)?;
-                if let Some((state, value)) = &self.largest {
-                    write!(f, "; largest state just before: {state} = {value:.3e}")?;
-                }
-                write!(f, ")")
-            }
+            None => match &self.largest {
+                Some((state, value)) if *state == self.state => write!(
+                    f,
+                    "diverged at t = {:.4} s ({state} escaped: {value:.3e} at the last finite state, then non-finite)",
+                    self.time
+                ),
+                Some((state, value)) => write!(
+                    f,
+                    "diverged at t = {:.4} s ({} became non-finite; largest state just before: {state} = {value:.3e})",
+                    self.time, self.state
+                ),
+                None => write!(f, "diverged at t = {:.4} s ({} became non-finite)", self.time, self.state),
+            },
         }
     }
 }

@@ -292,10 +292,20 @@ impl<'s> Observer<'s> {
                 }
                 None => {
                     // Non-finite at the step end: the extension is unusable, the step start is the last finite state.
-                    let largest = (0..plant)
-                        .map(|c| (c, integrator.interpolate_component(t_previous, c)))
-                        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-                        .map(|(c, v)| (closed_loop.component_label(c), v));
+                    // One overflow usually turns every coupled state non-finite within the same step, so the first
+                    // non-finite index says nothing; the state named is the one that escaped: of the plant states
+                    // non-finite now, the largest at the step start (the first on ties).
+                    let before = |c: usize| integrator.interpolate_component(t_previous, c);
+                    let largest_of = |components: &mut dyn Iterator<Item = usize>| {
+                        components.map(|c| (c, before(c))).fold(None, |best: Option<(usize, f64)>, (c, v)| match best {
+                            Some((_, b)) if b.abs() >= v.abs() => best,
+                            _ => Some((c, v)),
+                        })
+                    };
+                    let largest = largest_of(&mut (0..plant)).map(|(c, v)| (closed_loop.component_label(c), v));
+                    let escaped =
+                        if rate { None } else { largest_of(&mut (0..plant).filter(|&c| !state[c].is_finite())) };
+                    let label = escaped.map_or(label, |(c, _)| closed_loop.component_label(c));
                     self.divergence = Some(Divergence { time: t, state: label, value: None, largest });
                     until = t_previous;
                     include_end = true;
