@@ -111,6 +111,9 @@ impl Overrides {
         }
         if let Some(horizon) = self.horizon {
             scenario.settings.horizon = positive("--horizon", horizon)?;
+            if let Some(warning) = horizon_warning(scenario) {
+                eprintln!("warning: {warning}");
+            }
         }
         if let Some(sample) = self.sample {
             scenario.settings.sample_interval = positive("--sample", sample)?;
@@ -125,5 +128,44 @@ impl Overrides {
                 resilient_cli::values::parse_bytes("--max-memory", size).map_err(input)?;
         }
         Ok(())
+    }
+}
+
+/// What a `--horizon` shorter than the schedule does to it, in one line: windows that start at or after the horizon
+/// do not act in the run, a window that ends after it is cut there. (A scenario file whose own horizon does that is
+/// refused or warned about when it is read; the flag is the quick way to look at the start of a run, so it warns.)
+pub fn horizon_warning(scenario: &Scenario) -> Option<String> {
+    let horizon = scenario.settings.horizon;
+    let windows = scenario.schedule.windows();
+    let ignored: Vec<usize> = (0..windows.len()).filter(|&k| windows[k].start >= horizon).collect();
+    let cut: Vec<usize> =
+        (0..windows.len()).filter(|&k| windows[k].start < horizon && windows[k].end() > horizon).collect();
+    let mut parts = Vec::new();
+    if !ignored.is_empty() {
+        let verb = if ignored.len() == 1 { "starts at or after it and does" } else { "start at or after it and do" };
+        parts.push(format!("{} {verb} not act", window_list(&ignored)));
+    }
+    if !cut.is_empty() {
+        let verb = if cut.len() == 1 { "ends" } else { "end" };
+        parts.push(format!(
+            "{} {verb} after it and {} cut there",
+            window_list(&cut),
+            if cut.len() == 1 { "is" } else { "are" }
+        ));
+    }
+    if parts.is_empty() {
+        return None;
+    }
+    Some(format!("--horizon {horizon} s: anomaly {} (the summary lists the schedule as given)", parts.join("; ")))
+}
+
+/// `window 3`, `windows 2, 5`, `windows 2–6` (1-based) for 0-based indices in increasing order.
+fn window_list(indices: &[usize]) -> String {
+    match indices {
+        [only] => format!("window {}", only + 1),
+        [first, .., last] if last - first + 1 == indices.len() && indices.len() > 2 => {
+            format!("windows {}–{}", first + 1, last + 1)
+        }
+        _ => format!("windows {}", indices.iter().map(|k| (k + 1).to_string()).collect::<Vec<_>>().join(", ")),
     }
 }

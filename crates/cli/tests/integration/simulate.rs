@@ -132,3 +132,20 @@ fn fail_on_divergence_exits_with_code_1() {
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stdout));
     assert!(text(&out.stdout).contains("DIVERGED"));
 }
+
+/// A `--horizon` shorter than the schedule says what it does to the windows (none of it silently).
+#[test]
+fn a_short_horizon_flag_says_which_windows_it_drops_or_cuts() {
+    let out = resilient(&["simulate", "paper:bounded-duration", "--horizon", "2"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("--horizon 2 s: anomaly windows 2–6 start at or after it and do not act"), "{stderr}");
+    let out = resilient(&["simulate", "paper:sufficient-resting", "--horizon", "10"]);
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("window 2 ends after it and is cut there"), "{stderr}");
+    let out = resilient(&["simulate", "paper:sufficient-resting", "--horizon", "5"]);
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("window 2 starts at or after it and does not act"), "{stderr}");
+    let out = resilient(&["simulate", "paper:baseline", "--horizon", "2"]);
+    assert!(!text(&out.stderr).contains("warning"), "{}", text(&out.stderr));
+}
