@@ -63,6 +63,13 @@ impl Default for SearchSettings {
     }
 }
 
+impl SearchSettings {
+    /// Checks the settings before any run: tolerance finite and > 0, 2–10000 scan points, finite range ends.
+    pub fn validate(&self) -> Result<(), ThresholdError> {
+        check_settings(self)
+    }
+}
+
 /// The searched range and what limits each end.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SearchRange {

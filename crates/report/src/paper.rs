@@ -62,6 +62,18 @@ impl ReportSettings {
                 return Err(ReportError::Settings(format!("--{name} must be a finite number > 0, got {v}")));
             }
         }
+        if let Some(search) = &self.thresholds {
+            // The same checks the searches make, before anything runs (a bad value would fail every search).
+            search.validate().map_err(|error| {
+                let text = error.to_string();
+                let text = match (text.strip_prefix("tolerance"), text.strip_prefix("points")) {
+                    (Some(rest), _) => format!("--tol{rest}"),
+                    (_, Some(rest)) => format!("--points{rest}"),
+                    _ => text,
+                };
+                ReportError::Settings(text)
+            })?;
+        }
         Ok(())
     }
 
