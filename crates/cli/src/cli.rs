@@ -86,9 +86,12 @@ pub struct PaperArgs {
 pub struct PlotArgs {
     /// A directory written by `resilient simulate SCENARIO --out DIR` (trajectory.csv and summary.json).
     pub run: PathBuf,
-    /// Write the figures here instead of into the run's directory.
+    /// Write the figures here instead of into the run's directory (new, empty, or holding only earlier figures).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write into an `--out` directory that holds other files.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `resilient check`.

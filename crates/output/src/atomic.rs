@@ -75,6 +75,24 @@ pub fn prepare_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
     Ok(())
 }
 
+/// Like [`prepare_directory`], but an existing directory that holds nothing but files `own` recognises (a previous
+/// run of the same command: its figures, its table) is accepted without `force`, and those files are overwritten.
+pub fn prepare_directory_for(dir: &Path, force: bool, own: impl Fn(&str) -> bool) -> Result<(), OutputError> {
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        let mut entries = entries.peekable();
+        if entries.peek().is_some() {
+            let only_own = entries.all(|entry| {
+                entry
+                    .is_ok_and(|e| e.file_type().is_ok_and(|t| t.is_file()) && e.file_name().to_str().is_some_and(&own))
+            });
+            if only_own {
+                return Ok(());
+            }
+        }
+    }
+    prepare_directory(dir, force)
+}
+
 /// Directories [`prepare_directory`] created, innermost first within each call.
 static CREATED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 

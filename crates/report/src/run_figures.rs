@@ -179,16 +179,17 @@ pub fn read_run_directory(dir: &Path) -> Result<(RunSummary, Trajectory), Report
 }
 
 /// Draws the figures of the run in `dir` into `out` (default: `dir`) as SVG and PNG; returns the files written.
-pub fn plot_run_directory(dir: &Path, out: Option<&Path>) -> Result<Vec<PathBuf>, ReportError> {
+/// Figures of an earlier plot are replaced; any other directory `out` must be new or empty unless `force`.
+pub fn plot_run_directory(dir: &Path, out: Option<&Path>, force: bool) -> Result<Vec<PathBuf>, ReportError> {
     let (summary, trajectory) = read_run_directory(dir)?;
     let plot =
         RunPlot::new(&summary, &trajectory).map_err(|e| ReportError::Input(format!("{}: {e}", dir.display())))?;
-    let out = out.unwrap_or(dir);
-    if !out.exists() {
-        std::fs::create_dir_all(out).map_err(|e| {
-            ReportError::Output(resilient_output::OutputError::Io { path: out.to_path_buf(), source: e })
-        })?;
+    if let Some(out) = out.filter(|out| *out != dir) {
+        // Another directory: new, empty, or holding only figures of an earlier plot, unless forced.
+        let figure = |name: &str| name.ends_with(".svg") || name.ends_with(".png");
+        resilient_output::prepare_directory_for(out, force, figure)?;
     }
+    let out = out.unwrap_or(dir);
     let mut written = Vec::new();
     for (stem, figure) in run_figures(&plot, &summary) {
         let (svg, png) = (out.join(format!("{stem}.svg")), out.join(format!("{stem}.png")));

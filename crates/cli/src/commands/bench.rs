@@ -65,9 +65,13 @@ pub struct PrecisionArgs {
     /// Repetitions per setting (the median is reported).
     #[arg(long, default_value_t = 7)]
     pub repeat: usize,
-    /// Also draw the work–precision diagram into DIR (precision.svg, precision.png, precision.csv).
+    /// Also draw the work–precision diagram into DIR (precision.svg, precision.png, precision.csv): a new or empty
+    /// directory, or one holding only an earlier diagram.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<std::path::PathBuf>,
+    /// Write the diagram into a `--plot` directory that holds other files.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(args: BenchArgs) -> Result<ExitCode, Failure> {
@@ -162,6 +166,11 @@ fn max_error(result: &SimulationResult, reference: &SimulationResult) -> f64 {
 
 fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
     let mut base = scenarios::load(&args.scenario)?;
+    if let Some(dir) = &args.plot {
+        // Checked before the runs: a directory holding other files is refused without --force.
+        let own = |name: &str| matches!(name, "precision.svg" | "precision.png" | "precision.csv");
+        resilient_output::prepare_directory_for(dir, args.force, own).map_err(crate::failure::output)?;
+    }
     base.settings.horizon = args.horizon;
     base.settings.sample_interval = 0.01;
     let with = |integrator| {
@@ -191,9 +200,6 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
             .into_iter()
             .map(|rtol| (format!("rtol={rtol:e}"), IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 })),
     );
-    if let Some(dir) = &args.plot {
-        resilient_output::prepare_directory(dir, true).map_err(crate::failure::output)?;
-    }
     let mut rows: Vec<(IntegratorChoice, String, f64, f64)> = Vec::new();
     for (label, integrator) in settings {
         let scenario = with(integrator);

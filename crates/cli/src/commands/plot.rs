@@ -9,7 +9,7 @@ use crate::cli::PlotArgs;
 use crate::failure::{Failure, input, output, run as run_failure};
 
 pub fn run(args: PlotArgs) -> Result<ExitCode, Failure> {
-    let written = plot_run_directory(&args.run, args.out.as_deref()).map_err(|e| match e {
+    let written = plot_run_directory(&args.run, args.out.as_deref(), args.force).map_err(|e| match e {
         ReportError::Output(e) => output(e),
         ReportError::Plot(_) | ReportError::Simulation(_) => run_failure(e),
         ReportError::Settings(_) | ReportError::Input(_) => input(e),

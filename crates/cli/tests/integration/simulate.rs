@@ -149,3 +149,31 @@ fn a_short_horizon_flag_says_which_windows_it_drops_or_cuts() {
     let out = resilient(&["simulate", "paper:baseline", "--horizon", "2"]);
     assert!(!text(&out.stderr).contains("warning"), "{}", text(&out.stderr));
 }
+
+/// `plot --out` and `bench precision --plot` follow the no-overwrite rule: a directory holding other files is
+/// refused (exit 2, left as it was) unless `--force`; their own earlier figures are simply redrawn.
+#[test]
+fn figure_writers_do_not_overwrite_other_files_without_force() {
+    let base = TempDir::new("plot-force");
+    let run = base.join("run");
+    let out = resilient(&["simulate", "paper:bounded-duration", "--horizon", "1", "--out", path(&run)]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let other = base.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("notes.txt"), "mine").unwrap();
+    let out = resilient(&["plot", path(&run), "--out", path(&other)]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("pass --force"), "{}", text(&out.stderr));
+    assert_eq!(std::fs::read_dir(&other).unwrap().count(), 1, "nothing written");
+    let figures = base.join("figures");
+    for _ in 0..2 {
+        let out = resilient(&["plot", path(&run), "--out", path(&figures)]);
+        assert!(out.status.success(), "a fresh directory, then its own earlier figures: {}", text(&out.stderr));
+    }
+    let out = resilient(&["plot", path(&run), "--out", path(&other), "--force"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(std::fs::read_to_string(other.join("notes.txt")).unwrap(), "mine");
+    let out = resilient(&["bench", "precision", "--horizon", "0.1", "--repeat", "1", "--plot", path(&run)]);
+    assert_eq!(out.status.code(), Some(2), "a run directory is not the diagram's: {}", text(&out.stderr));
+    assert!(text(&out.stdout).is_empty(), "refused before any run: {}", text(&out.stdout));
+}
