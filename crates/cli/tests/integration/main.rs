@@ -8,5 +8,6 @@ mod exit_codes;
 mod experiments;
 mod fuzz_values;
 mod paper;
+mod readme;
 mod scenario_files;
 mod simulate;
