@@ -1,7 +1,8 @@
 //! A scenario file from Rust: load `scenarios/examples/third-order-arm.toml`, print what `resilient check` prints,
 //! run it, and write its trajectory.
 //!
-//! Run: `cargo run --release -p resilient --example scenario_file`
+//! Run: `cargo run --release -p resilient --example scenario_file [-- OUT.csv]` (default: the system's temporary
+//! directory).
 
 use resilient::output::trajectory_csv;
 use resilient::scenario::{load_file, report};
@@ -20,7 +21,13 @@ fn main() {
     let result = simulate(&file.scenario).expect("the run can be carried out");
     println!("MSE per subsystem: {:?}", result.metrics.mse);
     println!("converged: {}", result.metrics.converged);
-    let out = std::env::temp_dir().join("third-order-arm.csv");
-    std::fs::write(&out, trajectory_csv(&result.trajectory)).expect("a writable temporary directory");
+    let out = std::env::args_os()
+        .nth(1)
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::env::temp_dir().join("third-order-arm.csv"));
+    if let Err(error) = std::fs::write(&out, trajectory_csv(&result.trajectory)) {
+        eprintln!("{}: {error}", out.display());
+        std::process::exit(1);
+    }
     println!("trajectory: {}", out.display());
 }
