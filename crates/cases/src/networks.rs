@@ -3,7 +3,7 @@
 //!
 //! Subsystem `i` is the paper's pendulum `i mod 4` (mass, length, uncertainty η, gain γ), coupled to each neighbour
 //! `j` by `sin x_j1` (known to its controller, as in β_1 and β_4 of Section V); couplings are symmetric. Every
-//! subsystem starts at `x(0) = (3, 2)`; the horizon is 10 s. The attacked channels (exactly
+//! subsystem starts at `x(0) = (3, 2)`; the horizon is [`NETWORK_HORIZON`] (15 s, the paper's). The attacked channels (exactly
 //! `round(fraction · N)`, drawn with a seeded generator) are replayed with τ = 0.18 s during three windows
 //! `[2, 2.5)`, `[5, 5.5)`, `[8, 8.5)` s.
 //!
@@ -20,6 +20,10 @@ use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
 
 use crate::paper::{DELAY, GAINS, INITIAL_STATE, LENGTHS, MASSES, UNCERTAINTIES};
 use crate::pendulum::{Coupling, Pendulum};
+
+/// The horizon of a generated network, 15 s as in the paper: with 10 s an unattacked ring of eight is still just
+/// above the convergence tolerance at the end (max Σ|z_ik| over the last second 0.059 > 0.05).
+pub const NETWORK_HORIZON: f64 = 15.0;
 
 /// The largest generated network.
 pub const MAX_SUBSYSTEMS: usize = 2_000_000;
@@ -241,7 +245,7 @@ impl NetworkSpec {
             Topology::Random { mean_degree } => format!("network:random:{n}:{mean_degree}"),
         };
         let settings = SimulationSettings {
-            horizon: 10.0,
+            horizon: NETWORK_HORIZON,
             recorded_subsystems: Some((0..n.min(4)).collect()),
             ..SimulationSettings::default()
         };

@@ -33,3 +33,15 @@ fn generated_networks_record_a_few_subsystems_and_measure_all() {
     assert_eq!(result.trajectory.columns()[1..9], ["x1_1", "x1_2", "x2_1", "x2_2", "x3_1", "x3_2", "x4_1", "x4_2"]);
     assert!(result.trajectory.column("x5_1").is_none());
 }
+
+/// The default horizon is long enough for the verdict to mean something: without anomaly a ring and a grid
+/// converge (SPEC §6 tolerance) by the end of their default run.
+#[test]
+fn unattacked_generated_networks_converge_within_their_default_horizon() {
+    for name in ["ring:8:attacked=0", "grid:3x3:attacked=0"] {
+        let scenario = NetworkSpec::parse(name).unwrap().scenario();
+        assert_eq!(scenario.settings.horizon, resilient_cases::networks::NETWORK_HORIZON);
+        let result = simulate(&scenario).unwrap();
+        assert!(result.metrics.converged, "{name}: tail error {:?}", result.metrics.tail_error);
+    }
+}
