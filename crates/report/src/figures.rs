@@ -485,6 +485,16 @@ impl<'a> StatesFigure<'a> {
     fn notes(&self) -> Vec<String> {
         let mut notes = Vec::new();
         let ranges: Vec<PanelRange> = self.panels.iter().map(|&p| self.range(p)).collect();
+        let partial = self
+            .run
+            .windows
+            .iter()
+            .any(|w| self.panels.iter().any(|&p| !w.channels.contains(&self.run.subsystems[p].subsystem)));
+        if partial {
+            let text = "Each window is shaded on the panels of the channels it attacks; what a replayed or corrupted \
+                        channel carries also reaches every controller that reads it.";
+            notes.extend(wrap(text, WIDTH - 48, SUBTITLE_FONT));
+        }
         if let Some(d) = &self.run.divergence {
             let clipped = ranges.iter().any(|r| r.clipped);
             let mut text = format!(
@@ -707,7 +717,8 @@ impl Figure for StatesFigure<'_> {
             }
             mesh.draw().map_err(draw_error)?;
             // Windows, then the stopped part, then the zero line and the curves on top.
-            for w in &self.run.windows {
+            // A window is shaded on the panels of the channels it attacks (the note under the figure says so).
+            for w in self.run.windows.iter().filter(|w| w.channels.contains(&subsystem.subsystem)) {
                 let end = w.end.min(horizon);
                 if end > w.start {
                     let colour = kind_colour(&w.kind).mix(SHADE);
