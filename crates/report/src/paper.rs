@@ -412,11 +412,12 @@ impl PaperReport {
             .collect::<Result<_, ReportError>>()?;
         timings.push(Timing { stage: "simulations".into(), seconds: clock.elapsed().as_secs_f64() });
         let diverged = runs.iter().filter(|r| !r.outcome().is_bounded()).count();
+        let converged = runs.iter().filter(|r| r.outcome() == Outcome::Converged).count();
+        let bounded = runs.len() - converged - diverged;
         progress(&format!(
-            "      {} runs in {:.2} s: {} converged, {diverged} diverged",
+            "      {} runs in {:.2} s: {converged} converged, {bounded} bounded but not converged, {diverged} diverged",
             runs.len(),
             clock.elapsed().as_secs_f64(),
-            runs.iter().filter(|r| r.outcome() == Outcome::Converged).count()
         ));
 
         let anomalous: Vec<usize> = (0..pairs.len()).filter(|&k| pairs[k].1 != PaperScenario::Baseline).collect();
