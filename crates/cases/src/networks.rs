@@ -252,9 +252,10 @@ impl NetworkSpec {
         Scenario {
             name: format!("{name}:attacked={}:seed={}", self.attacked_fraction, self.seed),
             description: format!(
-                "{n} pendulums, {} edges, {} attacked channels replayed (τ = 0.18 s) in [2, 2.5), [5, 5.5), [8, 8.5) s",
+                "{n} pendulums, {} edges, {} attacked channel{} replayed (τ = 0.18 s) in [2, 2.5), [5, 5.5), [8, 8.5) s",
                 system.network().edge_count(),
-                attacked.len()
+                attacked.len(),
+                if attacked.len() == 1 { "" } else { "s" }
             ),
             system,
             schedule,

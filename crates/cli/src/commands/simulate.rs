@@ -57,7 +57,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
             schedule_seeds(&scenario),
             &["trajectory.csv", "summary.json"],
         )?;
-        println!("wrote {}, {} and {MANIFEST_JSON}", trajectory.display(), summary_path.display());
+        println!("wrote {} (trajectory.csv, summary.json, {MANIFEST_JSON})", dir.display());
     }
     if args.fail_on_divergence && result.metrics.divergence.is_some() {
         return Err(run_failure("the run diverged (--fail-on-divergence)"));
@@ -131,10 +131,11 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         n => format!(" ({n} rejected)"),
     };
     println!(
-        "{} steps{rejected}, {} RHS evaluations, {} segments, {:.1} ms",
+        "{} steps{rejected}, {} RHS evaluations, {} segment{}, {:.1} ms",
         result.statistics.steps,
         result.statistics.rhs_evaluations,
         result.segments,
+        if result.segments == 1 { "" } else { "s" },
         1e3 * result.wall_seconds
     );
 }
