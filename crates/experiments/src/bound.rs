@@ -73,8 +73,11 @@ impl TheoremBound {
 }
 
 impl std::fmt::Display for TheoremBound {
+    /// `t_d* = 3.2e-4 s (Theorem 1)`, or `t_r* ≈ 10^310 s (Theorem 2)` when the value is only a power of ten.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} = {} ({})", self.symbol, self.value, self.label)
+        let value = self.value.to_string();
+        let relation = if value.starts_with('≈') { "" } else { "= " };
+        write!(f, "{} {relation}{value} ({})", self.symbol, self.label)
     }
 }
 
@@ -100,9 +103,16 @@ pub fn short_number(value: f64) -> String {
     }
 }
 
-/// A ratio given by its `log10`: a plain number when moderate (`1913`, `0.25`), `≈ 10^411` otherwise.
+/// A ratio given by its `log10`: a plain number when moderate (`1913`, `0.25`), `≈ 10^411` otherwise; never `inf`
+/// or `NaN` (`unbounded`, `0`, `undefined`).
 pub fn ratio_text(log10: f64) -> String {
-    if log10.is_finite() && log10.abs() < 6.0 {
+    if log10.is_nan() {
+        "undefined".into()
+    } else if log10 == f64::INFINITY {
+        "unbounded".into()
+    } else if log10 == f64::NEG_INFINITY {
+        "0".into()
+    } else if log10.abs() < 6.0 {
         short_number(10f64.powf(log10))
     } else {
         format!("≈ 10^{}", log10.round())
@@ -129,5 +139,18 @@ mod tests {
         assert_eq!(short_number(1.5e7), "1.5e7");
         assert_eq!(ratio_text(3.0), "1000");
         assert_eq!(ratio_text(410.6), "≈ 10^411");
+    }
+
+    #[test]
+    fn a_power_of_ten_bound_reads_without_a_doubled_relation() {
+        let bound = TheoremBound::log10_seconds("Theorem 2", "t_r*", 310.4);
+        assert_eq!(bound.to_string(), "t_r* ≈ 10^310 s (Theorem 2)");
+    }
+
+    #[test]
+    fn non_finite_ratios_are_words() {
+        assert_eq!(ratio_text(f64::INFINITY), "unbounded");
+        assert_eq!(ratio_text(f64::NEG_INFINITY), "0");
+        assert_eq!(ratio_text(f64::NAN), "undefined");
     }
 }
