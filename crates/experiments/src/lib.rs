@@ -16,7 +16,7 @@ pub mod variation;
 
 pub use bound::{BoundValue, TheoremBound};
 pub use threshold::{
-    Probe, Search, SearchRange, SearchSettings, ThresholdError, ThresholdOutcome, ThresholdProblem, ThresholdReport,
-    bracket_and_bisect,
+    BenignFailure, Comparison, Probe, Search, SearchRange, SearchSettings, ThresholdError, ThresholdOutcome,
+    ThresholdProblem, ThresholdReport, bracket_and_bisect,
 };
 pub use variation::{ScheduleChange, ScheduleParameter, Target, VariationError};

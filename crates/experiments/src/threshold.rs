@@ -186,17 +186,47 @@ pub fn bracket_and_bisect<E>(
 }
 
 /// The empirical threshold compared with a theorem's bound: how conservative the theorem is.
+///
+/// In JSON every number is finite: when there is no finite ratio, `ratio_log10` is `null`, `relation` is
+/// `"none"` and `note` says why in words.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Comparison {
     /// The bound.
     pub bound: TheoremBound,
     /// `log10` of the conservativeness: empirical / bound for durations and delays (the largest admissible
     /// value), bound / empirical for resting times (the smallest required one). Above 0: the theorem is
-    /// conservative; below 0: the run fails where the theorem guarantees resilience.
-    pub ratio_log10: f64,
-    /// `=` when the threshold was found, `>` or `<` when it lies outside the searched range and the ratio is
-    /// only bounded.
+    /// conservative; below 0: the run fails where the theorem guarantees resilience. `None` (`null`) when there is
+    /// no finite ratio: the run converges at every resting time down to 0 (unbounded), or it fails already at the
+    /// benign end (no empirical threshold to compare); [`note`](Self::note) says which.
+    pub ratio_log10: Option<f64>,
+    /// `=` when the threshold was found, `>` when it lies beyond the stressful end of the searched range and the
+    /// ratio is only bounded below, `none` when there is no ratio.
     pub relation: &'static str,
+    /// Why there is no ratio (`unbounded: …`, `no comparison: …`), when `ratio_log10` is `None`.
+    pub note: Option<String>,
+}
+
+/// How the run at the benign end of the range failed, when it did (then no threshold can be found in the range).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BenignFailure {
+    /// The benign end's value of the parameter.
+    pub value: f64,
+    /// `diverged` or `not_converged` (bounded, but the tail error stays above the tolerance).
+    pub outcome: &'static str,
+    /// When the run diverged, the time.
+    pub diverged_at: Option<f64>,
+    /// `max_i max_{t ∈ [T − w, T]} Σ_k |z_ik|`, when the run reached the convergence window.
+    pub tail_error: Option<f64>,
+    /// The convergence tolerance the tail error is compared with.
+    pub tolerance: f64,
+    /// The horizon T (seconds).
+    pub horizon: f64,
+    /// The convergence window w (seconds).
+    pub convergence_window: f64,
+    /// The outcome in words.
+    pub explanation: String,
+    /// What to try.
+    pub hint: String,
 }
 
 /// Everything a threshold search reports.
@@ -208,6 +238,9 @@ pub struct ThresholdReport {
     pub parameter: ScheduleParameter,
     /// Which windows it changes.
     pub target: Target,
+    /// True when larger values are more severe (the scan then runs from `range.low` up); false for resting times
+    /// and scale gains below 1 (from `range.high` down).
+    pub larger_is_worse: bool,
     /// What the search changes, in words.
     pub description: String,
     /// The searched range.
@@ -222,6 +255,8 @@ pub struct ThresholdReport {
     pub comparison: Option<Comparison>,
     /// Why there is no theorem bound to compare with, when there is none (e.g. the theorems do not bound τ).
     pub bound_note: Option<String>,
+    /// How the benign end's run failed, when the search failed there already (`None` otherwise).
+    pub benign_failure: Option<BenignFailure>,
     /// Number of runs.
     pub runs: usize,
     /// Wall-clock seconds.
@@ -270,9 +305,84 @@ impl<'a> ThresholdProblem<'a> {
         self.target
     }
 
-    /// True when larger values are more severe (durations, delays).
+    /// True when larger values are more severe (durations, delays, magnitudes), false for resting times and for
+    /// the gain of scale windows below 1 (the benign gain 1 is then the upper end: smaller gains corrupt more).
     pub fn larger_is_worse(&self) -> bool {
-        self.parameter != ScheduleParameter::Resting
+        match self.parameter {
+            ScheduleParameter::Resting => false,
+            ScheduleParameter::Magnitude => !(self.scale_only() && self.current_value().is_ok_and(|m| m < 1.0)),
+            _ => true,
+        }
+    }
+
+    /// The targeted windows that have a magnitude: `(kind, the kind's parameters)`, in start order.
+    fn magnitude_windows(&self) -> Vec<(&'static str, Vec<(String, f64)>)> {
+        self.base
+            .schedule
+            .windows()
+            .iter()
+            .enumerate()
+            .filter(|(h, w)| self.selected(*h) && w.kind.magnitude().is_some())
+            .map(|(_, w)| (w.kind.name(), w.kind.parameters()))
+            .collect()
+    }
+
+    /// True when every targeted window with a magnitude is a scale window (its harmless gain is 1, not 0).
+    fn scale_only(&self) -> bool {
+        let windows = self.magnitude_windows();
+        !windows.is_empty() && windows.iter().all(|(kind, _)| *kind == "scale")
+    }
+
+    /// The kinds of the targeted windows with a magnitude, each once, in start order.
+    fn magnitude_kinds(&self) -> Vec<&'static str> {
+        let mut kinds: Vec<&'static str> = Vec::new();
+        for (kind, _) in self.magnitude_windows() {
+            if !kinds.contains(&kind) {
+                kinds.push(kind);
+            }
+        }
+        kinds
+    }
+
+    /// The name of the magnitude: `offset`, `rate`, `gain`, `deviation`, `loss probability`, or `magnitude` when the
+    /// targeted windows are of several kinds.
+    fn magnitude_word(&self) -> &'static str {
+        match self.magnitude_kinds().as_slice() {
+            [kind] => magnitude_word(kind),
+            _ => "magnitude",
+        }
+    }
+
+    /// What a magnitude of 0 means for the targeted windows (`offset 0: no corruption`, …).
+    fn zero_magnitude_text(&self) -> String {
+        let windows = self.magnitude_windows();
+        let kinds = self.magnitude_kinds();
+        let word = magnitude_word;
+        match kinds.as_slice() {
+            ["drop"] => {
+                let periods: Vec<f64> = windows
+                    .iter()
+                    .filter_map(|(_, p)| p.iter().find(|(name, _)| name == "period").map(|(_, v)| *v))
+                    .collect();
+                match periods.first() {
+                    Some(period) if periods.iter().all(|p| p == period) => format!(
+                        "loss probability 0: no sample lost, though the channel is still sampled every {} s",
+                        short_number(*period)
+                    ),
+                    _ => "loss probability 0: no sample lost, though the channel is still sampled".into(),
+                }
+            }
+            [kind] => format!("{} 0: no corruption", word(kind)),
+            _ if kinds.contains(&"scale") => {
+                let others: Vec<&str> = kinds.iter().copied().filter(|k| *k != "scale").map(word).collect();
+                format!(
+                    "{} 0 is harmless, but gain 0 zeroes the scale windows, whose harmless gain is 1: vary them alone \
+                     with --window K",
+                    others.join(" and ")
+                )
+            }
+            _ => format!("{} 0: no corruption", kinds.iter().map(|k| word(k)).collect::<Vec<_>>().join(" and ")),
+        }
     }
 
     fn change(&self, value: f64) -> ScheduleChange {
@@ -453,18 +563,43 @@ impl<'a> ThresholdProblem<'a> {
                 } else {
                     (f64::INFINITY, String::new())
                 };
+                let hard_low = (0.0, "magnitudes are ≥ 0".to_string());
+                if self.scale_only() {
+                    // A gain of 1 delivers the true state: the benign end. Larger gains amplify, smaller ones
+                    // attenuate (0 zeroes the channel); search from 1 towards the scenario's side of it.
+                    let benign = (1.0, "gain 1: no corruption".to_string());
+                    let (default_low, default_high) = if current < 1.0 {
+                        ((0.0, "gain 0: the channel reads 0".to_string()), benign)
+                    } else if current > 1.0 {
+                        let high = (
+                            10.0 * current,
+                            format!("the default: 10 × the scenario's gain of {}", short_number(current)),
+                        );
+                        (benign, high)
+                    } else {
+                        (benign, (10.0, "the default: gain 10".to_string()))
+                    };
+                    return Ok(Limits { hard_low, low_is_open: false, hard_high, default_low, default_high });
+                }
                 let default_high = if probability {
                     hard_high.clone()
                 } else if current > 0.0 {
-                    (10.0 * current, format!("the default: 10 × the scenario's magnitude of {}", short_number(current)))
+                    (
+                        10.0 * current,
+                        format!(
+                            "the default: 10 × the scenario's {} of {}",
+                            self.magnitude_word(),
+                            short_number(current)
+                        ),
+                    )
                 } else {
                     (1.0, "the default: 1".to_string())
                 };
                 Ok(Limits {
-                    hard_low: (0.0, "magnitudes are ≥ 0".into()),
+                    hard_low,
                     low_is_open: false,
                     hard_high,
-                    default_low: (0.0, "no corruption".into()),
+                    default_low: (0.0, self.zero_magnitude_text()),
                     default_high,
                 })
             }
@@ -594,21 +729,16 @@ impl<'a> ThresholdProblem<'a> {
             ThresholdOutcome::Found { converges, .. } => Some(converges),
             _ => None,
         };
-        let comparison = bound.map(|bound| {
-            let bound_log = bound.value.log10();
-            let (value, relation) = match search.outcome {
-                ThresholdOutcome::Found { converges, .. } => (converges, "="),
-                ThresholdOutcome::NeverFails { up_to } => (up_to, ">"),
-                ThresholdOutcome::FailsEverywhere { at } => (at, "<"),
-            };
-            let ratio_log10 =
-                if self.larger_is_worse() { value.log10() - bound_log } else { bound_log - value.log10() };
-            Comparison { bound, ratio_log10, relation }
-        });
+        let comparison = bound.map(|bound| self.compare(bound, search.outcome));
+        let benign_failure = match search.outcome {
+            ThresholdOutcome::FailsEverywhere { .. } => search.scan.first().map(|probe| self.benign_failure(probe)),
+            _ => None,
+        };
         Ok(ThresholdReport {
             scenario: self.base.name.clone(),
             parameter: self.parameter,
             target: self.target,
+            larger_is_worse: self.larger_is_worse(),
             description: self.parameter.describe(self.target),
             runs: search.scan.len() + search.bisection.len(),
             range,
@@ -617,8 +747,96 @@ impl<'a> ThresholdProblem<'a> {
             empirical,
             comparison,
             bound_note: None,
+            benign_failure,
             wall_seconds: start.elapsed().as_secs_f64(),
         })
+    }
+}
+
+impl ThresholdProblem<'_> {
+    /// The empirical outcome of a search beside the theorem's `bound`.
+    fn compare(&self, bound: TheoremBound, outcome: ThresholdOutcome) -> Comparison {
+        let symbol = self.parameter.symbol();
+        let unit = self.parameter.unit();
+        let no_ratio =
+            |note: String| Comparison { bound: bound.clone(), ratio_log10: None, relation: "none", note: Some(note) };
+        let (value, relation) = match outcome {
+            ThresholdOutcome::Found { converges, .. } => (converges, "="),
+            ThresholdOutcome::NeverFails { up_to } => (up_to, ">"),
+            ThresholdOutcome::FailsEverywhere { at } => {
+                return no_ratio(format!(
+                    "no comparison: the run fails already at the benign end ({symbol} = {}{unit})",
+                    short_number(at)
+                ));
+            }
+        };
+        let bound_log = bound.value.log10();
+        let ratio_log10 = if self.larger_is_worse() { value.log10() - bound_log } else { bound_log - value.log10() };
+        if ratio_log10.is_finite() {
+            return Comparison { bound, ratio_log10: Some(ratio_log10), relation, note: None };
+        }
+        match outcome {
+            ThresholdOutcome::NeverFails { up_to } if !self.larger_is_worse() && up_to == 0.0 => {
+                no_ratio(format!("unbounded: the run converges at every resting time down to 0{unit}"))
+            }
+            _ => no_ratio(format!(
+                "undefined: the ratio of {symbol} = {}{unit} and {} is not a finite number",
+                short_number(value),
+                bound
+            )),
+        }
+    }
+
+    /// How the run at the benign end (`probe`, which failed) ended, and what to try.
+    fn benign_failure(&self, probe: &Probe) -> BenignFailure {
+        let settings = &self.base.settings;
+        let symbol = self.parameter.symbol();
+        let unit = self.parameter.unit();
+        let at = format!("{symbol} = {}{unit}", short_number(probe.value));
+        let horizon = short_number(settings.horizon);
+        let (outcome, explanation, hint) = match probe.diverged_at {
+            Some(time) => (
+                "diverged",
+                format!("at the benign end ({at}) the run diverges at t = {} s", short_number(time)),
+                "something other than the varied parameter makes the run fail (the windows not varied, or the \
+                 plant itself): `resilient simulate` shows the run at the benign end"
+                    .to_string(),
+            ),
+            None => (
+                "not_converged",
+                format!(
+                    "at the benign end ({at}) the run is bounded but not converged by T = {horizon} s: tail Σ|z| = {} \
+                     over [{}, {horizon}] s, above the tolerance {}",
+                    probe.tail_error.map_or("?".to_string(), short_number),
+                    short_number(settings.horizon - settings.convergence_window),
+                    short_number(settings.convergence_tolerance)
+                ),
+                format!("a longer --horizon (now {horizon} s) gives the runs time to settle"),
+            ),
+        };
+        BenignFailure {
+            value: probe.value,
+            outcome,
+            diverged_at: probe.diverged_at,
+            tail_error: probe.tail_error,
+            tolerance: settings.convergence_tolerance,
+            horizon: settings.horizon,
+            convergence_window: settings.convergence_window,
+            explanation,
+            hint,
+        }
+    }
+}
+
+/// The name of a kind's magnitude (`bias` → `offset`).
+fn magnitude_word(kind: &str) -> &'static str {
+    match kind {
+        "bias" => "offset",
+        "ramp" => "rate",
+        "scale" => "gain",
+        "noise" => "deviation",
+        "drop" => "loss probability",
+        _ => "magnitude",
     }
 }
 
@@ -665,7 +883,7 @@ impl ThresholdReport {
             out.push('\n');
         };
         line(format!("threshold search: {} — varying {}", self.scenario, self.description));
-        let (benign, stressful, benign_reason, stressful_reason) = if self.parameter == ScheduleParameter::Resting {
+        let (benign, stressful, benign_reason, stressful_reason) = if !self.larger_is_worse {
             (self.range.high, self.range.low, &self.range.high_reason, &self.range.low_reason)
         } else {
             (self.range.low, self.range.high, &self.range.low_reason, &self.range.high_reason)
@@ -687,7 +905,7 @@ impl ThresholdReport {
         if !self.search.bisection.is_empty() {
             line(format!("bisection: {} runs, to a tolerance of {}", self.search.bisection.len(), s(self.tolerance)));
         }
-        let worse = if self.parameter == ScheduleParameter::Resting { "down to" } else { "up to" };
+        let worse = if self.larger_is_worse { "up to" } else { "down to" };
         match self.search.outcome {
             ThresholdOutcome::Found { converges, fails } => line(format!(
                 "empirical threshold: {symbol} = {} (converges at {}, fails at {})",
@@ -700,10 +918,16 @@ impl ThresholdReport {
                 s(up_to),
                 scan.len()
             )),
-            ThresholdOutcome::FailsEverywhere { at } => line(format!(
-                "no threshold in the searched range: the run fails already at {symbol} = {}, the benign end",
-                s(at)
-            )),
+            ThresholdOutcome::FailsEverywhere { at } => {
+                line(format!(
+                    "no threshold in the searched range: the run fails already at {symbol} = {}, the benign end",
+                    s(at)
+                ));
+                if let Some(failure) = &self.benign_failure {
+                    line(format!("  {}", failure.explanation));
+                    line(format!("  hint: {}", failure.hint));
+                }
+            }
         }
         if !self.search.converges_again_at.is_empty() {
             let values: Vec<String> = self.search.converges_again_at.iter().map(|v| short_number(*v)).collect();
@@ -725,13 +949,20 @@ impl ThresholdReport {
                 } else {
                     "empirical / bound"
                 };
-                let relation = if c.relation == "=" { "=".to_string() } else { c.relation.to_string() };
-                let verdict = if c.ratio_log10 >= 0.0 {
-                    "the theorem is conservative by this factor"
-                } else {
-                    "below 1: the run fails where the theorem guarantees resilience"
-                };
-                line(format!("ratio ({what}) {relation} {} — {verdict}", ratio_text(c.ratio_log10)));
+                match (c.ratio_log10, &c.note) {
+                    (Some(ratio), _) => {
+                        let verdict = if ratio >= 0.0 {
+                            "the theorem is conservative by this factor"
+                        } else {
+                            "below 1: the run fails where the theorem guarantees resilience"
+                        };
+                        line(format!("ratio ({what}) {} {} — {verdict}", c.relation, ratio_text(ratio)));
+                    }
+                    // `unbounded — …`, `no comparison — …`: no number to claim conservativeness with.
+                    (None, note) => {
+                        line(format!("ratio ({what}): {}", note.as_deref().unwrap_or("none").replacen(": ", " — ", 1)))
+                    }
+                }
             }
         }
         line(format!("{} runs in {:.2} s", self.runs, self.wall_seconds));

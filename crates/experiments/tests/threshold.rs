@@ -67,7 +67,7 @@ fn a_theorem_bound_gives_the_conservativeness() {
     let report = problem.run(&settings, Some(bound)).unwrap();
     let comparison = report.comparison.as_ref().unwrap();
     let empirical = report.empirical.unwrap();
-    assert!((comparison.ratio_log10 - (empirical / 1.6e-3).log10()).abs() < 1e-12);
+    assert!((comparison.ratio_log10.unwrap() - (empirical / 1.6e-3).log10()).abs() < 1e-12);
     assert_eq!(comparison.relation, "=");
     let text = report.to_text();
     assert!(text.contains("theorem bound: t_d* = 0.0016 s (Theorem 1)"), "{text}");
@@ -108,4 +108,73 @@ fn the_range_ends_where_a_window_grows_into_the_next() {
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Delay, None).unwrap();
     let range = problem.range(&SearchSettings::default()).unwrap();
     assert_eq!((range.low, range.high), (1e-3, 40.0));
+}
+
+#[test]
+fn a_search_that_fails_at_its_benign_end_claims_no_conservativeness() {
+    // Durations from 2 s: every window is longer than the threshold (≈ 1.6 s), so the benign end diverges.
+    let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+    let settings = SearchSettings { tolerance: 1e-2, points: 4, minimum: Some(2.0), maximum: Some(3.0) };
+    let bound = TheoremBound::seconds("Theorem 1", "t_d*", 1.6e-3);
+    let report = problem.run(&settings, Some(bound)).unwrap();
+    assert_eq!(report.search.outcome, ThresholdOutcome::FailsEverywhere { at: 2.0 });
+    let comparison = report.comparison.as_ref().unwrap();
+    assert_eq!(comparison.ratio_log10, None);
+    assert_eq!(comparison.relation, "none");
+    let text = report.to_text();
+    assert!(!text.contains("conservative"), "{text}");
+    assert!(
+        text.contains("ratio (empirical / bound): no comparison — the run fails already at the benign end"),
+        "{text}"
+    );
+    // The benign end's own outcome, and what to try.
+    let failure = report.benign_failure.as_ref().unwrap();
+    assert_eq!(failure.outcome, "diverged");
+    assert!(failure.diverged_at.is_some());
+    assert!(text.contains("at the benign end (t_d = 2 s) the run diverges at t = "), "{text}");
+    let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+    assert!(json["comparison"]["ratio_log10"].is_null());
+    assert!(json["comparison"]["note"].as_str().unwrap().starts_with("no comparison"));
+    assert_eq!(json["benign_failure"]["outcome"], "diverged");
+}
+
+#[test]
+fn a_short_horizon_says_that_the_benign_run_has_not_converged() {
+    // x decays as e^{−2t}: by T = 1.6 s it is still ≈ 0.04–0.3 over [0.6, 1.6] s, above the tolerance 0.05.
+    let scenario = common::scenario(&[(0.2, 0.1)], 4.0, 1.6);
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+    let settings = SearchSettings { tolerance: 1e-2, points: 3, minimum: None, maximum: Some(0.3) };
+    let report = problem.run(&settings, None).unwrap();
+    assert!(matches!(report.search.outcome, ThresholdOutcome::FailsEverywhere { .. }), "{report:?}");
+    let failure = report.benign_failure.as_ref().unwrap();
+    assert_eq!(failure.outcome, "not_converged");
+    assert!(failure.tail_error.unwrap() > failure.tolerance);
+    let text = report.to_text();
+    assert!(text.contains("the run is bounded but not converged by T = 1.6 s: tail Σ|z| = "), "{text}");
+    assert!(text.contains("above the tolerance 0.05"), "{text}");
+    assert!(text.contains("hint: a longer --horizon (now 1.6 s)"), "{text}");
+    let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+    assert_eq!(json["benign_failure"]["outcome"], "not_converged");
+    assert_eq!(json["benign_failure"]["tolerance"], 0.05);
+}
+
+#[test]
+fn a_resting_time_not_needed_at_all_is_unbounded_in_words() {
+    // Two short windows far from the divergence: the run converges at every resting time down to 0.
+    let scenario = common::scenario(&[(0.5, 0.1), (1.0, 0.1)], 4.0, 8.0);
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Resting, None).unwrap();
+    let settings = SearchSettings { tolerance: 1e-2, points: 4, minimum: None, maximum: Some(1.0) };
+    let bound = TheoremBound::log10_seconds("Theorem 2", "t_r*", 310.4);
+    let report = problem.run(&settings, Some(bound)).unwrap();
+    assert_eq!(report.search.outcome, ThresholdOutcome::NeverFails { up_to: 0.0 });
+    let comparison = report.comparison.as_ref().unwrap();
+    assert_eq!(comparison.ratio_log10, None);
+    assert_eq!(comparison.note.as_deref(), Some("unbounded: the run converges at every resting time down to 0 s"));
+    let text = report.to_text();
+    assert!(text.contains("theorem bound: t_r* ≈ 10^310 s (Theorem 2)"), "{text}");
+    assert!(text.contains("ratio (bound / empirical): unbounded — the run converges"), "{text}");
+    assert!(!text.contains("inf") && !text.contains("NaN") && !text.contains("= ≈"), "{text}");
+    let json = report.to_json();
+    assert!(!json.contains("inf") && !json.contains("NaN"), "{json}");
 }

@@ -300,23 +300,26 @@ impl ThresholdEntry {
         }
     }
 
-    /// The conservativeness of the theorem: `≈ 1.5e5`, `> 3.0e6`, `unbounded (…)`, or why there is none.
+    /// The conservativeness of the theorem: `≈ 1.5e5`, `> 3.0e6`, `unbounded: …`, `no comparison: …`, or why there
+    /// is none.
     pub fn ratio_text(&self) -> String {
         let Ok(report) = &self.report else { return "–".into() };
         let Some(comparison) = &report.comparison else {
             return self.bound_note.clone().map_or("–".into(), |n| format!("– ({n})"));
         };
-        if comparison.ratio_log10.is_finite() {
-            let relation =
-                if comparison.relation == "=" { "≈ ".to_string() } else { format!("{} ", comparison.relation) };
-            let ratio = if comparison.ratio_log10.abs() < 300.0 {
-                crate::claims::paper_number(10f64.powf(comparison.ratio_log10))
-            } else {
-                format!("10^{}", comparison.ratio_log10.round())
-            };
-            format!("{relation}{ratio}")
-        } else {
-            "unbounded: the run converges at every resting time down to 0 s".into()
+        match comparison.ratio_log10 {
+            Some(log10) => {
+                let relation =
+                    if comparison.relation == "=" { "≈ ".to_string() } else { format!("{} ", comparison.relation) };
+                let ratio = if log10.abs() < 300.0 {
+                    crate::claims::paper_number(10f64.powf(log10))
+                } else {
+                    format!("10^{}", log10.round())
+                };
+                format!("{relation}{ratio}")
+            }
+            // `unbounded: …` or `no comparison: …`.
+            None => comparison.note.clone().unwrap_or_else(|| "–".into()),
         }
     }
 

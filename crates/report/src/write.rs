@@ -364,7 +364,7 @@ fn thresholds_csv(report: &PaperReport) -> String {
             None => (String::new(), String::new(), String::new()),
         };
         let (relation, ratio) = match &r.comparison {
-            Some(c) => (c.relation.to_string(), csv_number(c.ratio_log10)),
+            Some(c) => (c.relation.to_string(), c.ratio_log10.map_or(String::new(), csv_number)),
             None => (String::new(), String::new()),
         };
         let row = [
@@ -527,8 +527,9 @@ fn thresholds_table(report: &PaperReport, readings: &[Reading]) -> Table {
                 _ => "empirical / bound",
             };
             let ratio = entry.ratio_text();
-            let ratio =
-                if entry.bound.is_some() && !ratio.starts_with('u') { format!("{ratio} ({what})") } else { ratio };
+            let has_ratio =
+                entry.report.as_ref().is_ok_and(|r| r.comparison.as_ref().is_some_and(|c| c.ratio_log10.is_some()));
+            let ratio = if has_ratio { format!("{ratio} ({what})") } else { ratio };
             table.push(vec![
                 format!("`{}`", reading.keyword()),
                 format!("{}: {}", spec.paper.short_name(), spec.parameter.describe(spec.target)),

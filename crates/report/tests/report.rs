@@ -253,3 +253,29 @@ fn settings_are_checked() {
     settings.dt = Some(0.5);
     assert!(PaperReport::build(&settings, &|_| {}).is_err(), "dt above τ = 0.18 s is refused");
 }
+
+#[test]
+fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
+    use resilient_experiments::{ScheduleParameter, Target, TheoremBound, ThresholdOutcome, ThresholdProblem};
+    use resilient_report::THRESHOLD_SPECS;
+    use resilient_report::paper::ThresholdEntry;
+
+    // Window 3 alone almost gone, the other five windows still make the run diverge (as under `norm1`).
+    let mut scenario = PaperScenario::BoundedDuration.scenario();
+    scenario.settings.horizon = 10.0;
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, Some(Target::Window(3))).unwrap();
+    let settings = SearchSettings { tolerance: 1e-3, points: 4, minimum: None, maximum: None };
+    let bound = TheoremBound::seconds("Theorem 1", "t_d*", 1.552e-6);
+    let search = problem.run(&settings, Some(bound.clone())).unwrap();
+    assert!(matches!(search.search.outcome, ThresholdOutcome::FailsEverywhere { .. }), "{:?}", search.search.outcome);
+    let entry = ThresholdEntry {
+        spec: THRESHOLD_SPECS[0],
+        reading: Reading::Defaults,
+        bound: Some(bound),
+        bound_note: None,
+        report: Ok(search),
+    };
+    let ratio = entry.ratio_text();
+    assert!(ratio.starts_with("no comparison: the run fails already at the benign end"), "{ratio}");
+    assert!(!ratio.contains('<'), "{ratio}");
+}

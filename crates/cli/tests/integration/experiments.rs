@@ -255,7 +255,7 @@ fn threshold_varies_the_magnitude_of_a_kind() {
     let out = resilient(&args);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
-    assert!(stdout.contains("searched: m from 0 (no corruption) to 2 (the maximum given)"), "{stdout}");
+    assert!(stdout.contains("searched: m from 0 (offset 0: no corruption) to 2 (the maximum given)"), "{stdout}");
     assert!(stdout.contains("Theorems 1–2 apply to replay anomalies only"), "{stdout}");
     let wrong = resilient(&["threshold", file, "--vary", "noise"]);
     assert_eq!(wrong.status.code(), Some(2));

@@ -1,0 +1,104 @@
+//! The wording of the experiment and bounds commands' messages: no `inf`/`NaN`, no claim the numbers do not
+//! support, the cause of a failure named, counts in the singular when there is one.
+
+use crate::util::*;
+
+fn stdout_of(args: &[&str]) -> String {
+    let out = resilient(args);
+    assert!(out.status.success(), "{args:?}: {}", text(&out.stderr));
+    text(&out.stdout)
+}
+
+fn json_of(args: &[&str]) -> serde_json::Value {
+    let mut args = args.to_vec();
+    args.push("--json");
+    serde_json::from_str(&stdout_of(&args)).expect("JSON")
+}
+
+#[test]
+fn an_unneeded_resting_time_is_unbounded_in_words_not_inf() {
+    let args = ["threshold", "paper:sufficient-resting", "--vary", "resting", "--points", "4"];
+    let stdout = stdout_of(&args);
+    assert!(stdout.contains("theorem bound: t_r* ≈ 10^310 s (Theorem 2)"), "{stdout}");
+    assert!(
+        stdout.contains("ratio (bound / empirical): unbounded — the run converges at every resting time down to 0 s"),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("inf") && !stdout.contains("NaN") && !stdout.contains("= ≈"), "{stdout}");
+    assert!(!stdout.contains("conservative by this factor"), "{stdout}");
+    let json = json_of(&args);
+    assert!(json["comparison"]["ratio_log10"].is_null());
+    assert_eq!(json["comparison"]["relation"], "none");
+    assert!(json["comparison"]["note"].as_str().unwrap().starts_with("unbounded: "));
+}
+
+#[test]
+fn a_search_failing_at_its_benign_end_compares_nothing_and_says_why() {
+    let args = [
+        "threshold",
+        "paper:bounded-duration",
+        "--vary",
+        "duration",
+        "--window",
+        "3",
+        "--horizon",
+        "10",
+        "--points",
+        "8",
+    ];
+    let stdout = stdout_of(&args);
+    assert!(!stdout.contains("conservative"), "{stdout}");
+    assert!(
+        stdout.contains("ratio (empirical / bound): no comparison — the run fails already at the benign end"),
+        "{stdout}"
+    );
+    // The other windows make the run diverge even with window 3 almost gone.
+    assert!(stdout.contains("at the benign end (t_d = 0.001 s) the run diverges at t = "), "{stdout}");
+    let json = json_of(&args);
+    assert!(json["comparison"]["ratio_log10"].is_null());
+    assert_eq!(json["benign_failure"]["outcome"], "diverged");
+}
+
+#[test]
+fn a_short_horizon_is_named_as_the_cause_of_a_failing_benign_end() {
+    let file = file("scenarios/examples/kind-bias.toml");
+    let args = ["threshold", &file, "--vary", "bias", "--horizon", "8", "--points", "4"];
+    let stdout = stdout_of(&args);
+    assert!(stdout.contains("the run fails already at m = 0, the benign end"), "{stdout}");
+    assert!(stdout.contains("at the benign end (m = 0) the run is bounded but not converged by T = 8 s"), "{stdout}");
+    assert!(stdout.contains("above the tolerance 0.05"), "{stdout}");
+    assert!(stdout.contains("hint: a longer --horizon (now 8 s)"), "{stdout}");
+    let json = json_of(&args);
+    let failure = &json["benign_failure"];
+    assert_eq!(failure["outcome"], "not_converged");
+    assert!(failure["tail_error"].as_f64().unwrap() > failure["tolerance"].as_f64().unwrap());
+    assert!(failure["hint"].as_str().unwrap().contains("--horizon"));
+}
+
+#[test]
+fn the_benign_end_of_a_scale_gain_is_one() {
+    let scale = file("scenarios/examples/kind-scale.toml");
+    let stdout =
+        stdout_of(&["threshold", &scale, "--vary", "scale", "--points", "2", "--horizon", "4", "--dt", "0.005"]);
+    assert!(
+        stdout.contains(
+            "searched: m from 1 (gain 1: no corruption) to 15 (the default: 10 × the scenario's gain of 1.5)"
+        ),
+        "{stdout}"
+    );
+    let json = json_of(&["threshold", &scale, "--vary", "scale", "--points", "2", "--horizon", "4", "--dt", "0.005"]);
+    assert_eq!(json["range"]["low"], 1.0);
+    assert_eq!(json["search"]["scan"][0]["value"], 1.0);
+    // The other kinds' harmless magnitude is 0, named as what it is.
+    for (kind, label) in [
+        ("bias", "m from 0 (offset 0: no corruption)"),
+        ("ramp", "m from 0 (rate 0: no corruption)"),
+        ("noise", "m from 0 (deviation 0: no corruption)"),
+        ("drop", "m from 0 (loss probability 0: no sample lost, though the channel is still sampled every"),
+    ] {
+        let path = file(&format!("scenarios/examples/kind-{kind}.toml"));
+        let stdout =
+            stdout_of(&["threshold", &path, "--vary", kind, "--points", "2", "--horizon", "4", "--dt", "0.005"]);
+        assert!(stdout.contains(label), "{kind}: {stdout}");
+    }
+}
