@@ -3,7 +3,7 @@
 use resilient_bounds::Bound;
 use resilient_cases::PaperScenario;
 use resilient_experiments::bound::short_number;
-use resilient_experiments::{ScheduleParameter, ThresholdOutcome};
+use resilient_experiments::{ScheduleParameter, ThresholdOutcome, ThresholdReport};
 use serde::Serialize;
 
 use crate::paper::{Outcome, PaperReport, PaperRun};
@@ -551,9 +551,97 @@ fn theorem2_check(report: &PaperReport, reading: Reading) -> ClaimCheck {
     )
 }
 
+/// The band of a search whose scan was not monotone: `(first failure, last convergence)`, the values between which
+/// the outcome alternates (the last convergence is the scanned value farthest towards the stressful end that still
+/// converges). `None` when the scan was monotone or no threshold was found.
+pub fn boundary_band(report: &ThresholdReport) -> Option<(f64, f64)> {
+    let ThresholdOutcome::Found { converges, fails } = report.search.outcome else { return None };
+    let again = report.search.converges_again_at.iter().copied();
+    let last = if report.larger_is_worse { again.fold(f64::NAN, f64::max) } else { again.fold(f64::NAN, f64::min) };
+    let beyond = if report.larger_is_worse { last > converges } else { last < converges };
+    beyond.then_some((fails, last))
+}
+
+/// How long windows of the bounded-duration schedule may last, for the discussion: `The schedule survives windows
+/// up to t_d = 0.2345 s only: …`, or, when the scan was not monotone, the band between the first failure and the
+/// last convergence. `None` without an empirical threshold.
+pub fn survival_sentence(report: &ThresholdReport) -> Option<String> {
+    let ThresholdOutcome::Found { converges, .. } = report.search.outcome else { return None };
+    let contrast = "so the 0.01 s between them cannot separate stable from unstable";
+    Some(match boundary_band(report) {
+        None => format!(
+            " The schedule survives windows up to t_d = {} s only: both of the paper's durations are about {:.1} \
+             times as long, {contrast}.",
+            short_number(converges),
+            0.63 / converges
+        ),
+        Some((first_failure, last_convergence)) => {
+            let paper = if last_convergence < 0.63 {
+                format!(
+                    "both of the paper's durations are about {:.1} times its upper end, {contrast}",
+                    0.63 / last_convergence
+                )
+            } else {
+                "the paper's durations lie inside it, where the outcome alternates, so the 0.01 s between them \
+                 cannot separate stable from unstable either"
+                    .to_string()
+            };
+            format!(
+                " The boundary is a band: first failure at t_d = {} s, last convergence at {} s (the scan's \
+                 outcomes alternate in between); {paper}.",
+                short_number(first_failure),
+                short_number(last_convergence)
+            )
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
+    use resilient_experiments::{Probe, Search, SearchRange, Target};
+
     use super::*;
+
+    fn duration_search(converges_again_at: Vec<f64>) -> ThresholdReport {
+        let probe = |value: f64, converged: bool| Probe { value, converged, diverged_at: None, tail_error: None };
+        ThresholdReport {
+            scenario: "paper:bounded-duration".into(),
+            parameter: ScheduleParameter::Duration,
+            target: Target::All,
+            larger_is_worse: true,
+            description: "the duration of every window (starts kept)".into(),
+            range: SearchRange { low: 0.15, high: 0.3, low_reason: String::new(), high_reason: String::new() },
+            tolerance: 1e-3,
+            search: Search {
+                scan: vec![probe(0.15, true), probe(0.2, false), probe(0.234, true), probe(0.3, false)],
+                bisection: vec![],
+                outcome: ThresholdOutcome::Found { converges: 0.1992, fails: 0.2 },
+                converges_again_at,
+            },
+            empirical: Some(0.1992),
+            comparison: None,
+            bound_note: None,
+            benign_failure: None,
+            runs: 4,
+            wall_seconds: 0.1,
+        }
+    }
+
+    #[test]
+    fn a_non_monotone_scan_is_worded_as_a_band() {
+        let band = duration_search(vec![0.234]);
+        assert_eq!(boundary_band(&band), Some((0.2, 0.234)));
+        let text = survival_sentence(&band).unwrap();
+        assert!(
+            text.contains("The boundary is a band: first failure at t_d = 0.2 s, last convergence at 0.234 s"),
+            "{text}"
+        );
+        assert!(!text.contains("only"), "{text}");
+        let monotone = duration_search(vec![]);
+        assert_eq!(boundary_band(&monotone), None);
+        let text = survival_sentence(&monotone).unwrap();
+        assert!(text.starts_with(" The schedule survives windows up to t_d = 0.1992 s only: "), "{text}");
+    }
 
     #[test]
     fn numbers_print_as_the_paper_does() {

@@ -568,14 +568,10 @@ fn discussion(report: &PaperReport) -> Vec<String> {
             }
             text.push('.');
             if let Some(t) = report.threshold_of(PaperScenario::BoundedDuration, ScheduleParameter::Duration, d)
-                && let Some(th) = t.empirical()
+                && let Ok(search) = &t.report
+                && let Some(sentence) = crate::claims::survival_sentence(search)
             {
-                text.push_str(&format!(
-                    " The schedule survives windows up to t_d = {} s only: both of the paper's durations are about {:.1} \
-                     times as long, so the 0.01 s between them cannot separate stable from unstable.",
-                    short_number(th),
-                    0.63 / th
-                ));
+                text.push_str(&sentence);
             }
             out.push(text);
             if let Some(expected) = PaperScenario::LongDuration.paper_mse() {
