@@ -218,8 +218,12 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
     let mut resting = inputs.resting_bound()?;
     let schedule = &scenario.schedule;
     let not_applicable = (!schedule.is_replay_only()).then(|| {
-        let kinds: Vec<&str> =
-            schedule.windows().iter().filter(|w| !w.kind.is_replay()).map(|w| w.kind.name()).collect();
+        let mut kinds: Vec<&str> = Vec::new();
+        for kind in schedule.windows().iter().filter(|w| !w.kind.is_replay()).map(|w| w.kind.name()) {
+            if !kinds.contains(&kind) {
+                kinds.push(kind);
+            }
+        }
         format!("Theorems 1–2 apply to replay anomalies only; this schedule has {} windows", kinds.join(", "))
     });
     if let Some(reason) = &not_applicable {
@@ -541,6 +545,13 @@ fn estimate_constants(
     })
 }
 
+/// A divergence as one clause of a check's detail: `diverged at t = 2.9210 s (x2_2 became non-finite, largest
+/// state just before: x3_2 = 1.569e5)`. The renderers split a detail into lines at `; `, so the clause holds none:
+/// its parenthesis closes on the same line.
+fn divergence_clause(divergence: &resilient_simulation::Divergence) -> String {
+    divergence.to_string().replace("; ", ", ")
+}
+
 fn assumption_checks(
     scenario: &Scenario,
     options: &AnalysisOptions,
@@ -629,7 +640,7 @@ fn assumption_checks(
         check(
             "the baseline run stays bounded (default box)",
             CheckStatus::Fails,
-            format!("the baseline run {d}; the box holds its path up to there"),
+            format!("the baseline run {}; the box holds its path up to there", divergence_clause(d)),
         );
     }
     let region = "the run stays in the box (Assumptions 1, 2, 4 hold on it)";
@@ -641,7 +652,8 @@ fn assumption_checks(
         (_, Some(run)) => match &run.left_box {
             Some(exit) => {
                 let value = exit.value.map_or("a non-finite value".to_string(), |v| format!("{v:.4}"));
-                let divergence = run.divergence.as_ref().map(|d| format!("; the run {d}")).unwrap_or_default();
+                let divergence =
+                    run.divergence.as_ref().map(|d| format!("; the run {}", divergence_clause(d))).unwrap_or_default();
                 check(
                     region,
                     CheckStatus::Fails,

@@ -34,6 +34,21 @@ fn close(estimate: f64, truth: f64, what: &str) {
     assert!(estimate <= truth * (1.0 + 4.0 * f64::EPSILON), "{what}: estimate {estimate} above {truth}");
 }
 
+/// Every `; `-separated part of every check's detail has balanced parentheses and brackets.
+fn assert_parts_balanced(report: &resilient_bounds::BoundsReport) {
+    for check in &report.checks {
+        for part in check.detail.split("; ") {
+            for (open, close) in [('(', ')'), ('[', ']')] {
+                let depth = part.chars().try_fold(0i32, |depth, c| {
+                    let depth = depth + (c == open) as i32 - (c == close) as i32;
+                    (depth >= 0).then_some(depth)
+                });
+                assert_eq!(depth, Some(0), "`{part}` in {}: {}", check.assumption, check.detail);
+            }
+        }
+    }
+}
+
 #[test]
 fn the_paper_case_bounded_duration() {
     let scenario = PaperScenario::BoundedDuration.scenario();
@@ -124,6 +139,11 @@ fn the_paper_case_bounded_duration() {
     let run = report.run.as_ref().unwrap();
     assert!(run.divergence.is_some());
     assert!(run.left_box.is_some());
+    // The renderers print a detail one `; `-part a line (the paper report its first two parts): each part is a
+    // well-formed clause, the divergence's parenthesis closed on its own line.
+    assert_parts_balanced(&report);
+    let region = report.checks.iter().find(|c| c.assumption.contains("stays in the box")).unwrap();
+    assert!(region.detail.contains("; the run diverged at t = "), "{}", region.detail);
     assert!((run.max_weight_norm[0] - 10f64.sqrt()).abs() < 0.5);
 
     // JSON: the paper's names, and finite numbers.
@@ -403,6 +423,7 @@ fn a_gain_at_most_one_and_a_diverging_baseline_are_flagged() {
     assert!(d.time < 0.1, "{d}");
     let check = report.checks.iter().find(|c| c.assumption.contains("baseline run stays bounded")).unwrap();
     assert_eq!(check.status, CheckStatus::Fails);
+    assert_parts_balanced(&report);
     // The baseline's samples are at most horizon/10⁴ = 0.2 ms apart, so the box follows the escape past x(0).
     let b = &report.state_box.boxes[0];
     assert!(b.upper()[1] - b.lower()[1] > 100.0, "{b}");

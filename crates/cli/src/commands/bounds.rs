@@ -154,7 +154,12 @@ fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
     out!("  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}", "", "value", "method", "subsystem", "per subsystem", "samples");
     for (_, symbol, estimate) in report.lipschitz.named() {
         let per_subsystem = list(&estimate.subsystems.iter().map(|s| s.value).collect::<Vec<_>>());
-        let samples = estimate.subsystems.first().map_or("-".to_string(), |s| s.samples.to_string());
+        // The points sampled for the subsystem that attains the constant (the JSON's `subsystems[i].samples`).
+        let samples = estimate
+            .attained_by
+            .and_then(|i| estimate.subsystems.get(i))
+            .or(estimate.subsystems.first())
+            .map_or("-".to_string(), |s| s.samples.to_string());
         out!(
             "  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}",
             symbol,
@@ -168,6 +173,12 @@ fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
     out!("  L_α, L_β, L_Ω: |f(x) − f(y)| ≤ L Σ_k |x_k − y_k|, L = sup ‖∇f‖_∞; L_β over all neighbour states x̄_i");
     out!("  together (Assumption 1, eq. 35). L_π: ‖π(x) − π(y)‖₂ ≤ L ‖x − y‖₂, L = sup of the spectral norm of ∂π/∂x.");
     out!("  L_α_i, L_π_i, L_Ω_i over subsystem i's box; L_β_i over the product of the boxes of its neighbours N_i.");
+    if report.lipschitz.named().iter().any(|(_, _, e)| !e.given) {
+        out!(
+            "  samples: points sampled for the subsystem in the `subsystem` column (its box's centre, its 2^d corners"
+        );
+        out!("  up to d = 10, and the low-discrepancy sample), so they grow with the dimension d of that box.");
+    }
     if report.lipschitz.named().iter().any(|(_, _, e)| !e.given) {
         out!("  A sampled estimate is a lower estimate of the supremum over the box (low-discrepancy sample + compass");
         out!("  refinement from the best points).");
@@ -225,7 +236,27 @@ fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
             "t_r* (eq. 91)",
             "≥ t_r*"
         );
+        // A cell says what the bound is in a few words; a reason is printed once, below the table.
+        let mut notes: Vec<String> = Vec::new();
         for (h, w) in report.windows.iter().enumerate() {
+            let required = match (&report.not_applicable, &w.required_resting_time) {
+                (Some(_), _) if w.kind != "replay" => format!("not applicable ({})", w.kind),
+                (Some(_), _) => "not applicable".to_string(),
+                (None, bound) => {
+                    let text = seconds(bound);
+                    match bound.reason() {
+                        Some(reason) if text.chars().count() > 22 => {
+                            if !notes.iter().any(|n| n == reason) {
+                                notes.push(reason.to_string());
+                            }
+                            let k = notes.iter().position(|n| n == reason).expect("just pushed") + 1;
+                            let word = if matches!(bound, Bound::NotPositive { .. }) { "≤ 0" } else { "undefined" };
+                            format!("{word} [{k}]")
+                        }
+                        _ => text,
+                    }
+                }
+            };
             out!(
                 "  {:>3} {:>8} {:>8} {:>9} {:>8} {:>22} {:>9}",
                 h + 1,
@@ -233,13 +264,16 @@ fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
                 short(w.duration),
                 verdict(w.duration_holds),
                 w.resting_time.map_or("last".to_string(), short),
-                seconds(&w.required_resting_time),
+                required,
                 verdict(w.resting_holds)
             );
         }
+        for (k, note) in notes.iter().enumerate() {
+            out!("  [{}] t_r*: {note}", k + 1);
+        }
     }
     if let Some(reason) = &report.not_applicable {
-        out!("  No bound: {reason}.");
+        out!("  Not applicable: {reason}.");
     }
     out!();
     out!("Assumptions");

@@ -102,3 +102,60 @@ fn the_benign_end_of_a_scale_gain_is_one() {
         assert!(stdout.contains(label), "{kind}: {stdout}");
     }
 }
+
+/// True when every `(` and `[` of `line` closes on it.
+fn balanced(line: &str) -> bool {
+    [('(', ')'), ('[', ']')].iter().all(|&(open, close)| {
+        line.chars()
+            .try_fold(0i32, |depth, c| {
+                let depth = depth + (c == open) as i32 - (c == close) as i32;
+                (depth >= 0).then_some(depth)
+            })
+            .is_some_and(|depth| depth == 0)
+    })
+}
+
+#[test]
+fn a_divergence_in_the_assumptions_is_a_well_formed_clause() {
+    let stdout = stdout_of(&["bounds", "paper:bounded-duration"]);
+    let assumptions = stdout.split("\nAssumptions\n").nth(1).expect("an Assumptions section");
+    for line in assumptions.lines() {
+        assert!(balanced(line), "unbalanced: `{line}`");
+    }
+    assert!(
+        assumptions.contains(
+            "the run diverged at t = 2.9210 s (x2_2 became non-finite, largest state just before: x3_2 = 1.569e5)"
+        ),
+        "{assumptions}"
+    );
+}
+
+#[test]
+fn windows_without_a_bound_are_short_rows_explained_once() {
+    let file = file("scenarios/examples/kind-bias.toml");
+    let stdout = stdout_of(&["bounds", &file]);
+    let windows = stdout.split("\nWindows\n").nth(1).expect("a Windows table");
+    let row = windows.lines().nth(1).unwrap();
+    assert!(row.contains("last") && row.contains("not applicable (bias)"), "{row}");
+    assert!(row.chars().count() < 90, "a short row: `{row}`");
+    let table = windows.split("\nAssumptions\n").next().unwrap();
+    assert_eq!(table.matches("apply to replay anomalies only; this schedule has bias windows").count(), 1, "{table}");
+    assert!(table.contains("Not applicable: Theorems 1–2 apply to replay anomalies only"), "{table}");
+}
+
+#[test]
+fn the_samples_column_counts_the_attaining_subsystem_as_the_json_does() {
+    let stdout = stdout_of(&["bounds", "paper:bounded-duration"]);
+    let json = json_of(&["bounds", "paper:bounded-duration"]);
+    for (name, symbol) in [("L_alpha", "L_α"), ("L_beta", "L_β"), ("L_pi", "L_π"), ("L_Omega", "L_Ω")] {
+        let constant = &json[name];
+        let subsystem = constant["subsystem"].as_u64().unwrap() as usize;
+        let samples = constant["subsystems"][subsystem - 1]["samples"].as_u64().unwrap();
+        let row = stdout.lines().find(|l| l.trim_start().starts_with(symbol)).unwrap();
+        assert!(row.ends_with(&format!(" {samples}")), "{name}: `{row}` vs {samples} in the JSON");
+    }
+    // L_β_2 lives on the neighbours' 4-dimensional box: 1 + 2⁴ + 4096 points, not subsystem 1's 1 + 2² + 4096.
+    assert_eq!(json["L_beta"]["subsystem"], 2);
+    assert_eq!(json["L_beta"]["subsystems"][1]["samples"], 4113);
+    assert!(stdout.contains("samples: points sampled for the subsystem in the `subsystem` column"), "{stdout}");
+}
