@@ -73,3 +73,26 @@ fn valid_shards_still_merge() {
     let error = merge(vec![(Some(Shard { index: 1, count: 1 }), 3, &[0, 1])]).unwrap_err().to_string();
     assert!(error.contains("does not hold exactly the runs of shard 1/1"), "{error}");
 }
+
+#[test]
+fn a_shard_of_another_sweep_is_named_as_such_not_as_missing_shards() {
+    let mut shards: Vec<(PathBuf, SweepMetadata, SweepTable)> = vec![
+        (PathBuf::from("shards/1"), metadata(Some(Shard { index: 1, count: 3 }), 3), table(&[0])),
+        (PathBuf::from("other"), metadata(Some(Shard { index: 2, count: 3 }), 3), table(&[1])),
+    ];
+    shards[1].1.fingerprint = "ffffffffffffffff".into();
+    shards[1].1.sweep = "other.toml".into();
+    let error = merge_shards(&shards).unwrap_err().to_string();
+    assert!(!error.contains("missing"), "{error}");
+    assert!(
+        error.starts_with(
+            "shards/1/sweep.json and other/sweep.json are not shards of the same sweep: fingerprint 0c6671d5b932a058 \
+             vs ffffffffffffffff (sweeps `s.toml` and `other.toml`)"
+        ),
+        "{error}"
+    );
+    // A shard count that differs is a different sweep too, not a missing shard.
+    shards[1].1 = metadata(Some(Shard { index: 2, count: 4 }), 3);
+    let error = merge_shards(&shards).unwrap_err().to_string();
+    assert!(error.contains("not shards of the same sweep: shard count 3 vs 4"), "{error}");
+}

@@ -314,6 +314,37 @@ pub fn merge_shards(
         Some(shard) => shard.count,
         None => 1,
     };
+    // Shards of another sweep first: a foreign shard is not a missing one.
+    for (dir, meta, table) in shards {
+        let differs = |what: &str, a: &dyn std::fmt::Display, b: &dyn std::fmt::Display| {
+            MergeError::Shards(format!(
+                "{} and {} are not shards of the same sweep: {what} {a} vs {b}",
+                first_dir.join(METADATA_JSON).display(),
+                dir.join(METADATA_JSON).display()
+            ))
+        };
+        if meta.fingerprint != first.fingerprint {
+            let sweeps = if meta.sweep != first.sweep {
+                format!(" (sweeps `{}` and `{}`)", first.sweep, meta.sweep)
+            } else {
+                format!(" (both from `{}`, whose definition changed in between)", meta.sweep)
+            };
+            return Err(differs("fingerprint", &first.fingerprint, &format!("{}{sweeps}", meta.fingerprint)));
+        }
+        if meta.version != first.version {
+            return Err(differs("version", &first.version, &meta.version));
+        }
+        if meta.total_runs != first.total_runs {
+            return Err(differs("total runs", &first.total_runs, &meta.total_runs));
+        }
+        if table.header != first_table.header {
+            return Err(differs("columns", &first_table.header, &table.header));
+        }
+        let shard_count = meta.shard.map_or(1, |shard| shard.count);
+        if shard_count != count {
+            return Err(differs("shard count", &count, &shard_count));
+        }
+    }
     if count > shards.len() {
         let given: Vec<usize> = shards.iter().map(|s| s.1.shard.map_or(1, |shard| shard.index)).collect();
         let missing: Vec<String> =
@@ -331,29 +362,7 @@ pub fn merge_shards(
     }
     let mut seen: Vec<Option<&Path>> = vec![None; count];
     for (dir, meta, table) in shards {
-        let differs = |what: &str, a: &dyn std::fmt::Display, b: &dyn std::fmt::Display| {
-            MergeError::Shards(format!(
-                "{} and {} are not shards of the same sweep: {what} {a} vs {b}",
-                first_dir.display(),
-                dir.display()
-            ))
-        };
-        if meta.fingerprint != first.fingerprint {
-            return Err(differs("fingerprint", &meta.fingerprint, &first.fingerprint));
-        }
-        if meta.version != first.version {
-            return Err(differs("version", &meta.version, &first.version));
-        }
-        if meta.total_runs != first.total_runs {
-            return Err(differs("total runs", &meta.total_runs, &first.total_runs));
-        }
-        if table.header != first_table.header {
-            return Err(differs("columns", &table.header, &first_table.header));
-        }
         let shard = meta.shard.unwrap_or(Shard { index: 1, count: 1 });
-        if shard.count != count {
-            return Err(differs("shard count", &shard.count, &count));
-        }
         if let Some(other) = seen[shard.index - 1] {
             return Err(MergeError::Shards(format!(
                 "shard {shard} is given twice: {} and {}",
