@@ -13,6 +13,7 @@ pub mod map;
 pub mod sweep;
 pub mod threshold;
 pub mod variation;
+pub mod words;
 
 pub use bound::{BoundValue, TheoremBound};
 pub use threshold::{

@@ -170,8 +170,8 @@ impl ResilienceMap {
         let mut notes = vec![
             format!("x: {}; y: {}.", self.descriptions.0, self.descriptions.1),
             format!(
-                "{} runs ({}): {converged} converged, {diverged} diverged, {bounded} bounded but not converged.",
-                self.records.len(),
+                "{} ({}): {converged} converged, {diverged} diverged, {bounded} bounded but not converged.",
+                crate::words::count(self.records.len(), "run", "runs"),
                 self.settings
             ),
         ];

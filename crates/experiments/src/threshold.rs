@@ -14,6 +14,7 @@ use serde::Serialize;
 
 use crate::bound::{TheoremBound, ratio_text, short_number};
 use crate::variation::{ScheduleChange, ScheduleParameter, Target, VariationError};
+use crate::words::count;
 
 /// Why a threshold search cannot be carried out.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -901,9 +902,13 @@ impl ThresholdReport {
             Some(0) => format!("fails already at {}", s(scan[0].value)),
             Some(k) => format!("converges up to {}, first fails at {}", s(scan[k - 1].value), s(scan[k].value)),
         };
-        line(format!("scan: {} runs, step {} — {scan_summary}", scan.len(), s(step)));
+        line(format!("scan: {}, step {} — {scan_summary}", count(scan.len(), "run", "runs"), s(step)));
         if !self.search.bisection.is_empty() {
-            line(format!("bisection: {} runs, to a tolerance of {}", self.search.bisection.len(), s(self.tolerance)));
+            line(format!(
+                "bisection: {}, to a tolerance of {}",
+                count(self.search.bisection.len(), "run", "runs"),
+                s(self.tolerance)
+            ));
         }
         let worse = if self.larger_is_worse { "up to" } else { "down to" };
         match self.search.outcome {
@@ -965,7 +970,7 @@ impl ThresholdReport {
                 }
             }
         }
-        line(format!("{} runs in {:.2} s", self.runs, self.wall_seconds));
+        line(format!("{} in {:.2} s", count(self.runs, "run", "runs"), self.wall_seconds));
         out
     }
 

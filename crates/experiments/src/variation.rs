@@ -164,6 +164,11 @@ impl ScheduleParameter {
     }
 }
 
+/// `1 window` or `3 windows, numbered 1–3`.
+fn schedule_windows(count: usize) -> String {
+    if count == 1 { "1 window".into() } else { format!("{count} windows, numbered 1–{count}") }
+}
+
 /// Why a change cannot be applied to a schedule.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VariationError {
@@ -171,7 +176,7 @@ pub enum VariationError {
     #[error("the scenario has no anomaly window, so there is no {0} to change")]
     NoWindows(&'static str),
     /// A window number is out of range.
-    #[error("{parameter}: window {window} does not exist (the schedule has {count} windows, numbered 1–{count})")]
+    #[error("{parameter}: window {window} does not exist (the schedule has {})", schedule_windows(*.count))]
     NoSuchWindow {
         /// The parameter.
         parameter: &'static str,
@@ -182,7 +187,8 @@ pub enum VariationError {
     },
     /// The resting time after the last window does not exist.
     #[error(
-        "resting: window {window} is the last window, so no resting time follows it (resting times follow windows 1–{last})"
+        "resting: window {window} is the last window, so no resting time follows it ({})",
+        if *.last == 1 { "a resting time follows window 1 only".to_string() } else { format!("resting times follow windows 1–{}", .last) }
     )]
     NoRestingTime {
         /// The 1-based window asked for.

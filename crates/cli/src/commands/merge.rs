@@ -3,6 +3,7 @@
 use std::process::ExitCode;
 
 use resilient_experiments::sweep::{merge_shards, read_shard};
+use resilient_experiments::words::count;
 use resilient_output::{ScenarioSource, check_directory, sha256_hex};
 
 use crate::cli::MergeArgs;
@@ -21,9 +22,9 @@ pub fn run(args: MergeArgs) -> Result<ExitCode, Failure> {
     let (mut metadata, table) = merge_shards(&shards).map_err(input)?;
     metadata.command = command_line();
     println!(
-        "merged {} shards: {} runs ({} converged, {} diverged, {} bounded but not converged)",
-        shards.len(),
-        metadata.runs,
+        "merged {}: {} ({} converged, {} diverged, {} bounded but not converged)",
+        count(shards.len(), "shard", "shards"),
+        count(metadata.runs, "run", "runs"),
         metadata.converged,
         metadata.diverged,
         metadata.not_converged

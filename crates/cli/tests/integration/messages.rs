@@ -159,3 +159,72 @@ fn the_samples_column_counts_the_attaining_subsystem_as_the_json_does() {
     assert_eq!(json["L_beta"]["subsystems"][1]["samples"], 4113);
     assert!(stdout.contains("samples: points sampled for the subsystem in the `subsystem` column"), "{stdout}");
 }
+
+fn sweep_file(dir: &TempDir, name: &str, seed: u64) -> String {
+    let file = dir.join(name);
+    std::fs::write(
+        &file,
+        format!(
+            "base = \"paper:bounded-duration\"\nseed = {seed}\n\n[settings]\nhorizon = 0.5\ndt = 0.005\n\n[random]\n\
+             runs = 3\ndelay = {{ uniform = [0.1, 0.2] }}\n"
+        ),
+    )
+    .unwrap();
+    path(&file).to_string()
+}
+
+#[test]
+fn a_shard_of_another_sweep_is_named_not_reported_as_missing_shards() {
+    let dir = TempDir::created("foreign-shard");
+    let (a, b) = (sweep_file(&dir, "a.toml", 1), sweep_file(&dir, "b.toml", 2));
+    for (file, out) in [(&a, "a1"), (&b, "b1")] {
+        stdout_of(&["sweep", file, "--out", path(&dir.join(out)), "--shard", "1/3"]);
+    }
+    let out = resilient(&["merge", path(&dir.join("a1")), path(&dir.join("b1")), "--out", path(&dir.join("merged"))]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(!stderr.contains("missing"), "{stderr}");
+    assert!(stderr.contains("are not shards of the same sweep: fingerprint"), "{stderr}");
+    for file in ["a1/sweep.json", "b1/sweep.json", "a.toml", "b.toml"] {
+        assert!(stderr.contains(file), "{file} not named: {stderr}");
+    }
+}
+
+#[test]
+fn one_of_a_thing_is_said_in_the_singular() {
+    let dir = TempDir::created("singular");
+    let file = sweep_file(&dir, "s.toml", 1);
+    stdout_of(&["sweep", &file, "--out", path(&dir.join("whole"))]);
+    let stdout = stdout_of(&["merge", path(&dir.join("whole")), "--out", path(&dir.join("merged"))]);
+    assert!(stdout.starts_with("merged 1 shard: 3 runs ("), "{stdout}");
+    // A one-window schedule has `window 1`, not `windows 1–1`.
+    let bias = crate::util::file("scenarios/examples/kind-bias.toml");
+    let out = resilient(&["threshold", &bias, "--vary", "duration", "--window", "2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("window 2 does not exist (the schedule has 1 window)"), "{}", text(&out.stderr));
+    let out = resilient(&["threshold", "paper:sufficient-resting", "--vary", "resting", "--window", "2"]);
+    assert!(text(&out.stderr).contains("(a resting time follows window 1 only)"), "{}", text(&out.stderr));
+    // A scan step of 0.05 s bisected to 0.03 s: one bisection step, `1 run`.
+    let stdout = stdout_of(&[
+        "threshold",
+        "paper:bounded-duration",
+        "--vary",
+        "duration",
+        "--points",
+        "4",
+        "--min",
+        "0.15",
+        "--max",
+        "0.3",
+        "--tol",
+        "0.03",
+    ]);
+    assert!(stdout.contains("bisection: 1 run, to a tolerance of 0.03 s"), "{stdout}");
+}
+
+#[test]
+fn a_benchmark_of_one_repeat_is_flagged_as_noisy() {
+    let stdout = stdout_of(&["bench-sweep", "--runs", "2", "--repeats", "1", "--horizon", "0.5"]);
+    assert!(stdout.contains("(medians of 1 repeat)"), "{stdout}");
+    assert!(stdout.contains("note: noisy: with 1 repeat the median is unreliable; use --repeats ≥ 5"), "{stdout}");
+}

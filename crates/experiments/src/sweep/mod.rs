@@ -542,7 +542,11 @@ fn check_channels(name: &str, set: &[usize], channel_count: usize) -> Result<(),
         if c >= channel_count {
             return Err(field(
                 name,
-                format!("channel {} does not exist (the scenario has channels 1–{channel_count})", c + 1),
+                format!(
+                    "channel {} does not exist (the scenario has {})",
+                    c + 1,
+                    crate::words::numbered(channel_count, "channel", "channels")
+                ),
             ));
         }
         if set[..k].contains(&c) {
