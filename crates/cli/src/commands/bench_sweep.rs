@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use resilient_experiments::map::linspace;
 use resilient_experiments::sweep::{Axis, AxisValues, Design, SweepPlan, Targets, run_sweep};
+use resilient_experiments::words::count;
 use resilient_experiments::{ScheduleParameter, Target};
 use resilient_simulation::IntegratorChoice;
 
@@ -20,6 +21,25 @@ fn median(values: &mut [f64]) -> f64 {
     values.sort_by(f64::total_cmp);
     let n = values.len();
     if n % 2 == 1 { values[n / 2] } else { 0.5 * (values[n / 2 - 1] + values[n / 2]) }
+}
+
+/// The number of repeats below which a median is mostly noise.
+const FEW_REPEATS: usize = 3;
+
+/// A warning when the numbers are noise rather than a measurement: an efficiency above 100 % (more than linear
+/// speed-up cannot come from the threads) or fewer than [`FEW_REPEATS`] repeats. The numbers are printed as measured.
+fn noise_note(efficiency: f64, repeats: usize) -> Option<String> {
+    let mut reasons = Vec::new();
+    if efficiency > 100.0 {
+        reasons.push(format!(
+            "an efficiency of {efficiency:.0} % (above 100 %) is measurement noise, not superlinear speed-up"
+        ));
+    }
+    if repeats < FEW_REPEATS {
+        reasons.push(format!("with {} the median is unreliable", count(repeats, "repeat", "repeats")));
+    }
+    (!reasons.is_empty())
+        .then(|| format!("note: noisy: {}; use --repeats ≥ 5 (and more --runs) for a measurement", reasons.join("; ")))
 }
 
 pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
@@ -48,21 +68,21 @@ pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
     let targets = Targets { delay: Target::All, ..Targets::default() };
     let plan = SweepPlan::new(scenario, design, targets).map_err(input)?;
     let runs: Vec<usize> = (0..plan.len()).collect();
-    let counts = [1usize, 2];
-    let pools: Vec<rayon::ThreadPool> = counts.iter().map(|&n| pool(Some(n))).collect::<Result<_, _>>()?;
+    let threads = [1usize, 2];
+    let pools: Vec<rayon::ThreadPool> = threads.iter().map(|&n| pool(Some(n))).collect::<Result<_, _>>()?;
     println!(
-        "sweep benchmark: {}, {} runs per measurement (τ from {:.4} to {:.4} s), RK4 dt = {} s, T = {} s, {} repeats",
+        "sweep benchmark: {}, {} per measurement (τ from {:.4} to {:.4} s), RK4 dt = {} s, T = {} s, {}",
         plan.base().name,
-        plan.len(),
+        count(plan.len(), "run", "runs"),
         first,
         last,
         args.dt,
         plan.base().settings.horizon,
-        args.repeats
+        count(args.repeats, "repeat", "repeats")
     );
     // Warm up (page in the code, fill the caches), then measure, alternating the thread counts.
     let warm = pools[0].install(|| run_sweep(&plan, &runs[..1], &())).map_err(run_failure)?;
-    let mut times = vec![Vec::new(); counts.len()];
+    let mut times = vec![Vec::new(); threads.len()];
     let mut outcomes = (0, 0);
     for _ in 0..args.repeats {
         for (k, pool) in pools.iter().enumerate() {
@@ -75,19 +95,41 @@ pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
     drop(warm);
     println!("{:>7}  {:>15}  {:>8}  {:>8}  {:>10}", "threads", "median wall (s)", "runs/s", "speed-up", "efficiency");
     let medians: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
-    for (k, &threads) in counts.iter().enumerate() {
+    let mut largest_efficiency = 0.0f64;
+    for (k, &threads) in threads.iter().enumerate() {
         let speedup = medians[0] / medians[k];
+        let efficiency = 100.0 * speedup / threads as f64;
+        largest_efficiency = largest_efficiency.max(if threads > 1 { efficiency } else { 0.0 });
         println!(
             "{threads:>7}  {:>15.3}  {:>8.1}  {:>8.2}  {:>9.0} %",
             medians[k],
             plan.len() as f64 / medians[k],
             speedup,
-            100.0 * speedup / threads as f64
+            efficiency
         );
     }
     println!(
-        "{} of {} runs converged; the machine's other load shows in these numbers (medians of {} repeats)",
-        outcomes.0, outcomes.1, args.repeats
+        "{} of {} converged; the machine's other load shows in these numbers (medians of {})",
+        outcomes.0,
+        count(outcomes.1, "run", "runs"),
+        count(args.repeats, "repeat", "repeats")
     );
+    if let Some(note) = noise_note(largest_efficiency, args.repeats) {
+        println!("{note}");
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn superlinear_or_few_repeats_are_flagged_as_noise() {
+        let note = noise_note(118.0, 1).unwrap();
+        assert!(note.contains("118 % (above 100 %)") && note.contains("with 1 repeat the median"), "{note}");
+        assert!(noise_note(118.0, 5).unwrap().contains("use --repeats ≥ 5"));
+        assert!(noise_note(92.0, 2).unwrap().contains("with 2 repeats the median is unreliable"));
+        assert_eq!(noise_note(92.0, 5), None);
+    }
 }
