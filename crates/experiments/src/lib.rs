@@ -13,10 +13,11 @@ pub mod map;
 pub mod sweep;
 pub mod threshold;
 pub mod variation;
+pub mod words;
 
 pub use bound::{BoundValue, TheoremBound};
 pub use threshold::{
-    Probe, Search, SearchRange, SearchSettings, ThresholdError, ThresholdOutcome, ThresholdProblem, ThresholdReport,
-    bracket_and_bisect,
+    BenignFailure, Comparison, Probe, Search, SearchRange, SearchSettings, ThresholdError, ThresholdOutcome,
+    ThresholdProblem, ThresholdReport, bracket_and_bisect,
 };
 pub use variation::{ScheduleChange, ScheduleParameter, Target, VariationError};

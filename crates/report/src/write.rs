@@ -364,7 +364,7 @@ fn thresholds_csv(report: &PaperReport) -> String {
             None => (String::new(), String::new(), String::new()),
         };
         let (relation, ratio) = match &r.comparison {
-            Some(c) => (c.relation.to_string(), csv_number(c.ratio_log10)),
+            Some(c) => (c.relation.to_string(), c.ratio_log10.map_or(String::new(), csv_number)),
             None => (String::new(), String::new()),
         };
         let row = [
@@ -527,8 +527,9 @@ fn thresholds_table(report: &PaperReport, readings: &[Reading]) -> Table {
                 _ => "empirical / bound",
             };
             let ratio = entry.ratio_text();
-            let ratio =
-                if entry.bound.is_some() && !ratio.starts_with('u') { format!("{ratio} ({what})") } else { ratio };
+            let has_ratio =
+                entry.report.as_ref().is_ok_and(|r| r.comparison.as_ref().is_some_and(|c| c.ratio_log10.is_some()));
+            let ratio = if has_ratio { format!("{ratio} ({what})") } else { ratio };
             table.push(vec![
                 format!("`{}`", reading.keyword()),
                 format!("{}: {}", spec.paper.short_name(), spec.parameter.describe(spec.target)),
@@ -567,14 +568,10 @@ fn discussion(report: &PaperReport) -> Vec<String> {
             }
             text.push('.');
             if let Some(t) = report.threshold_of(PaperScenario::BoundedDuration, ScheduleParameter::Duration, d)
-                && let Some(th) = t.empirical()
+                && let Ok(search) = &t.report
+                && let Some(sentence) = crate::claims::survival_sentence(search)
             {
-                text.push_str(&format!(
-                    " The schedule survives windows up to t_d = {} s only: both of the paper's durations are about {:.1} \
-                     times as long, so the 0.01 s between them cannot separate stable from unstable.",
-                    short_number(th),
-                    0.63 / th
-                ));
+                text.push_str(&sentence);
             }
             out.push(text);
             if let Some(expected) = PaperScenario::LongDuration.paper_mse() {
