@@ -52,7 +52,7 @@ pub struct SearchSettings {
     pub tolerance: f64,
     /// Number of points of the bracketing scan, ends included (default 32).
     pub points: usize,
-    /// Lower end of the searched range (default: see [`ThresholdProblem::default_range`]).
+    /// Lower end of the searched range (default: see [`ThresholdProblem::range`]).
     pub minimum: Option<f64>,
     /// Upper end of the searched range.
     pub maximum: Option<f64>,

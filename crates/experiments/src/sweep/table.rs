@@ -157,7 +157,7 @@ impl SweepTable {
 /// What `sweep.json` says of a table: which sweep, which shard, and a summary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepMetadata {
-    /// Always [`FORMAT`].
+    /// Always `resilient-sweep/1` (the format this version writes).
     pub format: String,
     /// The version of `resilient` that wrote it.
     pub version: String,
