@@ -562,13 +562,44 @@ pub fn boundary_band(report: &ThresholdReport) -> Option<(f64, f64)> {
     beyond.then_some((fails, last))
 }
 
+/// The band over every run of several searches of one parameter (a search and the finer scan around its
+/// threshold): `(first failure, last convergence)` — the mildest value that failed and the most severe one that
+/// converged — when they overlap (the outcome alternates between them), `None` when every failing run is more
+/// severe than every converging one.
+pub fn band_over_runs(reports: &[&ThresholdReport]) -> Option<(f64, f64)> {
+    let larger_is_worse = reports.first()?.larger_is_worse;
+    let severity = |v: f64| if larger_is_worse { v } else { -v };
+    let runs = reports.iter().flat_map(|r| r.search.scan.iter().chain(&r.search.bisection));
+    let (mut first_failure, mut last_convergence): (Option<f64>, Option<f64>) = (None, None);
+    for run in runs {
+        let slot = if run.converged { &mut last_convergence } else { &mut first_failure };
+        let better = match *slot {
+            None => true,
+            Some(current) if run.converged => severity(run.value) > severity(current),
+            Some(current) => severity(run.value) < severity(current),
+        };
+        if better {
+            *slot = Some(run.value);
+        }
+    }
+    match (first_failure, last_convergence) {
+        (Some(f), Some(c)) if severity(f) < severity(c) => Some((f, c)),
+        _ => None,
+    }
+}
+
 /// How long windows of the bounded-duration schedule may last, for the discussion: `The schedule survives windows
 /// up to t_d = 0.2345 s only: …`, or, when the scan was not monotone, the band between the first failure and the
 /// last convergence. `None` without an empirical threshold.
 pub fn survival_sentence(report: &ThresholdReport) -> Option<String> {
+    survival_sentence_with_band(report, boundary_band(report))
+}
+
+/// [`survival_sentence`] with the band given (e.g. [`band_over_runs`] of the search and its finer scan).
+pub fn survival_sentence_with_band(report: &ThresholdReport, band: Option<(f64, f64)>) -> Option<String> {
     let ThresholdOutcome::Found { converges, .. } = report.search.outcome else { return None };
     let contrast = "so the 0.01 s between them cannot separate stable from unstable";
-    Some(match boundary_band(report) {
+    Some(match band {
         None => format!(
             " The schedule survives windows up to t_d = {} s only: both of the paper's durations are about {:.1} \
              times as long, {contrast}.",
@@ -587,8 +618,8 @@ pub fn survival_sentence(report: &ThresholdReport) -> Option<String> {
                     .to_string()
             };
             format!(
-                " The boundary is a band: first failure at t_d = {} s, last convergence at {} s (the scan's \
-                 outcomes alternate in between); {paper}.",
+                " The boundary is a band: the mildest failing run seen is at t_d = {} s, the most severe converging \
+                 one at {} s, and the outcomes alternate in between; {paper}.",
                 short_number(first_failure),
                 short_number(last_convergence)
             )
@@ -633,7 +664,7 @@ mod tests {
         assert_eq!(boundary_band(&band), Some((0.2, 0.234)));
         let text = survival_sentence(&band).unwrap();
         assert!(
-            text.contains("The boundary is a band: first failure at t_d = 0.2 s, last convergence at 0.234 s"),
+            text.contains("The boundary is a band: the mildest failing run seen is at t_d = 0.2 s, the most severe converging one at 0.234 s"),
             "{text}"
         );
         assert!(!text.contains("only"), "{text}");
@@ -641,6 +672,27 @@ mod tests {
         assert_eq!(boundary_band(&monotone), None);
         let text = survival_sentence(&monotone).unwrap();
         assert!(text.starts_with(" The schedule survives windows up to t_d = 0.1992 s only: "), "{text}");
+    }
+
+    /// The band over a monotone search and a finer scan around its threshold that fails at its own lower end and
+    /// converges again above the threshold: the mildest failure and the most severe convergence of both.
+    #[test]
+    fn the_band_spans_every_run_of_a_search_and_its_probe() {
+        let probe = |value: f64, converged: bool| Probe { value, converged, diverged_at: None, tail_error: None };
+        let mut search = duration_search(vec![]);
+        search.search.scan = vec![probe(0.15, true), probe(0.3, false)];
+        search.search.bisection = vec![probe(0.2, true), probe(0.25, false), probe(0.22, true)];
+        assert_eq!(band_over_runs(&[&search]), None, "monotone: every failure beyond every convergence");
+        let mut finer = duration_search(vec![]);
+        finer.search.scan = vec![probe(0.19, false), probe(0.21, true), probe(0.24, true), probe(0.26, false)];
+        finer.search.bisection.clear();
+        assert_eq!(band_over_runs(&[&search, &finer]), Some((0.19, 0.24)));
+        // Resting times: smaller is worse, so the mildest failure is the largest failing value.
+        let mut resting = duration_search(vec![]);
+        resting.larger_is_worse = false;
+        resting.search.scan = vec![probe(5.0, true), probe(3.0, false), probe(2.0, true), probe(1.0, false)];
+        resting.search.bisection.clear();
+        assert_eq!(band_over_runs(&[&resting]), Some((3.0, 2.0)));
     }
 
     #[test]

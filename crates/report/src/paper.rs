@@ -289,7 +289,13 @@ pub struct ThresholdEntry {
     pub bound_note: Option<String>,
     /// The search, or why it could not be made.
     pub report: Result<ThresholdReport, String>,
+    /// For a duration threshold that was found: a finer scan around it ([`PROBE_POINTS`] points over
+    /// `[0.85·t_d, 1.1·t_fail]`), which shows whether the boundary is sharp or a band where outcomes alternate.
+    pub boundary_probe: Option<Result<ThresholdReport, String>>,
 }
+
+/// Scan points of the finer scan around a found duration threshold ([`ThresholdEntry::boundary_probe`]).
+pub const PROBE_POINTS: usize = 36;
 
 impl ThresholdEntry {
     /// The empirical threshold in words: `t_d = 0.2345 s (fails at 0.2353 s)`, `none: converges down to 0 s`.
@@ -547,8 +553,27 @@ fn threshold(
             }
         }
     };
-    let report = ThresholdProblem::new(base, spec.parameter, Some(spec.target))
-        .and_then(|problem| problem.run(search, bound.clone()))
-        .map_err(|e| e.to_string());
-    ThresholdEntry { spec, reading, bound, bound_note, report }
+    let problem = ThresholdProblem::new(base, spec.parameter, Some(spec.target));
+    let report = problem
+        .as_ref()
+        .map_err(|e| e.to_string())
+        .and_then(|p| p.run(search, bound.clone()).map_err(|e| e.to_string()));
+    // A found duration threshold comes from a coarse scan and a bisection, which assume one switch from converging
+    // to failing; a finer scan around it tests that assumption.
+    let boundary_probe = match (&problem, &report) {
+        (Ok(problem), Ok(found)) if spec.parameter == ScheduleParameter::Duration => match found.search.outcome {
+            ThresholdOutcome::Found { converges, fails } => {
+                let probe = SearchSettings {
+                    tolerance: search.tolerance,
+                    points: PROBE_POINTS,
+                    minimum: Some(0.85 * converges),
+                    maximum: Some((1.1 * fails).min(found.range.high)),
+                };
+                Some(problem.run(&probe, bound.clone()).map_err(|e| e.to_string()))
+            }
+            _ => None,
+        },
+        _ => None,
+    };
+    ThresholdEntry { spec, reading, bound, bound_note, report, boundary_probe }
 }

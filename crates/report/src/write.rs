@@ -569,9 +569,28 @@ fn discussion(report: &PaperReport) -> Vec<String> {
             text.push('.');
             if let Some(t) = report.threshold_of(PaperScenario::BoundedDuration, ScheduleParameter::Duration, d)
                 && let Ok(search) = &t.report
-                && let Some(sentence) = crate::claims::survival_sentence(search)
             {
-                text.push_str(&sentence);
+                // Every run of the search and of the finer scan around its threshold: a band when they overlap.
+                let probe = t.boundary_probe.as_ref().and_then(|p| p.as_ref().ok());
+                let mut searches = vec![search];
+                searches.extend(probe);
+                let band = crate::claims::band_over_runs(&searches);
+                if let Some(sentence) = crate::claims::survival_sentence_with_band(search, band) {
+                    text.push_str(&sentence);
+                }
+                if let Some(p) = probe.filter(|_| band.is_some()) {
+                    text.push_str(&format!(
+                        " (A finer scan of {} points over [{}, {}] s, `thresholds/{}-{}-probe.json`, after the \
+                         search's {} points found t_d = {} s.)",
+                        p.search.scan.len(),
+                        short_number(p.range.low),
+                        short_number(p.range.high),
+                        t.reading.keyword(),
+                        t.spec.stem(),
+                        search.search.scan.len(),
+                        short_number(search.empirical.unwrap_or(f64::NAN)),
+                    ));
+                }
             }
             out.push(text);
             if let Some(expected) = PaperScenario::LongDuration.paper_mse() {
@@ -1202,6 +1221,12 @@ pub fn write_report(
             }
         };
         write(format!("thresholds/{}-{}.json", t.reading.keyword(), t.spec.stem()), text.as_bytes())?;
+        if let Some(Ok(probe)) = &t.boundary_probe {
+            write(
+                format!("thresholds/{}-{}-probe.json", t.reading.keyword(), t.spec.stem()),
+                probe.to_json().as_bytes(),
+            )?;
+        }
     }
     let mut timings = report.timings.clone();
     timings.push(Timing { stage: "figures and files".into(), seconds: clock.elapsed().as_secs_f64() });

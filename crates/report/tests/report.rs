@@ -274,6 +274,7 @@ fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
         bound: Some(bound),
         bound_note: None,
         report: Ok(search),
+        boundary_probe: None,
     };
     let ratio = entry.ratio_text();
     assert!(ratio.starts_with("no comparison: the run fails already at the benign end"), "{ratio}");
