@@ -272,6 +272,16 @@ pub struct RandomSection {
     pub magnitude_window: Option<TargetSpec>,
 }
 
+/// `v` rounded to 12 significant digits: a grid point `from + k·step` is the decimal the user meant (0.25, not
+/// the 0.25000000000000006 that `0.2 + 1·0.05` gives in binary), and runs, tables and messages all use that value.
+/// The rounding moves a value by at most 5e-13 of itself, far below any tolerance of a run.
+fn decimal(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    format!("{v:.11e}").parse().unwrap_or(v)
+}
+
 /// The largest number of values a range may expand to.
 const MAX_VALUES: usize = 1_000_000;
 
@@ -296,7 +306,7 @@ impl Values {
                         if intervals + 1.0 > MAX_VALUES as f64 {
                             return Err(field(name, format!("the range has more than {MAX_VALUES} values")));
                         }
-                        Ok((0..=intervals as usize).map(|k| (from + k as f64 * step).min(*to)).collect())
+                        Ok((0..=intervals as usize).map(|k| decimal((from + k as f64 * step).min(*to))).collect())
                     }
                     (None, Some(count)) => {
                         if *count == 0 || *count > MAX_VALUES {
@@ -314,7 +324,9 @@ impl Values {
                         }
                         let span = to - from;
                         Ok((0..*count)
-                            .map(|k| if k + 1 == *count { *to } else { from + span * k as f64 / (count - 1) as f64 })
+                            .map(|k| {
+                                if k + 1 == *count { *to } else { decimal(from + span * k as f64 / (count - 1) as f64) }
+                            })
                             .collect())
                     }
                     _ => Err(field(name, "a range needs exactly one of `step` and `count`")),
@@ -469,6 +481,14 @@ mod tests {
         assert_eq!(r.expand("d").unwrap(), vec![0.0, 0.1, 0.2, 0.3]);
         let r = Values::Range(RangeSpec { from: 1.0, to: 2.0, step: None, count: Some(3) });
         assert_eq!(r.expand("d").unwrap(), vec![1.0, 1.5, 2.0]);
+        // The decimals meant, not their binary neighbours: 3 · 0.05 = 0.15000000000000002, 0.2 + 0.05 =
+        // 0.25000000000000006, 0.1 + 6 · 0.1 = 0.7000000000000001.
+        let r = Values::Range(RangeSpec { from: 0.0, to: 0.2, step: Some(0.05), count: None });
+        assert_eq!(r.expand("d").unwrap(), vec![0.0, 0.05, 0.1, 0.15, 0.2]);
+        let r = Values::Range(RangeSpec { from: 0.2, to: 0.3, step: Some(0.05), count: None });
+        assert_eq!(r.expand("d").unwrap(), vec![0.2, 0.25, 0.3]);
+        let r = Values::Range(RangeSpec { from: 0.1, to: 0.7, step: None, count: Some(7) });
+        assert_eq!(r.expand("d").unwrap(), vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]);
         let r = Values::Range(RangeSpec { from: 2.0, to: 1.0, step: Some(0.1), count: None });
         assert!(r.expand("grid.duration").unwrap_err().to_string().starts_with("grid.duration: the range from 2 to 1"));
         let r = Values::Range(RangeSpec { from: 0.0, to: 1.0, step: Some(0.0), count: None });
