@@ -22,6 +22,9 @@ pub struct BacksteppingDesign {
     inverse: Vec<f64>,
     feedforward_state: Vec<f64>,
     feedforward_error: Vec<f64>,
+    /// `−γ T_n − T_n−1 + d`: the linear part of ū_i,1 as one row, so [`linear_control`](Self::linear_control) is
+    /// one pass over the state (with the last row of `T` for `z_n`).
+    control_row: Vec<f64>,
 }
 
 impl BacksteppingDesign {
@@ -67,7 +70,13 @@ impl BacksteppingDesign {
         for k in 0..n {
             feedforward_error[k] = (0..n).map(|m| feedforward_state[m] * inverse[m * n + k]).sum();
         }
-        Self { order, gain, transform, inverse, feedforward_state, feedforward_error }
+        let control_row = (0..n)
+            .map(|k| {
+                let previous = if n >= 2 { transform[(n - 2) * n + k] } else { 0.0 };
+                -gain * transform[(n - 1) * n + k] - previous + feedforward_state[k]
+            })
+            .collect();
+        Self { order, gain, transform, inverse, feedforward_state, feedforward_error, control_row }
     }
 
     /// The order `n`.
@@ -152,9 +161,14 @@ impl BacksteppingDesign {
     /// The linear part of ū_i,1 (eq. 13) without α and β: `−γ z_n − z_n−1 + d · x`.
     #[inline]
     pub fn linear_control(&self, x: &[f64]) -> (f64, f64) {
-        let z_last = self.last_error(x);
-        let feedforward: f64 = self.feedforward_state.iter().zip(x).map(|(a, b)| a * b).sum();
-        (-self.gain * z_last - self.second_last_error(x) + feedforward, z_last)
+        let n = self.order;
+        let last_row = &self.transform[(n - 1) * n..n * n];
+        let (mut linear, mut z_last) = (0.0, 0.0);
+        for ((c, t), v) in self.control_row.iter().zip(last_row).zip(x) {
+            linear += c * v;
+            z_last += t * v;
+        }
+        (linear, z_last)
     }
 }
 
