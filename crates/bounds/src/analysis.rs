@@ -590,9 +590,31 @@ fn assumption_checks(
     for (i, controller) in controllers.iter().enumerate() {
         match controller.projection() {
             Some(p) => {
+                // The projection only removes the outward part of an update on the ball's surface: it keeps
+                // estimates inside that start inside, and never brings in one that starts outside.
+                let initial = controller.initial_weights().iter().map(|w| w * w).sum::<f64>().sqrt();
+                let initial_bound = controller.initial_bounding_parameter().abs();
                 if p.weight_bound > theta_bar || p.bounding_parameter_bound > lambda_bar {
                     failures.push(format!(
                         "subsystem {}: projection keeps ‖θ̂‖ ≤ {} and |λ̂| ≤ {}, above θ̄ = {theta_bar}, λ̄ = {lambda_bar}",
+                        i + 1,
+                        p.weight_bound,
+                        p.bounding_parameter_bound
+                    ));
+                } else if initial > p.weight_bound || initial_bound > p.bounding_parameter_bound {
+                    // (An estimate that starts inside stays inside up to one step's update: the projection acts
+                    // on the update law, so a discrete run can overshoot the surface by O(dt).)
+                    let reached = run
+                        .map(|run| {
+                            format!(
+                                "; the run reaches ‖θ̂‖ = {:.4}, |λ̂| = {:.4}",
+                                run.max_weight_norm[i], run.max_bounding_parameter[i]
+                            )
+                        })
+                        .unwrap_or_default();
+                    failures.push(format!(
+                        "subsystem {}: projection on, but ‖θ̂_i(0)‖ = {initial:.4}, |λ̂_i(0)| = {initial_bound:.4} start \
+                         outside its bounds ({}, {}), and a projection never brings an estimate inside{reached}",
                         i + 1,
                         p.weight_bound,
                         p.bounding_parameter_bound

@@ -362,6 +362,36 @@ fn projection_decides_the_estimate_check() {
     assert_eq!(check.status, CheckStatus::Holds, "{}", check.detail);
 }
 
+/// A projection keeps inside estimates that start inside; the paper's θ̂_i(0) = (1, …, 1) (norm √10) starts outside
+/// a ball of radius θ̄ = 1, and the projection never brings it in, so the assumption fails with projection on too.
+#[test]
+fn estimates_that_start_outside_the_projection_fail_the_check() {
+    let mut scenario = PaperScenario::Baseline.scenario();
+    scenario.settings.horizon = 3.0;
+    scenario
+        .system
+        .modify_controllers(|s| s.projection = Some(Projection { weight_bound: 1.0, bounding_parameter_bound: 1.0 }))
+        .unwrap();
+    let given = LipschitzOverrides { alpha: Some(1.0), beta: Some(1.0), pi: Some(1.0), omega: Some(1.0) };
+    let options = AnalysisOptions { lipschitz: given, ..AnalysisOptions::default() };
+    let report = analyse(&scenario, &options).unwrap();
+    let check = report.checks.iter().find(|c| c.assumption.contains("‖θ̂_i‖")).unwrap();
+    assert_eq!(check.status, CheckStatus::Fails, "{}", check.detail);
+    assert!(check.detail.contains("‖θ̂_i(0)‖ = 3.1623"), "{}", check.detail);
+    assert!(check.detail.contains("never brings an estimate inside"), "{}", check.detail);
+    // Starting inside (θ̂_i(0) = 0.1·1, norm 0.316; λ̂_i(0) = 0.5), the projection keeps the run inside.
+    scenario
+        .system
+        .modify_controllers(|s| {
+            s.initial_weights = vec![0.1; 10];
+            s.initial_bounding_parameter = 0.5;
+        })
+        .unwrap();
+    let report = analyse(&scenario, &options).unwrap();
+    let check = report.checks.iter().find(|c| c.assumption.contains("‖θ̂_i‖")).unwrap();
+    assert_ne!(check.status, CheckStatus::Fails, "{}", check.detail);
+}
+
 #[test]
 fn bad_options_name_the_field() {
     let scenario = plain_scenario(AnomalySchedule::none());

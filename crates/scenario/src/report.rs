@@ -45,6 +45,20 @@ pub fn warnings(scenario: &Scenario) -> Vec<String> {
                 number(gain)
             ));
         }
+        if let Some(projection) = controller.projection() {
+            let initial = controller.initial_weights().iter().map(|w| w * w).sum::<f64>().sqrt();
+            let initial_bound = controller.initial_bounding_parameter().abs();
+            if initial > projection.weight_bound || initial_bound > projection.bounding_parameter_bound {
+                warnings.push(format!(
+                    "subsystem {} (`{}`): ‖θ̂_i(0)‖ = {initial:.4}, |λ̂_i(0)| = {initial_bound:.4} start outside the \
+                     projection's bounds ({}, {}); the projection never brings an estimate inside",
+                    i + 1,
+                    network.name(i),
+                    number(projection.weight_bound),
+                    number(projection.bounding_parameter_bound)
+                ));
+            }
+        }
         let x0 = network.block(scenario.system.initial_state(), i);
         let omega = controller.bounding_function().evaluate(x0);
         if omega < 0.0 {

@@ -334,3 +334,21 @@ fn positions_inside_multiline_strings_are_exact() {
     assert_eq!((location.line, location.column), (8, 5), "{error}");
     assert!(error.to_string().contains("unknown name `y`"), "{error}");
 }
+
+/// A projection never brings inside an estimate that starts outside its bounds: the file loads, with a warning.
+#[test]
+fn estimates_starting_outside_the_projection_are_warned_about() {
+    let subsystem = |projection: &str| {
+        format!(
+            "[[subsystem]]\nname = \"a\"\norder = 1\ninitial_state = [1]\ngain = 2\nnominal = \"0\"\n\
+             basis = {{ count = 4 }}\nprojection = {projection}\n"
+        )
+    };
+    let file = load(&subsystem("{ weight_bound = 1, bounding_parameter_bound = 2 }"));
+    let warnings = file.warnings();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("‖θ̂_i(0)‖ = 2.0000"), "{}", warnings[0]);
+    assert!(warnings[0].contains("never brings an estimate inside"), "{}", warnings[0]);
+    let file = load(&subsystem("{ weight_bound = 3, bounding_parameter_bound = 2 }"));
+    assert!(file.warnings().is_empty(), "{:?}", file.warnings());
+}
