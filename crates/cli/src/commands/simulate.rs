@@ -82,26 +82,37 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         scenario.schedule.replay_mode().keyword()
     );
     println!();
-    println!("{:>9}  {:>12}  {:>14}", "subsystem", "MSE(x_i1)", "final Σ|z_ik|");
+    // A diverged run's headline is its divergence (SPEC §6); its MSE covers only the time before it.
+    let (mse_header, error_header) = match &result.metrics.divergence {
+        Some(divergence) => {
+            println!(
+                "DIVERGED at t = {:.4} s: the MSE below covers [0, {:.4}] s only",
+                divergence.time, divergence.time
+            );
+            ("MSE until t_div", "last Σ|z_ik|")
+        }
+        None => ("MSE(x_i1)", "final Σ|z_ik|"),
+    };
+    println!("{:>9}  {:>15}  {:>14}", "subsystem", mse_header, error_header);
     let rows: Vec<(usize, (&f64, &f64))> =
         result.metrics.mse.iter().zip(&result.metrics.final_error).enumerate().collect();
     const SHOWN: usize = 12;
     for (i, (mse, error)) in rows.iter().take(SHOWN) {
-        println!("{:>9}  {:>12}  {:>14}", i + 1, short(**mse), short(**error));
+        println!("{:>9}  {:>15}  {:>14}", i + 1, short(**mse), short(**error));
     }
     if rows.len() > SHOWN {
         let worst_mse = rows.iter().max_by(|a, b| a.1.0.total_cmp(b.1.0)).expect("non-empty");
         let worst_error = rows.iter().max_by(|a, b| a.1.1.total_cmp(b.1.1)).expect("non-empty");
         println!("{:>9}  ({} more; the summary has them all)", "…", rows.len() - SHOWN);
         println!(
-            "{:>9}  {:>12}  {:>14}   largest MSE: subsystem {}",
+            "{:>9}  {:>15}  {:>14}   largest MSE: subsystem {}",
             "max",
             short(*worst_mse.1.0),
             "",
             worst_mse.0 + 1
         );
         println!(
-            "{:>9}  {:>12}  {:>14}   largest final Σ|z|: subsystem {}",
+            "{:>9}  {:>15}  {:>14}   largest final Σ|z|: subsystem {}",
             "max",
             "",
             short(*worst_error.1.1),

@@ -177,3 +177,15 @@ fn figure_writers_do_not_overwrite_other_files_without_force() {
     assert_eq!(out.status.code(), Some(2), "a run directory is not the diagram's: {}", text(&out.stderr));
     assert!(text(&out.stdout).is_empty(), "refused before any run: {}", text(&out.stdout));
 }
+
+/// A diverged run's headline is its divergence (SPEC §6), before any MSE, which covers only the time before it.
+#[test]
+fn a_diverged_run_leads_with_its_divergence() {
+    let out = resilient(&["simulate", "paper:long-duration"]);
+    let stdout = text(&out.stdout);
+    let headline = stdout.find("DIVERGED at t = 2.8790 s").expect("the divergence headline");
+    let table = stdout.find("MSE until t_div").expect("the MSE column says what it covers");
+    assert!(headline < table, "{stdout}");
+    let out = resilient(&["simulate", "paper:baseline"]);
+    assert!(!text(&out.stdout).contains("DIVERGED"), "{}", text(&out.stdout));
+}
