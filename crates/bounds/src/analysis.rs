@@ -582,6 +582,24 @@ fn assumption_checks(
             },
         ),
     }
+    // Eq. 25 has one anomaly at a time (an interval and its channel set B_h): windows that overlap in time on
+    // different channels are not separate anomalies, and Theorem 2 is not evaluated across an overlap.
+    let windows = scenario.schedule.windows();
+    let overlaps: Vec<String> = (1..windows.len())
+        .filter(|&h| windows[h].start < windows[h - 1].end())
+        .map(|h| format!("windows {} and {}", h, h + 1))
+        .collect();
+    if !overlaps.is_empty() {
+        check(
+            "one anomaly at a time (eq. 25: an interval [t_h, t_h + t_d,h) and its channel set B_h)",
+            CheckStatus::Fails,
+            format!(
+                "{} overlap in time on different channels, so their resting time is negative and Theorem 2 is not \
+                 evaluated between them; to treat them as one anomaly, write one window on the union of their channels",
+                overlaps.join(", ")
+            ),
+        );
+    }
     // ‖θ̂_i‖ < θ̄ and |λ̂_i| < λ̄ (after eq. 13): by projection, or else only as far as the run shows.
     let controllers = scenario.system.controllers();
     let (theta_bar, lambda_bar) = (options.theta_bar, options.lambda_bar);

@@ -304,6 +304,28 @@ fn models_without_gradients_fall_back_to_central_differences() {
     assert_eq!(report.inputs.initial_errors, vec![vec![0.5, 1.0], vec![-0.5, 0.2 - 1.5]]);
 }
 
+/// One anomaly split into two windows on different channels overlaps itself in time: eq. 25 has one anomaly at a
+/// time, so the check fails and says how to write it; windows one after the other pass.
+#[test]
+fn windows_overlapping_in_time_fail_the_one_anomaly_check() {
+    let options = AnalysisOptions {
+        lipschitz: LipschitzOverrides { alpha: Some(1.0), beta: Some(1.0), pi: Some(1.0), omega: Some(1.0) },
+        ..AnalysisOptions::default()
+    };
+    let check_of = |windows: Vec<AnomalyWindow>| {
+        let schedule = AnomalySchedule::new(windows, ReplayMode::Measurements, 2).unwrap();
+        let report = analyse(&plain_scenario(schedule), &options).unwrap();
+        report.checks.into_iter().find(|c| c.assumption.starts_with("one anomaly at a time"))
+    };
+    let split = vec![AnomalyWindow::replay(0.2, 0.3, 0.1, vec![0]), AnomalyWindow::replay(0.2, 0.3, 0.1, vec![1])];
+    let check = check_of(split).expect("the overlap is reported");
+    assert_eq!(check.status, CheckStatus::Fails);
+    assert!(check.detail.contains("windows 1 and 2 overlap in time"), "{}", check.detail);
+    assert!(check.detail.contains("one window on the union of their channels"), "{}", check.detail);
+    let sequential = vec![AnomalyWindow::replay(0.2, 0.3, 0.1, vec![0]), AnomalyWindow::replay(0.6, 0.3, 0.1, vec![1])];
+    assert!(check_of(sequential).is_none());
+}
+
 #[test]
 fn non_replay_windows_give_no_bound() {
     let windows = vec![
