@@ -411,7 +411,7 @@ fn estimates_that_start_outside_the_projection_fail_the_check() {
         .unwrap();
     let report = analyse(&scenario, &options).unwrap();
     let check = report.checks.iter().find(|c| c.assumption.contains("‖θ̂_i‖")).unwrap();
-    assert_ne!(check.status, CheckStatus::Fails, "{}", check.detail);
+    assert_eq!(check.status, CheckStatus::Holds, "{}", check.detail);
 }
 
 #[test]

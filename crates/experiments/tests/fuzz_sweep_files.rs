@@ -139,9 +139,8 @@ fn window_counts_beyond_the_limit_are_refused_before_any_schedule_is_built() {
         "base = \"paper:bounded-duration\"\n[random]\nruns = 3\nwindows = { choice = [1, 1000001] }\n",
     ] {
         let (design, targets) = SweepFile::parse(text).unwrap().design().unwrap();
-        let started = std::time::Instant::now();
+        // The limit's own message: the count is checked before any window is made (making 10¹⁸ would not return).
         let error = SweepPlan::new(base(), design, targets).unwrap_err().to_string();
         assert!(error.contains("windows are more than a schedule may hold (1000000)"), "{error}");
-        assert!(started.elapsed().as_secs_f64() < 1.0);
     }
 }

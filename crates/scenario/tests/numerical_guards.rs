@@ -166,11 +166,10 @@ fn a_history_that_would_not_fit_in_memory_is_refused_before_the_run() {
     let anomaly = "[[anomaly]]\nstart = 1\nduration = 1\ndelay = 1e6\nchannels = [1]\n";
     let text = file("0", 1.0, &format!("{anomaly}[simulation]\nhorizon = 1e6\nsample = 100\nmetric_interval = 100\n"));
     let file = load_str(&text, "guard.toml").unwrap();
-    let start = std::time::Instant::now();
+    // The pre-run memory check's message (a run of 10⁶ s at this step would not return).
     let error = simulate(&file.scenario).unwrap_err().to_string();
     assert!(error.contains("replay history") && error.contains("above the limit of 4.3 GB"), "{error}");
     assert!(error.contains("--max-memory"), "{error}");
-    assert!(start.elapsed().as_secs_f64() < 5.0, "refused before running");
 }
 
 #[test]

@@ -33,9 +33,9 @@ fn every_paper_file_reproduces_the_builtin_trajectory() {
                 worst = worst.max((x - y).abs() / y.abs().max(1.0));
             }
         }
-        // The requirement is 1e-12; the files write the native model's operations in its order, and in fact the
-        // trajectories agree to the last bit (worst = 0).
-        assert!(worst <= 1e-12, "{scenario}: trajectories differ by {worst:e} (relative to max(1, |x|))");
+        // The requirement is 1e-12; the files write the native model's operations in its order, so the
+        // trajectories agree to the last bit (what the README claims).
+        assert_eq!(worst, 0.0, "{scenario}: trajectories differ by {worst:e} (relative to max(1, |x|))");
         assert_eq!(from_file.metrics.mse, builtin.metrics.mse, "{scenario}");
         assert_eq!(from_file.metrics.divergence, builtin.metrics.divergence, "{scenario}");
         assert_eq!(from_file.metrics.converged, builtin.metrics.converged, "{scenario}");

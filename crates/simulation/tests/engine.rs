@@ -278,7 +278,11 @@ fn a_non_finite_value_is_reported_as_divergence() {
     );
     let result = simulate(&scenario).unwrap();
     let divergence = result.metrics.divergence.clone().expect("must diverge");
-    assert!(divergence.value.is_none() || divergence.value.unwrap() > 1e6, "{divergence}");
+    // By hand: f(3) = e^150 − e^(e^3) is finite, but the k2 stage sits at x ≈ 3 + 5e-4·e^150 ≈ 7e61, where
+    // e^(50x) and e^(e^x) are both infinite (inf − inf = NaN): the first step ends non-finite, from x(0) = 3.
+    assert_eq!(divergence.time, 1e-3, "{divergence}");
+    assert_eq!(divergence.value, None, "non-finite, not a threshold crossing: {divergence}");
+    assert_eq!(divergence.largest, Some(("x1_1".to_string(), 3.0)), "{divergence}");
     for row in result.trajectory.rows() {
         assert!(row.iter().all(|v| v.is_finite()));
     }
