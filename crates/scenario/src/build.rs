@@ -1,5 +1,6 @@
 //! Validation of a scenario file into the engine's [`Scenario`]: every check, with the position of what fails.
 
+use std::collections::HashMap;
 use std::ops::Range;
 use std::sync::Arc;
 
@@ -90,6 +91,38 @@ impl Field {
 struct Declared {
     name: String,
     order: usize,
+}
+
+/// The declared subsystems in file order, with an index by name: lookups stay O(1) per name, so loading is linear
+/// in the number of subsystems (the list alone made every lookup a scan).
+#[derive(Default)]
+struct Declarations {
+    list: Vec<Declared>,
+    by_name: HashMap<String, usize>,
+}
+
+impl Declarations {
+    fn push(&mut self, declared: Declared) {
+        self.by_name.insert(declared.name.clone(), self.list.len());
+        self.list.push(declared);
+    }
+
+    /// The index of the subsystem named `name`.
+    fn position(&self, name: &str) -> Option<usize> {
+        self.by_name.get(name).copied()
+    }
+
+    /// Every name, for "did you mean" on the error path.
+    fn names(&self) -> Vec<&str> {
+        self.list.iter().map(|d| d.name.as_str()).collect()
+    }
+}
+
+impl std::ops::Deref for Declarations {
+    type Target = [Declared];
+    fn deref(&self) -> &[Declared] {
+        &self.list
+    }
 }
 
 /// A subsystem's merged settings: its own value, else the `[defaults]` one (flagged).
@@ -236,7 +269,7 @@ impl Builder<'_> {
         }
 
         // Names and orders first: every expression may refer to every subsystem.
-        let mut declared: Vec<Declared> = Vec::with_capacity(raw.subsystem.len());
+        let mut declared = Declarations::default();
         for (index, block) in raw.subsystem.iter().enumerate() {
             let table = format!("[[subsystem]] {}", index + 1);
             let own = block.get_ref();
@@ -250,7 +283,7 @@ impl Builder<'_> {
                     format!("`{text}` cannot be used in expressions (`{text}.x1`): a name is letters, digits and `_`, not starting with a digit"),
                 ));
             }
-            if let Some(first) = declared.iter().position(|d| d.name == *text) {
+            if let Some(first) = declared.position(text) {
                 return Err(self.error(
                     span(name),
                     format!("{table}, `name`"),
@@ -538,7 +571,7 @@ impl Builder<'_> {
     fn windows(
         &self,
         blocks: &[Spanned<RawAnomaly>],
-        declared: &[Declared],
+        declared: &Declarations,
     ) -> Result<(Vec<AnomalyWindow>, Vec<Origin>)> {
         let mut windows = Vec::new();
         let mut origins = Vec::new();
@@ -793,7 +826,7 @@ impl Builder<'_> {
         })
     }
 
-    fn channels(&self, channels: &Spanned<RawChannels>, declared: &[Declared], context: &str) -> Result<Vec<usize>> {
+    fn channels(&self, channels: &Spanned<RawChannels>, declared: &Declarations, context: &str) -> Result<Vec<usize>> {
         let list = match channels.get_ref() {
             RawChannels::All => return Ok((0..declared.len()).collect()),
             RawChannels::List(list) => list,
@@ -801,13 +834,12 @@ impl Builder<'_> {
         if list.is_empty() {
             return Err(self.error(span(channels), context, "is empty: a window attacks at least one channel"));
         }
-        let names: Vec<&str> = declared.iter().map(|d| d.name.as_str()).collect();
         let mut resolved: Vec<usize> = Vec::with_capacity(list.len());
         for channel in list {
             let index = match channel.get_ref() {
-                ChannelReference::Name(name) => names.iter().position(|n| n == name).ok_or_else(|| {
+                ChannelReference::Name(name) => declared.position(name).ok_or_else(|| {
                     let mut error = self.error(span(channel), context, format!("no subsystem is named `{name}`"));
-                    if let Some(s) = closest(name, &names) {
+                    if let Some(s) = closest(name, &declared.names()) {
                         error = error.with_help(format!("did you mean `{s}`?"));
                     }
                     error
@@ -843,7 +875,7 @@ impl Builder<'_> {
         error: ScheduleError,
         origins: &[Origin],
         blocks: &[Spanned<RawAnomaly>],
-        declared: &[Declared],
+        declared: &Declarations,
     ) -> ScenarioFileError {
         let describe = |o: &Origin| describe_origin(o, blocks);
         match error {
@@ -989,7 +1021,7 @@ fn constant_zero() -> Expression {
 /// The names an expression of one subsystem may use.
 struct Scope<'a> {
     builder: &'a Builder<'a>,
-    declared: &'a [Declared],
+    declared: &'a Declarations,
     index: usize,
     parameters: &'a [(String, f64)],
 }
@@ -1038,9 +1070,10 @@ impl Scope<'_> {
                     _ => format!("`{name}`: Ω_i(x_i) reads the subsystem's own states only"),
                 });
             };
-            let Some(j) = self.declared.iter().position(|d| d.name == subsystem) else {
-                let names: Vec<&str> = self.declared.iter().map(|d| d.name.as_str()).collect();
-                let hint = closest(subsystem, &names).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+            let Some(j) = self.declared.position(subsystem) else {
+                let hint = closest(subsystem, &self.declared.names())
+                    .map(|s| format!(" (did you mean `{s}`?)"))
+                    .unwrap_or_default();
                 return Err(format!("no subsystem is named `{subsystem}`{hint}"));
             };
             if j == self.index {
@@ -1205,15 +1238,14 @@ impl Scope<'_> {
                 Ok((neighbours, vec![expression], false))
             }
             RawInterconnection::PerNeighbour(terms) => {
-                let names: Vec<&str> = self.declared.iter().map(|d| d.name.as_str()).collect();
                 let mut neighbours = Vec::with_capacity(terms.len());
                 let mut expressions = Vec::with_capacity(terms.len());
                 for (key, text) in terms {
                     let name = key.get_ref();
                     let here = format!("{context}.{name}");
-                    let Some(j) = names.iter().position(|n| n == name) else {
+                    let Some(j) = self.declared.position(name) else {
                         let mut error = self.builder.error(span(key), &here, format!("no subsystem is named `{name}`"));
-                        if let Some(s) = closest(name, &names) {
+                        if let Some(s) = closest(name, &self.declared.names()) {
                             error = error.with_help(format!(
                                 "did you mean `{s}`? the keys of `interconnection` are neighbour names"
                             ));
