@@ -349,17 +349,22 @@ fn check_run(network: &Network, result: &SimulationResult, state_box: &BoxReport
         if left_box.is_none()
             && let Some(d) = &result.metrics.divergence
         {
-            let (i, k) = (0..network.len())
-                .flat_map(|i| (0..network.order(i)).map(move |k| (i, k)))
-                .find(|&(i, k)| network.state_label(i, k) == d.state)
-                .unwrap_or((0, 0));
-            let b = &state_box.boxes[i];
-            left_box = Some(BoxExit {
-                time: d.time,
-                state: d.state.clone(),
-                value: d.value,
-                range: (b.lower()[k], b.upper()[k]),
+            // The plant state it names; a divergence of another signal (an estimate, a derivative, the step size)
+            // names the largest plant state just before, which is the one that left the box.
+            let locate = |label: &str| {
+                (0..network.len())
+                    .flat_map(|i| (0..network.order(i)).map(move |k| (i, k)))
+                    .find(|&(i, k)| network.state_label(i, k) == label)
+            };
+            let named = locate(&d.state).map(|at| (at, d.state.clone(), d.value));
+            let exit = named.or_else(|| {
+                let (label, value) = d.largest.as_ref()?;
+                locate(label).map(|at| (at, label.clone(), Some(*value)))
             });
+            if let Some(((i, k), state, value)) = exit {
+                let b = &state_box.boxes[i];
+                left_box = Some(BoxExit { time: d.time, state, value, range: (b.lower()[k], b.upper()[k]) });
+            }
         }
     }
     let maximum = |name: String| trajectory.column(&name).map_or(0.0, |c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())));

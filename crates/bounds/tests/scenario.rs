@@ -206,8 +206,32 @@ fn the_baseline_stays_in_its_own_box_and_a_given_box_can_be_left() {
     let wider =
         analyse(&scenario, &AnalysisOptions { state_box: BoxChoice::Given(boxes), ..AnalysisOptions::default() })
             .unwrap();
-    assert!(wider.lipschitz.beta.value > report.lipschitz.beta.value + 40.0);
+    close(wider.lipschitz.beta.value, sup_u_abs_sin_u(0.5 * (-5f64).exp(), 0.5 * 5f64.exp()), "L_β on [−5, 5]²");
+    assert!(wider.lipschitz.beta.value > report.lipschitz.beta.value);
     assert!(wider.duration.t_d_bound.value().unwrap() < report.duration.t_d_bound.value().unwrap());
+}
+
+/// A run that stops because DP5's step collapsed (a divergence of no plant state) left the box through the largest
+/// plant state just before: the exit names that state and its own range, not the first coordinate's.
+#[test]
+fn a_step_size_divergence_leaves_the_box_through_its_largest_state() {
+    let mut scenario = PaperScenario::BoundedDuration.scenario();
+    scenario.settings.integrator = resilient_simulation::IntegratorChoice::Dp5 { rtol: 1e-10, atol: 1e-12 };
+    // A box wide enough to hold every output sample, so only the divergence can leave it.
+    let boxes = vec![StateBox::symmetric(2, 1e4).unwrap(); 4];
+    let given = LipschitzOverrides { alpha: Some(1.0), beta: Some(1.0), pi: Some(1.0), omega: Some(1.0) };
+    let options =
+        AnalysisOptions { state_box: BoxChoice::Given(boxes), lipschitz: given, ..AnalysisOptions::default() };
+    let report = analyse(&scenario, &options).unwrap();
+    let run = report.run.as_ref().unwrap();
+    let divergence = run.divergence.as_ref().expect("the step collapses");
+    assert_eq!(divergence.state, "step size", "{divergence}");
+    let (largest, value) = divergence.largest.clone().unwrap();
+    let exit = run.left_box.as_ref().expect("a diverged run left the box");
+    assert_eq!((exit.state.as_str(), exit.value), (largest.as_str(), Some(value)));
+    assert!(exit.state.starts_with("x3_"), "{exit:?}");
+    assert_eq!(exit.range, (-1e4, 1e4));
+    assert_eq!(exit.time, divergence.time);
 }
 
 /// The coupling of a [`Plain`] subsystem to its neighbour j.
