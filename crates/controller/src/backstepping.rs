@@ -109,37 +109,29 @@ impl BacksteppingDesign {
         &self.feedforward_error
     }
 
+    /// `z_j+1 = (row j of T) · x` (0-based `j`; `T` is lower-triangular, so only `x_1 … x_j+1` enter).
+    #[inline]
+    fn error(&self, j: usize, x: &[f64]) -> f64 {
+        let n = self.order;
+        self.transform[j * n..=j * n + j].iter().zip(x).map(|(a, b)| a * b).sum()
+    }
+
     /// The error coordinates `z = T x` (eq. 3).
     pub fn error_coordinates(&self, x: &[f64], z: &mut [f64]) {
-        let n = self.order;
-        for j in 0..n {
-            z[j] = (0..=j).map(|k| self.transform[j * n + k] * x[k]).sum();
+        for (j, z) in z.iter_mut().enumerate().take(self.order) {
+            *z = self.error(j, x);
         }
     }
 
     /// `z_n` alone (row `n` of `T`).
     #[inline]
     pub fn last_error(&self, x: &[f64]) -> f64 {
-        let n = self.order;
-        let row = &self.transform[(n - 1) * n..n * n];
-        row.iter().zip(x).map(|(a, b)| a * b).sum()
-    }
-
-    /// `z_n−1` (0 for `n = 1`).
-    #[inline]
-    pub fn second_last_error(&self, x: &[f64]) -> f64 {
-        let n = self.order;
-        if n < 2 {
-            return 0.0;
-        }
-        let row = &self.transform[(n - 2) * n..(n - 1) * n];
-        row.iter().zip(x).map(|(a, b)| a * b).sum()
+        self.error(self.order - 1, x)
     }
 
     /// `Σ_k |z_k|` from the state `x` (the `z_i` of eq. 32).
     pub fn error_norm1(&self, x: &[f64]) -> f64 {
-        let n = self.order;
-        (0..n).map(|j| (0..=j).map(|k| self.transform[j * n + k] * x[k]).sum::<f64>().abs()).sum()
+        (0..self.order).map(|j| self.error(j, x).abs()).sum()
     }
 
     /// `c̄_i,k = Σ_j |c_i,j,k|`, the column sums of `|C|` (eq. 24).
