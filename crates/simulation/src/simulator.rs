@@ -295,17 +295,21 @@ impl<'s> Observer<'s> {
                     // One overflow usually turns every coupled state non-finite within the same step, so the first
                     // non-finite index says nothing; the state named is the one that escaped: of the plant states
                     // non-finite now, the largest at the step start (the first on ties).
-                    let before = |c: usize| integrator.interpolate_component(t_previous, c);
-                    let largest_of = |components: &mut dyn Iterator<Item = usize>| {
-                        components.map(|c| (c, before(c))).fold(None, |best: Option<(usize, f64)>, (c, v)| match best {
-                            Some((_, b)) if b.abs() >= v.abs() => best,
-                            _ => Some((c, v)),
-                        })
-                    };
-                    let largest = largest_of(&mut (0..plant)).map(|(c, v)| (closed_loop.component_label(c), v));
-                    let escaped =
-                        if rate { None } else { largest_of(&mut (0..plant).filter(|&c| !state[c].is_finite())) };
+                    // One pass: the largest plant state at the step start overall, and among those now non-finite
+                    // (a derivative-only failure, `rate`, names no state).
+                    let (mut largest, mut escaped): (Option<(usize, f64)>, Option<(usize, f64)>) = (None, None);
+                    for c in 0..plant {
+                        let v = integrator.interpolate_component(t_previous, c);
+                        let larger = |best: Option<(usize, f64)>| best.is_none_or(|(_, b)| v.abs() > b.abs());
+                        if larger(largest) {
+                            largest = Some((c, v));
+                        }
+                        if !rate && !state[c].is_finite() && larger(escaped) {
+                            escaped = Some((c, v));
+                        }
+                    }
                     let label = escaped.map_or(label, |(c, _)| closed_loop.component_label(c));
+                    let largest = largest.map(|(c, v)| (closed_loop.component_label(c), v));
                     self.divergence = Some(Divergence { time: t, state: label, value: None, largest });
                     until = t_previous;
                     include_end = true;
