@@ -23,8 +23,6 @@ pub struct ChannelLayer {
     history_slot: Vec<u32>,
     channel_window: Vec<u32>,
     active_channels: Vec<u32>,
-    previous_channels: Vec<u32>,
-    previous_window: Vec<u32>,
     /// What the receivers of each channel hold for [`ChannelSource::Held`] kinds (plant-state layout; empty until
     /// a held kind first runs).
     held: Vec<f64>,
@@ -43,8 +41,6 @@ impl ChannelLayer {
             history_slot: history_slot.into_iter().map(|s| s.map_or(NONE, |s| s as u32)).collect(),
             channel_window: vec![NONE; channels],
             active_channels: Vec::new(),
-            previous_channels: Vec::new(),
-            previous_window: Vec::new(),
             held: Vec::new(),
             segment_start: 0.0,
         }
@@ -54,12 +50,7 @@ impl ChannelLayer {
     /// `truth` (held kinds sample it at a window's start and at each delivered packet). Allocation-free once the
     /// buffers have grown to the largest set of attacked channels.
     pub fn begin_segment(&mut self, schedule: &AnomalySchedule, plan: &SegmentPlan, segment: usize, truth: &[f64]) {
-        // Remember which window attacked each channel on the previous segment, to spot a window's first segment.
-        self.previous_channels.clear();
-        self.previous_window.clear();
         for &channel in &self.active_channels {
-            self.previous_channels.push(channel);
-            self.previous_window.push(self.channel_window[channel as usize]);
             self.channel_window[channel as usize] = NONE;
         }
         self.active_channels.clear();
@@ -78,11 +69,9 @@ impl ChannelLayer {
             if window.kind.source() != ChannelSource::Held {
                 continue;
             }
-            let first = !self
-                .previous_channels
-                .iter()
-                .zip(&self.previous_window)
-                .any(|(&c, &w)| c as usize == channel && w == window_index);
+            // A window's first segment: it was not active on the one before (a window's channels are fixed and
+            // windows on one channel never overlap). Nothing held yet also counts as a first segment.
+            let first = segment == 0 || !plan.active(segment - 1).contains(&window_index) || self.held.is_empty();
             let context =
                 DeliveryContext { time: start, window_start: window.start, window: window_index as usize, channel };
             if first || window.kind.delivers(&context) {
