@@ -69,6 +69,17 @@ impl SearchSettings {
     pub fn validate(&self) -> Result<(), ThresholdError> {
         check_settings(self)
     }
+
+    /// The command-line flag of a field a [`ThresholdError::Setting`] names (`tolerance` → `--tol`).
+    pub fn flag(field: &str) -> &'static str {
+        match field {
+            "tolerance" => "--tol",
+            "points" => "--points",
+            "minimum" => "--min",
+            "maximum" => "--max",
+            _ => "the searched range",
+        }
+    }
 }
 
 /// The searched range and what limits each end.

@@ -8,7 +8,8 @@ use resilient_bounds::{AnalysisOptions, Bound, BoundsReport, analyse};
 use resilient_cases::PaperScenario;
 use resilient_experiments::bound::short_number;
 use resilient_experiments::{
-    ScheduleParameter, SearchSettings, Target, TheoremBound, ThresholdOutcome, ThresholdProblem, ThresholdReport,
+    ScheduleParameter, SearchSettings, Target, TheoremBound, ThresholdError, ThresholdOutcome, ThresholdProblem,
+    ThresholdReport,
 };
 use resilient_output::{RunSummary, format_number};
 use resilient_simulation::{IntegratorChoice, Scenario, Trajectory, simulate};
@@ -64,14 +65,11 @@ impl ReportSettings {
         }
         if let Some(search) = &self.thresholds {
             // The same checks the searches make, before anything runs (a bad value would fail every search).
-            search.validate().map_err(|error| {
-                let text = error.to_string();
-                let text = match (text.strip_prefix("tolerance"), text.strip_prefix("points")) {
-                    (Some(rest), _) => format!("--tol{rest}"),
-                    (_, Some(rest)) => format!("--points{rest}"),
-                    _ => text,
-                };
-                ReportError::Settings(text)
+            search.validate().map_err(|error| match error {
+                ThresholdError::Setting { field, message } => {
+                    ReportError::Settings(format!("{} {message}", SearchSettings::flag(field)))
+                }
+                other => ReportError::Settings(other.to_string()),
             })?;
         }
         Ok(())

@@ -43,9 +43,6 @@ pub fn run(args: PaperArgs) -> Result<ExitCode, Failure> {
             readings
         }
     };
-    if !(args.tol.is_finite() && args.tol > 0.0) {
-        return Err(input(format!("--tol must be a finite number > 0, got {}", args.tol)));
-    }
     let settings = ReportSettings {
         readings,
         horizon: args.horizon,

@@ -71,16 +71,7 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
         }
     }
     let flag = |e: ThresholdError| match e {
-        ThresholdError::Setting { field, message } => {
-            let flag = match field {
-                "tolerance" => "--tol",
-                "points" => "--points",
-                "minimum" => "--min",
-                "maximum" => "--max",
-                _ => "the searched range",
-            };
-            input(format!("{flag}: {message}"))
-        }
+        ThresholdError::Setting { field, message } => input(format!("{}: {message}", SearchSettings::flag(field))),
         ThresholdError::Simulation { .. } => run_failure(e),
         other => input(other),
     };
