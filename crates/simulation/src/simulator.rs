@@ -297,7 +297,8 @@ impl<'s> Observer<'s> {
                     // non-finite now, the largest at the step start (the first on ties).
                     // One pass: the largest plant state at the step start overall, and among those now non-finite
                     // (a derivative-only failure, `rate`, names no state).
-                    let (mut largest, mut escaped): (Option<(usize, f64)>, Option<(usize, f64)>) = (None, None);
+                    let mut largest: Option<(usize, f64)> = None;
+                    let mut escaped: Option<(usize, f64)> = None;
                     for c in 0..plant {
                         let v = integrator.interpolate_component(t_previous, c);
                         let larger = |best: Option<(usize, f64)>| best.is_none_or(|(_, b)| v.abs() > b.abs());
