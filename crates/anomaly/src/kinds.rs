@@ -55,8 +55,9 @@ impl ComponentValues {
     }
 }
 
-/// splitmix64 finaliser.
-fn mix(mut z: u64) -> u64 {
+/// The splitmix64 finaliser: a counter-based generator for reproducible draws (seeded kinds here, generated networks
+/// in `resilient-cases`), the same on every platform and thread count.
+pub fn splitmix64(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -67,7 +68,7 @@ fn mix(mut z: u64) -> u64 {
 fn uniform(key: [u64; 5]) -> f64 {
     let mut h = 0u64;
     for k in key {
-        h = mix(h ^ k);
+        h = splitmix64(h ^ k);
     }
     ((h >> 11) as f64 + 0.5) / (1u64 << 53) as f64
 }

@@ -18,6 +18,6 @@ mod segments;
 
 pub use channel::{ChannelLayer, PastValues};
 pub use kind::{AnomalyKind, ChannelSource, CorruptionContext, DeliveryContext, Replay};
-pub use kinds::{Bias, ComponentValues, Hold, Noise, PacketDrop, Ramp, Scale};
+pub use kinds::{Bias, ComponentValues, Hold, Noise, PacketDrop, Ramp, Scale, splitmix64};
 pub use schedule::{AnomalySchedule, AnomalyWindow, ReplayMode, ScheduleError};
 pub use segments::{MAX_KINK_PROPAGATIONS, SegmentPlan};

@@ -13,7 +13,7 @@
 use std::collections::HashSet;
 use std::sync::Arc;
 
-use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
+use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode, splitmix64};
 use resilient_controller::ControllerSettings;
 use resilient_model::{NetworkBuilder, SubsystemDynamics};
 use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
@@ -58,14 +58,6 @@ pub struct NetworkSpec {
     pub attacked_fraction: f64,
     /// Seed of the random choices (attacked channels, random edges).
     pub seed: u64,
-}
-
-/// splitmix64: a counter-based generator, so every draw depends only on (seed, counter).
-fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 struct Draws {

@@ -51,9 +51,12 @@ pub fn short(value: f64) -> String {
     }
 }
 
-/// The command line as typed, for summaries.
+/// The command line as typed, for summaries and manifests, starting `resilient` whatever path ran the binary (so a
+/// recorded command repeats on any machine).
 pub fn command_line() -> String {
-    std::env::args().map(|a| if a.contains(' ') { format!("'{a}'") } else { a }).collect::<Vec<_>>().join(" ")
+    let mut parts = vec!["resilient".to_string()];
+    parts.extend(std::env::args().skip(1).map(|a| if a.contains(' ') { format!("'{a}'") } else { a }));
+    parts.join(" ")
 }
 
 /// Makes `dir` ready for a new set of outputs (the command checked it with `check_directory` before it started):

@@ -21,12 +21,6 @@ fn failure(error: ReportError) -> Failure {
 }
 
 /// The command as a user types it: `resilient paper --out DIR` (not the path of the binary).
-fn command() -> String {
-    let mut parts = vec!["resilient".to_string()];
-    parts.extend(std::env::args().skip(1).map(|a| if a.contains(' ') { format!("'{a}'") } else { a }));
-    parts.join(" ")
-}
-
 pub fn run(args: PaperArgs) -> Result<ExitCode, Failure> {
     let readings = match &args.readings {
         None => Reading::ALL.to_vec(),
@@ -53,7 +47,7 @@ pub fn run(args: PaperArgs) -> Result<ExitCode, Failure> {
             minimum: None,
             maximum: None,
         }),
-        command: command(),
+        command: super::command_line(),
     };
     settings.validate().map_err(failure)?;
     prepare_report_directory(&args.out, args.force).map_err(failure)?;
