@@ -438,12 +438,19 @@ pub fn claims(report: &PaperReport) -> Vec<Claim> {
 
 /// `t_d* ≈ 1.55 × 10^-6 s`, `t_d* = 0.0123 s`, or `t_d*: undefined (…)`.
 pub fn bound_text(symbol: &str, bound: &Bound) -> String {
+    let value = bound_value_text(bound);
     match bound.magnitude() {
-        Some(m) => {
-            let text = m.to_string();
-            if text.starts_with('≈') { format!("{symbol} {text} s") } else { format!("{symbol} = {text} s") }
-        }
-        None => format!("{symbol}: {bound}"),
+        Some(_) if value.starts_with('≈') => format!("{symbol} {value}"),
+        Some(_) => format!("{symbol} = {value}"),
+        None => format!("{symbol}: {value}"),
+    }
+}
+
+/// The value of a bound alone, for a table cell: `1.552e-6 s`, `≈ 2.4 × 10^164 s`, `≤ 0 (…)`, `undefined (…)`.
+pub fn bound_value_text(bound: &Bound) -> String {
+    match bound.magnitude() {
+        Some(m) => format!("{m} s"),
+        None => bound.to_string(),
     }
 }
 
@@ -693,6 +700,21 @@ mod tests {
         resting.search.scan = vec![probe(5.0, true), probe(3.0, false), probe(2.0, true), probe(1.0, false)];
         resting.search.bisection.clear();
         assert_eq!(band_over_runs(&[&resting]), Some((3.0, 2.0)));
+    }
+
+    /// A bound in a sentence and alone in a table cell, for each kind of bound (a cell never starts with `: `).
+    #[test]
+    fn bounds_print_with_and_without_their_symbol() {
+        use resilient_bounds::Magnitude;
+        let small = Bound::Positive(Magnitude::from_value(0.5));
+        let huge = Bound::Positive(Magnitude::from_log10(164.5));
+        let negative = Bound::NotPositive { reason: "w1 ≤ w2".into() };
+        assert_eq!(bound_text("t_d*", &small), "t_d* = 0.5000 s");
+        assert_eq!(bound_value_text(&small), "0.5000 s");
+        assert!(bound_text("t_r*", &huge).starts_with("t_r* ≈ "), "{}", bound_text("t_r*", &huge));
+        assert!(bound_value_text(&huge).starts_with("≈ ") && bound_value_text(&huge).ends_with(" s"));
+        assert_eq!(bound_text("t_d*", &negative), "t_d*: ≤ 0 (w1 ≤ w2)");
+        assert_eq!(bound_value_text(&negative), "≤ 0 (w1 ≤ w2)");
     }
 
     #[test]

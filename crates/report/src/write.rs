@@ -436,7 +436,7 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
             short_number(b.duration.w1),
             short_number(b.duration.w2),
             short_number(b.duration.w3),
-            bound_text("", &b.duration.t_d_bound).trim_start().trim_start_matches("= ").to_string(),
+            crate::claims::bound_value_text(&b.duration.t_d_bound),
             short_number(b.resting.rho1),
             short_number(b.resting.rho2),
             short_number(b.resting.kappa),
@@ -445,9 +445,7 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
             let text = report
                 .bounds_of(*p, reading)
                 .and_then(|b| b.windows.iter().find(|w| (w.duration - d).abs() < 1e-9))
-                .map_or("–".to_string(), |w| {
-                    bound_text("", &w.required_resting_time).trim_start().trim_start_matches("= ").to_string()
-                });
+                .map_or("–".to_string(), |w| crate::claims::bound_value_text(&w.required_resting_time));
             row.push(text);
         }
         table.push(row);
