@@ -223,17 +223,43 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
         serde_json::from_str(&std::fs::read_to_string(dir.0.join("report.json")).unwrap()).unwrap();
     assert_eq!(json["runs"].as_array().unwrap().len(), 20);
     assert_eq!(json["shortened"], true);
-    // No temporary file left behind.
-    let leftovers = written.files.iter().filter(|f| f.contains(".tmp-")).count();
-    assert_eq!(leftovers, 0);
+    // On disk: exactly the listed files and the manifest (no temporary, nothing unlisted).
+    let on_disk = files_below(&dir.0);
+    let mut expected: Vec<String> = written.files.clone();
+    expected.push("manifest.json".into());
+    expected.sort();
+    expected.dedup();
+    assert_eq!(on_disk, expected);
 
-    // Writing again replaces the previous report; a foreign non-empty directory is refused.
-    write_report(&report, &dir.0, false, &|_| {}).unwrap();
+    // Writing again replaces the previous report with the same files; a foreign non-empty directory is refused.
+    let again = write_report(&report, &dir.0, false, &|_| {}).unwrap();
+    assert_eq!(again.files, written.files);
+    assert_eq!(files_below(&dir.0), expected);
     let foreign = TempDir::new("foreign");
     std::fs::create_dir_all(&foreign.0).unwrap();
     std::fs::write(foreign.0.join("notes.txt"), "mine").unwrap();
     assert!(write_report(&report, &foreign.0, false, &|_| {}).is_err());
     assert_eq!(std::fs::read_to_string(foreign.0.join("notes.txt")).unwrap(), "mine");
+}
+
+/// Every file below `dir`, as sorted paths relative to it (`/`-separated).
+fn files_below(dir: &Path) -> Vec<String> {
+    let mut files = Vec::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(current) = pending.pop() {
+        for entry in std::fs::read_dir(&current).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                let relative = path.strip_prefix(dir).unwrap();
+                files
+                    .push(relative.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/"));
+            }
+        }
+    }
+    files.sort();
+    files
 }
 
 fn svg_holds(dir: &Path, stem: &str, texts: &[&str]) -> bool {
