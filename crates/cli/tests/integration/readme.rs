@@ -25,7 +25,14 @@ fn the_sweep_examples_of_the_readme_run() {
         let out_dir = dir.join(name);
         let out = resilient(&["sweep", path(&file), "--out", path(&out_dir), "--shard", shard]);
         assert!(out.status.success(), "the README's {name} example: {}", text(&out.stderr));
+        // The shard's runs, one row each under the header (a grid of 3·2·11·5·3·2 = 1980 runs in 400 slices: 5;
+        // 1000 random runs in 200: 5).
+        let meta: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out_dir.join("sweep.json")).unwrap()).unwrap();
+        let (total, runs) = (meta["total_runs"].as_u64().unwrap(), meta["runs"].as_u64().unwrap());
+        assert_eq!((total, runs), if name == "grid" { (1980, 5) } else { (1000, 5) }, "{meta}");
         let table = std::fs::read_to_string(out_dir.join("results.csv")).unwrap();
-        assert!(table.lines().count() >= 2, "{table}");
+        assert!(table.starts_with("run,"), "{table}");
+        assert_eq!(table.lines().count() as u64, runs + 1, "{table}");
     }
 }
