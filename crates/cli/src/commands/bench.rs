@@ -186,7 +186,7 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
         "{} over [0, {}] s; error = max over samples (every 0.01 s) and states of |x − x_ref|, reference DP5 rtol 1e-13",
         args.scenario, args.horizon
     );
-    println!("median wall time of {} runs", args.repeat);
+    println!("median wall time of {}", resilient_experiments::words::count(args.repeat, "run", "runs"));
     println!(
         "{:>6} {:>10} {:>8} {:>10} {:>12} {:>12}",
         "method", "setting", "steps", "RHS evals", "wall ms", "max error"

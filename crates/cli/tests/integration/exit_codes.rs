@@ -34,16 +34,26 @@ fn sha256(path: &str) -> String {
 fn every_command_exits_0_on_success() {
     let dir = TempDir::created("success");
     let sweep = repository_file("tests/bad-inputs/files/sweep-ok.toml");
-    let runs: Vec<(&str, Vec<String>)> = vec![
-        ("help", vec!["--help".into()]),
-        ("version", vec!["--version".into()]),
-        ("check", vec!["check".into(), "paper:baseline".into()]),
-        ("check file", vec!["check".into(), repository_file("scenarios/examples/third-order-arm.toml")]),
-        ("simulate", vec!["simulate".into(), "paper:baseline".into(), "--horizon".into(), "0.05".into()]),
-        ("simulate --list", vec!["simulate".into(), "--list".into()]),
+    // Each with a fragment its output must hold.
+    let runs: Vec<(&str, Vec<String>, &str)> = vec![
+        ("help", vec!["--help".into()], "Usage: resilient <COMMAND>"),
+        ("version", vec!["--version".into()], concat!("resilient ", env!("CARGO_PKG_VERSION"))),
+        ("check", vec!["check".into(), "paper:baseline".into()], "paper:baseline is valid"),
+        (
+            "check file",
+            vec!["check".into(), repository_file("scenarios/examples/third-order-arm.toml")],
+            "third-order-arm.toml is valid",
+        ),
+        (
+            "simulate",
+            vec!["simulate".into(), "paper:baseline".into(), "--horizon".into(), "0.05".into()],
+            "verdict: bounded but not converged",
+        ),
+        ("simulate --list", vec!["simulate".into(), "--list".into()], "paper:sufficient-resting"),
         (
             "bounds",
             vec!["bounds".into(), "paper:baseline".into(), "--box".into(), "2".into(), "--samples".into(), "64".into()],
+            "t_d* ",
         ),
         (
             "threshold",
@@ -61,8 +71,9 @@ fn every_command_exits_0_on_success() {
             ]
             .map(String::from)
             .to_vec(),
+            "threshold search: paper:bounded-duration",
         ),
-        ("sweep", vec!["sweep".into(), sweep.clone(), "--out".into(), path(&dir.join("sweep")).into()]),
+        ("sweep", vec!["sweep".into(), sweep.clone(), "--out".into(), path(&dir.join("sweep")).into()], "results.csv"),
         (
             "map",
             [
@@ -83,18 +94,30 @@ fn every_command_exits_0_on_success() {
             ]
             .map(String::from)
             .to_vec(),
+            "map.png",
         ),
-        ("bench scale", ["bench", "scale", "--sizes", "10", "--horizon", "0.05"].map(String::from).to_vec()),
-        ("bench precision", ["bench", "precision", "--horizon", "0.05", "--repeat", "1"].map(String::from).to_vec()),
+        (
+            "bench scale",
+            ["bench", "scale", "--sizes", "10", "--horizon", "0.05"].map(String::from).to_vec(),
+            "ns/step/subsystem",
+        ),
+        (
+            "bench precision",
+            ["bench", "precision", "--horizon", "0.05", "--repeat", "1"].map(String::from).to_vec(),
+            "reference DP5 rtol 1e-13",
+        ),
         (
             "bench-sweep",
             ["bench-sweep", "--runs", "2", "--repeats", "1", "--horizon", "0.05"].map(String::from).to_vec(),
+            "speed-up  efficiency",
         ),
     ];
-    for (name, args) in &runs {
+    for (name, args, fragment) in &runs {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let out = resilient(&args);
         assert_eq!(code(&out), Some(0), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(stdout.contains(fragment), "{name}: `{fragment}` not in {stdout}");
     }
     // Shards and their merge.
     for k in ["1/2", "2/2"] {
