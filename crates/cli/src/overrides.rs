@@ -161,11 +161,6 @@ pub fn horizon_warning(scenario: &Scenario) -> Option<String> {
 
 /// `window 3`, `windows 2, 5`, `windows 2–6` (1-based) for 0-based indices in increasing order.
 fn window_list(indices: &[usize]) -> String {
-    match indices {
-        [only] => format!("window {}", only + 1),
-        [first, .., last] if last - first + 1 == indices.len() && indices.len() > 2 => {
-            format!("windows {}–{}", first + 1, last + 1)
-        }
-        _ => format!("windows {}", indices.iter().map(|k| (k + 1).to_string()).collect::<Vec<_>>().join(", ")),
-    }
+    let numbers: Vec<usize> = indices.iter().map(|k| k + 1).collect();
+    resilient_experiments::words::items(&numbers, "window", "windows")
 }

@@ -10,6 +10,22 @@ pub fn numbered(last: usize, one: &str, many: &str) -> String {
     if last == 1 { format!("{one} 1") } else { format!("{many} 1–{last}") }
 }
 
+/// Numbers as a reader writes them: `1–3` for three or more consecutive ones, `1, 3, 4` otherwise, `none` for none.
+pub fn list(numbers: &[usize]) -> String {
+    let consecutive = numbers.windows(2).all(|p| p[1] == p[0] + 1);
+    match numbers {
+        [] => "none".into(),
+        [one] => one.to_string(),
+        [first, .., last] if consecutive && numbers.len() > 2 => format!("{first}–{last}"),
+        _ => numbers.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", "),
+    }
+}
+
+/// Numbered items in words: `window 3`, `windows 2, 5`, `windows 2–6` (`numbers` 1-based, increasing).
+pub fn items(numbers: &[usize], one: &str, many: &str) -> String {
+    format!("{} {}", if numbers.len() == 1 { one } else { many }, list(numbers))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -21,5 +37,12 @@ mod tests {
         assert_eq!(count(3, "run", "runs"), "3 runs");
         assert_eq!(numbered(1, "window", "windows"), "window 1");
         assert_eq!(numbered(4, "window", "windows"), "windows 1–4");
+        assert_eq!(list(&[1, 2, 3]), "1–3");
+        assert_eq!(list(&[1, 3]), "1, 3");
+        assert_eq!(list(&[2, 3]), "2, 3");
+        assert_eq!(list(&[]), "none");
+        assert_eq!(items(&[3], "window", "windows"), "window 3");
+        assert_eq!(items(&[2, 3, 4, 5, 6], "window", "windows"), "windows 2–6");
+        assert_eq!(items(&[2, 5], "window", "windows"), "windows 2, 5");
     }
 }

@@ -190,13 +190,7 @@ pub fn state_symbol(i: usize, k: usize) -> String {
 
 /// `1–3` for consecutive channels, `1, 3, 4` otherwise (1-based in, as written).
 pub fn channels_text(channels: &[usize]) -> String {
-    let consecutive = channels.windows(2).all(|p| p[1] == p[0] + 1);
-    match channels {
-        [] => "none".into(),
-        [one] => one.to_string(),
-        [first, .., last] if consecutive && channels.len() > 2 => format!("{first}–{last}"),
-        _ => channels.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", "),
-    }
+    resilient_experiments::words::list(channels)
 }
 
 /// A kind's parameters in words: `τ = 0.18 s` for replay, `offset1 = 0.5, offset2 = 0` otherwise.
