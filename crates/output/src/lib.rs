@@ -10,6 +10,8 @@ pub use atomic::{
     OutputError, check_directory, prepare_directory, prepare_directory_for, remove_temporaries, write_atomic,
     write_atomic_with,
 };
-pub use manifest::{MANIFEST_JSON, Manifest, ScenarioSource, scenario_settings, schedule_seeds, sha256_hex};
+pub use manifest::{
+    MANIFEST_JSON, Manifest, ScenarioSource, remove_previous_outputs, scenario_settings, schedule_seeds, sha256_hex,
+};
 pub use summary::{DivergenceSummary, IntegratorSummary, RunSummary, WindowSummary};
 pub use table::{format_number, trajectory_csv, write_trajectory_csv};

@@ -54,6 +54,50 @@ pub struct Manifest {
     pub outputs: Vec<String>,
 }
 
+/// Removes what an earlier run wrote into `dir`: the outputs its `manifest.json` lists (relative paths inside `dir`
+/// only), the directories that leaves empty, and the manifest itself, so no stale file of that run survives a new
+/// one (e.g. a `results.parquet` the new run does not write). Returns the earlier manifest, or `None` when `dir`
+/// holds no readable one (then nothing is removed).
+pub fn remove_previous_outputs(dir: &Path) -> Result<Option<Manifest>, crate::OutputError> {
+    let manifest_path = dir.join(MANIFEST_JSON);
+    let Some(manifest) =
+        std::fs::read_to_string(&manifest_path).ok().and_then(|text| serde_json::from_str::<Manifest>(&text).ok())
+    else {
+        return Ok(None);
+    };
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| crate::OutputError::Io { path, source }
+    };
+    let mut parents = std::collections::BTreeSet::new();
+    for output in &manifest.outputs {
+        let relative = Path::new(output);
+        if !relative.components().all(|c| matches!(c, std::path::Component::Normal(_))) {
+            continue;
+        }
+        let path = dir.join(relative);
+        if path.is_file() {
+            std::fs::remove_file(&path).map_err(io(&path))?;
+        }
+        let mut parent = relative.parent();
+        while let Some(p) = parent.filter(|p| !p.as_os_str().is_empty()) {
+            parents.insert(p.to_path_buf());
+            parent = p.parent();
+        }
+    }
+    // (A manifest may list itself among the outputs: then it is gone already.)
+    if manifest_path.is_file() {
+        std::fs::remove_file(&manifest_path).map_err(io(&manifest_path))?;
+    }
+    // Its directories, deepest first; one that still holds other files stays.
+    let mut parents: Vec<_> = parents.into_iter().collect();
+    parents.sort_by_key(|p| std::cmp::Reverse(p.components().count()));
+    for p in parents {
+        let _ = std::fs::remove_dir(dir.join(p));
+    }
+    Ok(Some(manifest))
+}
+
 impl Manifest {
     /// A manifest for this build.
     pub fn new(command: String, scenarios: Vec<ScenarioSource>, settings: serde_json::Value) -> Self {

@@ -1053,38 +1053,15 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
 /// non-empty directory only with `force`.
 pub fn prepare_report_directory(dir: &Path, force: bool) -> Result<(), ReportError> {
     let manifest_path = dir.join("manifest.json");
-    let previous = std::fs::read_to_string(&manifest_path)
+    let previous_report = std::fs::read_to_string(&manifest_path)
         .ok()
         .and_then(|text| serde_json::from_str::<Manifest>(&text).ok())
-        .filter(|m| m.outputs.iter().any(|o| o == "report.md") && m.outputs.iter().any(|o| o == "report.json"));
-    match previous {
-        Some(manifest) => {
-            let mut parents = std::collections::BTreeSet::new();
-            for output in &manifest.outputs {
-                let relative = Path::new(output);
-                let safe = relative.components().all(|c| matches!(c, std::path::Component::Normal(_)));
-                if safe {
-                    let path = dir.join(relative);
-                    if path.is_file() {
-                        std::fs::remove_file(&path).map_err(io_error(&path))?;
-                    }
-                    let mut parent = relative.parent();
-                    while let Some(p) = parent.filter(|p| !p.as_os_str().is_empty()) {
-                        parents.insert(p.to_path_buf());
-                        parent = p.parent();
-                    }
-                }
-            }
-            let _ = std::fs::remove_file(&manifest_path);
-            // The report's own directories, deepest first; one that still holds other files stays.
-            let mut parents: Vec<_> = parents.into_iter().collect();
-            parents.sort_by_key(|p| std::cmp::Reverse(p.components().count()));
-            for p in parents {
-                let _ = std::fs::remove_dir(dir.join(p));
-            }
-            Ok(())
-        }
-        None => Ok(prepare_directory(dir, force)?),
+        .is_some_and(|m| m.outputs.iter().any(|o| o == "report.md") && m.outputs.iter().any(|o| o == "report.json"));
+    if previous_report {
+        resilient_output::remove_previous_outputs(dir)?;
+        Ok(())
+    } else {
+        Ok(prepare_directory(dir, force)?)
     }
 }
 

@@ -60,14 +60,12 @@ pub fn command_line() -> String {
 }
 
 /// Makes `dir` ready for a new set of outputs (the command checked it with `check_directory` before it started):
-/// creates it, and removes the manifest of an earlier run (with `--force`) before any output is replaced, so that a
-/// directory holds a `manifest.json` only beside a complete set of outputs.
+/// creates it, and (with `--force`) removes an earlier run's manifest and the outputs it lists before any output is
+/// written, so that a directory holds a `manifest.json` only beside a complete set of outputs and no stale output of
+/// the earlier run.
 pub fn begin_outputs(dir: &Path, force: bool) -> Result<(), Failure> {
     prepare_directory(dir, force).map_err(output)?;
-    let manifest = dir.join(MANIFEST_JSON);
-    if manifest.exists() {
-        std::fs::remove_file(&manifest).map_err(|e| run_failure(format!("{}: {e}", manifest.display())))?;
-    }
+    resilient_output::remove_previous_outputs(dir).map_err(output)?;
     Ok(())
 }
 

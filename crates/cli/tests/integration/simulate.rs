@@ -189,3 +189,35 @@ fn a_diverged_run_leads_with_its_divergence() {
     let out = resilient(&["simulate", "paper:baseline"]);
     assert!(!text(&out.stdout).contains("DIVERGED"), "{}", text(&out.stdout));
 }
+
+/// `--force` replaces an earlier run completely: the outputs its manifest lists go before the new ones are written,
+/// so none of them survives beside the new manifest; a file no manifest lists is left alone.
+#[test]
+fn force_removes_the_outputs_of_the_earlier_run() {
+    let dir = TempDir::new("force-replaces");
+    let out = resilient(&[
+        "map",
+        "paper:bounded-duration",
+        "--x",
+        "duration",
+        "--y",
+        "delay",
+        "--x-range",
+        "0.1:0.2:2",
+        "--y-range",
+        "0.1:0.2:2",
+        "--horizon",
+        "0.05",
+        "--out",
+        path(dir.path()),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(dir.join("map.png").is_file());
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    let out = resilient(&["simulate", "paper:baseline", "--horizon", "0.05", "--out", path(dir.path()), "--force"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    names.sort();
+    assert_eq!(names, ["manifest.json", "notes.txt", "summary.json", "trajectory.csv"]);
+}
