@@ -226,5 +226,7 @@ fn one_of_a_thing_is_said_in_the_singular() {
 fn a_benchmark_of_one_repeat_is_flagged_as_noisy() {
     let stdout = stdout_of(&["bench-sweep", "--runs", "2", "--repeats", "1", "--horizon", "0.5"]);
     assert!(stdout.contains("(medians of 1 repeat)"), "{stdout}");
-    assert!(stdout.contains("note: noisy: with 1 repeat the median is unreliable; use --repeats ≥ 5"), "{stdout}");
+    // (The note may also name a superlinear efficiency first: that clause depends on the machine's load.)
+    let note = stdout.lines().find(|l| l.starts_with("note: noisy: ")).unwrap_or_else(|| panic!("{stdout}"));
+    assert!(note.contains("with 1 repeat the median is unreliable; use --repeats ≥ 5"), "{note}");
 }
