@@ -7,6 +7,7 @@ mod bounds;
 mod exit_codes;
 mod experiments;
 mod fuzz_values;
+mod golden;
 mod messages;
 mod paper;
 mod readme;
