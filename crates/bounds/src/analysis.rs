@@ -2,8 +2,8 @@
 //! their assumptions against the scenario's own run.
 
 use resilient_anomaly::AnomalySchedule;
-use resilient_model::Network;
-use resilient_simulation::{Scenario, SimulationResult, Trajectory, simulate};
+use resilient_model::NeighbourStates;
+use resilient_simulation::Scenario;
 
 use crate::error::{BoundsError, input};
 use crate::lipschitz::{
@@ -12,9 +12,10 @@ use crate::lipschitz::{
 };
 use crate::magnitude::Bound;
 use crate::report::{
-    AssumptionCheck, BoundsReport, BoxExit, BoxReport, BoxSource, CheckStatus, LipschitzEstimate, LipschitzMethod,
+    AssumptionCheck, BoundsReport, BoxReport, BoxSource, CheckStatus, LipschitzEstimate, LipschitzMethod,
     LipschitzReport, RunCheck, SubsystemLipschitz, WindowReport,
 };
+use crate::run_check::{divergence_exit, run_and_check};
 use crate::theorems::{BoundInputs, LipschitzConstants};
 
 /// Lipschitz constants the user gives instead of estimates (`None`: estimate it).
@@ -187,13 +188,11 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
             let mut baseline = scenario.clone();
             baseline.schedule = AnomalySchedule::none();
             baseline.settings.sample_interval = dense_sampling(&scenario.settings);
-            let result = simulate(&baseline).map_err(|source| BoundsError::Simulation { run: "baseline", source })?;
-            let boxes = visited_boxes(network, &result.trajectory, scenario.system.initial_state())
-                .iter()
-                .map(|b| b.enlarged(relative_margin, absolute_margin))
-                .collect();
+            let (result, check) =
+                run_and_check(&baseline, None).map_err(|source| BoundsError::Simulation { run: "baseline", source })?;
+            let boxes = check.visited.iter().map(|b| b.enlarged(relative_margin, absolute_margin)).collect();
             let divergence = result.metrics.divergence.clone();
-            baseline_result = Some(result);
+            baseline_result = Some((result, check));
             BoxReport { source: BoxSource::Baseline { relative_margin, absolute_margin, divergence }, boxes }
         }
     };
@@ -255,15 +254,20 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
         })
         .collect();
     let run = if options.check_run {
-        let result = match baseline_result {
-            Some(result) if schedule.is_empty() => result,
+        let check = match baseline_result {
+            // The baseline stays inside the box grown from it, unless it diverged.
+            Some((result, check)) if schedule.is_empty() => {
+                RunCheck { left_box: divergence_exit(network, &result, &state_box.boxes), ..check }
+            }
             _ => {
                 let mut run = scenario.clone();
                 run.settings.sample_interval = dense_sampling(&scenario.settings);
-                simulate(&run).map_err(|source| BoundsError::Simulation { run: "anomalous", source })?
+                run_and_check(&run, Some(&state_box.boxes))
+                    .map_err(|source| BoundsError::Simulation { run: "anomalous", source })?
+                    .1
             }
         };
-        Some(check_run(network, &result, &state_box, scenario.system.initial_state()))
+        Some(check)
     } else {
         None
     };
@@ -291,90 +295,6 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
 /// samples is not missed (memory stays bounded by the 10⁴ rows).
 fn dense_sampling(settings: &resilient_simulation::SimulationSettings) -> f64 {
     settings.sample_interval.min(settings.horizon / 1e4)
-}
-
-/// Per subsystem, the smallest box holding `x(0)` and every output sample of `x_i`.
-fn visited_boxes(network: &Network, trajectory: &Trajectory, initial_state: &[f64]) -> Vec<StateBox> {
-    let columns = state_columns(network, trajectory);
-    (0..network.len())
-        .map(|i| {
-            let block = network.block(initial_state, i);
-            let mut lower = block.to_vec();
-            let mut upper = block.to_vec();
-            for row in trajectory.rows() {
-                for (k, &column) in columns[i].iter().enumerate() {
-                    lower[k] = lower[k].min(row[column]);
-                    upper[k] = upper[k].max(row[column]);
-                }
-            }
-            StateBox::new(lower, upper).expect("samples are finite")
-        })
-        .collect()
-}
-
-/// The trajectory column of every state `x{i}_{k}`, per subsystem.
-fn state_columns(network: &Network, trajectory: &Trajectory) -> Vec<Vec<usize>> {
-    (0..network.len())
-        .map(|i| {
-            (0..network.order(i))
-                .map(|k| trajectory.column_index(&network.state_label(i, k)).expect("the simulator writes every state"))
-                .collect()
-        })
-        .collect()
-}
-
-fn check_run(network: &Network, result: &SimulationResult, state_box: &BoxReport, initial_state: &[f64]) -> RunCheck {
-    let trajectory = &result.trajectory;
-    let columns = state_columns(network, trajectory);
-    let mut left_box = None;
-    if !state_box.boxes.is_empty() {
-        'rows: for row in trajectory.rows() {
-            for i in 0..network.len() {
-                let b = &state_box.boxes[i];
-                for (k, &column) in columns[i].iter().enumerate() {
-                    let value = row[column];
-                    if value < b.lower()[k] || value > b.upper()[k] {
-                        left_box = Some(BoxExit {
-                            time: row[0],
-                            state: network.state_label(i, k),
-                            value: Some(value),
-                            range: (b.lower()[k], b.upper()[k]),
-                        });
-                        break 'rows;
-                    }
-                }
-            }
-        }
-        // A run that diverged left every box, even when no output sample shows it.
-        if left_box.is_none()
-            && let Some(d) = &result.metrics.divergence
-        {
-            // The plant state it names; a divergence of another signal (an estimate, a derivative, the step size)
-            // names the largest plant state just before, which is the one that left the box.
-            let locate = |label: &str| {
-                (0..network.len())
-                    .flat_map(|i| (0..network.order(i)).map(move |k| (i, k)))
-                    .find(|&(i, k)| network.state_label(i, k) == label)
-            };
-            let named = locate(&d.state).map(|at| (at, d.state.clone(), d.value));
-            let exit = named.or_else(|| {
-                let (label, value) = d.largest.as_ref()?;
-                locate(label).map(|at| (at, label.clone(), Some(*value)))
-            });
-            if let Some(((i, k), state, value)) = exit {
-                let b = &state_box.boxes[i];
-                left_box = Some(BoxExit { time: d.time, state, value, range: (b.lower()[k], b.upper()[k]) });
-            }
-        }
-    }
-    let maximum = |name: String| trajectory.column(&name).map_or(0.0, |c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())));
-    RunCheck {
-        divergence: result.metrics.divergence.clone(),
-        visited: visited_boxes(network, trajectory, initial_state),
-        left_box,
-        max_weight_norm: (1..=network.len()).map(|i| maximum(format!("theta_norm{i}"))).collect(),
-        max_bounding_parameter: (1..=network.len()).map(|i| maximum(format!("lambda{i}"))).collect(),
-    }
 }
 
 fn non_finite(constant: &'static str, i: usize) -> impl FnOnce(NonFinite) -> BoundsError {
@@ -427,119 +347,27 @@ fn method(exact: bool) -> LipschitzMethod {
     if exact { LipschitzMethod::ExactGradient } else { LipschitzMethod::CentralDifferences }
 }
 
-/// The four constants: given, or per subsystem the sampled supremum of the gradient norm in its box.
+/// One subsystem's estimates of L_α_i, L_β_i, L_π_i, L_Ω_i (`None` where the constant is given).
+type SubsystemConstants = [Option<SubsystemLipschitz>; 4];
+
+/// The four constants: given, or per subsystem the sampled supremum of the gradient norm in its box. Subsystems are
+/// estimated in parallel (each estimate is deterministic, so the result does not depend on the threads); the first
+/// failing subsystem in network order is reported.
 fn estimate_constants(
     scenario: &Scenario,
     overrides: &LipschitzOverrides,
     boxes: &[StateBox],
     sampling: &SamplingSettings,
 ) -> Result<LipschitzReport, BoundsError> {
-    let network = scenario.system.network();
-    let controllers = scenario.system.controllers();
-    let m = network.len();
-    let mut alpha = Vec::new();
-    let mut beta = Vec::new();
-    let mut pi = Vec::new();
-    let mut omega = Vec::new();
-    for i in 0..m {
-        let dynamics = network.subsystem(i);
-        let n = network.order(i);
-        let mut probe = vec![0.0; n];
-        if overrides.alpha.is_none() {
-            // L_α_i = sup ‖∇α_i‖_∞ over the subsystem's box (Assumption 1).
-            let region = boxes[i].clone();
-            let exact = dynamics.nominal_gradient(&vec![0.0; n], &mut probe);
-            let maximum = if exact {
-                lipschitz_sum_norm(&region, sampling, |x, g| {
-                    dynamics.nominal_gradient(x, g);
-                })
-            } else {
-                lipschitz_sum_norm(&region, sampling, |x, g| central_gradient(|y| dynamics.nominal_dynamics(y), x, g))
-            }
-            .map_err(non_finite("L_alpha", i))?;
-            alpha.push(subsystem_estimate(maximum, method(exact), region));
-        }
-        if overrides.beta.is_none() {
-            // L_β_i = sup ‖∇β_i‖_∞ over the product of the neighbours' boxes: the paper's ℓ1 form over x̄_i (eq. 35)
-            // sums the differences of all neighbour states, so for β_i = Σ_j χ_ij(x_j) the constant is the largest
-            // partial of any χ_ij, not the sum of the χ_ij's own constants.
-            let neighbours = network.neighbours(i);
-            let region = StateBox::product(neighbours.iter().map(|&j| &boxes[j as usize]));
-            if neighbours.is_empty() {
-                beta.push(constant_estimate(region));
-            } else {
-                let offsets = network.state_offsets();
-                let mut flat = vec![0.0; network.state_dimension()];
-                let place = |x: &[f64], flat: &mut [f64]| {
-                    let mut at = 0;
-                    for &j in neighbours {
-                        let block = offsets[j as usize]..offsets[j as usize + 1];
-                        let len = block.len();
-                        flat[block].copy_from_slice(&x[at..at + len]);
-                        at += len;
-                    }
-                };
-                let mut probe = vec![0.0; region.dimension()];
-                let exact = dynamics.interconnection_gradient(&network.neighbour_states(&flat, i), &mut probe);
-                let maximum = if exact {
-                    lipschitz_sum_norm(&region, sampling, |x, g| {
-                        place(x, &mut flat);
-                        dynamics.interconnection_gradient(&network.neighbour_states(&flat, i), g);
-                    })
-                } else {
-                    lipschitz_sum_norm(&region, sampling, |x, g| {
-                        central_gradient(
-                            |y| {
-                                place(y, &mut flat);
-                                dynamics.interconnection(&network.neighbour_states(&flat, i))
-                            },
-                            x,
-                            g,
-                        )
-                    })
-                }
-                .map_err(non_finite("L_beta", i))?;
-                beta.push(subsystem_estimate(maximum, method(exact), region));
-            }
-        }
-        let controller = &controllers[i];
-        if overrides.pi.is_none() {
-            // L_π_i = sup ‖∂π_i/∂x‖₂ (spectral norm) over the subsystem's box (Assumption 2).
-            let basis = controller.basis();
-            let p = basis.len();
-            let region = boxes[i].clone();
-            if p == 0 {
-                pi.push(constant_estimate(region));
-            } else {
-                let mut probe = vec![0.0; p * n];
-                let exact = basis.jacobian(&vec![0.0; n], &mut probe);
-                let maximum = if exact {
-                    lipschitz_euclidean(&region, sampling, p, |x, j| {
-                        basis.jacobian(x, j);
-                    })
-                } else {
-                    lipschitz_euclidean(&region, sampling, p, |x, j| {
-                        central_jacobian(|y, out| basis.evaluate(y, out), p, x, j)
-                    })
-                }
-                .map_err(non_finite("L_pi", i))?;
-                pi.push(subsystem_estimate(maximum, method(exact), region));
-            }
-        }
-        if overrides.omega.is_none() {
-            // L_Ω_i = sup ‖∇Ω_i‖_∞ over the subsystem's box (Assumption 4).
-            let bounding = controller.bounding_function();
-            let region = boxes[i].clone();
-            let exact = bounding.gradient(&vec![0.0; n], &mut probe);
-            let maximum = if exact {
-                lipschitz_sum_norm(&region, sampling, |x, g| {
-                    bounding.gradient(x, g);
-                })
-            } else {
-                lipschitz_sum_norm(&region, sampling, |x, g| central_gradient(|y| bounding.evaluate(y), x, g))
-            }
-            .map_err(non_finite("L_Omega", i))?;
-            omega.push(subsystem_estimate(maximum, method(exact), region));
+    use rayon::prelude::*;
+    let m = scenario.system.network().len();
+    let estimates: Vec<Result<SubsystemConstants, BoundsError>> =
+        (0..m).into_par_iter().map(|i| subsystem_constants(scenario, overrides, boxes, sampling, i)).collect();
+    let (mut alpha, mut beta, mut pi, mut omega) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for estimate in estimates {
+        let [a, b, p, o] = estimate?;
+        for (list, value) in [(&mut alpha, a), (&mut beta, b), (&mut pi, p), (&mut omega, o)] {
+            list.extend(value);
         }
     }
     Ok(LipschitzReport {
@@ -548,6 +376,112 @@ fn estimate_constants(
         pi: combine(overrides.pi, pi),
         omega: combine(overrides.omega, omega),
     })
+}
+
+/// The estimates of subsystem `i` (see [`estimate_constants`]).
+fn subsystem_constants(
+    scenario: &Scenario,
+    overrides: &LipschitzOverrides,
+    boxes: &[StateBox],
+    sampling: &SamplingSettings,
+    i: usize,
+) -> Result<SubsystemConstants, BoundsError> {
+    let network = scenario.system.network();
+    let controllers = scenario.system.controllers();
+    let (mut alpha, mut beta, mut pi, mut omega) = (None, None, None, None);
+    let dynamics = network.subsystem(i);
+    let n = network.order(i);
+    let mut probe = vec![0.0; n];
+    if overrides.alpha.is_none() {
+        // L_α_i = sup ‖∇α_i‖_∞ over the subsystem's box (Assumption 1).
+        let region = boxes[i].clone();
+        let exact = dynamics.nominal_gradient(&vec![0.0; n], &mut probe);
+        let maximum = if exact {
+            lipschitz_sum_norm(&region, sampling, |x, g| {
+                dynamics.nominal_gradient(x, g);
+            })
+        } else {
+            lipschitz_sum_norm(&region, sampling, |x, g| central_gradient(|y| dynamics.nominal_dynamics(y), x, g))
+        }
+        .map_err(non_finite("L_alpha", i))?;
+        alpha = Some(subsystem_estimate(maximum, method(exact), region));
+    }
+    if overrides.beta.is_none() {
+        // L_β_i = sup ‖∇β_i‖_∞ over the product of the neighbours' boxes: the paper's ℓ1 form over x̄_i (eq. 35)
+        // sums the differences of all neighbour states, so for β_i = Σ_j χ_ij(x_j) the constant is the largest
+        // partial of any χ_ij, not the sum of the χ_ij's own constants.
+        let neighbours = network.neighbours(i);
+        let region = StateBox::product(neighbours.iter().map(|&j| &boxes[j as usize]));
+        if neighbours.is_empty() {
+            beta = Some(constant_estimate(region));
+        } else {
+            // The box's point is x̄_i itself, the neighbours' states one after the other: read it through a view
+            // with the neighbours' own offsets, without a network-wide buffer.
+            let offsets = network.state_offsets();
+            let mut local_offsets = vec![0];
+            for &j in neighbours {
+                let n_j = offsets[j as usize + 1] - offsets[j as usize];
+                local_offsets.push(local_offsets.last().copied().unwrap_or(0) + n_j);
+            }
+            let local: Vec<u32> = (0..neighbours.len() as u32).collect();
+            fn view<'v>(x: &'v [f64], offsets: &'v [usize], local: &'v [u32]) -> NeighbourStates<'v> {
+                NeighbourStates::new(x, offsets, local)
+            }
+            let mut probe = vec![0.0; region.dimension()];
+            let exact = dynamics.interconnection_gradient(&view(region.lower(), &local_offsets, &local), &mut probe);
+            let maximum = if exact {
+                lipschitz_sum_norm(&region, sampling, |x, g| {
+                    dynamics.interconnection_gradient(&view(x, &local_offsets, &local), g);
+                })
+            } else {
+                lipschitz_sum_norm(&region, sampling, |x, g| {
+                    central_gradient(|y| dynamics.interconnection(&view(y, &local_offsets, &local)), x, g)
+                })
+            }
+            .map_err(non_finite("L_beta", i))?;
+            beta = Some(subsystem_estimate(maximum, method(exact), region));
+        }
+    }
+    let controller = &controllers[i];
+    if overrides.pi.is_none() {
+        // L_π_i = sup ‖∂π_i/∂x‖₂ (spectral norm) over the subsystem's box (Assumption 2).
+        let basis = controller.basis();
+        let p = basis.len();
+        let region = boxes[i].clone();
+        if p == 0 {
+            pi = Some(constant_estimate(region));
+        } else {
+            let mut probe = vec![0.0; p * n];
+            let exact = basis.jacobian(&vec![0.0; n], &mut probe);
+            let maximum = if exact {
+                lipschitz_euclidean(&region, sampling, p, |x, j| {
+                    basis.jacobian(x, j);
+                })
+            } else {
+                lipschitz_euclidean(&region, sampling, p, |x, j| {
+                    central_jacobian(|y, out| basis.evaluate(y, out), p, x, j)
+                })
+            }
+            .map_err(non_finite("L_pi", i))?;
+            pi = Some(subsystem_estimate(maximum, method(exact), region));
+        }
+    }
+    if overrides.omega.is_none() {
+        // L_Ω_i = sup ‖∇Ω_i‖_∞ over the subsystem's box (Assumption 4).
+        let bounding = controller.bounding_function();
+        let region = boxes[i].clone();
+        let exact = bounding.gradient(&vec![0.0; n], &mut probe);
+        let maximum = if exact {
+            lipschitz_sum_norm(&region, sampling, |x, g| {
+                bounding.gradient(x, g);
+            })
+        } else {
+            lipschitz_sum_norm(&region, sampling, |x, g| central_gradient(|y| bounding.evaluate(y), x, g))
+        }
+        .map_err(non_finite("L_Omega", i))?;
+        omega = Some(subsystem_estimate(maximum, method(exact), region));
+    }
+    Ok([alpha, beta, pi, omega])
 }
 
 /// A divergence as one clause of a check's detail: `diverged at t = 2.9210 s (x2_2 became non-finite, largest

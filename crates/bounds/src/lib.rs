@@ -38,6 +38,7 @@ mod error;
 pub mod lipschitz;
 mod magnitude;
 mod report;
+mod run_check;
 mod theorems;
 
 pub use analysis::{AnalysisOptions, BoxChoice, LipschitzOverrides, analyse};

@@ -121,13 +121,16 @@ impl NetworkSpec {
     }
 
     fn validate(&self) -> Result<(), String> {
-        if self.subsystems < 2 || self.subsystems > MAX_SUBSYSTEMS {
-            return Err(format!("a generated network has 2 to {MAX_SUBSYSTEMS} subsystems, got {}", self.subsystems));
+        if self.subsystems < 1 || self.subsystems > MAX_SUBSYSTEMS {
+            return Err(format!("a generated network has 1 to {MAX_SUBSYSTEMS} subsystems, got {}", self.subsystems));
         }
         if !(0.0..=1.0).contains(&self.attacked_fraction) {
             return Err(format!("the attacked fraction must be in [0, 1], got {}", self.attacked_fraction));
         }
         if let Topology::Random { mean_degree } = self.topology {
+            if self.subsystems < 2 {
+                return Err("a random network needs at least 2 subsystems (one has no one to connect to)".into());
+            }
             let n = self.subsystems as f64;
             if !mean_degree.is_finite() || mean_degree <= 0.0 || mean_degree > (n - 1.0).min(64.0) {
                 return Err(format!("the mean degree must be in (0, {}], got {mean_degree}", (n - 1.0).min(64.0)));
@@ -140,6 +143,7 @@ impl NetworkSpec {
     pub fn neighbour_lists(&self) -> Vec<Vec<usize>> {
         let n = self.subsystems;
         match self.topology {
+            Topology::Ring if n == 1 => vec![Vec::new()],
             Topology::Ring if n == 2 => vec![vec![1], vec![0]],
             Topology::Ring => (0..n).map(|i| vec![(i + n - 1) % n, (i + 1) % n]).collect(),
             Topology::Grid { rows, columns } => (0..rows * columns)
@@ -297,7 +301,9 @@ mod tests {
     #[test]
     fn bad_names_are_explained() {
         for (text, fragment) in [
-            ("ring:1", "2 to"),
+            ("ring:0", "1 to"),
+            ("grid:0x3", "1 to"),
+            ("random:1:1", "at least 2"),
             ("ring:x", "not a positive integer"),
             ("grid:30", "30x40"),
             ("random:100:0", "mean degree"),

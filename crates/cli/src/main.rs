@@ -3,6 +3,7 @@
 mod cli;
 mod commands;
 mod failure;
+mod internal_error;
 mod memory;
 mod overrides;
 mod scenarios;
@@ -25,6 +26,7 @@ fn main() -> ExitCode {
     }
     signals::install();
     let arguments = cli::Cli::parse();
+    internal_error::install();
     match commands::run(arguments) {
         Ok(code) => code,
         Err(failure) => {

@@ -155,6 +155,7 @@ pub fn write_atomic_with(
     let result = (|| {
         let mut writer = BufWriter::with_capacity(1 << 16, file);
         write(&mut writer).map_err(io(&temporary))?;
+        inject_panic();
         let file =
             writer.into_inner().map_err(|e| OutputError::Io { path: temporary.clone(), source: e.into_error() })?;
         file.sync_all().map_err(io(&temporary))?;
@@ -166,6 +167,15 @@ pub fn write_atomic_with(
     }
     registry().retain(|p| p != &temporary);
     result
+}
+
+/// Test hook of the command line's panic report: with `RESILIENT_INJECT_PANIC=write` in the environment, every
+/// write panics after its temporary file is written and before it is renamed into place.
+fn inject_panic() {
+    static INJECTED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    if *INJECTED.get_or_init(|| std::env::var("RESILIENT_INJECT_PANIC").is_ok_and(|v| v == "write")) {
+        panic!("RESILIENT_INJECT_PANIC=write");
+    }
 }
 
 #[cfg(test)]

@@ -14,6 +14,7 @@ mod history;
 mod integrator;
 mod metrics;
 mod rk4;
+mod sample;
 mod scenario;
 mod simulator;
 mod system;
@@ -25,10 +26,11 @@ pub use history::{History, MAX_COEFFICIENTS, hermite, hermite_coefficients};
 pub use integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 pub use metrics::{Divergence, Metrics};
 pub use rk4::Rk4;
+pub use sample::{Sample, SampleObserver};
 pub use scenario::{
     ClosedLoopSystem, DEFAULT_MAX_MEMORY_BYTES, IntegratorChoice, MAX_SAMPLES, Scenario, ScenarioError,
     SimulationSettings, bytes_text,
 };
-pub use simulator::{SimulationError, SimulationResult, simulate};
+pub use simulator::{SimulationError, SimulationResult, simulate, simulate_observed};
 pub use system::DelaySystem;
 pub use trajectory::Trajectory;

@@ -10,6 +10,7 @@ use crate::history::History;
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::metrics::{Divergence, Metrics};
 use crate::rk4::Rk4;
+use crate::sample::{Sample, SampleObserver};
 use crate::scenario::{IntegratorChoice, Scenario, ScenarioError, bytes_text};
 use crate::system::DelaySystem;
 use crate::trajectory::Trajectory;
@@ -51,6 +52,14 @@ pub const MIN_STEP_FRACTION: f64 = 1e-9;
 
 /// Runs a scenario.
 pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError> {
+    simulate_observed(scenario, &mut ())
+}
+
+/// Runs a scenario and shows every output sample, of every subsystem, to `observer`.
+pub fn simulate_observed(
+    scenario: &Scenario,
+    observer: &mut dyn SampleObserver,
+) -> Result<SimulationResult, SimulationError> {
     scenario.settings.validate(&scenario.schedule, scenario.system.network().len())?;
     scenario.check_memory()?;
     let network = scenario.system.network();
@@ -84,7 +93,7 @@ pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError
                 .into());
             }
             let capacity = segments as usize;
-            let mut result = run(scenario, &mut closed_loop, &mut integrator, capacity)?;
+            let mut result = run(scenario, &mut closed_loop, &mut integrator, capacity, observer)?;
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)
         }
@@ -93,7 +102,7 @@ pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError
             let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, scenario.settings.horizon);
             let min_step = MIN_STEP_FRACTION * scenario.settings.horizon;
             let mut integrator = Dp5::new(rtol, atol, min_step, closed_loop.recorded_components());
-            let mut result = run(scenario, &mut closed_loop, &mut integrator, 64)?;
+            let mut result = run(scenario, &mut closed_loop, &mut integrator, 64, observer)?;
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)
         }
@@ -106,6 +115,7 @@ fn run<I: Integrator>(
     closed_loop: &mut ClosedLoop<'_>,
     integrator: &mut I,
     capacity: usize,
+    external: &mut dyn SampleObserver,
 ) -> Result<SimulationResult, SimulationError> {
     let settings = &scenario.settings;
     let horizon = settings.horizon;
@@ -126,13 +136,13 @@ fn run<I: Integrator>(
             let outcome = match integrator.step(&*closed_loop, &mut history, &mut scratch) {
                 Ok(outcome) => outcome,
                 Err(IntegrationError::StepSizeTooSmall { time, step }) => {
-                    observer.step_size_collapsed(&*closed_loop, integrator, &history, time, step);
+                    observer.step_size_collapsed(&*closed_loop, integrator, &history, time, step, external);
                     break 'segments;
                 }
             };
             peak_history = peak_history.max(history.len());
             let last = outcome == StepOutcome::StopReached && k + 1 == segment_count;
-            if observer.after_step(&*closed_loop, integrator, &history, last) {
+            if observer.after_step(&*closed_loop, integrator, &history, last, external) {
                 break 'segments;
             }
             if outcome == StepOutcome::StopReached {
@@ -248,6 +258,7 @@ impl<'s> Observer<'s> {
         integrator: &I,
         history: &History,
         last: bool,
+        external: &mut dyn SampleObserver,
     ) -> bool {
         let t = integrator.time();
         let t_previous = integrator.previous_time();
@@ -319,7 +330,7 @@ impl<'s> Observer<'s> {
             self.evaluation_time = Some(until);
         }
         self.sample_metrics(closed_loop, integrator, until, include_end);
-        if !self.sample_outputs(closed_loop, integrator, history, until, include_end) {
+        if !self.sample_outputs(closed_loop, integrator, history, until, include_end, external) {
             return true;
         }
         self.divergence.is_some()
@@ -334,9 +345,10 @@ impl<'s> Observer<'s> {
         history: &History,
         time: f64,
         step: f64,
+        external: &mut dyn SampleObserver,
     ) {
         self.sample_metrics(closed_loop, integrator, time, true);
-        self.sample_outputs(closed_loop, integrator, history, time, true);
+        self.sample_outputs(closed_loop, integrator, history, time, true, external);
         if self.divergence.is_none() {
             let plant = closed_loop.plant_dimension();
             let largest = (0..plant)
@@ -402,6 +414,7 @@ impl<'s> Observer<'s> {
         history: &History,
         until: f64,
         include_end: bool,
+        external: &mut dyn SampleObserver,
     ) -> bool {
         let network = closed_loop.system().network();
         let plant = closed_loop.plant_dimension();
@@ -462,6 +475,8 @@ impl<'s> Observer<'s> {
                 return false;
             }
             self.trajectory.push_row(&self.row);
+            let component = |c: usize| integrator.interpolate_component(s, c);
+            external.observe(&Sample::new(s, &self.x[..plant], closed_loop, &component));
             self.next_sample += 1;
         }
         true

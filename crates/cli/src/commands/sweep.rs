@@ -87,7 +87,10 @@ pub fn load_plan(path: &Path) -> Result<(SweepPlan, Vec<u8>, ScenarioSource), Fa
     Overrides {
         omega: settings.omega.clone(),
         sigma: settings.sigma,
+        integrator: settings.integrator.clone(),
         dt: settings.dt,
+        rtol: settings.rtol,
+        atol: settings.atol,
         horizon: settings.horizon,
         sample: settings.sample,
         replay: settings.replay.clone(),

@@ -21,9 +21,10 @@ fn theorem_bound(label: &str, symbol: &str, bound: &Bound) -> Result<TheoremBoun
 }
 
 /// The bounds for `scenario` with the default options of `resilient bounds` (θ̄ = λ̄ = ϑ_i = 1, Lipschitz constants
-/// estimated over the default box).
+/// estimated over the default box). The bounds do not depend on the scenario's own run, so it is not checked.
 pub fn bounds(scenario: &Scenario) -> Result<TheoremBounds, String> {
-    let report = analyse(scenario, &AnalysisOptions::default()).map_err(|e| format!("the bounds: {e}"))?;
+    let options = AnalysisOptions { check_run: false, ..AnalysisOptions::default() };
+    let report = analyse(scenario, &options).map_err(|e| format!("the bounds: {e}"))?;
     if let Some(reason) = &report.not_applicable {
         return Err(reason.clone());
     }
@@ -34,6 +35,11 @@ pub fn bounds(scenario: &Scenario) -> Result<TheoremBounds, String> {
 }
 
 impl TheoremBounds {
+    /// No bounds: for the parameters the theorems do not bound, whose answer does not depend on them.
+    pub fn none() -> Self {
+        Self { duration: Err("not computed".into()), resting: Vec::new() }
+    }
+
     /// The bound to compare a search of `parameter` on `target` with, or why there is none.
     pub fn for_parameter(&self, parameter: ScheduleParameter, target: Target) -> Result<TheoremBound, String> {
         match parameter {

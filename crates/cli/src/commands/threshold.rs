@@ -80,8 +80,13 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
     // Check the range before starting the workers, so bad input fails fast.
     problem.range(&settings).map_err(flag)?;
     let pool = pool(args.threads)?;
-    let bound =
-        theorem::bounds(&scenario).and_then(|bounds| bounds.for_parameter(problem.parameter(), problem.target()));
+    // Theorems 1–2 bound durations and resting times only: for the other parameters the bounds are not computed.
+    let bound = match problem.parameter() {
+        ScheduleParameter::Duration | ScheduleParameter::Resting => {
+            theorem::bounds(&scenario).and_then(|bounds| bounds.for_parameter(problem.parameter(), problem.target()))
+        }
+        other => theorem::TheoremBounds::none().for_parameter(other, problem.target()),
+    };
     let mut report = pool.install(|| problem.run(&settings, bound.clone().ok())).map_err(flag)?;
     report.bound_note = bound.err();
     if args.json {

@@ -280,3 +280,55 @@ fn an_interrupted_write_leaves_complete_files_or_none_and_no_temporary() {
     }
     assert!(caught_writing > 0, "no attempt was interrupted while a file was being written");
 }
+
+/// Runs the binary with the panic test hook set to `when` (`start` or `write`), without `RUST_BACKTRACE` unless
+/// `backtrace`.
+fn panicking(when: &str, backtrace: bool, args: &[&str]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_resilient"));
+    command.args(args).env("RESILIENT_INJECT_PANIC", when).env_remove("RUST_BACKTRACE");
+    if backtrace {
+        command.env("RUST_BACKTRACE", "1");
+    }
+    command.output().unwrap()
+}
+
+#[test]
+fn a_panic_is_one_internal_error_line_with_exit_code_70() {
+    let out = panicking("start", false, &["check", "paper:baseline"]);
+    assert_eq!(code(&out), Some(70), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one line, no raw backtrace: {stderr}");
+    let prefix = "error: internal error: `resilient check` panicked at crates/cli/src/internal_error.rs:";
+    assert!(lines[0].starts_with(prefix), "{stderr}");
+    assert!(lines[0].contains("please report it"), "{stderr}");
+    assert!(!stderr.contains("thread 'main'"), "{stderr}");
+    // With RUST_BACKTRACE the backtrace follows the line.
+    let traced = panicking("start", true, &["check", "paper:baseline"]);
+    assert_eq!(code(&traced), Some(70));
+    assert!(text(&traced.stderr).lines().count() > 3, "{}", text(&traced.stderr));
+}
+
+#[test]
+fn a_panic_while_writing_leaves_no_partial_output() {
+    // A new directory: the panic comes while its first file is written, so nothing is left, not even the directory.
+    let dir = TempDir::new("panic-write");
+    let out = panicking("write", false, &["simulate", "paper:baseline", "--horizon", "0.5", "--out", dir.arg()]);
+    assert_eq!(code(&out), Some(70), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("`resilient simulate` panicked at crates/output/src/atomic.rs:"), "{stderr}");
+    assert!(stderr.contains("(1 unfinished temporary file removed)"), "{stderr}");
+    assert!(!dir.path().exists(), "the directory the run created is removed again");
+    // Over an earlier run (--force): no temporary is left, and the trajectory is the earlier one or none, never a
+    // part of the new one.
+    let earlier = resilient(&["simulate", "paper:baseline", "--horizon", "0.5", "--out", dir.arg()]);
+    assert!(earlier.status.success(), "{}", text(&earlier.stderr));
+    let before = std::fs::read(dir.join("trajectory.csv")).unwrap();
+    let args = ["simulate", "paper:baseline", "--horizon", "0.7", "--out", dir.arg(), "--force"];
+    let out = panicking("write", false, &args);
+    assert_eq!(code(&out), Some(70), "{}", text(&out.stderr));
+    listing(dir.path());
+    if let Ok(after) = std::fs::read(dir.join("trajectory.csv")) {
+        assert_eq!(after, before, "the earlier trajectory, whole");
+    }
+}

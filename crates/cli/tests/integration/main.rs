@@ -8,6 +8,7 @@ mod exit_codes;
 mod experiments;
 mod fuzz_values;
 mod golden;
+mod matrix;
 mod messages;
 mod paper;
 mod readme;

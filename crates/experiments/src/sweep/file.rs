@@ -29,8 +29,14 @@ pub struct SettingsOverrides {
     pub omega: Option<String>,
     /// Width σ of the Gaussian bases.
     pub sigma: Option<f64>,
+    /// Integrator: `rk4` or `dp5`.
+    pub integrator: Option<String>,
     /// RK4 step.
     pub dt: Option<f64>,
+    /// DP5 relative tolerance.
+    pub rtol: Option<f64>,
+    /// DP5 absolute tolerance.
+    pub atol: Option<f64>,
     /// Horizon T.
     pub horizon: Option<f64>,
     /// Trajectory sample interval.
