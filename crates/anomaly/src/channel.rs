@@ -1,4 +1,4 @@
-//! The received-value layer (SPEC §4): what every reader of each channel receives on the current segment.
+//! The received-value layer (docs/model.md §4): what every reader of each channel receives on the current segment.
 
 use crate::kind::{ChannelSource, CorruptionContext, DeliveryContext};
 use crate::schedule::AnomalySchedule;

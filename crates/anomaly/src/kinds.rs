@@ -1,4 +1,4 @@
-//! The anomaly kinds beyond replay (the paper's future work; SPEC §4): denial of service (hold, packet drop), false
+//! The anomaly kinds beyond replay (the paper's future work; docs/model.md §4): denial of service (hold, packet drop), false
 //! data injection (bias, ramp, scaling) and measurement noise. Each is a small [`AnomalyKind`]; one schedule may mix
 //! kinds and channels.
 //!

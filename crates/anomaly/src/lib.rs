@@ -1,4 +1,4 @@
-//! Network anomalies (Section II.B, eq. 25, 27; SPEC §4).
+//! Network anomalies (Section II.B, eq. 25, 27; docs/model.md §4).
 //!
 //! Each subsystem `j` broadcasts its state on channel `j`; its own controller and every neighbour that reads it
 //! receive what the channel delivers. An [`AnomalyWindow`] `h` = (start `t_h`, duration `t_d,h`, attacked channels

@@ -43,7 +43,7 @@ impl AnomalyWindow {
     }
 }
 
-/// How an attacked subsystem's controller uses the replayed data (SPEC §4).
+/// How an attacked subsystem's controller uses the replayed data (docs/model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ReplayMode {
     /// The default: every reader of an attacked channel receives the replayed states; the controllers' own θ̂, λ̂

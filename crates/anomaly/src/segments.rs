@@ -1,7 +1,7 @@
 //! The breakpoints of a schedule and the segments between them.
 //!
 //! The closed loop's right-hand side is smooth between breakpoints but not across them, so every integrator steps
-//! exactly onto each one (SPEC §5):
+//! exactly onto each one (docs/model.md §5):
 //! * window edges `t_h`, `t_h + t_d,h` (the delivered value switches), and the times where a kind's delivered value
 //!   jumps ([`AnomalyKind::breakpoints`](crate::AnomalyKind::breakpoints));
 //! * `t = 0`, where the constant pre-history meets the solution;

@@ -57,7 +57,7 @@ impl Default for BoxChoice {
 /// How [`analyse`] computes the bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnalysisOptions {
-    /// θ̄ (default 1, SPEC §7).
+    /// θ̄ (default 1, docs/model.md §7).
     pub theta_bar: f64,
     /// λ̄ (default 1).
     pub lambda_bar: f64,

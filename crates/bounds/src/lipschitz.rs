@@ -1,4 +1,4 @@
-//! Lipschitz constants in the paper's sense, estimated over a box from gradients (Assumptions 1, 2, 4; SPEC §7).
+//! Lipschitz constants in the paper's sense, estimated over a box from gradients (Assumptions 1, 2, 4; docs/model.md §7).
 //!
 //! On a convex set the best constant `L` with `|f(x) − f(y)| ≤ L Σ_k |x_k − y_k|` is `sup ‖∇f‖_∞`, the largest
 //! absolute partial derivative (the dual norm of ‖·‖₁): the mean value theorem gives `≤`, and moving along the

@@ -54,7 +54,7 @@ fn the_paper_case_bounded_duration() {
     let scenario = PaperScenario::BoundedDuration.scenario();
     let report = analyse(&scenario, &AnalysisOptions::default()).unwrap();
     let inputs = &report.inputs;
-    // SPEC §2, §8: n = 2, γ ∈ {1.5, 2}: c_i,m = 1 + γ_i, b_i,m = γ_i², so c_m = 3, b_m = 4; γ = 1.5.
+    // docs/model.md §2, §8: n = 2, γ ∈ {1.5, 2}: c_i,m = 1 + γ_i, b_i,m = γ_i², so c_m = 3, b_m = 4; γ = 1.5.
     assert_eq!((inputs.subsystem_count(), inputs.max_order()), (4, 2));
     assert_eq!(inputs.gain, 1.5);
     assert_eq!(inputs.c_max, 3.0);

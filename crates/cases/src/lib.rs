@@ -1,7 +1,7 @@
 //! Built-in scenarios.
 //!
 //! * [`pendulum`] — the paper's pendulum subsystem as native Rust dynamics, with exact gradients;
-//! * [`paper`] — the case study of Section V: four coupled pendulums and the five scenarios of SPEC §8, and the
+//! * [`paper`] — the case study of Section V: four coupled pendulums and the five scenarios of docs/model.md §8, and the
 //!   MSE values the paper reports;
 //! * [`networks`] — generated rings, grids and random graphs of pendulums, for scale.
 

@@ -1,4 +1,4 @@
-//! The case study of Section V: four coupled pendulums under replay (SPEC §8).
+//! The case study of Section V: four coupled pendulums under replay (docs/model.md §8).
 //!
 //! ```text
 //! β_1 = sin x_21                 η_1 = x_11 cos(x_12²)
@@ -129,7 +129,7 @@ impl PaperScenario {
         }
     }
 
-    /// The scenario with the defaults of SPEC §3–6.
+    /// The scenario with the defaults of docs/model.md §3–6.
     pub fn scenario(self) -> Scenario {
         let schedule =
             AnomalySchedule::new(self.windows(), ReplayMode::Measurements, 4).expect("the paper's schedules are valid");
@@ -161,7 +161,7 @@ pub const UNCERTAINTIES: [PendulumUncertainty; 4] = [
     PendulumUncertainty::FirstTimesSecondSquared,
 ];
 
-/// The four coupled pendulums with the paper's controllers (Section V, SPEC §3 defaults).
+/// The four coupled pendulums with the paper's controllers (Section V, docs/model.md §3 defaults).
 pub fn paper_system() -> ClosedLoopSystem {
     let mut builder = NetworkBuilder::new();
     for (i, (neighbours, couplings)) in paper_graph().into_iter().enumerate() {

@@ -35,7 +35,7 @@ fn generated_networks_record_a_few_subsystems_and_measure_all() {
 }
 
 /// The default horizon is long enough for the verdict to mean something: without anomaly a ring and a grid
-/// converge (SPEC §6 tolerance) by the end of their default run.
+/// converge (docs/model.md §6 tolerance) by the end of their default run.
 #[test]
 fn unattacked_generated_networks_converge_within_their_default_horizon() {
     for name in ["ring:8:attacked=0", "grid:3x3:attacked=0"] {

@@ -1,4 +1,4 @@
-//! The approximator's basis π_i (Assumption 2) and the default Gaussian radial basis (SPEC §3).
+//! The approximator's basis π_i (Assumption 2) and the default Gaussian radial basis (docs/model.md §3).
 
 use std::fmt::Debug;
 
@@ -33,13 +33,13 @@ pub trait Basis: Send + Sync + Debug {
 /// Where the centres of a [`GaussianRbf`] sit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CentreLayout {
-    /// `p` centres `c_k·(1, …, 1)` with `c_k` evenly spaced on the range (the default, SPEC §3).
+    /// `p` centres `c_k·(1, …, 1)` with `c_k` evenly spaced on the range (the default, docs/model.md §3).
     Diagonal,
     /// A full grid: `count` points per coordinate, `count^n` centres.
     Grid,
 }
 
-/// Gaussian radial basis functions `π_k(x) = exp(−‖x − c_k‖² / (2σ²))` (SPEC §3).
+/// Gaussian radial basis functions `π_k(x) = exp(−‖x − c_k‖² / (2σ²))` (docs/model.md §3).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaussianRbf {
     dimension: usize,

@@ -1,4 +1,4 @@
-//! The bounding function Ω_i of the approximation error (Assumptions 3–4, SPEC §3).
+//! The bounding function Ω_i of the approximation error (Assumptions 3–4, docs/model.md §3).
 
 use std::fmt::Debug;
 

@@ -3,7 +3,7 @@
 //! * [`BacksteppingDesign`] — the exact linear algebra of the recursive design for a chain of integrators of any
 //!   order: `z = T x` (eq. 3, 8), `x = C z` with `C = T⁻¹` (the `c_i,j,k` of eq. 19), and the coefficients `b_i,n,k`
 //!   of the linear part of ū_i,1 in `z` (eq. 19), plus the constants `c_i,m`, `b_i,m` of eq. 23–24.
-//! * [`Basis`] — the approximator's basis π_i (Assumption 2); [`GaussianRbf`] is the default (SPEC §3).
+//! * [`Basis`] — the approximator's basis π_i (Assumption 2); [`GaussianRbf`] is the default (docs/model.md §3).
 //! * [`BoundingFunction`] — the bounding function Ω_i (Assumptions 3–4); [`StandardBound`] holds the built-ins.
 //! * [`AdaptiveController`] — one subsystem's control law (eq. 13, 17) and update laws, with optional
 //!   [`Projection`].

@@ -8,7 +8,7 @@ use crate::backstepping::BacksteppingDesign;
 use crate::basis::{Basis, CentreLayout, GaussianRbf};
 use crate::bounding::{BoundingFunction, StandardBound};
 
-/// The Gaussian radial basis of SPEC §3: `count` centres on `[low, high]`, width σ.
+/// The Gaussian radial basis of docs/model.md §3: `count` centres on `[low, high]`, width σ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaussianRbfSettings {
     /// Number of centres (per axis for [`CentreLayout::Grid`]). Default 10.

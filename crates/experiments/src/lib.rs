@@ -1,8 +1,8 @@
-//! Experiments on the closed loop (issue 6): what researchers do with the method.
+//! Experiments on the closed loop: what researchers do with the method.
 //!
 //! * [`variation`] — changing a scenario's anomaly schedule (durations, resting times, delays, channels, number of
 //!   windows, start), always through a validated [`AnomalySchedule`](resilient_anomaly::AnomalySchedule);
-//! * [`threshold`] — the empirical resilience thresholds of SPEC §6 by bracketing and bisection, beside a theorem's
+//! * [`threshold`] — the empirical resilience thresholds of docs/model.md §6 by bracketing and bisection, beside a theorem's
 //!   bound ([`TheoremBound`]) and their ratio, the conservativeness of the theorem;
 //! * [`sweep`] — grids and seeded random sampling over schedule parameters, run in parallel with rayon,
 //!   deterministic whatever the thread count, split into shards and merged back byte for byte;

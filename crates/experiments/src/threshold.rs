@@ -1,4 +1,4 @@
-//! Empirical resilience thresholds (SPEC §6): the largest anomaly duration (starts kept), the smallest resting time
+//! Empirical resilience thresholds (docs/model.md §6): the largest anomaly duration (starts kept), the smallest resting time
 //! (later windows shifted) or the largest replay delay for which the closed loop still converges, found by
 //! bracketing and bisection, beside the theorem's bound.
 //!
@@ -100,7 +100,7 @@ pub struct SearchRange {
 pub struct Probe {
     /// The parameter value (seconds).
     pub value: f64,
-    /// The run converged (SPEC §6).
+    /// The run converged (docs/model.md §6).
     pub converged: bool,
     /// When the run diverged, the time.
     pub diverged_at: Option<f64>,

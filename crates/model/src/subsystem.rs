@@ -43,7 +43,7 @@ pub trait SubsystemDynamics: Send + Sync + Debug {
 /// The states of a subsystem's neighbours, read from a flat network-wide plant-state vector without copying.
 ///
 /// `state(k)` is the state of the `k`-th neighbour in the subsystem's neighbour list. The same view serves the
-/// plant (true states) and the controller (the values received over the network, SPEC §4).
+/// plant (true states) and the controller (the values received over the network, docs/model.md §4).
 #[derive(Clone, Copy, Debug)]
 pub struct NeighbourStates<'a> {
     states: &'a [f64],

@@ -68,9 +68,9 @@ pub struct RunSummary {
     pub integrator: IntegratorSummary,
     /// Output sample interval in seconds.
     pub sample: f64,
-    /// MSE of x_i1 per subsystem on the metric grid (SPEC §6), up to the divergence time if any.
+    /// MSE of x_i1 per subsystem on the metric grid (docs/model.md §6), up to the divergence time if any.
     pub mse: Vec<f64>,
-    /// Converged (SPEC §6).
+    /// Converged (docs/model.md §6).
     pub converged: bool,
     /// Divergence, or null.
     pub diverged: Option<DivergenceSummary>,

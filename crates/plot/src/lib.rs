@@ -1,4 +1,4 @@
-//! Plotting helpers shared by the commands that draw figures (resilience maps now, the paper report later).
+//! Plotting helpers shared by the commands that draw figures (resilience maps, the paper report).
 //!
 //! * [`register_font`] — the embedded DejaVu Sans (`assets/fonts`), registered with plotters' `ab_glyph` text
 //!   support as the `sans-serif` family: figures never depend on the system's fonts;

@@ -1,4 +1,4 @@
-//! The paper, reproduced (issue 9): the case study of Section V run end to end, drawn as the paper's figures, set
+//! The paper, reproduced: the case study of Section V run end to end, drawn as the paper's figures, set
 //! beside its Tables I–II, bounded by its Theorems 1–2, probed by empirical thresholds, and judged claim by claim.
 //!
 //! * [`reading`] — the readings of the paper's open choices (Ω = ‖x‖₂, 1, ‖x‖₁; replayed measurements or the whole

@@ -121,7 +121,7 @@ pub fn simulate_command(paper: PaperScenario, reading: Reading, settings: &Repor
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    /// Converged (SPEC §6).
+    /// Converged (docs/model.md §6).
     Converged,
     /// Stayed bounded without meeting the convergence test: the largest tail error Σ_k |z_ik| over `[T − 1, T]`.
     Bounded {

@@ -1,4 +1,4 @@
-//! The readings of the paper's open choices (SPEC §3–4): what Section V leaves unsaid, and which value each run
+//! The readings of the paper's open choices (docs/model.md §3–4): what Section V leaves unsaid, and which value each run
 //! takes for it.
 
 use resilient_anomaly::ReplayMode;

@@ -485,7 +485,7 @@ fn constants_paragraph(b: &BoundsReport) -> String {
     let z: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", numbers(z))).collect();
     format!(
         "Inputs shared by every reading: M = {}, n_m = {}, γ = min_i γ_i = {}, c_m = {}, b_m = {} (eq. 23–24), \
-         θ̄ = {}, λ̄ = {}, ϑ_i = {} (SPEC §7 defaults), z_i(0) = T_i x_i(0) = {}, s_i = {}. The Lipschitz constants \
+         θ̄ = {}, λ̄ = {}, ϑ_i = {} (docs/model.md §7 defaults), z_i(0) = T_i x_i(0) = {}, s_i = {}. The Lipschitz constants \
          are estimated over the baseline run's box (each side grown by 10% + 0.1) from exact gradients; a sampled \
          supremum is a lower estimate, so the true t_d* is at most this small and the true t_r* at least this large.",
         inputs.subsystem_count(),
@@ -762,14 +762,14 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
         report.run(PaperScenario::Baseline, Reading::Defaults).map(|r| integrator_text(&r.summary)).unwrap_or_default();
     doc.push(Block::Paragraph(format!(
         "Written by `{}` (resilient {}, commit `{}`). {} Every number below comes from the runs in this directory \
-         ([files](#files)); the paper's numbers are those of its Tables I–II (SPEC §8).",
+         ([files](#files)); the paper's numbers are those of its Tables I–II (docs/model.md §8).",
         settings.command,
         env!("CARGO_PKG_VERSION"),
         git_commit(),
         timings_text(&report.timings, total, report.threads)
     )));
     doc.push(Block::Paragraph(format!(
-        "Setting: the four coupled pendulums of Section V (SPEC §8), x_i(0) = (3, 2), γ = (2, 1.5, 1.5, 2), τ = 0.18 s; \
+        "Setting: the four coupled pendulums of Section V (docs/model.md §8), x_i(0) = (3, 2), γ = (2, 1.5, 1.5, 2), τ = 0.18 s; \
          {defaults}; Ω and the replay mode per reading (below); MSE_i = mean of x_i1² on a 1 ms grid over [0, T] (up to the divergence time if any); \
          converged = not diverged and max Σ_k |z_ik| < 0.05 over the last second; diverged = some |x| > 10⁶ or a \
          non-finite value."
@@ -792,7 +792,7 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
     doc.push(Block::Paragraph(
         "The paper gives neither its solver, its horizon, the width of its basis functions, its bounding function \
          Ω_i, nor whether a replay replays the measurements or the whole controller (eq. 25). Every scenario is run \
-         under each reading below; the defaults are SPEC §3–4. No default was tuned to match the paper."
+         under each reading below; the defaults are docs/model.md §3–4. No default was tuned to match the paper."
             .into(),
     ));
     let mut readings = Table::new(&["reading", "what it means", "flags of `resilient simulate`"]);

@@ -1,5 +1,5 @@
 //! The report end to end on a shortened horizon: every file is there and well formed, no table holds NaN or inf,
-//! and the paper's numbers in the tables are those of SPEC §8.
+//! and the paper's numbers in the tables are those of docs/model.md §8.
 
 use std::path::{Path, PathBuf};
 
@@ -7,11 +7,11 @@ use resilient_cases::PaperScenario;
 use resilient_experiments::SearchSettings;
 use resilient_report::{PaperReport, Reading, ReportSettings, Verdict, write_report};
 
-/// SPEC §8, as written there: Table I long, bounded; Table II insufficient, sufficient.
-const SPEC_TABLE_I_LONG: [f64; 4] = [1.61, 4.36, 2.07e2, 0.93];
-const SPEC_TABLE_I_BOUNDED: [f64; 4] = [0.92, 1.77, 1.13, 0.54];
-const SPEC_TABLE_II_INSUFFICIENT: [f64; 4] = [0.76, 0.85, 0.67, 7.31e164];
-const SPEC_TABLE_II_SUFFICIENT: [f64; 4] = [0.52, 0.58, 0.46, 0.85];
+/// docs/model.md §8, as written there: Table I long, bounded; Table II insufficient, sufficient.
+const PAPER_TABLE_I_LONG: [f64; 4] = [1.61, 4.36, 2.07e2, 0.93];
+const PAPER_TABLE_I_BOUNDED: [f64; 4] = [0.92, 1.77, 1.13, 0.54];
+const PAPER_TABLE_II_INSUFFICIENT: [f64; 4] = [0.76, 0.85, 0.67, 7.31e164];
+const PAPER_TABLE_II_SUFFICIENT: [f64; 4] = [0.52, 0.58, 0.46, 0.85];
 
 struct TempDir(PathBuf);
 
@@ -129,18 +129,18 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     ));
     assert!(svg_holds(&dir.0, "figures/fig06-bounded-duration-anomaly-flag", &["J(t)", "0.63 s"]));
 
-    // Tables: the paper's numbers equal SPEC §8, read through PaperScenario::paper_mse and as written in the SPEC.
+    // Tables: the paper's numbers equal docs/model.md §8, read through PaperScenario::paper_mse and as written there.
     let table1 = read_csv(&dir.0.join("tables/table1.csv"));
     let table2 = read_csv(&dir.0.join("tables/table2.csv"));
     assert_eq!(table1.len(), 4 * 2 * 4, "4 readings × 2 scenarios × 4 states");
     assert_eq!(table2.len(), 32);
     for (rows, paper, spec) in [
-        (&table1, PaperScenario::LongDuration, SPEC_TABLE_I_LONG),
-        (&table1, PaperScenario::BoundedDuration, SPEC_TABLE_I_BOUNDED),
-        (&table2, PaperScenario::InsufficientResting, SPEC_TABLE_II_INSUFFICIENT),
-        (&table2, PaperScenario::SufficientResting, SPEC_TABLE_II_SUFFICIENT),
+        (&table1, PaperScenario::LongDuration, PAPER_TABLE_I_LONG),
+        (&table1, PaperScenario::BoundedDuration, PAPER_TABLE_I_BOUNDED),
+        (&table2, PaperScenario::InsufficientResting, PAPER_TABLE_II_INSUFFICIENT),
+        (&table2, PaperScenario::SufficientResting, PAPER_TABLE_II_SUFFICIENT),
     ] {
-        assert_eq!(paper.paper_mse().unwrap(), spec, "{}: PaperScenario::paper_mse is SPEC §8", paper.name());
+        assert_eq!(paper.paper_mse().unwrap(), spec, "{}: PaperScenario::paper_mse is docs/model.md §8", paper.name());
         for reading in Reading::ALL {
             for (i, expected) in spec.iter().enumerate() {
                 let row = rows

@@ -8,7 +8,7 @@
 //! | [`model`] | `resilient-model` | subsystems, interconnections, the network (eq. 1–2) |
 //! | [`controller`] | `resilient-controller` | backstepping design, RBF basis, Ω, adaptive laws (eq. 3–19) |
 //! | [`anomaly`] | `resilient-anomaly` | anomaly windows, schedules, replay, the received-value layer (eq. 25, 27) |
-//! | [`simulation`] | `resilient-simulation` | integrators, history, closed loop, metrics (SPEC §5–6) |
+//! | [`simulation`] | `resilient-simulation` | integrators, history, closed loop, metrics (docs/model.md §5–6) |
 //! | [`cases`] | `resilient-cases` | the paper's four pendulums and scenarios (Section V) |
 //! | [`output`] | `resilient-output` | trajectory CSV, run summaries, atomic writes |
 //! | [`bounds`] | `resilient-bounds` | the resilience bounds of Theorems 1–2, Lipschitz constants over a box |

@@ -49,7 +49,7 @@ fn defaults_and_parameters_are_layered() {
     assert_eq!(network.subsystem(0).model_uncertainty(&x, 2.0), 0.0, "no uncertainty given: η = 0");
     let gains: Vec<f64> = file.scenario.system.controllers().iter().map(|c| c.design().gain()).collect();
     assert_eq!(gains, [2.0, 0.8]);
-    // Defaults of SPEC §3 for everything not given.
+    // Defaults of docs/model.md §3 for everything not given.
     let controller = &file.scenario.system.controllers()[0];
     assert_eq!(controller.weight_count(), 10);
     assert_eq!(controller.initial_weights(), &[1.0; 10]);

@@ -1,7 +1,7 @@
 //! Adaptive Dormand–Prince 5(4) with error control, first-same-as-last stages and its own 4th-order continuous
 //! extension (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.5–6, the coefficients of `DOPRI5`).
 //!
-//! Written by hand (see `DEPENDENCIES.md`): a delay system needs the history to be the integrator's own dense
+//! Written by hand (see `docs/dependencies.md`): a delay system needs the history to be the integrator's own dense
 //! output, exact steps onto breakpoints and a step never longer than the smallest active delay (a stage at
 //! `t + c·h` reads the past at `t + c·h − τ`, which must be a completed step). The continuous extension of every step
 //! is appended to the [`History`] in power form (degree 4, five coefficients per component).

@@ -1,4 +1,4 @@
-//! The dense history of the recorded components, read by replay (SPEC §5).
+//! The dense history of the recorded components, read by replay (docs/model.md §5).
 //!
 //! Every completed step appends one segment: a polynomial per recorded component in the local coordinate
 //! `θ = (t − t_start)/h ∈ [0, 1]`, given by the integrator's own continuous extension (cubic Hermite for RK4, the

@@ -1,11 +1,11 @@
-//! Closed-loop simulation of interconnected systems under network anomalies (SPEC §5–6).
+//! Closed-loop simulation of interconnected systems under network anomalies (docs/model.md §5–6).
 //!
 //! * [`Scenario`] — a [`ClosedLoopSystem`] (network + one adaptive controller per subsystem + initial state), an
 //!   anomaly schedule and [`SimulationSettings`];
 //! * [`simulate`] — runs it: segment by segment between the schedule's breakpoints, with an [`Integrator`]
 //!   ([`Rk4`] or the adaptive [`Dp5`]) that lands exactly on each one and records its continuous extension into the [`History`] that
 //!   replay reads; samples the outputs on a uniform grid independent of the step; computes the [`Metrics`] of
-//!   SPEC §6 and stops with a [`Divergence`] when a state blows up;
+//!   docs/model.md §6 and stops with a [`Divergence`] when a state blows up;
 //! * [`ClosedLoop`] — the closed-loop right-hand side (eq. 1, 13, 17 under eq. 25, 27) as a [`DelaySystem`].
 
 mod closed_loop;

@@ -1,6 +1,6 @@
-//! Run metrics (SPEC §6): MSE of the first states, convergence, divergence.
+//! Run metrics (docs/model.md §6): MSE of the first states, convergence, divergence.
 
-/// Where and why a run diverged (SPEC §5): the first time any |x| exceeded the threshold or any value became
+/// Where and why a run diverged (docs/model.md §5): the first time any |x| exceeded the threshold or any value became
 /// non-finite.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Divergence {
@@ -48,7 +48,7 @@ impl std::fmt::Display for Divergence {
 /// The metrics of one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Metrics {
-    /// MSE_i: the mean of x_i1(t_k)² over the grid `t_k = k·δ` (SPEC §6), up to the divergence time if any.
+    /// MSE_i: the mean of x_i1(t_k)² over the grid `t_k = k·δ` (docs/model.md §6), up to the divergence time if any.
     pub mse: Vec<f64>,
     /// Σ_k |z_ik| at the end of the run (the horizon, or the last finite state before divergence).
     pub final_error: Vec<f64>,

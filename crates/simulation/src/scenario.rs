@@ -228,7 +228,7 @@ impl IntegratorChoice {
     }
 }
 
-/// How to run a scenario (SPEC §5–6).
+/// How to run a scenario (docs/model.md §5–6).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationSettings {
     /// The integrator.
@@ -237,13 +237,13 @@ pub struct SimulationSettings {
     pub horizon: f64,
     /// Interval of the trajectory samples (default 0.01 s), independent of the step.
     pub sample_interval: f64,
-    /// Interval of the metric grid δ (MSE, convergence; default 1e-3 s, SPEC §6).
+    /// Interval of the metric grid δ (MSE, convergence; default 1e-3 s, docs/model.md §6).
     pub metric_interval: f64,
-    /// A run diverges when any |x| exceeds this (default 1e6, SPEC §5).
+    /// A run diverges when any |x| exceeds this (default 1e6, docs/model.md §5).
     pub divergence_threshold: f64,
-    /// Convergence: `max_i max_{t ∈ [T − window, T]} Σ_k |z_ik| <` this (default 0.05, SPEC §6).
+    /// Convergence: `max_i max_{t ∈ [T − window, T]} Σ_k |z_ik| <` this (default 0.05, docs/model.md §6).
     pub convergence_tolerance: f64,
-    /// Convergence window at the end of the horizon (default 1 s, SPEC §6).
+    /// Convergence window at the end of the horizon (default 1 s, docs/model.md §6).
     pub convergence_window: f64,
     /// Write every weight θ̂_ik to the trajectory, not only ‖θ̂_i‖.
     pub record_weights: bool,

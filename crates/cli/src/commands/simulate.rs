@@ -82,7 +82,7 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         scenario.schedule.replay_mode().keyword()
     );
     println!();
-    // A diverged run's headline is its divergence (SPEC §6); its MSE covers only the time before it.
+    // A diverged run's headline is its divergence (docs/model.md §6); its MSE covers only the time before it.
     let (mse_header, error_header) = match &result.metrics.divergence {
         Some(divergence) => {
             println!(

@@ -178,7 +178,7 @@ fn figure_writers_do_not_overwrite_other_files_without_force() {
     assert!(text(&out.stdout).is_empty(), "refused before any run: {}", text(&out.stdout));
 }
 
-/// A diverged run's headline is its divergence (SPEC §6), before any MSE, which covers only the time before it.
+/// A diverged run's headline is its divergence (docs/model.md §6), before any MSE, which covers only the time before it.
 #[test]
 fn a_diverged_run_leads_with_its_divergence() {
     let out = resilient(&["simulate", "paper:long-duration"]);

@@ -236,7 +236,7 @@ pub struct RunRecord {
     pub run: usize,
     /// Its parameters.
     pub point: RunPoint,
-    /// Converged (SPEC §6).
+    /// Converged (docs/model.md §6).
     pub converged: bool,
     /// When the run diverged, the time.
     pub diverged_at: Option<f64>,
