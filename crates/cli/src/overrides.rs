@@ -162,5 +162,5 @@ pub fn horizon_warning(scenario: &Scenario) -> Option<String> {
 /// `window 3`, `windows 2, 5`, `windows 2–6` (1-based) for 0-based indices in increasing order.
 fn window_list(indices: &[usize]) -> String {
     let numbers: Vec<usize> = indices.iter().map(|k| k + 1).collect();
-    resilient_experiments::words::items(&numbers, "window", "windows")
+    resilient_text::list::items(&numbers, "window", "windows")
 }

@@ -4,6 +4,7 @@
 //! required resting time `t_r*`) are computed elsewhere; they can be astronomically small or large (`t_r* ≈
 //! 10^411 s` overflows `f64`), so a bound is carried either as seconds or as its base-10 logarithm.
 
+use resilient_text::number;
 use serde::Serialize;
 
 /// The value of a bound in seconds, plain or as `log10` of seconds when it does not fit an `f64`.
@@ -43,7 +44,7 @@ impl std::fmt::Display for BoundValue {
             return f.write_str("0 s");
         }
         match self.seconds() {
-            Some(s) if (-30.0..30.0).contains(&log) => write!(f, "{} s", short_number(s)),
+            Some(s) if (-30.0..30.0).contains(&log) => write!(f, "{} s", number::short(s)),
             _ => write!(f, "≈ 10^{} s", log.round() as i64),
         }
     }
@@ -81,44 +82,6 @@ impl std::fmt::Display for TheoremBound {
     }
 }
 
-/// A number with 4 significant digits, scientific outside [1e-3, 1e5) (`0.6123`, `3.2e-4`, `1.5e7`).
-pub fn short_number(value: f64) -> String {
-    if value == 0.0 || !value.is_finite() {
-        return format!("{value}");
-    }
-    let magnitude = value.abs();
-    if !(1e-3..1e5).contains(&magnitude) {
-        let text = format!("{value:.3e}");
-        // 3.200e-4 → 3.2e-4
-        match text.split_once('e') {
-            Some((mantissa, exponent)) if mantissa.contains('.') => {
-                format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
-            }
-            _ => text,
-        }
-    } else {
-        let digits = (3 - magnitude.log10().floor() as i32).clamp(0, 6) as usize;
-        let text = format!("{value:.digits$}");
-        if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
-    }
-}
-
-/// A ratio given by its `log10`: a plain number when moderate (`1913`, `0.25`), `≈ 10^411` otherwise; never `inf`
-/// or `NaN` (`unbounded`, `0`, `undefined`).
-pub fn ratio_text(log10: f64) -> String {
-    if log10.is_nan() {
-        "undefined".into()
-    } else if log10 == f64::INFINITY {
-        "unbounded".into()
-    } else if log10 == f64::NEG_INFINITY {
-        "0".into()
-    } else if log10.abs() < 6.0 {
-        short_number(10f64.powf(log10))
-    } else {
-        format!("≈ 10^{}", log10.round())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,11 +97,11 @@ mod tests {
         assert_eq!(BoundValue::Seconds(100.0).log10(), 2.0);
         let bound = TheoremBound::seconds("Theorem 1", "t_d*", 3.2e-4);
         assert_eq!(bound.to_string(), "t_d* = 3.2e-4 s (Theorem 1)");
-        assert_eq!(short_number(1913.4), "1913");
-        assert_eq!(short_number(2.0), "2");
-        assert_eq!(short_number(1.5e7), "1.5e7");
-        assert_eq!(ratio_text(3.0), "1000");
-        assert_eq!(ratio_text(410.6), "≈ 10^411");
+        assert_eq!(number::short(1913.4), "1913");
+        assert_eq!(number::short(2.0), "2");
+        assert_eq!(number::short(1.5e7), "1.5e7");
+        assert_eq!(number::ratio(3.0), "1000");
+        assert_eq!(number::ratio(410.6), "≈ 10^411");
     }
 
     #[test]
@@ -149,8 +112,8 @@ mod tests {
 
     #[test]
     fn non_finite_ratios_are_words() {
-        assert_eq!(ratio_text(f64::INFINITY), "unbounded");
-        assert_eq!(ratio_text(f64::NEG_INFINITY), "0");
-        assert_eq!(ratio_text(f64::NAN), "undefined");
+        assert_eq!(number::ratio(f64::INFINITY), "unbounded");
+        assert_eq!(number::ratio(f64::NEG_INFINITY), "0");
+        assert_eq!(number::ratio(f64::NAN), "undefined");
     }
 }

@@ -13,7 +13,6 @@ pub mod map;
 pub mod sweep;
 pub mod threshold;
 pub mod variation;
-pub mod words;
 
 pub use bound::{BoundValue, TheoremBound};
 pub use threshold::{

@@ -171,7 +171,7 @@ impl ResilienceMap {
             format!("x: {}; y: {}.", self.descriptions.0, self.descriptions.1),
             format!(
                 "{} ({}): {converged} converged, {diverged} diverged, {bounded} bounded but not converged.",
-                crate::words::count(self.records.len(), "run", "runs"),
+                resilient_text::list::count(self.records.len(), "run", "runs"),
                 self.settings
             ),
         ];

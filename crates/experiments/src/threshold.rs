@@ -12,9 +12,10 @@ use rayon::prelude::*;
 use resilient_simulation::{IntegratorChoice, Scenario, SimulationError, simulate};
 use serde::Serialize;
 
-use crate::bound::{TheoremBound, ratio_text, short_number};
+use crate::bound::TheoremBound;
 use crate::variation::{ScheduleChange, ScheduleParameter, Target, VariationError};
-use crate::words::count;
+use resilient_text::list::count;
+use resilient_text::number;
 
 /// Why a threshold search cannot be carried out.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -386,7 +387,7 @@ impl<'a> ThresholdProblem<'a> {
                 match periods.first() {
                     Some(period) if periods.iter().all(|p| p == period) => format!(
                         "loss probability 0: no sample lost, though the channel is still sampled every {} s",
-                        short_number(*period)
+                        number::short(*period)
                     ),
                     _ => "loss probability 0: no sample lost, though the channel is still sampled".into(),
                 }
@@ -474,7 +475,7 @@ impl<'a> ThresholdProblem<'a> {
         let settings = &self.base.settings;
         let windows = self.base.schedule.windows();
         let settled = settings.horizon - settings.convergence_window;
-        let window_text = format!("[{}, {}] s", short_number(settled), short_number(settings.horizon));
+        let window_text = format!("[{}, {}] s", number::short(settled), number::short(settings.horizon));
         let shares_channel = |a: usize, b: usize| windows[a].channels.iter().find(|c| windows[b].channels.contains(c));
         match self.parameter {
             ScheduleParameter::Duration => {
@@ -592,7 +593,7 @@ impl<'a> ThresholdProblem<'a> {
                     } else if current > 1.0 {
                         let high = (
                             10.0 * current,
-                            format!("the default: 10 × the scenario's gain of {}", short_number(current)),
+                            format!("the default: 10 × the scenario's gain of {}", number::short(current)),
                         );
                         (benign, high)
                     } else {
@@ -608,7 +609,7 @@ impl<'a> ThresholdProblem<'a> {
                         format!(
                             "the default: 10 × the scenario's {} of {}",
                             self.magnitude_word(),
-                            short_number(current)
+                            number::short(current)
                         ),
                     )
                 } else {
@@ -635,7 +636,7 @@ impl<'a> ThresholdProblem<'a> {
                     default_low: (low, reason),
                     default_high: (
                         10.0 * current,
-                        format!("the default: 10 × the scenario's τ of {} s", short_number(current)),
+                        format!("the default: 10 × the scenario's τ of {} s", number::short(current)),
                     ),
                 })
             }
@@ -657,7 +658,7 @@ impl<'a> ThresholdProblem<'a> {
                         field: "minimum",
                         message: format!(
                             "{symbol} = {minimum}{unit} is below the smallest possible value {}{unit} ({})",
-                            short_number(limits.hard_low.0),
+                            number::short(limits.hard_low.0),
                             limits.hard_low.1
                         ),
                     });
@@ -673,7 +674,7 @@ impl<'a> ThresholdProblem<'a> {
                         field: "maximum",
                         message: format!(
                             "{symbol} = {maximum}{unit} is beyond {}{unit}, {}",
-                            short_number(limits.hard_high.0),
+                            number::short(limits.hard_high.0),
                             limits.hard_high.1
                         ),
                     });
@@ -687,8 +688,8 @@ impl<'a> ThresholdProblem<'a> {
                 field: "range",
                 message: format!(
                     "is empty: {symbol} from {}{unit} ({low_reason}) to {}{unit} ({high_reason})",
-                    short_number(low),
-                    short_number(high)
+                    number::short(low),
+                    number::short(high)
                 ),
             });
         }
@@ -785,7 +786,7 @@ impl ThresholdProblem<'_> {
             ThresholdOutcome::FailsEverywhere { at } => {
                 return no_ratio(format!(
                     "no comparison: the run fails already at the benign end ({symbol} = {}{unit})",
-                    short_number(at)
+                    number::short(at)
                 ));
             }
         };
@@ -800,7 +801,7 @@ impl ThresholdProblem<'_> {
             }
             _ => no_ratio(format!(
                 "undefined: the ratio of {symbol} = {}{unit} and {} is not a finite number",
-                short_number(value),
+                number::short(value),
                 bound
             )),
         }
@@ -811,12 +812,12 @@ impl ThresholdProblem<'_> {
         let settings = &self.base.settings;
         let symbol = self.parameter.symbol();
         let unit = self.parameter.unit();
-        let at = format!("{symbol} = {}{unit}", short_number(probe.value));
-        let horizon = short_number(settings.horizon);
+        let at = format!("{symbol} = {}{unit}", number::short(probe.value));
+        let horizon = number::short(settings.horizon);
         let (outcome, explanation, hint) = match probe.diverged_at {
             Some(time) => (
                 "diverged",
-                format!("at the benign end ({at}) the run diverges at t = {} s", short_number(time)),
+                format!("at the benign end ({at}) the run diverges at t = {} s", number::short(time)),
                 "something other than the varied parameter makes the run fail (the windows not varied, or the \
                  plant itself): `resilient simulate` shows the run at the benign end"
                     .to_string(),
@@ -826,9 +827,9 @@ impl ThresholdProblem<'_> {
                 format!(
                     "at the benign end ({at}) the run is bounded but not converged by T = {horizon} s: tail Σ|z| = {} \
                      over [{}, {horizon}] s, above the tolerance {}",
-                    probe.tail_error.map_or("?".to_string(), short_number),
-                    short_number(settings.horizon - settings.convergence_window),
-                    short_number(settings.convergence_tolerance)
+                    probe.tail_error.map_or("?".to_string(), number::short),
+                    number::short(settings.horizon - settings.convergence_window),
+                    number::short(settings.convergence_tolerance)
                 ),
                 format!("a longer --horizon (now {horizon} s) gives the runs time to settle"),
             ),
@@ -895,7 +896,7 @@ impl ThresholdReport {
     pub fn to_text(&self) -> String {
         let symbol = self.parameter.symbol();
         let unit = self.parameter.unit();
-        let s = |v: f64| format!("{}{unit}", short_number(v));
+        let s = |v: f64| format!("{}{unit}", number::short(v));
         let mut out = String::new();
         let mut line = |text: String| {
             out.push_str(&text);
@@ -953,7 +954,7 @@ impl ThresholdReport {
             }
         }
         if !self.search.converges_again_at.is_empty() {
-            let values: Vec<String> = self.search.converges_again_at.iter().map(|v| short_number(*v)).collect();
+            let values: Vec<String> = self.search.converges_again_at.iter().map(|v| number::short(*v)).collect();
             line(format!(
                 "warning: the outcome is not monotone in {symbol}: after the first failure the run converges again at \
                  {}{unit}; the threshold above is the first failure",
@@ -979,7 +980,7 @@ impl ThresholdReport {
                         } else {
                             "below 1: the run fails where the theorem guarantees resilience"
                         };
-                        line(format!("ratio ({what}) {} {} — {verdict}", c.relation, ratio_text(ratio)));
+                        line(format!("ratio ({what}) {} {} — {verdict}", c.relation, number::ratio(ratio)));
                     }
                     // `unbounded — …`, `no comparison — …`: no number to claim conservativeness with.
                     (None, note) => {

@@ -14,4 +14,4 @@ pub use manifest::{
     MANIFEST_JSON, Manifest, ScenarioSource, remove_previous_outputs, scenario_settings, schedule_seeds, sha256_hex,
 };
 pub use summary::{DivergenceSummary, IntegratorSummary, RunSummary, WindowSummary};
-pub use table::{format_number, trajectory_csv, write_trajectory_csv};
+pub use table::{trajectory_csv, write_trajectory_csv};

@@ -2,12 +2,12 @@
 
 use resilient_bounds::Bound;
 use resilient_cases::PaperScenario;
-use resilient_experiments::bound::short_number;
 use resilient_experiments::{ScheduleParameter, ThresholdOutcome, ThresholdReport};
 use serde::Serialize;
 
 use crate::paper::{Outcome, PaperReport, PaperRun};
 use crate::reading::Reading;
+use resilient_text::number;
 
 /// Whether a claim of the paper holds in our runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -121,20 +121,6 @@ pub fn figure_reference(paper: PaperScenario, reading: Reading) -> String {
     if reading == Reading::Defaults { format!("{which} (ours)") } else { format!("{which} (ours, `{reading}`)") }
 }
 
-/// A list of numbers: `0.2438, 0.2694, 0.2598, 0.3905`.
-pub fn numbers(values: &[f64]) -> String {
-    values.iter().map(|v| paper_number(*v)).collect::<Vec<_>>().join(", ")
-}
-
-/// A number as the paper prints it: 3–4 significant digits, `2.07 × 10^2` style beyond 10^5 (`7.31 × 10^164`).
-pub fn paper_number(value: f64) -> String {
-    let text = short_number(value);
-    match text.split_once('e') {
-        Some((mantissa, exponent)) => format!("{mantissa} × 10^{exponent}"),
-        None => text,
-    }
-}
-
 /// True when ours is within 10% of the paper's number.
 pub fn agrees(ours: f64, paper: f64) -> bool {
     (ours - paper).abs() <= 0.1 * paper.abs()
@@ -149,10 +135,10 @@ fn outcome_evidence(run: &PaperRun) -> String {
             "{} (subsystem {} escapes first: {state} = {} just before)",
             outcome.short_text(),
             outcome.escaped_subsystem().map_or("?".to_string(), |i| i.to_string()),
-            paper_number(*value)
+            number::paper(*value)
         ),
         Outcome::Diverged { state, .. } => format!("{} ({state})", outcome.short_text()),
-        _ => format!("{}; MSE x_11…x_41 = {}", outcome.short_text(), numbers(run.mse())),
+        _ => format!("{}; MSE x_11…x_41 = {}", outcome.short_text(), number::paper_list(run.mse())),
     }
 }
 
@@ -186,7 +172,7 @@ fn order_check(report: &PaperReport, reading: Reading, smaller: PaperScenario, l
                 .zip(b.mse())
                 .zip(&relations)
                 .enumerate()
-                .map(|(i, ((x, y), r))| format!("x_{}1: {} {r} {}", i + 1, paper_number(*x), paper_number(*y)))
+                .map(|(i, ((x, y), r))| format!("x_{}1: {} {r} {}", i + 1, number::paper(*x), number::paper(*y)))
                 .collect();
             let largest = a
                 .mse()
@@ -208,7 +194,7 @@ fn order_check(report: &PaperReport, reading: Reading, smaller: PaperScenario, l
                     relations.len(),
                     smaller.short_name(),
                     larger.short_name(),
-                    short_number(100.0 * largest),
+                    number::short(100.0 * largest),
                     pairs.join("; ")
                 ),
             }
@@ -246,7 +232,7 @@ fn values_check(report: &PaperReport, reading: Reading, scenarios: [PaperScenari
                 "{}: {} — no MSE over the horizon to compare (MSE before: {})",
                 paper.short_name(),
                 outcome.short_text(),
-                numbers(run.mse())
+                number::paper_list(run.mse())
             ));
             continue;
         }
@@ -255,7 +241,7 @@ fn values_check(report: &PaperReport, reading: Reading, scenarios: [PaperScenari
         parts.push(format!(
             "{}: ours / paper = {}",
             paper.short_name(),
-            ratios.iter().map(|r| paper_number(*r)).collect::<Vec<_>>().join(", ")
+            ratios.iter().map(|r| number::paper(*r)).collect::<Vec<_>>().join(", ")
         ));
     }
     let verdict = match agreeing {
@@ -327,7 +313,7 @@ pub fn claims(report: &PaperReport) -> Vec<Claim> {
             source: "Section V.A, Fig. 5",
             statement: "With six replay windows of t_d = 0.64 s on channels 1–3 the states cannot be kept stable."
                 .into(),
-            paper: format!("not stable; Table I MSE {}", numbers(&LongDuration.paper_mse().expect("paper"))),
+            paper: format!("not stable; Table I MSE {}", number::paper_list(&LongDuration.paper_mse().expect("paper"))),
             checks: outcome_claim(LongDuration, &|o| *o != Outcome::Converged, &none),
         },
         Claim {
@@ -336,7 +322,10 @@ pub fn claims(report: &PaperReport) -> Vec<Claim> {
             statement: "With six replay windows of t_d = 0.63 s on channels 1–3 the states converge asymptotically \
                         to zero."
                 .into(),
-            paper: format!("converges; Table I MSE {}", numbers(&BoundedDuration.paper_mse().expect("paper"))),
+            paper: format!(
+                "converges; Table I MSE {}",
+                number::paper_list(&BoundedDuration.paper_mse().expect("paper"))
+            ),
             checks: outcome_claim(BoundedDuration, &|o| *o == Outcome::Converged, &duration_threshold),
         },
         Claim {
@@ -353,8 +342,8 @@ pub fn claims(report: &PaperReport) -> Vec<Claim> {
                 "The MSE of x_11 … x_41 under long and bounded duration (our numbers within 10% of the paper's).".into(),
             paper: format!(
                 "long {}; bounded {}",
-                numbers(&LongDuration.paper_mse().expect("paper")),
-                numbers(&BoundedDuration.paper_mse().expect("paper"))
+                number::paper_list(&LongDuration.paper_mse().expect("paper")),
+                number::paper_list(&BoundedDuration.paper_mse().expect("paper"))
             ),
             checks: per_reading(&|r| values_check(report, r, [LongDuration, BoundedDuration])),
         },
@@ -374,14 +363,20 @@ pub fn claims(report: &PaperReport) -> Vec<Claim> {
                 "With a resting time of 5.5 s between the all-channel windows (2.3 s, 1.2 s) and (9.0 s, 1.85 s) \
                         the states are not kept within the safety set."
                     .into(),
-            paper: format!("unbounded; Table II MSE {}", numbers(&InsufficientResting.paper_mse().expect("paper"))),
+            paper: format!(
+                "unbounded; Table II MSE {}",
+                number::paper_list(&InsufficientResting.paper_mse().expect("paper"))
+            ),
             checks: outcome_claim(InsufficientResting, &|o| !o.is_bounded(), &resting_threshold),
         },
         Claim {
             id: "fig11-sufficient-bounded",
             source: "Section V.B, Fig. 11",
             statement: "With a resting time of 5.8 s (second window at 9.3 s) all signals remain bounded.".into(),
-            paper: format!("bounded; Table II MSE {}", numbers(&SufficientResting.paper_mse().expect("paper"))),
+            paper: format!(
+                "bounded; Table II MSE {}",
+                number::paper_list(&SufficientResting.paper_mse().expect("paper"))
+            ),
             checks: outcome_claim(SufficientResting, &|o| o.is_bounded(), &none),
         },
         Claim {
@@ -399,8 +394,8 @@ pub fn claims(report: &PaperReport) -> Vec<Claim> {
                 .into(),
             paper: format!(
                 "insufficient {}; sufficient {}",
-                numbers(&InsufficientResting.paper_mse().expect("paper")),
-                numbers(&SufficientResting.paper_mse().expect("paper"))
+                number::paper_list(&InsufficientResting.paper_mse().expect("paper")),
+                number::paper_list(&SufficientResting.paper_mse().expect("paper"))
             ),
             checks: per_reading(&|r| values_check(report, r, [InsufficientResting, SufficientResting])),
         },
@@ -527,10 +522,10 @@ fn theorem1_check(report: &PaperReport, reading: Reading) -> ClaimCheck {
                     "{} (w1 = {}, w2 = {}, w3 = {}): the paper's 0.63 s is {} times the bound, so Theorem 1 \
                      guarantees nothing for any of the paper's windows",
                     bound_text("t_d*", bound),
-                    short_number(bounds.duration.w1),
-                    short_number(bounds.duration.w2),
-                    short_number(bounds.duration.w3),
-                    paper_number(factor)
+                    number::short(bounds.duration.w1),
+                    number::short(bounds.duration.w2),
+                    number::short(bounds.duration.w3),
+                    number::paper(factor)
                 ),
             )
         }
@@ -550,10 +545,10 @@ fn theorem2_check(report: &PaperReport, reading: Reading) -> ClaimCheck {
         format!(
             "{} for t_d,1 = {} s (ρ1 = {}, ρ2 = {}, κ = {}) against the paper's 5.8 s",
             bound_text("t_r*", &first.required_resting_time),
-            short_number(first.duration),
-            short_number(bounds.resting.rho1),
-            short_number(bounds.resting.rho2),
-            short_number(bounds.resting.kappa)
+            number::short(first.duration),
+            number::short(bounds.resting.rho1),
+            number::short(bounds.resting.rho2),
+            number::short(bounds.resting.kappa)
         ),
     )
 }
@@ -610,7 +605,7 @@ pub fn survival_sentence_with_band(report: &ThresholdReport, band: Option<(f64, 
         None => format!(
             " The schedule survives windows up to t_d = {} s only: both of the paper's durations are about {:.1} \
              times as long, {contrast}.",
-            short_number(converges),
+            number::short(converges),
             0.63 / converges
         ),
         Some((first_failure, last_convergence)) => {
@@ -627,8 +622,8 @@ pub fn survival_sentence_with_band(report: &ThresholdReport, band: Option<(f64, 
             format!(
                 " The boundary is a band: the mildest failing run seen is at t_d = {} s, the most severe converging \
                  one at {} s, and the outcomes alternate in between; {paper}.",
-                short_number(first_failure),
-                short_number(last_convergence)
+                number::short(first_failure),
+                number::short(last_convergence)
             )
         }
     })
@@ -719,9 +714,9 @@ mod tests {
 
     #[test]
     fn numbers_print_as_the_paper_does() {
-        assert_eq!(paper_number(7.31e164), "7.31 × 10^164");
-        assert_eq!(paper_number(2.07e2), "207");
-        assert_eq!(paper_number(0.2438), "0.2438");
+        assert_eq!(number::paper(7.31e164), "7.31 × 10^164");
+        assert_eq!(number::paper(2.07e2), "207");
+        assert_eq!(number::paper(0.2438), "0.2438");
         assert!(agrees(0.95, 1.0) && agrees(1.09, 1.0) && !agrees(1.11, 1.0) && !agrees(0.24, 0.92));
     }
 }

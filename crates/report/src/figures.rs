@@ -16,10 +16,10 @@ use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use resilient_experiments::bound::short_number;
 use resilient_output::{DivergenceSummary, RunSummary, WindowSummary};
 use resilient_plot::{FONT, Figure, PlotError, draw_error, tick_label};
 use resilient_simulation::Trajectory;
+use resilient_text::number;
 
 /// The anomaly kinds, in the order of the legend.
 pub const ANOMALY_KINDS: [&str; 7] = ["replay", "hold", "drop", "bias", "ramp", "scale", "noise"];
@@ -190,7 +190,7 @@ pub fn state_symbol(i: usize, k: usize) -> String {
 
 /// `1–3` for consecutive channels, `1, 3, 4` otherwise (1-based in, as written).
 pub fn channels_text(channels: &[usize]) -> String {
-    resilient_experiments::words::list(channels)
+    resilient_text::list::list(channels)
 }
 
 /// A kind's parameters in words: `τ = 0.18 s` for replay, `offset1 = 0.5, offset2 = 0` otherwise.
@@ -199,8 +199,8 @@ fn parameters_text(window: &WindowSummary) -> String {
         .parameters
         .iter()
         .map(|(name, value)| match name.as_str() {
-            "delay" => format!("τ = {} s", short_number(*value)),
-            _ => format!("{name} = {}", short_number(*value)),
+            "delay" => format!("τ = {} s", number::short(*value)),
+            _ => format!("{name} = {}", number::short(*value)),
         })
         .collect::<Vec<_>>()
         .join(", ")
@@ -231,9 +231,9 @@ pub fn schedule_text(windows: &[WindowSummary]) -> String {
             let same = durations.iter().all(|d| (d - durations[0]).abs() < 1e-12);
             let (kind, rest) = key.split_once(' ').unwrap_or((key, ""));
             let length = if same {
-                format!("of {} s", short_number(durations[0]))
+                format!("of {} s", number::short(durations[0]))
             } else {
-                format!("of {} s", durations.iter().map(|d| short_number(*d)).collect::<Vec<_>>().join(", "))
+                format!("of {} s", durations.iter().map(|d| number::short(*d)).collect::<Vec<_>>().join(", "))
             };
             let windows = if *count == 1 { "window" } else { "windows" };
             format!("{count} {kind} {windows} {length} {rest}")
@@ -470,7 +470,7 @@ impl<'a> StatesFigure<'a> {
         if let Some(d) = &self.run.divergence {
             items.push(LegendItem::Mark(
                 DIVERGENCE,
-                format!("diverged at t = {} s: the run stops, its curves end", short_number(d.time)),
+                format!("diverged at t = {} s: the run stops, its curves end", number::short(d.time)),
             ));
         }
         items
@@ -494,11 +494,11 @@ impl<'a> StatesFigure<'a> {
             let mut text = format!(
                 "The run diverged at t = {} s ({}), {} into the horizon of {} s: its curves end there, and the \
                  time axis stops at {} s (grey: no data).",
-                short_number(d.time),
+                number::short(d.time),
                 divergence_cause(d),
-                percent(d.time / self.run.horizon),
-                short_number(self.run.horizon),
-                short_number(self.time_end()),
+                number::percent(d.time / self.run.horizon),
+                number::short(self.run.horizon),
+                number::short(self.time_end()),
             );
             if clipped {
                 text.push_str(
@@ -569,17 +569,12 @@ fn kinds_present(windows: &[WindowSummary]) -> Vec<String> {
     kinds
 }
 
-/// `19.5%`.
-fn percent(fraction: f64) -> String {
-    format!("{}%", short_number((1000.0 * fraction).round() / 10.0))
-}
-
 /// `x₃₂ escaped` / `x₂₂ became non-finite` / `x₃₁ = 1.2e6` / `the adaptive step collapsed`.
 fn divergence_cause(d: &DivergenceSummary) -> String {
     let signal = state_column(&d.state).map_or(d.state.clone(), |(i, k)| state_symbol(i, k));
     match d.value {
         _ if d.state == "step size" => "the adaptive step size collapsed".into(),
-        Some(v) => format!("{signal} = {}", short_number(v)),
+        Some(v) => format!("{signal} = {}", number::short(v)),
         None if d.largest_state.as_deref() == Some(d.state.as_str()) => format!("{signal} escaped"),
         None => format!("{signal} became non-finite"),
     }
@@ -806,9 +801,9 @@ const FLAG_PLOT: u32 = 300;
 /// The resting-time label in form 0 (`tᵣ = 5.8 s`), 1 (`5.8 s`) or 2 (`5.8`).
 fn resting_text(seconds: f64, form: usize) -> String {
     match form {
-        0 => format!("tᵣ = {} s", short_number(seconds)),
-        1 => format!("{} s", short_number(seconds)),
-        _ => short_number(seconds),
+        0 => format!("tᵣ = {} s", number::short(seconds)),
+        1 => format!("{} s", number::short(seconds)),
+        _ => number::short(seconds),
     }
 }
 
@@ -839,7 +834,7 @@ impl AnomalyFlagFigure<'_> {
         let mut lines = self.subtitle.clone();
         let intervals = active_intervals(self.windows, self.horizon);
         if intervals.len() > 1 && self.resting_labels(self.pixels_per_second()).is_none() {
-            let gaps: Vec<String> = intervals.windows(2).map(|p| short_number(p[1].0 - p[0].1)).collect();
+            let gaps: Vec<String> = intervals.windows(2).map(|p| number::short(p[1].0 - p[0].1)).collect();
             lines.push(format!("resting times tᵣ: {} s", gaps.join(", ")));
         }
         lines
@@ -925,7 +920,7 @@ impl Figure for AnomalyFlagFigure<'_> {
         let pixels_per_second = self.pixels_per_second();
         let mut previous_right = i32::MIN;
         for &(a, b) in &intervals {
-            let text = format!("{} s", short_number(b - a));
+            let text = format!("{} s", number::short(b - a));
             let (px, py) = chart.backend_coord(&(0.5 * (a + b), 1.0));
             let half = text_width(&text, TICK_FONT) as i32 / 2;
             if px - half > previous_right + 6 {

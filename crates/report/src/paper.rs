@@ -6,17 +6,17 @@ use std::time::Instant;
 use rayon::prelude::*;
 use resilient_bounds::{AnalysisOptions, Bound, BoundsReport, analyse};
 use resilient_cases::PaperScenario;
-use resilient_experiments::bound::short_number;
 use resilient_experiments::{
     ScheduleParameter, SearchSettings, Target, TheoremBound, ThresholdError, ThresholdOutcome, ThresholdProblem,
     ThresholdReport,
 };
-use resilient_output::{RunSummary, format_number};
+use resilient_output::RunSummary;
 use resilient_simulation::{IntegratorChoice, Scenario, Trajectory, simulate};
 
 use crate::ReportError;
 use crate::claims::{Claim, claims};
 use crate::reading::Reading;
+use resilient_text::number;
 
 /// What `resilient paper` runs.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,10 +79,10 @@ impl ReportSettings {
     pub fn simulate_flags(&self) -> Vec<String> {
         let mut flags = Vec::new();
         if let Some(h) = self.horizon {
-            flags.extend(["--horizon".to_string(), format_number(h)]);
+            flags.extend(["--horizon".to_string(), number::exact(h)]);
         }
         if let Some(dt) = self.dt {
-            flags.extend(["--dt".to_string(), format_number(dt)]);
+            flags.extend(["--dt".to_string(), number::exact(dt)]);
         }
         flags
     }
@@ -150,9 +150,9 @@ impl Outcome {
         match self {
             Outcome::Converged => "converged".into(),
             Outcome::Bounded { tail_error } => {
-                format!("bounded, not converged (tail Σ|z| = {})", short_number(*tail_error))
+                format!("bounded, not converged (tail Σ|z| = {})", number::short(*tail_error))
             }
-            Outcome::Diverged { time, .. } => format!("diverged at t = {} s", short_number(*time)),
+            Outcome::Diverged { time, .. } => format!("diverged at t = {} s", number::short(*time)),
         }
     }
 
@@ -303,7 +303,7 @@ impl ThresholdEntry {
             Err(e) => return format!("not searched: {e}"),
         };
         let symbol = self.spec.parameter.symbol();
-        let s = |v: f64| format!("{} s", short_number(v));
+        let s = |v: f64| format!("{} s", number::short(v));
         match report.search.outcome {
             ThresholdOutcome::Found { converges, fails } => {
                 format!("{symbol} = {} (fails at {})", s(converges), s(fails))
@@ -328,7 +328,7 @@ impl ThresholdEntry {
                 let relation =
                     if comparison.relation == "=" { "≈ ".to_string() } else { format!("{} ", comparison.relation) };
                 let ratio = if log10.abs() < 300.0 {
-                    crate::claims::paper_number(10f64.powf(log10))
+                    number::paper(10f64.powf(log10))
                 } else {
                     format!("10^{}", log10.round())
                 };
@@ -461,7 +461,7 @@ impl PaperReport {
                 "[3/{stages}] empirical thresholds: {} searches ({} per reading; tolerance {} s, {} scan points)",
                 jobs.len(),
                 THRESHOLD_SPECS.len(),
-                short_number(search.tolerance),
+                number::short(search.tolerance),
                 search.points
             ));
             let clock = Instant::now();

@@ -5,13 +5,13 @@ use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
-use resilient_experiments::bound::short_number;
 use resilient_output::RunSummary;
 use resilient_plot::{Figure, PlotError};
 use resilient_simulation::Trajectory;
 
 use crate::ReportError;
 use crate::figures::{AnomalyFlagFigure, RunPlot, StatesFigure, schedule_text, units_for_scenario};
+use resilient_text::number;
 
 /// Subsystems per state figure (one panel each).
 pub const PANELS_PER_FIGURE: usize = 4;
@@ -47,18 +47,18 @@ impl Figure for RunFigure<'_> {
 /// `RK4 dt = 0.001 s · T = 15 s · Ω = norm · replay: measurements`.
 pub fn settings_text(summary: &RunSummary) -> String {
     let integrator = match (summary.integrator.kind.as_str(), summary.integrator.dt) {
-        ("rk4", Some(dt)) => format!("RK4 dt = {} s", short_number(dt)),
+        ("rk4", Some(dt)) => format!("RK4 dt = {} s", number::short(dt)),
         ("dp5", _) => format!(
             "DP5 rtol = {}, atol = {}",
-            summary.integrator.rtol.map_or("?".into(), short_number),
-            summary.integrator.atol.map_or("?".into(), short_number)
+            summary.integrator.rtol.map_or("?".into(), number::short),
+            summary.integrator.atol.map_or("?".into(), number::short)
         ),
         (kind, _) => kind.to_string(),
     };
     let mut omega: Vec<String> = summary.omega.clone();
     omega.dedup();
     let omega = if omega.len() == 1 { omega[0].clone() } else { "per subsystem".to_string() };
-    let mut parts = vec![integrator, format!("T = {} s", short_number(summary.horizon)), format!("Ω = {omega}")];
+    let mut parts = vec![integrator, format!("T = {} s", number::short(summary.horizon)), format!("Ω = {omega}")];
     if !summary.schedule.is_empty() {
         parts.push(format!("replay: {}", summary.replay));
     }
@@ -68,9 +68,9 @@ pub fn settings_text(summary: &RunSummary) -> String {
 /// `converged; MSE x_11…x_41 = …`, `diverged at t = 2.921 s`, `bounded, not converged`.
 pub fn outcome_text(summary: &RunSummary) -> String {
     match &summary.diverged {
-        Some(d) => format!("diverged at t = {} s", short_number(d.time)),
+        Some(d) => format!("diverged at t = {} s", number::short(d.time)),
         None => {
-            let shown: Vec<String> = summary.mse.iter().take(6).map(|v| short_number(*v)).collect();
+            let shown: Vec<String> = summary.mse.iter().take(6).map(|v| number::short(*v)).collect();
             let more = if summary.mse.len() > 6 { ", …" } else { "" };
             let state = if summary.converged { "converged" } else { "bounded, not converged" };
             format!("{state}; MSE of x_i1: {}{more}", shown.join(", "))

@@ -9,18 +9,19 @@ use rayon::prelude::*;
 use resilient_bounds::BoundsReport;
 use resilient_cases::PaperScenario;
 use resilient_experiments::ScheduleParameter;
-use resilient_experiments::bound::short_number;
-use resilient_output::{Manifest, ScenarioSource, format_number, prepare_directory, trajectory_csv, write_atomic};
+use resilient_output::{Manifest, ScenarioSource, prepare_directory, trajectory_csv, write_atomic};
 use resilient_plot::{render_png, render_svg};
 use serde_json::{Value, json};
 
 use crate::ReportError;
-use crate::claims::{Verdict, bound_text, figure_numbers, numbers, paper_number};
+use crate::claims::{Verdict, bound_text, figure_numbers};
 use crate::document::{Block, Document, Table};
 use crate::figures::{AnomalyFlagFigure, RunPlot, StatesFigure, pendulum_units, schedule_text};
 use crate::paper::{Outcome, PaperReport, PaperRun, THRESHOLD_SPECS, Timing};
 use crate::reading::Reading;
 use crate::run_figures::{RunFigure, settings_text};
+use resilient_text::duration;
+use resilient_text::number;
 
 /// What was written.
 #[derive(Debug, Clone, PartialEq)]
@@ -186,13 +187,13 @@ fn outcome_sentence(run: &PaperRun) -> String {
         Outcome::Diverged { largest, .. } => {
             let first = match (outcome.escaped_subsystem(), largest) {
                 (Some(i), Some((state, value))) => {
-                    format!("; subsystem {i} escapes first ({state} = {} just before)", paper_number(*value))
+                    format!("; subsystem {i} escapes first ({state} = {} just before)", number::paper(*value))
                 }
                 _ => String::new(),
             };
             format!("{}{first}, and its curves end there", outcome.short_text())
         }
-        _ => format!("{}; MSE of x_11…x_41 = {}", outcome.short_text(), numbers(run.mse())),
+        _ => format!("{}; MSE of x_11…x_41 = {}", outcome.short_text(), number::paper_list(run.mse())),
     }
 }
 
@@ -200,9 +201,9 @@ fn outcome_sentence(run: &PaperRun) -> String {
 fn our_cell(run: &PaperRun, i: usize) -> String {
     match run.outcome() {
         Outcome::Diverged { time, .. } => {
-            format!("diverged at t = {} s (MSE until then: {})", short_number(time), paper_number(run.mse()[i]))
+            format!("diverged at t = {} s (MSE until then: {})", number::short(time), number::paper(run.mse()[i]))
         }
-        _ => paper_number(run.mse()[i]),
+        _ => number::paper(run.mse()[i]),
     }
 }
 
@@ -227,7 +228,7 @@ fn mse_table(report: &PaperReport, reading: Reading, scenarios: [PaperScenario; 
     for i in 0..4 {
         let mut row = vec![format!("MSE x_{}1", i + 1)];
         for (p, run) in scenarios.iter().zip(&runs) {
-            row.push(paper_number(p.paper_mse().expect("a paper table")[i]));
+            row.push(number::paper(p.paper_mse().expect("a paper table")[i]));
             row.push(our_cell(run, i));
         }
         table.push(row);
@@ -254,7 +255,7 @@ fn mse_csv(report: &PaperReport, table: &str, scenarios: [PaperScenario; 2]) -> 
             let outcome = run.outcome();
             for (i, (ours, paper)) in run.mse().iter().zip(p.paper_mse().expect("a paper table")).enumerate() {
                 let diverged_at = match outcome {
-                    Outcome::Diverged { time, .. } => format_number(time),
+                    Outcome::Diverged { time, .. } => number::exact(time),
                     _ => String::new(),
                 };
                 let outcome_word = match outcome {
@@ -267,8 +268,8 @@ fn mse_csv(report: &PaperReport, table: &str, scenarios: [PaperScenario; 2]) -> 
                     reading.keyword(),
                     p.short_name(),
                     i + 1,
-                    format_number(paper),
-                    format_number(*ours),
+                    number::exact(paper),
+                    number::exact(*ours),
                     outcome == Outcome::Converged,
                     outcome.is_bounded() && crate::claims::agrees(*ours, paper)
                 ));
@@ -278,16 +279,12 @@ fn mse_csv(report: &PaperReport, table: &str, scenarios: [PaperScenario; 2]) -> 
     out
 }
 
-fn csv_number(value: f64) -> String {
-    if value.is_finite() { format_number(value) } else { String::new() }
-}
-
 fn bound_log10(bound: &resilient_bounds::Bound) -> String {
-    bound.log10().map_or(String::new(), csv_number)
+    bound.log10().map_or(String::new(), number::exact_or_empty)
 }
 
 fn bound_value(bound: &resilient_bounds::Bound) -> String {
-    bound.value().map_or(String::new(), csv_number)
+    bound.value().map_or(String::new(), number::exact_or_empty)
 }
 
 fn bounds_csv(report: &PaperReport) -> String {
@@ -303,27 +300,27 @@ fn bounds_csv(report: &PaperReport) -> String {
                 entry.reading.keyword().to_string(),
                 entry.paper.short_name().to_string(),
                 (h + 1).to_string(),
-                csv_number(w.start),
-                csv_number(w.duration),
-                w.resting_time.map_or(String::new(), csv_number),
-                csv_number(b.inputs.gain),
-                csv_number(b.inputs.c_max),
-                csv_number(b.inputs.b_max),
-                csv_number(l.alpha),
-                csv_number(l.beta),
-                csv_number(l.pi),
-                csv_number(l.omega),
-                csv_number(b.inputs.theta_bar),
-                csv_number(b.inputs.lambda_bar),
-                csv_number(b.duration.w1),
-                csv_number(b.duration.w2),
-                csv_number(b.duration.w3),
+                number::exact_or_empty(w.start),
+                number::exact_or_empty(w.duration),
+                w.resting_time.map_or(String::new(), number::exact_or_empty),
+                number::exact_or_empty(b.inputs.gain),
+                number::exact_or_empty(b.inputs.c_max),
+                number::exact_or_empty(b.inputs.b_max),
+                number::exact_or_empty(l.alpha),
+                number::exact_or_empty(l.beta),
+                number::exact_or_empty(l.pi),
+                number::exact_or_empty(l.omega),
+                number::exact_or_empty(b.inputs.theta_bar),
+                number::exact_or_empty(b.inputs.lambda_bar),
+                number::exact_or_empty(b.duration.w1),
+                number::exact_or_empty(b.duration.w2),
+                number::exact_or_empty(b.duration.w3),
                 bound_value(&b.duration.t_d_bound),
                 bound_log10(&b.duration.t_d_bound),
                 w.duration_holds.map_or(String::new(), |v| v.to_string()),
-                csv_number(b.resting.rho1),
-                csv_number(b.resting.rho2),
-                csv_number(b.resting.kappa),
+                number::exact_or_empty(b.resting.rho1),
+                number::exact_or_empty(b.resting.rho2),
+                number::exact_or_empty(b.resting.kappa),
                 bound_value(&w.required_resting_time),
                 bound_log10(&w.required_resting_time),
                 w.resting_holds.map_or(String::new(), |v| v.to_string()),
@@ -344,13 +341,13 @@ fn thresholds_csv(report: &PaperReport) -> String {
         let Ok(r) = &entry.report else { continue };
         let (outcome, converges, fails) = match r.search.outcome {
             resilient_experiments::ThresholdOutcome::Found { converges, fails } => {
-                ("found", csv_number(converges), csv_number(fails))
+                ("found", number::exact_or_empty(converges), number::exact_or_empty(fails))
             }
             resilient_experiments::ThresholdOutcome::NeverFails { up_to } => {
-                ("never_fails", csv_number(up_to), String::new())
+                ("never_fails", number::exact_or_empty(up_to), String::new())
             }
             resilient_experiments::ThresholdOutcome::FailsEverywhere { at } => {
-                ("fails_everywhere", String::new(), csv_number(at))
+                ("fails_everywhere", String::new(), number::exact_or_empty(at))
             }
         };
         let target = match entry.spec.target {
@@ -358,13 +355,15 @@ fn thresholds_csv(report: &PaperReport) -> String {
             resilient_experiments::Target::Window(k) => k.to_string(),
         };
         let (bound, bound_seconds, bound_log) = match &entry.bound {
-            Some(b) => {
-                (b.symbol.clone(), b.value.seconds().map_or(String::new(), csv_number), csv_number(b.value.log10()))
-            }
+            Some(b) => (
+                b.symbol.clone(),
+                b.value.seconds().map_or(String::new(), number::exact_or_empty),
+                number::exact_or_empty(b.value.log10()),
+            ),
             None => (String::new(), String::new(), String::new()),
         };
         let (relation, ratio) = match &r.comparison {
-            Some(c) => (c.relation.to_string(), c.ratio_log10.map_or(String::new(), csv_number)),
+            Some(c) => (c.relation.to_string(), c.ratio_log10.map_or(String::new(), number::exact_or_empty)),
             None => (String::new(), String::new()),
         };
         let row = [
@@ -372,19 +371,19 @@ fn thresholds_csv(report: &PaperReport) -> String {
             entry.spec.paper.short_name().to_string(),
             entry.spec.parameter.keyword().to_string(),
             target,
-            csv_number(r.range.low),
-            csv_number(r.range.high),
+            number::exact_or_empty(r.range.low),
+            number::exact_or_empty(r.range.high),
             outcome.to_string(),
             converges,
             fails,
             r.runs.to_string(),
-            csv_number(r.tolerance),
+            number::exact_or_empty(r.tolerance),
             bound,
             bound_seconds,
             bound_log,
             relation,
             ratio,
-            csv_number(r.wall_seconds),
+            number::exact_or_empty(r.wall_seconds),
         ];
         out.push_str(&row.join(","));
         out.push('\n');
@@ -399,10 +398,6 @@ fn verdict_cell(verdict: Verdict) -> String {
         Verdict::DoesNotReproduce => "**does not reproduce**".into(),
         Verdict::NotTested => "not tested".into(),
     }
-}
-
-fn duration_text(seconds: f64) -> String {
-    if seconds < 1.0 { format!("{:.0} ms", seconds * 1e3) } else { format!("{seconds:.1} s") }
 }
 
 /// The bounds of one reading as a table row: constants and t_d*, t_r* for each window duration.
@@ -420,7 +415,7 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
             .map(|s| s.to_string())
             .collect();
     for (_, d) in &durations {
-        header.push(format!("t_r* at t_d = {} s", short_number(*d)));
+        header.push(format!("t_r* at t_d = {} s", number::short(*d)));
     }
     let mut table = Table { header, rows: Vec::new() };
     let mut failing = Vec::new();
@@ -429,17 +424,17 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
         let l = &b.inputs.lipschitz;
         let mut row = vec![
             format!("`{}`", reading.keyword()),
-            short_number(l.alpha),
-            short_number(l.beta),
-            short_number(l.pi),
-            short_number(l.omega),
-            short_number(b.duration.w1),
-            short_number(b.duration.w2),
-            short_number(b.duration.w3),
+            number::short(l.alpha),
+            number::short(l.beta),
+            number::short(l.pi),
+            number::short(l.omega),
+            number::short(b.duration.w1),
+            number::short(b.duration.w2),
+            number::short(b.duration.w3),
             crate::claims::bound_value_text(&b.duration.t_d_bound),
-            short_number(b.resting.rho1),
-            short_number(b.resting.rho2),
-            short_number(b.resting.kappa),
+            number::short(b.resting.rho1),
+            number::short(b.resting.rho2),
+            number::short(b.resting.kappa),
         ];
         for (p, d) in &durations {
             let text = report
@@ -482,7 +477,7 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
 
 fn constants_paragraph(b: &BoundsReport) -> String {
     let inputs = &b.inputs;
-    let z: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", numbers(z))).collect();
+    let z: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", number::paper_list(z))).collect();
     format!(
         "Inputs shared by every reading: M = {}, n_m = {}, γ = min_i γ_i = {}, c_m = {}, b_m = {} (eq. 23–24), \
          θ̄ = {}, λ̄ = {}, ϑ_i = {} (docs/model.md §7 defaults), z_i(0) = T_i x_i(0) = {}, s_i = {}. The Lipschitz constants \
@@ -490,14 +485,14 @@ fn constants_paragraph(b: &BoundsReport) -> String {
          supremum is a lower estimate, so the true t_d* is at most this small and the true t_r* at least this large.",
         inputs.subsystem_count(),
         inputs.max_order(),
-        short_number(inputs.gain),
-        short_number(inputs.c_max),
-        short_number(inputs.b_max),
-        short_number(inputs.theta_bar),
-        short_number(inputs.lambda_bar),
-        numbers(&inputs.vartheta),
+        number::short(inputs.gain),
+        number::short(inputs.c_max),
+        number::short(inputs.b_max),
+        number::short(inputs.theta_bar),
+        number::short(inputs.lambda_bar),
+        number::paper_list(&inputs.vartheta),
         z.join(", "),
-        numbers(&b.resting.s)
+        number::paper_list(&b.resting.s)
     )
 }
 
@@ -517,7 +512,7 @@ fn thresholds_table(report: &PaperReport, readings: &[Reading]) -> Table {
                 (None, None) => "–".into(),
             };
             let (runs, time) = match &entry.report {
-                Ok(r) => (r.runs.to_string(), duration_text(r.wall_seconds)),
+                Ok(r) => (r.runs.to_string(), duration::elapsed(r.wall_seconds)),
                 Err(_) => ("0".into(), "–".into()),
             };
             let what = match spec.parameter {
@@ -581,12 +576,12 @@ fn discussion(report: &PaperReport) -> Vec<String> {
                         " (A finer scan of {} points over [{}, {}] s, `thresholds/{}-{}-probe.json`, after the \
                          search's {} points found t_d = {} s.)",
                         p.search.scan.len(),
-                        short_number(p.range.low),
-                        short_number(p.range.high),
+                        number::short(p.range.low),
+                        number::short(p.range.high),
                         t.reading.keyword(),
                         t.spec.stem(),
                         search.search.scan.len(),
-                        short_number(search.empirical.unwrap_or(f64::NAN)),
+                        number::short(search.empirical.unwrap_or(f64::NAN)),
                     ));
                 }
             }
@@ -600,10 +595,10 @@ fn discussion(report: &PaperReport) -> Vec<String> {
                          divergence ({}) is within a factor of {} of the paper's long-duration column ({}), x_31 in \
                          the hundreds in both; the paper's bounded-duration column ({}) is of the size of a run that \
                          settles.",
-                        numbers(long.mse()),
-                        short_number(factor),
-                        numbers(&expected),
-                        numbers(&PaperScenario::BoundedDuration.paper_mse().expect("a paper table"))
+                        number::paper_list(long.mse()),
+                        number::short(factor),
+                        number::paper_list(&expected),
+                        number::paper_list(&PaperScenario::BoundedDuration.paper_mse().expect("a paper table"))
                     ));
                 }
             }
@@ -618,11 +613,11 @@ fn discussion(report: &PaperReport) -> Vec<String> {
             "Both resting-time scenarios stay bounded under the defaults ({}, {}), with MSE {} and {}",
             ins.outcome().short_text(),
             suf.outcome().short_text(),
-            numbers(ins.mse()),
-            numbers(suf.mse())
+            number::paper_list(ins.mse()),
+            number::paper_list(suf.mse())
         );
         if let Some(b) = report.run(PaperScenario::Baseline, d) {
-            text.push_str(&format!(" against the baseline's {}", numbers(b.mse())));
+            text.push_str(&format!(" against the baseline's {}", number::paper_list(b.mse())));
         }
         text.push('.');
         if let Some(t) = report.threshold_of(PaperScenario::SufficientResting, ScheduleParameter::Resting, d)
@@ -662,7 +657,7 @@ fn discussion(report: &PaperReport) -> Vec<String> {
                 "Even the baseline misses the convergence test (its largest Σ_k |z_ik| over the last second is {} \
                  against the tolerance 0.05), so under this reading \"converged\" is decided by that margin and the \
                  threshold searches say little.",
-                short_number(tail_error)
+                number::short(tail_error)
             ));
         }
         if all_converge {
@@ -721,9 +716,9 @@ fn runs_table(report: &PaperReport) -> Table {
             run.paper.short_name().to_string(),
             run.outcome().short_text(),
             if run.outcome().is_bounded() {
-                numbers(run.mse())
+                number::paper_list(run.mse())
             } else {
-                format!("{} (until the divergence)", numbers(run.mse()))
+                format!("{} (until the divergence)", number::paper_list(run.mse()))
             },
             format!("[{dir}/]({dir}/summary.json)"),
             format!("`{}`", run.command),
@@ -733,11 +728,11 @@ fn runs_table(report: &PaperReport) -> Table {
 }
 
 fn timings_text(timings: &[Timing], total: f64, threads: usize) -> String {
-    let parts: Vec<String> = timings.iter().map(|t| format!("{} {}", t.stage, duration_text(t.seconds))).collect();
+    let parts: Vec<String> = timings.iter().map(|t| format!("{} {}", t.stage, duration::elapsed(t.seconds))).collect();
     let build = if cfg!(debug_assertions) { "a debug build" } else { "a release build" };
     format!(
         "Produced in {} of wall time on {threads} worker thread{} ({build}): {}.",
-        duration_text(total),
+        duration::elapsed(total),
         if threads == 1 { "" } else { "s" },
         parts.join(", ")
     )
@@ -911,7 +906,7 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
                  last), bound / empirical for resting times (how much longer than needed t_r* makes the system \
                  rest).",
                 search.points,
-                short_number(search.tolerance)
+                number::short(search.tolerance)
             )));
             let purposes: Vec<String> = THRESHOLD_SPECS
                 .iter()
@@ -928,9 +923,9 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
                     "Under the defaults Theorem 1 admits anomalies of {} s; the bounded-duration schedule survives \
                      {} s: the bound is conservative by a factor of about {}. After the first 1.2 s window of the \
                      resting-time schedule Theorem 2 asks for {} of rest, while {}.",
-                    paper_number(10f64.powf(log)),
-                    short_number(th),
-                    paper_number(10f64.powf(th.log10() - log)),
+                    number::paper(10f64.powf(log)),
+                    number::short(th),
+                    number::paper(10f64.powf(th.log10() - log)),
                     report
                         .bounds_of(PaperScenario::SufficientResting, Reading::Defaults)
                         .and_then(|b| b.windows.first().map(|w| bound_text("t_r*", &w.required_resting_time)))

@@ -29,7 +29,7 @@ pub use rk4::Rk4;
 pub use sample::{Sample, SampleObserver};
 pub use scenario::{
     ClosedLoopSystem, DEFAULT_MAX_MEMORY_BYTES, IntegratorChoice, MAX_SAMPLES, Scenario, ScenarioError,
-    SimulationSettings, bytes_text,
+    SimulationSettings,
 };
 pub use simulator::{SimulationError, SimulationResult, simulate, simulate_observed};
 pub use system::DelaySystem;

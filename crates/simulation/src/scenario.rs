@@ -372,13 +372,6 @@ pub struct Scenario {
     pub settings: SimulationSettings,
 }
 
-/// `1.5 GB`, `640 kB`, `12 B`: a byte count for messages (decimal units).
-pub fn bytes_text(bytes: f64) -> String {
-    const UNITS: [(&str, f64); 5] = [("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3), ("B", 1.0)];
-    let (unit, size) = UNITS.iter().find(|(_, size)| bytes >= *size).copied().unwrap_or(("B", 1.0));
-    if size == 1.0 { format!("{bytes:.0} {unit}") } else { format!("{:.1} {unit}", bytes / size) }
-}
-
 impl Scenario {
     /// The trajectory table a run writes: (samples, columns). Samples are `k · sample_interval` up to the horizon;
     /// the columns are `t`, then per recorded subsystem its states, received states, `u`, λ̂, ‖θ̂‖ (and every θ̂_ik
@@ -420,8 +413,8 @@ impl Scenario {
                      limit of {}; sample less often (--sample), record fewer subsystems (--record), or raise the \
                      limit (--max-memory)",
                     self.settings.sample_interval,
-                    bytes_text(bytes),
-                    bytes_text(limit as f64)
+                    resilient_text::duration::bytes(bytes),
+                    resilient_text::duration::bytes(limit as f64)
                 ),
             });
         }

@@ -11,7 +11,7 @@ use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, Step
 use crate::metrics::{Divergence, Metrics};
 use crate::rk4::Rk4;
 use crate::sample::{Sample, SampleObserver};
-use crate::scenario::{IntegratorChoice, Scenario, ScenarioError, bytes_text};
+use crate::scenario::{IntegratorChoice, Scenario, ScenarioError};
 use crate::system::DelaySystem;
 use crate::trajectory::Trajectory;
 
@@ -86,8 +86,8 @@ pub fn simulate_observed(
                          replay history, {} in memory, above the limit of {}; use a larger --dt, a shorter delay, \
                          or raise the limit (--max-memory)",
                         scenario.schedule.max_delay(),
-                        bytes_text(bytes),
-                        bytes_text(limit as f64)
+                        resilient_text::duration::bytes(bytes),
+                        resilient_text::duration::bytes(limit as f64)
                     ),
                 }
                 .into());

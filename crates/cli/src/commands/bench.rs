@@ -12,9 +12,9 @@ use clap::{Args, Subcommand};
 use resilient_cases::networks::NetworkSpec;
 use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate};
 
-use crate::commands::short;
 use crate::failure::{Failure, input};
 use crate::{memory, scenarios};
+use resilient_text::number;
 
 /// `resilient bench`.
 #[derive(Debug, Args)]
@@ -186,7 +186,7 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
         "{} over [0, {}] s; error = max over samples (every 0.01 s) and states of |x − x_ref|, reference DP5 rtol 1e-13",
         args.scenario, args.horizon
     );
-    println!("median wall time of {}", resilient_experiments::words::count(args.repeat, "run", "runs"));
+    println!("median wall time of {}", resilient_text::list::count(args.repeat, "run", "runs"));
     println!(
         "{:>6} {:>10} {:>8} {:>10} {:>12} {:>12}",
         "method", "setting", "steps", "RHS evals", "wall ms", "max error"
@@ -212,7 +212,7 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
             result.statistics.steps,
             result.statistics.rhs_evaluations,
             1e3 * wall,
-            short(max_error(&result, &reference))
+            number::significant(max_error(&result, &reference))
         );
     }
     if let Some(dir) = &args.plot {

@@ -8,9 +8,9 @@ use std::time::Instant;
 
 use resilient_experiments::map::linspace;
 use resilient_experiments::sweep::{Axis, AxisValues, Design, SweepPlan, Targets, run_sweep};
-use resilient_experiments::words::count;
 use resilient_experiments::{ScheduleParameter, Target};
 use resilient_simulation::IntegratorChoice;
+use resilient_text::list::count;
 
 use crate::cli::BenchSweepArgs;
 use crate::commands::parallel::pool;

@@ -11,9 +11,9 @@ use resilient_bounds::{
 use resilient_simulation::Scenario;
 
 use crate::cli::BoundsArgs;
-use crate::commands::short;
 use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
+use resilient_text::number;
 
 pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
     let mut scenario = scenarios::load(&args.scenario)?;
@@ -102,7 +102,7 @@ fn parse_box(spec: &str, scenario: &Scenario) -> Result<Vec<StateBox>, Failure> 
 }
 
 fn list(values: &[f64]) -> String {
-    values.iter().map(|v| short(*v)).collect::<Vec<_>>().join(", ")
+    values.iter().map(|v| number::significant(*v)).collect::<Vec<_>>().join(", ")
 }
 
 fn seconds(bound: &Bound) -> String {
@@ -143,10 +143,23 @@ fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
     out!("Constants");
     out!("  M   = {:<10} subsystems", inputs.subsystem_count());
     out!("  n_m = {:<10} max_i n_i", inputs.max_order());
-    out!("  γ   = {:<10} min_i γ_i (γ_i = {})", short(inputs.gain), list(&report.gains));
-    out!("  c_m = {:<10} max_i c_i,m, eq. 24 (c_i,m = {})", short(inputs.c_max), list(&report.c_max_per_subsystem));
-    out!("  b_m = {:<10} max_i b_i,m, eq. 23 (b_i,m = {})", short(inputs.b_max), list(&report.b_max_per_subsystem));
-    out!("  θ̄   = {:<10} λ̄ = {}   ϑ_i = {}", short(inputs.theta_bar), short(inputs.lambda_bar), list(&inputs.vartheta));
+    out!("  γ   = {:<10} min_i γ_i (γ_i = {})", number::significant(inputs.gain), list(&report.gains));
+    out!(
+        "  c_m = {:<10} max_i c_i,m, eq. 24 (c_i,m = {})",
+        number::significant(inputs.c_max),
+        list(&report.c_max_per_subsystem)
+    );
+    out!(
+        "  b_m = {:<10} max_i b_i,m, eq. 23 (b_i,m = {})",
+        number::significant(inputs.b_max),
+        list(&report.b_max_per_subsystem)
+    );
+    out!(
+        "  θ̄   = {:<10} λ̄ = {}   ϑ_i = {}",
+        number::significant(inputs.theta_bar),
+        number::significant(inputs.lambda_bar),
+        list(&inputs.vartheta)
+    );
     let z0: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", list(z))).collect();
     out!("  z_i(0) = T_i x_i(0): {}", z0.join(", "));
     out!();
@@ -163,7 +176,7 @@ fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
         out!(
             "  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}",
             symbol,
-            short(estimate.value),
+            number::significant(estimate.value),
             estimate.method_summary(),
             estimate.attained_by.map_or("-".to_string(), |i| (i + 1).to_string()),
             if estimate.given { "-".to_string() } else { per_subsystem },
@@ -201,11 +214,11 @@ fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
     out!();
     let duration = &report.duration;
     out!("Theorem 1 (eq. 20–21)");
-    out!("  w1 = {}", short(duration.w1));
-    out!("  w2 = {}", short(duration.w2));
+    out!("  w1 = {}", number::significant(duration.w1));
+    out!("  w2 = {}", number::significant(duration.w2));
     out!(
         "  w3 = {}{}",
-        short(duration.w3),
+        number::significant(duration.w3),
         if duration.estimator_limit { " (c_m(λ̄L_Ω + θ̄L_π) = 0: the limit 1/(M n_m w2) of eq. 21)" } else { "" }
     );
     out!("  t_d* {}", relation(&duration.t_d_bound));
@@ -215,12 +228,12 @@ fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
     out!(
         "  s_i = {}   (Σ s_i = {}, Σ √(2 n_i s_i) = {})",
         list(&resting.s),
-        short(resting.s_sum),
-        short(resting.root_sum)
+        number::significant(resting.s_sum),
+        number::significant(resting.root_sum)
     );
-    out!("  ρ1  = {}", short(resting.rho1));
-    out!("  ρ2  = {}", short(resting.rho2));
-    out!("  κ   = {}", short(resting.kappa));
+    out!("  ρ1  = {}", number::significant(resting.rho1));
+    out!("  ρ2  = {}", number::significant(resting.rho2));
+    out!("  κ   = {}", number::significant(resting.kappa));
     out!();
     if report.windows.is_empty() {
         out!("No anomaly window.");
@@ -260,10 +273,10 @@ fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
             out!(
                 "  {:>3} {:>8} {:>8} {:>9} {:>8} {:>22} {:>9}",
                 h + 1,
-                short(w.start),
-                short(w.duration),
+                number::significant(w.start),
+                number::significant(w.duration),
                 verdict(w.duration_holds),
-                w.resting_time.map_or("last".to_string(), short),
+                w.resting_time.map_or("last".to_string(), number::significant),
                 required,
                 verdict(w.resting_holds)
             );

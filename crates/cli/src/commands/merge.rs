@@ -3,8 +3,8 @@
 use std::process::ExitCode;
 
 use resilient_experiments::sweep::{merge_shards, read_shard};
-use resilient_experiments::words::count;
 use resilient_output::{ScenarioSource, check_directory, sha256_hex};
+use resilient_text::list::count;
 
 use crate::cli::MergeArgs;
 use crate::commands::command_line;

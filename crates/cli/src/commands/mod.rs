@@ -39,18 +39,6 @@ pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
     }
 }
 
-/// A number for tables: 4 significant digits, scientific outside [1e-3, 1e5).
-pub fn short(value: f64) -> String {
-    if value == 0.0 {
-        "0".to_string()
-    } else if value.abs() >= 1e5 || value.abs() < 1e-3 {
-        format!("{value:.3e}")
-    } else {
-        let digits = (3 - value.abs().log10().floor() as i32).clamp(0, 6) as usize;
-        format!("{value:.digits$}")
-    }
-}
-
 /// The command line as typed, for summaries and manifests, starting `resilient` whatever path ran the binary (so a
 /// recorded command repeats on any machine).
 pub fn command_line() -> String {

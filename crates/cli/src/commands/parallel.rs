@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use resilient_experiments::sweep::{Progress, RunRecord, SweepPlan, run_sweep};
-use resilient_simulation::bytes_text;
+use resilient_text::duration;
 
 use crate::failure::{Failure, input, run as run_failure};
 
@@ -60,19 +60,6 @@ impl Progress for Bar {
     }
 }
 
-/// `40 ms`, `45.0 s`, `3 min 20 s`, `2.5 h`.
-pub fn duration_text(seconds: f64) -> String {
-    if seconds < 1.0 {
-        format!("{:.0} ms", 1e3 * seconds)
-    } else if seconds < 90.0 {
-        format!("{seconds:.1} s")
-    } else if seconds < 5400.0 {
-        format!("{} min {} s", (seconds / 60.0).floor(), (seconds % 60.0).round())
-    } else {
-        format!("{:.1} h", seconds / 3600.0)
-    }
-}
-
 /// Runs `runs` of `plan` on `pool`: one run alone first to estimate the time (its result is kept), the estimate
 /// printed, a large sweep confirmed (`yes`, or a "y" typed on a terminal), then the rest in parallel with a
 /// progress bar. Returns the records in run order and the wall-clock seconds.
@@ -95,9 +82,9 @@ pub fn run_estimated(
         "{} runs on {threads} thread{}; estimated {} (from one run of {}) and {} of memory",
         runs.len(),
         if threads == 1 { "" } else { "s" },
-        duration_text(one + estimate),
-        duration_text(one),
-        bytes_text(memory)
+        duration::elapsed(one + estimate),
+        duration::elapsed(one),
+        duration::bytes(memory)
     );
     if (runs.len() > LARGE_SWEEP || one + estimate > LONG_SWEEP || memory > BIG_SWEEP) && !yes {
         confirm(runs.len(), one + estimate, memory)?;
@@ -117,16 +104,20 @@ fn confirm(runs: usize, seconds: f64, memory: f64) -> Result<(), Failure> {
         input(format!(
             "this sweep has {runs} runs, estimated {} and {} of memory (sweeps of more than {LARGE_SWEEP} runs, \
              {} h or {} need confirming); pass --yes to start it",
-            duration_text(seconds),
-            bytes_text(memory),
+            duration::elapsed(seconds),
+            duration::bytes(memory),
             LONG_SWEEP / 3600.0,
-            bytes_text(BIG_SWEEP)
+            duration::bytes(BIG_SWEEP)
         ))
     };
     if !(std::io::stdin().is_terminal() && std::io::stderr().is_terminal()) {
         return Err(refusal());
     }
-    eprint!("{runs} runs, estimated {} and {} of memory. Start? [y/N] ", duration_text(seconds), bytes_text(memory));
+    eprint!(
+        "{runs} runs, estimated {} and {} of memory. Start? [y/N] ",
+        duration::elapsed(seconds),
+        duration::bytes(memory)
+    );
     let _ = std::io::stderr().flush();
     let mut answer = String::new();
     std::io::stdin().lock().read_line(&mut answer).map_err(|e| input(format!("reading the answer: {e}")))?;

@@ -10,9 +10,10 @@ use resilient_output::{
 use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate};
 
 use crate::cli::SimulateArgs;
-use crate::commands::{begin_outputs, command_line, short, write_manifest};
+use crate::commands::{begin_outputs, command_line, write_manifest};
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::scenarios;
+use resilient_text::number;
 
 pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
     if args.list {
@@ -98,7 +99,7 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         result.metrics.mse.iter().zip(&result.metrics.final_error).enumerate().collect();
     const SHOWN: usize = 12;
     for (i, (mse, error)) in rows.iter().take(SHOWN) {
-        println!("{:>9}  {:>15}  {:>14}", i + 1, short(**mse), short(**error));
+        println!("{:>9}  {:>15}  {:>14}", i + 1, number::significant(**mse), number::significant(**error));
     }
     if rows.len() > SHOWN {
         let worst_mse = rows.iter().max_by(|a, b| a.1.0.total_cmp(b.1.0)).expect("non-empty");
@@ -107,7 +108,7 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         println!(
             "{:>9}  {:>15}  {:>14}   largest MSE: subsystem {}",
             "max",
-            short(*worst_mse.1.0),
+            number::significant(*worst_mse.1.0),
             "",
             worst_mse.0 + 1
         );
@@ -115,7 +116,7 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
             "{:>9}  {:>15}  {:>14}   largest final Σ|z|: subsystem {}",
             "max",
             "",
-            short(*worst_error.1.1),
+            number::significant(*worst_error.1.1),
             worst_error.0 + 1
         );
     }
@@ -133,7 +134,7 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
                 .metrics
                 .tail_error
                 .as_ref()
-                .map_or("n/a".to_string(), |e| short(e.iter().fold(0.0, |a, b| a.max(*b))))
+                .map_or("n/a".to_string(), |e| number::significant(e.iter().fold(0.0, |a, b| a.max(*b))))
         ),
     };
     println!("verdict: {verdict}");

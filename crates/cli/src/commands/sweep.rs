@@ -10,11 +10,12 @@ use resilient_experiments::sweep::{
 use resilient_output::{ScenarioSource, check_directory, scenario_settings, schedule_seeds, write_atomic};
 
 use crate::cli::SweepArgs;
-use crate::commands::parallel::{duration_text, pool, run_estimated};
+use crate::commands::parallel::{pool, run_estimated};
 use crate::commands::{begin_outputs, command_line, write_manifest};
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::overrides::Overrides;
 use crate::scenarios;
+use resilient_text::duration;
 
 /// Refuses `--parquet` in a build without the feature, before anything runs.
 pub fn check_parquet(parquet: bool) -> Result<(), Failure> {
@@ -145,7 +146,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
     println!(
         "{} runs in {} ({:.1} runs/s): {} converged, {} diverged, {} bounded but not converged",
         records.len(),
-        duration_text(wall),
+        duration::elapsed(wall),
         records.len() as f64 / wall.max(1e-9),
         metadata.converged,
         metadata.diverged,

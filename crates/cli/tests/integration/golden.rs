@@ -120,7 +120,7 @@ fn normalise(text: &str, work: &Path) -> String {
         // JSON fields that hold a wall time or the build's commit.
         (r#""(wall_seconds|seconds|elapsed_seconds|git_commit)": ("[^"]*"|[-0-9.e+]+)"#, r#""$1": <varies>"#),
         // The build's commit as the report prints it.
-        (r"commit `[0-9a-f]{40}(-dirty)?`", "commit `<varies>`"),
+        (r"commit (`|<code>)[0-9a-f]{40}(-dirty)?", "commit $1<varies>"),
         // Durations as printed: "13.6 ms", "in 1.9 s", "(33.0 runs/s)".
         (r"\b[0-9]+(\.[0-9]+)? (ms|µs|ns)\b", "<time>"),
         (r"\bin [0-9]+(\.[0-9]+)? s\b", "in <time>"),

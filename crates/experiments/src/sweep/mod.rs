@@ -194,7 +194,7 @@ pub struct RunPoint {
 impl RunPoint {
     /// The value of `parameter` as table text (channels `1;2;3`), or None when not varied.
     pub fn text(&self, parameter: ScheduleParameter) -> Option<String> {
-        let seconds = |v: Option<f64>| v.map(resilient_output::format_number);
+        let seconds = |v: Option<f64>| v.map(resilient_text::number::exact);
         match parameter {
             ScheduleParameter::Windows => self.windows.map(|n| n.to_string()),
             ScheduleParameter::Start => seconds(self.start),
@@ -545,7 +545,7 @@ fn check_channels(name: &str, set: &[usize], channel_count: usize) -> Result<(),
                 format!(
                     "channel {} does not exist (the scenario has {})",
                     c + 1,
-                    crate::words::numbered(channel_count, "channel", "channels")
+                    resilient_text::list::numbered(channel_count, "channel", "channels")
                 ),
             ));
         }

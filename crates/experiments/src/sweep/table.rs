@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::{RunRecord, Shard, SweepPlan};
-use resilient_output::format_number;
+use resilient_text::number;
 
 /// The table's file name inside a sweep directory.
 pub const RESULTS_CSV: &str = "results.csv";
@@ -55,7 +55,7 @@ pub fn columns(plan: &SweepPlan) -> Vec<String> {
 }
 
 fn optional(value: Option<f64>) -> String {
-    value.map(format_number).unwrap_or_default()
+    value.map(number::exact).unwrap_or_default()
 }
 
 /// One record as a CSV line (no newline).
@@ -65,10 +65,10 @@ fn record_line(plan: &SweepPlan, record: &RunRecord) -> String {
     fields.push(record.converged.to_string());
     fields.push(optional(record.diverged_at));
     fields.push(record.diverged_state.clone().unwrap_or_default());
-    fields.push(format_number(record.end_time));
-    fields.push(format_number(record.max_abs_state));
+    fields.push(number::exact(record.end_time));
+    fields.push(number::exact(record.max_abs_state));
     fields.push(optional(record.tail_error));
-    fields.extend(record.mse.iter().map(|v| format_number(*v)));
+    fields.extend(record.mse.iter().map(|v| number::exact(*v)));
     fields.push(record.steps.to_string());
     fields.join(",")
 }

@@ -1,4 +1,5 @@
-//! Counts and ranges in words, in the singular when there is one: `1 shard`, `2 shards`, `window 1`, `windows 1–3`.
+//! Counts and numbered items in words, in the singular when there is one: `1 shard`, `2 shards`, `window 1`,
+//! `windows 1–3`, and numbers as a reader writes them: `1–3`, `1, 3`.
 
 /// `n` and the noun, singular for 1: `count(1, "run", "runs")` is `1 run`.
 pub fn count(n: usize, one: &str, many: &str) -> String {
