@@ -9,15 +9,19 @@
 //!   overlap on a channel), answers the flag `J(t)` and the resting times `t_r,h`, and plans the
 //!   [`SegmentPlan`]: the breakpoints an integrator must step onto.
 //! * [`ChannelLayer`] turns true states into received states for the current segment.
+//! * [`ScheduleParameter`] and [`Target`] name what experiments vary and theorems bound (durations, resting times,
+//!   delays, …) and which windows a change targets.
 
 mod channel;
 mod kind;
 mod kinds;
+mod parameter;
 mod schedule;
 mod segments;
 
 pub use channel::{ChannelLayer, PastValues};
 pub use kind::{AnomalyKind, ChannelSource, CorruptionContext, DeliveryContext, Replay};
 pub use kinds::{Bias, ComponentValues, Hold, Noise, PacketDrop, Ramp, Scale, splitmix64};
+pub use parameter::{ScheduleParameter, Target};
 pub use schedule::{AnomalySchedule, AnomalyWindow, ReplayMode, ScheduleError};
 pub use segments::{MAX_KINK_PROPAGATIONS, SegmentPlan};

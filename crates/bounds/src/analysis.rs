@@ -275,6 +275,7 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
     let controllers = scenario.system.controllers();
     Ok(BoundsReport {
         scenario: scenario.name.clone(),
+        description: scenario.description.clone(),
         gains: controllers.iter().map(|c| c.design().gain()).collect(),
         c_max_per_subsystem: controllers.iter().map(|c| c.design().c_max()).collect(),
         b_max_per_subsystem: controllers.iter().map(|c| c.design().b_max()).collect(),

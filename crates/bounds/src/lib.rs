@@ -39,6 +39,8 @@ pub mod lipschitz;
 mod magnitude;
 mod report;
 mod run_check;
+mod text;
+mod theorem_bound;
 mod theorems;
 
 pub use analysis::{AnalysisOptions, BoxChoice, LipschitzOverrides, analyse};
@@ -49,4 +51,5 @@ pub use report::{
     AssumptionCheck, BoundsReport, BoxExit, BoxReport, BoxSource, CheckStatus, LipschitzEstimate, LipschitzMethod,
     LipschitzReport, RunCheck, SubsystemLipschitz, WindowReport,
 };
+pub use theorem_bound::{Theorem, TheoremBound};
 pub use theorems::{BoundInputs, DurationBound, LipschitzConstants, RestingBound};

@@ -5,6 +5,10 @@
 
 use std::fmt;
 
+use resilient_text::{Stated, number};
+
+use crate::theorem_bound::{Theorem, TheoremBound};
+
 /// A positive number, held as its base-10 logarithm and, when f64 can hold it, as its value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Magnitude {
@@ -44,25 +48,18 @@ impl Magnitude {
     }
 }
 
+impl Magnitude {
+    /// The number as text with its relation: plain digits between 10^−3 and 10^5 (4 significant digits,
+    /// `12.50`), otherwise approximately (`≈ 2.88 × 10^411`); see [`resilient_text::number::magnitude`].
+    pub fn stated(&self) -> Stated {
+        number::magnitude(self.log10, self.value)
+    }
+}
+
 impl fmt::Display for Magnitude {
-    /// Plain digits between 10^−3 and 10^5 (4 significant digits), otherwise `≈ 2.88 × 10^411`.
+    /// `12.50`, `≈ 2.88 × 10^411`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.value {
-            Some(value) if (-3.0..5.0).contains(&self.log10) => {
-                let digits = (3 - self.log10.floor() as i32).clamp(0, 6) as usize;
-                write!(f, "{value:.digits$}")
-            }
-            _ => {
-                let mut exponent = self.log10.floor();
-                let mut mantissa = 10f64.powf(self.log10 - exponent);
-                // 9.9996 rounds to 10.00: carry into the exponent.
-                if (mantissa * 100.0).round() >= 1000.0 {
-                    mantissa /= 10.0;
-                    exponent += 1.0;
-                }
-                write!(f, "≈ {mantissa:.2} × 10^{exponent:.0}")
-            }
-        }
+        write!(f, "{}", self.stated())
     }
 }
 
@@ -112,6 +109,33 @@ impl Bound {
     }
 }
 
+impl Bound {
+    /// The bound as an equation for its `symbol`, in seconds: `t_d* = 0.01234 s`, `t_d* ≈ 1.55 × 10^-6 s`, or
+    /// `t_d*: undefined (…)` when it is not a positive number.
+    pub fn equation(&self, symbol: &str) -> String {
+        match self {
+            Bound::Positive(m) => m.stated().equation(symbol, " s"),
+            other => format!("{symbol}: {other}"),
+        }
+    }
+
+    /// The bound alone, as a table cell shows it: `0.01234 s`, `≈ 1.55 × 10^-6 s`, `≤ 0 (…)`, `undefined (…)`.
+    pub fn cell(&self) -> String {
+        match self {
+            Bound::Positive(m) => m.stated().alone(" s"),
+            other => other.to_string(),
+        }
+    }
+
+    /// The positive bound of `theorem`, or why there is none (`Theorem 1 gives no positive t_d*: ≤ 0 (…)`).
+    pub fn of_theorem(&self, theorem: Theorem) -> Result<TheoremBound, String> {
+        match self {
+            Bound::Positive(m) => Ok(TheoremBound { theorem, seconds: *m }),
+            other => Err(format!("{} gives no positive {}: {other}", theorem.label(), theorem.symbol())),
+        }
+    }
+}
+
 impl fmt::Display for Bound {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -144,6 +168,20 @@ mod tests {
         assert!((Magnitude::from_log10(2.0).value().unwrap() - 100.0).abs() < 1e-12);
         // A mantissa that rounds up to 10 carries into the exponent.
         assert_eq!(Magnitude::from_log10(411.99999).to_string(), "≈ 1.00 × 10^412");
+    }
+
+    /// A bound in a sentence and alone in a table cell, for each kind of bound (a cell never starts with `: `).
+    #[test]
+    fn bounds_print_with_and_without_their_symbol() {
+        let small = Bound::Positive(Magnitude::from_value(0.5));
+        let huge = Bound::Positive(Magnitude::from_log10(164.5));
+        let negative = Bound::NotPositive { reason: "w1 ≤ w2".into() };
+        assert_eq!(small.equation("t_d*"), "t_d* = 0.5000 s");
+        assert_eq!(small.cell(), "0.5000 s");
+        assert!(huge.equation("t_r*").starts_with("t_r* ≈ "), "{}", huge.equation("t_r*"));
+        assert!(huge.cell().starts_with("≈ ") && huge.cell().ends_with(" s"));
+        assert_eq!(negative.equation("t_d*"), "t_d*: ≤ 0 (w1 ≤ w2)");
+        assert_eq!(negative.cell(), "≤ 0 (w1 ≤ w2)");
     }
 
     #[test]

@@ -2,10 +2,13 @@
 
 use serde_json::{Value, json};
 
+use resilient_anomaly::{ScheduleParameter, Target};
+
 use resilient_simulation::Divergence;
 
 use crate::lipschitz::StateBox;
 use crate::magnitude::Bound;
+use crate::theorem_bound::{Theorem, TheoremBound};
 use crate::theorems::{BoundInputs, DurationBound, RestingBound};
 
 /// How one subsystem's Lipschitz constant was obtained.
@@ -225,6 +228,8 @@ pub struct WindowReport {
 pub struct BoundsReport {
     /// The scenario's name.
     pub scenario: String,
+    /// The scenario's one-line description.
+    pub description: String,
     /// γ_i per subsystem (γ = min γ_i).
     pub gains: Vec<f64>,
     /// c_i,m per subsystem (eq. 24).
@@ -268,6 +273,32 @@ fn box_json(b: &StateBox) -> Value {
 }
 
 impl BoundsReport {
+    /// The theorem's bound on `parameter` changed on `target` (what a threshold search of it is compared with), or
+    /// why there is none: Theorem 1's t_d* for durations; Theorem 2's t_r* after window K for the resting time
+    /// after window K, and the largest t_r* of all windows for every resting time at once. The theorems bound no
+    /// other parameter, and nothing when a window is not a replay.
+    pub fn bound_for(&self, parameter: ScheduleParameter, target: Target) -> Result<TheoremBound, String> {
+        let theorem = Theorem::bounding(parameter)?;
+        if let Some(reason) = &self.not_applicable {
+            return Err(reason.clone());
+        }
+        match theorem {
+            Theorem::Duration => self.duration.t_d_bound.of_theorem(Theorem::Duration),
+            Theorem::Resting => match target {
+                Target::Window(k) => self.windows.get(k.wrapping_sub(1)).map_or_else(
+                    || Err(format!("no window {k}")),
+                    |w| w.required_resting_time.of_theorem(Theorem::Resting),
+                ),
+                Target::All => self
+                    .windows
+                    .iter()
+                    .filter_map(|w| w.required_resting_time.of_theorem(Theorem::Resting).ok())
+                    .max_by(|a, b| a.log10().total_cmp(&b.log10()))
+                    .ok_or_else(|| "Theorem 2 gives no positive t_r* for these windows".to_string()),
+            },
+        }
+    }
+
     /// The report as JSON, fields named as the paper names them (`w1`, `t_d_bound`, `rho1`, `kappa`, `s_i`,
     /// `t_r_bound_log10`, …). Every number is finite; a value f64 cannot hold is `null` beside its `…_log10`.
     pub fn to_json(&self) -> Value {

@@ -3,20 +3,20 @@
 //! * [`variation`] — changing a scenario's anomaly schedule (durations, resting times, delays, channels, number of
 //!   windows, start), always through a validated [`AnomalySchedule`](resilient_anomaly::AnomalySchedule);
 //! * [`threshold`] — the empirical resilience thresholds of docs/model.md §6 by bracketing and bisection, beside a theorem's
-//!   bound ([`TheoremBound`]) and their ratio, the conservativeness of the theorem;
+//!   bound ([`TheoremBound`](resilient_bounds::TheoremBound)) and their ratio, the conservativeness of the theorem;
 //! * [`sweep`] — grids and seeded random sampling over schedule parameters, run in parallel with rayon,
 //!   deterministic whatever the thread count, split into shards and merged back byte for byte;
 //! * [`map`] — resilience maps over two parameters, as a table and an SVG/PNG heat map with the theorem bounds.
 
-pub mod bound;
 pub mod map;
 pub mod sweep;
 pub mod threshold;
 pub mod variation;
 
-pub use bound::{BoundValue, TheoremBound};
+pub use resilient_anomaly::{ScheduleParameter, Target};
+pub use resilient_bounds::{Theorem, TheoremBound};
 pub use threshold::{
     BenignFailure, Comparison, Probe, Search, SearchRange, SearchSettings, ThresholdError, ThresholdOutcome,
     ThresholdProblem, ThresholdReport, bracket_and_bisect,
 };
-pub use variation::{ScheduleChange, ScheduleParameter, Target, VariationError};
+pub use variation::{ScheduleChange, VariationError};

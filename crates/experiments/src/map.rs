@@ -6,10 +6,10 @@
 use resilient_plot::{ColourBar, ColourScale, HeatMap, Marker, RGBColor};
 use resilient_simulation::{IntegratorChoice, Scenario};
 
-use crate::bound::TheoremBound;
 use crate::sweep::{Axis, AxisValues, Design, RunRecord, SweepError, SweepPlan, Targets};
 use crate::threshold::{SearchSettings, ThresholdProblem};
-use crate::variation::{ScheduleParameter, Target};
+use resilient_anomaly::{ScheduleParameter, Target};
+use resilient_bounds::TheoremBound;
 
 /// The colour of diverged cells.
 pub const DIVERGED: RGBColor = RGBColor(165, 15, 21);
@@ -187,7 +187,7 @@ impl ResilienceMap {
             notes.push("Theorem bounds: not computed.".into());
         }
         for (parameter, bound) in bounds {
-            let seconds = bound.value.seconds();
+            let seconds = bound.seconds.value();
             let on_axis = if *parameter == self.x.parameter {
                 Some((true, x_low, x_high))
             } else if *parameter == self.y.parameter {
@@ -198,8 +198,8 @@ impl ResilienceMap {
             match on_axis {
                 None => notes.push(format!(
                     "{}: {} bounds the {}, which is on neither axis.",
-                    bound.label,
-                    bound_text(bound),
+                    bound.theorem.label(),
+                    bound.equation(),
                     match parameter {
                         ScheduleParameter::Duration => "anomaly duration",
                         ScheduleParameter::Resting => "resting time",
@@ -209,11 +209,13 @@ impl ResilienceMap {
                     }
                 )),
                 Some((along_x, lo, hi)) => {
-                    let value = seconds.unwrap_or(if bound.value.log10() > 0.0 { f64::INFINITY } else { 0.0 });
+                    let value = seconds.unwrap_or(if bound.log10() > 0.0 { f64::INFINITY } else { 0.0 });
                     match placement(value, lo, hi, along_x) {
-                        Some(where_) => notes.push(format!("{}: {}, {where_}.", bound.label, bound_text(bound))),
+                        Some(where_) => {
+                            notes.push(format!("{}: {}, {where_}.", bound.theorem.label(), bound.equation()))
+                        }
                         None => {
-                            let marker = Marker { value, label: format!("{} ({})", bound_text(bound), bound.label) };
+                            let marker = Marker { value, label: bound.to_string() };
                             if along_x { vertical.push(marker) } else { horizontal.push(marker) }
                         }
                     }
@@ -244,16 +246,11 @@ impl ResilienceMap {
     }
 }
 
-/// `t_d* = 3.2e-4 s` / `t_r* ≈ 10^411 s`.
-fn bound_text(bound: &TheoremBound) -> String {
-    let value = bound.value.to_string();
-    if value.starts_with('≈') { format!("{} {value}", bound.symbol) } else { format!("{} = {value}", bound.symbol) }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::sweep::RunPoint;
+    use resilient_bounds::{Magnitude, Theorem};
 
     fn record(run: usize, converged: bool, diverged: bool, mse: f64) -> RunRecord {
         RunRecord {
@@ -313,25 +310,37 @@ mod tests {
     #[test]
     fn bounds_are_drawn_in_range_and_noted_outside() {
         let bounds = [
-            (ScheduleParameter::Duration, TheoremBound::seconds("Theorem 1", "t_d*", 3.2e-4)),
-            (ScheduleParameter::Resting, TheoremBound::log10_seconds("Theorem 2", "t_r*", 411.0)),
+            (
+                ScheduleParameter::Duration,
+                TheoremBound { theorem: Theorem::Duration, seconds: Magnitude::from_value(3.2e-4) },
+            ),
+            (
+                ScheduleParameter::Resting,
+                TheoremBound { theorem: Theorem::Resting, seconds: Magnitude::from_log10(411.0) },
+            ),
         ];
         let heat = map().heat_map(&bounds);
         assert!(heat.vertical_markers.is_empty() && heat.horizontal_markers.is_empty());
         assert!(
-            heat.notes.contains(&"Theorem 1: t_d* = 3.2e-4 s, left of the plotted range.".to_string()),
+            heat.notes.contains(&"Theorem 1: t_d* ≈ 3.20 × 10^-4 s, left of the plotted range.".to_string()),
             "{:?}",
             heat.notes
         );
         assert!(
-            heat.notes.contains(&"Theorem 2: t_r* ≈ 10^411 s, above the plotted range.".to_string()),
+            heat.notes.contains(&"Theorem 2: t_r* ≈ 1.00 × 10^411 s, above the plotted range.".to_string()),
             "{:?}",
             heat.notes
         );
-        let inside = [(ScheduleParameter::Resting, TheoremBound::seconds("Theorem 2", "t_r*", 1.5))];
+        let inside = [(
+            ScheduleParameter::Resting,
+            TheoremBound { theorem: Theorem::Resting, seconds: Magnitude::from_value(1.5) },
+        )];
         let heat = map().heat_map(&inside);
-        assert_eq!(heat.horizontal_markers, vec![Marker { value: 1.5, label: "t_r* = 1.5 s (Theorem 2)".into() }]);
-        let elsewhere = [(ScheduleParameter::Delay, TheoremBound::seconds("Theorem 1", "τ*", 0.1))];
+        assert_eq!(heat.horizontal_markers, vec![Marker { value: 1.5, label: "t_r* = 1.500 s (Theorem 2)".into() }]);
+        let elsewhere = [(
+            ScheduleParameter::Delay,
+            TheoremBound { theorem: Theorem::Duration, seconds: Magnitude::from_value(0.1) },
+        )];
         assert!(
             map()
                 .heat_map(&elsewhere)

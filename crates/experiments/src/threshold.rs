@@ -12,8 +12,9 @@ use rayon::prelude::*;
 use resilient_simulation::{IntegratorChoice, Scenario, SimulationError, simulate};
 use serde::Serialize;
 
-use crate::bound::TheoremBound;
-use crate::variation::{ScheduleChange, ScheduleParameter, Target, VariationError};
+use crate::variation::{ScheduleChange, VariationError};
+use resilient_anomaly::{ScheduleParameter, Target};
+use resilient_bounds::TheoremBound;
 use resilient_text::list::count;
 use resilient_text::number;
 
@@ -790,7 +791,7 @@ impl ThresholdProblem<'_> {
                 ));
             }
         };
-        let bound_log = bound.value.log10();
+        let bound_log = bound.log10();
         let ratio_log10 = if self.larger_is_worse() { value.log10() - bound_log } else { bound_log - value.log10() };
         if ratio_log10.is_finite() {
             return Comparison { bound, ratio_log10: Some(ratio_log10), relation, note: None };

@@ -3,7 +3,8 @@
 mod common;
 
 use resilient_experiments::{
-    ScheduleParameter, SearchSettings, Target, TheoremBound, ThresholdError, ThresholdOutcome, ThresholdProblem,
+    ScheduleParameter, SearchSettings, Target, Theorem, TheoremBound, ThresholdError, ThresholdOutcome,
+    ThresholdProblem,
 };
 use resilient_simulation::simulate;
 
@@ -63,14 +64,14 @@ fn a_theorem_bound_gives_the_conservativeness() {
     let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
     let settings = SearchSettings { tolerance: 1e-2, points: 8, minimum: None, maximum: Some(3.0) };
-    let bound = TheoremBound::seconds("Theorem 1", "t_d*", 1.6e-3);
+    let bound = TheoremBound::seconds(Theorem::Duration, 1.6e-3);
     let report = problem.run(&settings, Some(bound)).unwrap();
     let comparison = report.comparison.as_ref().unwrap();
     let empirical = report.empirical.unwrap();
     assert!((comparison.ratio_log10.unwrap() - (empirical / 1.6e-3).log10()).abs() < 1e-12);
     assert_eq!(comparison.relation, "=");
     let text = report.to_text();
-    assert!(text.contains("theorem bound: t_d* = 0.0016 s (Theorem 1)"), "{text}");
+    assert!(text.contains("theorem bound: t_d* = 0.001600 s (Theorem 1)"), "{text}");
     assert!(text.contains("the theorem is conservative"), "{text}");
     let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
     assert_eq!(json["comparison"]["bound"]["value"]["seconds"], 1.6e-3);
@@ -116,7 +117,7 @@ fn a_search_that_fails_at_its_benign_end_claims_no_conservativeness() {
     let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
     let settings = SearchSettings { tolerance: 1e-2, points: 4, minimum: Some(2.0), maximum: Some(3.0) };
-    let bound = TheoremBound::seconds("Theorem 1", "t_d*", 1.6e-3);
+    let bound = TheoremBound::seconds(Theorem::Duration, 1.6e-3);
     let report = problem.run(&settings, Some(bound)).unwrap();
     assert_eq!(report.search.outcome, ThresholdOutcome::FailsEverywhere { at: 2.0 });
     let comparison = report.comparison.as_ref().unwrap();
@@ -165,14 +166,14 @@ fn a_resting_time_not_needed_at_all_is_unbounded_in_words() {
     let scenario = common::scenario(&[(0.5, 0.1), (1.0, 0.1)], 4.0, 8.0);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Resting, None).unwrap();
     let settings = SearchSettings { tolerance: 1e-2, points: 4, minimum: None, maximum: Some(1.0) };
-    let bound = TheoremBound::log10_seconds("Theorem 2", "t_r*", 310.4);
+    let bound = TheoremBound::log10_seconds(Theorem::Resting, 310.4);
     let report = problem.run(&settings, Some(bound)).unwrap();
     assert_eq!(report.search.outcome, ThresholdOutcome::NeverFails { up_to: 0.0 });
     let comparison = report.comparison.as_ref().unwrap();
     assert_eq!(comparison.ratio_log10, None);
     assert_eq!(comparison.note.as_deref(), Some("unbounded: the run converges at every resting time down to 0 s"));
     let text = report.to_text();
-    assert!(text.contains("theorem bound: t_r* ≈ 10^310 s (Theorem 2)"), "{text}");
+    assert!(text.contains("theorem bound: t_r* ≈ 2.51 × 10^310 s (Theorem 2)"), "{text}");
     assert!(text.contains("ratio (bound / empirical): unbounded — the run converges"), "{text}");
     assert!(!text.contains("inf") && !text.contains("NaN") && !text.contains("= ≈"), "{text}");
     let json = report.to_json();

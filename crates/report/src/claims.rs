@@ -1,6 +1,5 @@
 //! The claims of Section V, one by one, checked against our runs under every reading.
 
-use resilient_bounds::Bound;
 use resilient_cases::PaperScenario;
 use resilient_experiments::{ScheduleParameter, ThresholdOutcome, ThresholdReport};
 use serde::Serialize;
@@ -431,24 +430,6 @@ pub fn claims(report: &PaperReport) -> Vec<Claim> {
     list
 }
 
-/// `t_d* ≈ 1.55 × 10^-6 s`, `t_d* = 0.0123 s`, or `t_d*: undefined (…)`.
-pub fn bound_text(symbol: &str, bound: &Bound) -> String {
-    let value = bound_value_text(bound);
-    match bound.magnitude() {
-        Some(_) if value.starts_with('≈') => format!("{symbol} {value}"),
-        Some(_) => format!("{symbol} = {value}"),
-        None => format!("{symbol}: {value}"),
-    }
-}
-
-/// The value of a bound alone, for a table cell: `1.552e-6 s`, `≈ 2.4 × 10^164 s`, `≤ 0 (…)`, `undefined (…)`.
-pub fn bound_value_text(bound: &Bound) -> String {
-    match bound.magnitude() {
-        Some(m) => format!("{m} s"),
-        None => bound.to_string(),
-    }
-}
-
 fn not_tested(reading: Reading, why: &str) -> ClaimCheck {
     ClaimCheck { reading, verdict: Verdict::NotTested, evidence: why.into() }
 }
@@ -521,7 +502,7 @@ fn theorem1_check(report: &PaperReport, reading: Reading) -> ClaimCheck {
                 format!(
                     "{} (w1 = {}, w2 = {}, w3 = {}): the paper's 0.63 s is {} times the bound, so Theorem 1 \
                      guarantees nothing for any of the paper's windows",
-                    bound_text("t_d*", bound),
+                    bound.equation("t_d*"),
                     number::short(bounds.duration.w1),
                     number::short(bounds.duration.w2),
                     number::short(bounds.duration.w3),
@@ -544,7 +525,7 @@ fn theorem2_check(report: &PaperReport, reading: Reading) -> ClaimCheck {
         holds,
         format!(
             "{} for t_d,1 = {} s (ρ1 = {}, ρ2 = {}, κ = {}) against the paper's 5.8 s",
-            bound_text("t_r*", &first.required_resting_time),
+            first.required_resting_time.equation("t_r*"),
             number::short(first.duration),
             number::short(bounds.resting.rho1),
             number::short(bounds.resting.rho2),
@@ -695,28 +676,5 @@ mod tests {
         resting.search.scan = vec![probe(5.0, true), probe(3.0, false), probe(2.0, true), probe(1.0, false)];
         resting.search.bisection.clear();
         assert_eq!(band_over_runs(&[&resting]), Some((3.0, 2.0)));
-    }
-
-    /// A bound in a sentence and alone in a table cell, for each kind of bound (a cell never starts with `: `).
-    #[test]
-    fn bounds_print_with_and_without_their_symbol() {
-        use resilient_bounds::Magnitude;
-        let small = Bound::Positive(Magnitude::from_value(0.5));
-        let huge = Bound::Positive(Magnitude::from_log10(164.5));
-        let negative = Bound::NotPositive { reason: "w1 ≤ w2".into() };
-        assert_eq!(bound_text("t_d*", &small), "t_d* = 0.5000 s");
-        assert_eq!(bound_value_text(&small), "0.5000 s");
-        assert!(bound_text("t_r*", &huge).starts_with("t_r* ≈ "), "{}", bound_text("t_r*", &huge));
-        assert!(bound_value_text(&huge).starts_with("≈ ") && bound_value_text(&huge).ends_with(" s"));
-        assert_eq!(bound_text("t_d*", &negative), "t_d*: ≤ 0 (w1 ≤ w2)");
-        assert_eq!(bound_value_text(&negative), "≤ 0 (w1 ≤ w2)");
-    }
-
-    #[test]
-    fn numbers_print_as_the_paper_does() {
-        assert_eq!(number::paper(7.31e164), "7.31 × 10^164");
-        assert_eq!(number::paper(2.07e2), "207");
-        assert_eq!(number::paper(0.2438), "0.2438");
-        assert!(agrees(0.95, 1.0) && agrees(1.09, 1.0) && !agrees(1.11, 1.0) && !agrees(0.24, 0.92));
     }
 }

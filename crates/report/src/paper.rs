@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use rayon::prelude::*;
-use resilient_bounds::{AnalysisOptions, Bound, BoundsReport, analyse};
+use resilient_bounds::{AnalysisOptions, BoundsReport, analyse};
 use resilient_cases::PaperScenario;
 use resilient_experiments::{
     ScheduleParameter, SearchSettings, Target, TheoremBound, ThresholdError, ThresholdOutcome, ThresholdProblem,
@@ -375,17 +375,6 @@ pub struct PaperReport {
     pub started: Instant,
 }
 
-/// Converts a bound of the theorems into a [`TheoremBound`] (seconds, or log10 of seconds beyond f64).
-pub fn theorem_bound(label: &str, symbol: &str, bound: &Bound) -> Result<TheoremBound, String> {
-    match bound.magnitude() {
-        Some(m) => Ok(match m.value() {
-            Some(v) => TheoremBound::seconds(label, symbol, v),
-            None => TheoremBound::log10_seconds(label, symbol, m.log10()),
-        }),
-        None => Err(bound.reason().unwrap_or("no bound").to_string()),
-    }
-}
-
 impl PaperReport {
     /// Runs everything, reporting each stage through `progress`.
     pub fn build(settings: &ReportSettings, progress: &(dyn Fn(&str) + Sync)) -> Result<Self, ReportError> {
@@ -448,7 +437,7 @@ impl PaperReport {
             let report = entry.report.as_ref().expect("checked");
             progress(&format!(
                 "      {} (defaults) in {:.2} s",
-                crate::claims::bound_text("Theorem 1: t_d*", &report.duration.t_d_bound),
+                report.duration.t_d_bound.equation("Theorem 1: t_d*"),
                 clock.elapsed().as_secs_f64()
             ));
         }
@@ -529,33 +518,18 @@ fn threshold(
     search: &SearchSettings,
 ) -> ThresholdEntry {
     let analysis = bounds.iter().find(|b| b.paper == spec.paper && b.reading == reading).map(|b| &b.report);
-    let (bound, bound_note) = match (spec.parameter, analysis) {
-        (ScheduleParameter::Delay, _) => (None, Some("Theorems 1–2 do not depend on τ".to_string())),
-        (_, None) => (None, Some("no analysis".to_string())),
-        (_, Some(Err(e))) => (None, Some(format!("the analysis failed: {e}"))),
-        (ScheduleParameter::Duration, Some(Ok(report))) => {
-            match theorem_bound("Theorem 1", "t_d*", &report.duration.t_d_bound) {
-                Ok(b) => (Some(b), None),
-                Err(reason) => (None, Some(reason)),
-            }
-        }
-        (_, Some(Ok(report))) => {
-            let window = match spec.target {
-                Target::Window(k) => k - 1,
-                Target::All => 0,
-            };
-            match report.windows.get(window).map(|w| theorem_bound("Theorem 2", "t_r*", &w.required_resting_time)) {
-                Some(Ok(b)) => (Some(b), None),
-                Some(Err(reason)) => (None, Some(reason)),
-                None => (None, Some("no such window".into())),
-            }
-        }
+    let bound = resilient_bounds::Theorem::bounding(spec.parameter).and_then(|_| match analysis {
+        None => Err("no analysis".to_string()),
+        Some(Err(e)) => Err(format!("the analysis failed: {e}")),
+        Some(Ok(report)) => report.bound_for(spec.parameter, spec.target),
+    });
+    let (bound, bound_note) = match bound {
+        Ok(bound) => (Some(bound), None),
+        Err(note) => (None, Some(note)),
     };
     let problem = ThresholdProblem::new(base, spec.parameter, Some(spec.target));
-    let report = problem
-        .as_ref()
-        .map_err(|e| e.to_string())
-        .and_then(|p| p.run(search, bound.clone()).map_err(|e| e.to_string()));
+    let report =
+        problem.as_ref().map_err(|e| e.to_string()).and_then(|p| p.run(search, bound).map_err(|e| e.to_string()));
     // A found duration threshold comes from a coarse scan and a bisection, which assume one switch from converging
     // to failing; a finer scan around it tests that assumption.
     let boundary_probe = match (&problem, &report) {
@@ -567,7 +541,7 @@ fn threshold(
                     minimum: Some(0.85 * converges),
                     maximum: Some((1.1 * fails).min(found.range.high)),
                 };
-                Some(problem.run(&probe, bound.clone()).map_err(|e| e.to_string()))
+                Some(problem.run(&probe, bound).map_err(|e| e.to_string()))
             }
             _ => None,
         },

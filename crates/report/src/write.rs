@@ -14,7 +14,7 @@ use resilient_plot::{render_png, render_svg};
 use serde_json::{Value, json};
 
 use crate::ReportError;
-use crate::claims::{Verdict, bound_text, figure_numbers};
+use crate::claims::{Verdict, figure_numbers};
 use crate::document::{Block, Document, Table};
 use crate::figures::{AnomalyFlagFigure, RunPlot, StatesFigure, pendulum_units, schedule_text};
 use crate::paper::{Outcome, PaperReport, PaperRun, THRESHOLD_SPECS, Timing};
@@ -356,9 +356,9 @@ fn thresholds_csv(report: &PaperReport) -> String {
         };
         let (bound, bound_seconds, bound_log) = match &entry.bound {
             Some(b) => (
-                b.symbol.clone(),
-                b.value.seconds().map_or(String::new(), number::exact_or_empty),
-                number::exact_or_empty(b.value.log10()),
+                b.theorem.symbol().to_string(),
+                b.seconds.value().map_or(String::new(), number::exact_or_empty),
+                number::exact_or_empty(b.log10()),
             ),
             None => (String::new(), String::new(), String::new()),
         };
@@ -431,7 +431,7 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
             number::short(b.duration.w1),
             number::short(b.duration.w2),
             number::short(b.duration.w3),
-            crate::claims::bound_value_text(&b.duration.t_d_bound),
+            b.duration.t_d_bound.cell(),
             number::short(b.resting.rho1),
             number::short(b.resting.rho2),
             number::short(b.resting.kappa),
@@ -440,7 +440,7 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
             let text = report
                 .bounds_of(*p, reading)
                 .and_then(|b| b.windows.iter().find(|w| (w.duration - d).abs() < 1e-9))
-                .map_or("–".to_string(), |w| crate::claims::bound_value_text(&w.required_resting_time));
+                .map_or("–".to_string(), |w| w.required_resting_time.cell());
             row.push(text);
         }
         table.push(row);
@@ -503,11 +503,7 @@ fn thresholds_table(report: &PaperReport, readings: &[Reading]) -> Table {
         for spec in THRESHOLD_SPECS {
             let Some(entry) = report.threshold_of(spec.paper, spec.parameter, reading) else { continue };
             let bound = match (&entry.bound, &entry.bound_note) {
-                (Some(b), _) => {
-                    let value = b.value.to_string();
-                    let relation = if value.starts_with('≈') { "" } else { "= " };
-                    format!("{} {relation}{value} ({})", b.symbol, b.label)
-                }
+                (Some(b), _) => b.to_string(),
                 (None, Some(note)) => format!("– ({note})"),
                 (None, None) => "–".into(),
             };
@@ -928,7 +924,7 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
                     number::paper(10f64.powf(th.log10() - log)),
                     report
                         .bounds_of(PaperScenario::SufficientResting, Reading::Defaults)
-                        .and_then(|b| b.windows.first().map(|w| bound_text("t_r*", &w.required_resting_time)))
+                        .and_then(|b| b.windows.first().map(|w| w.required_resting_time.equation("t_r*")))
                         .unwrap_or_else(|| "–".into()),
                     report
                         .threshold_of(PaperScenario::SufficientResting, ScheduleParameter::Resting, Reading::Defaults)
@@ -1009,7 +1005,7 @@ fn report_json(report: &PaperReport, total: f64, files: &[String]) -> Value {
                 "file": format!("thresholds/{}-{}.json", t.reading.keyword(), t.spec.stem()),
                 "threshold": t.threshold_text(),
                 "empirical": t.empirical(),
-                "bound": t.bound.as_ref().map(|b| json!({"symbol": b.symbol, "label": b.label, "log10": b.value.log10()})),
+                "bound": t.bound.as_ref().map(|b| json!({"symbol": b.theorem.symbol(), "label": b.theorem.label(), "log10": b.log10()})),
                 "conservativeness": t.ratio_text(),
                 "error": t.report.as_ref().err(),
             })

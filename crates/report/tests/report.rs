@@ -282,7 +282,7 @@ fn settings_are_checked() {
 
 #[test]
 fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
-    use resilient_experiments::{ScheduleParameter, Target, TheoremBound, ThresholdOutcome, ThresholdProblem};
+    use resilient_experiments::{ScheduleParameter, Target, Theorem, TheoremBound, ThresholdOutcome, ThresholdProblem};
     use resilient_report::THRESHOLD_SPECS;
     use resilient_report::paper::ThresholdEntry;
 
@@ -291,7 +291,7 @@ fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
     scenario.settings.horizon = 10.0;
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, Some(Target::Window(3))).unwrap();
     let settings = SearchSettings { tolerance: 1e-3, points: 4, minimum: None, maximum: None };
-    let bound = TheoremBound::seconds("Theorem 1", "t_d*", 1.552e-6);
+    let bound = TheoremBound::seconds(Theorem::Duration, 1.552e-6);
     let search = problem.run(&settings, Some(bound.clone())).unwrap();
     assert!(matches!(search.search.outcome, ThresholdOutcome::FailsEverywhere { .. }), "{:?}", search.search.outcome);
     let entry = ThresholdEntry {

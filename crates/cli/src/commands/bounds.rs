@@ -1,19 +1,15 @@
 //! `resilient bounds`: the resilience bounds of Theorems 1–2 for a scenario, every constant, and the checks of
 //! their assumptions.
 
-use std::fmt::Write as _;
 use std::io::Write as _;
 use std::process::ExitCode;
 
-use resilient_bounds::{
-    AnalysisOptions, Bound, BoundsReport, BoxChoice, BoxSource, LipschitzOverrides, SamplingSettings, StateBox, analyse,
-};
+use resilient_bounds::{AnalysisOptions, BoxChoice, LipschitzOverrides, SamplingSettings, StateBox, analyse};
 use resilient_simulation::Scenario;
 
 use crate::cli::BoundsArgs;
 use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
-use resilient_text::number;
 
 pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
     let mut scenario = scenarios::load(&args.scenario)?;
@@ -25,7 +21,7 @@ pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
         text.push('\n');
         text
     } else {
-        render_report(&scenario, &report)
+        report.to_text()
     };
     emit(&text)
 }
@@ -99,203 +95,4 @@ fn parse_box(spec: &str, scenario: &Scenario) -> Result<Vec<StateBox>, Failure> 
     let network = scenario.system.network();
     let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
     resilient_cli::values::parse_box(spec, &orders).map_err(input)
-}
-
-fn list(values: &[f64]) -> String {
-    values.iter().map(|v| number::significant(*v)).collect::<Vec<_>>().join(", ")
-}
-
-fn seconds(bound: &Bound) -> String {
-    match bound {
-        Bound::Positive(m) => format!("{m} s"),
-        other => other.to_string(),
-    }
-}
-
-/// `= 0.01234 s`, `≈ 1.55 × 10^-6 s`, or `: undefined (…)`.
-fn relation(bound: &Bound) -> String {
-    match bound {
-        Bound::Positive(m) if m.to_string().starts_with('≈') => format!("{m} s"),
-        Bound::Positive(m) => format!("= {m} s"),
-        other => format!(": {other}"),
-    }
-}
-
-fn verdict(holds: Option<bool>) -> &'static str {
-    match holds {
-        Some(true) => "yes",
-        Some(false) => "NO",
-        None => "-",
-    }
-}
-
-fn render_report(scenario: &Scenario, report: &BoundsReport) -> String {
-    let mut text = String::new();
-    // One line of the report (writing to a String cannot fail).
-    macro_rules! out {
-        () => { text.push('\n') };
-        ($($arg:tt)*) => {{ writeln!(text, $($arg)*).expect("writing to a String") }};
-    }
-    let inputs = &report.inputs;
-    out!("{} — {}", scenario.name, scenario.description);
-    out!("Resilience bounds: Theorem 1 (eq. 20–24) and Theorem 2 (eq. 91–92), as printed in the paper.");
-    out!();
-    out!("Constants");
-    out!("  M   = {:<10} subsystems", inputs.subsystem_count());
-    out!("  n_m = {:<10} max_i n_i", inputs.max_order());
-    out!("  γ   = {:<10} min_i γ_i (γ_i = {})", number::significant(inputs.gain), list(&report.gains));
-    out!(
-        "  c_m = {:<10} max_i c_i,m, eq. 24 (c_i,m = {})",
-        number::significant(inputs.c_max),
-        list(&report.c_max_per_subsystem)
-    );
-    out!(
-        "  b_m = {:<10} max_i b_i,m, eq. 23 (b_i,m = {})",
-        number::significant(inputs.b_max),
-        list(&report.b_max_per_subsystem)
-    );
-    out!(
-        "  θ̄   = {:<10} λ̄ = {}   ϑ_i = {}",
-        number::significant(inputs.theta_bar),
-        number::significant(inputs.lambda_bar),
-        list(&inputs.vartheta)
-    );
-    let z0: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", list(z))).collect();
-    out!("  z_i(0) = T_i x_i(0): {}", z0.join(", "));
-    out!();
-    out!("Lipschitz constants (eq. 22: L_* = max_i L_*i)");
-    out!("  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}", "", "value", "method", "subsystem", "per subsystem", "samples");
-    for (_, symbol, estimate) in report.lipschitz.named() {
-        let per_subsystem = list(&estimate.subsystems.iter().map(|s| s.value).collect::<Vec<_>>());
-        // The points sampled for the subsystem that attains the constant (the JSON's `subsystems[i].samples`).
-        let samples = estimate
-            .attained_by
-            .and_then(|i| estimate.subsystems.get(i))
-            .or(estimate.subsystems.first())
-            .map_or("-".to_string(), |s| s.samples.to_string());
-        out!(
-            "  {:<4} {:>10}  {:<30} {:>9}  {:<28} {:>8}",
-            symbol,
-            number::significant(estimate.value),
-            estimate.method_summary(),
-            estimate.attained_by.map_or("-".to_string(), |i| (i + 1).to_string()),
-            if estimate.given { "-".to_string() } else { per_subsystem },
-            samples
-        );
-    }
-    out!("  L_α, L_β, L_Ω: |f(x) − f(y)| ≤ L Σ_k |x_k − y_k|, L = sup ‖∇f‖_∞; L_β over all neighbour states x̄_i");
-    out!("  together (Assumption 1, eq. 35). L_π: ‖π(x) − π(y)‖₂ ≤ L ‖x − y‖₂, L = sup of the spectral norm of ∂π/∂x.");
-    out!("  L_α_i, L_π_i, L_Ω_i over subsystem i's box; L_β_i over the product of the boxes of its neighbours N_i.");
-    if report.lipschitz.named().iter().any(|(_, _, e)| !e.given) {
-        out!(
-            "  samples: points sampled for the subsystem in the `subsystem` column (its box's centre, its 2^d corners"
-        );
-        out!("  up to d = 10, and the low-discrepancy sample), so they grow with the dimension d of that box.");
-    }
-    if report.lipschitz.named().iter().any(|(_, _, e)| !e.given) {
-        out!("  A sampled estimate is a lower estimate of the supremum over the box (low-discrepancy sample + compass");
-        out!("  refinement from the best points).");
-    }
-    match &report.state_box.source {
-        BoxSource::Baseline { relative_margin, absolute_margin, divergence } => {
-            out!(
-                "  Box: x(0) and the baseline run (no anomaly), each side grown by {}% of its width + {}{}:",
-                100.0 * relative_margin,
-                absolute_margin,
-                divergence.as_ref().map(|d| format!(" — the baseline run {d}")).unwrap_or_default()
-            );
-        }
-        BoxSource::Given => out!("  Box (--box):"),
-        BoxSource::Unused => out!("  Box: none (every constant was given)."),
-    }
-    for (i, b) in report.state_box.boxes.iter().enumerate() {
-        out!("    subsystem {}: {b}", i + 1);
-    }
-    out!();
-    let duration = &report.duration;
-    out!("Theorem 1 (eq. 20–21)");
-    out!("  w1 = {}", number::significant(duration.w1));
-    out!("  w2 = {}", number::significant(duration.w2));
-    out!(
-        "  w3 = {}{}",
-        number::significant(duration.w3),
-        if duration.estimator_limit { " (c_m(λ̄L_Ω + θ̄L_π) = 0: the limit 1/(M n_m w2) of eq. 21)" } else { "" }
-    );
-    out!("  t_d* {}", relation(&duration.t_d_bound));
-    out!();
-    let resting = &report.resting;
-    out!("Theorem 2 (eq. 91–92)");
-    out!(
-        "  s_i = {}   (Σ s_i = {}, Σ √(2 n_i s_i) = {})",
-        list(&resting.s),
-        number::significant(resting.s_sum),
-        number::significant(resting.root_sum)
-    );
-    out!("  ρ1  = {}", number::significant(resting.rho1));
-    out!("  ρ2  = {}", number::significant(resting.rho2));
-    out!("  κ   = {}", number::significant(resting.kappa));
-    out!();
-    if report.windows.is_empty() {
-        out!("No anomaly window.");
-    } else {
-        out!("Windows");
-        out!(
-            "  {:>3} {:>8} {:>8} {:>9} {:>8} {:>22} {:>9}",
-            "h",
-            "t_h",
-            "t_d,h",
-            "≤ t_d*",
-            "t_r,h",
-            "t_r* (eq. 91)",
-            "≥ t_r*"
-        );
-        // A cell says what the bound is in a few words; a reason is printed once, below the table.
-        let mut notes: Vec<String> = Vec::new();
-        for (h, w) in report.windows.iter().enumerate() {
-            let required = match (&report.not_applicable, &w.required_resting_time) {
-                (Some(_), _) if w.kind != "replay" => format!("not applicable ({})", w.kind),
-                (Some(_), _) => "not applicable".to_string(),
-                (None, bound) => {
-                    let text = seconds(bound);
-                    match bound.reason() {
-                        Some(reason) if text.chars().count() > 22 => {
-                            if !notes.iter().any(|n| n == reason) {
-                                notes.push(reason.to_string());
-                            }
-                            let k = notes.iter().position(|n| n == reason).expect("just pushed") + 1;
-                            let word = if matches!(bound, Bound::NotPositive { .. }) { "≤ 0" } else { "undefined" };
-                            format!("{word} [{k}]")
-                        }
-                        _ => text,
-                    }
-                }
-            };
-            out!(
-                "  {:>3} {:>8} {:>8} {:>9} {:>8} {:>22} {:>9}",
-                h + 1,
-                number::significant(w.start),
-                number::significant(w.duration),
-                verdict(w.duration_holds),
-                w.resting_time.map_or("last".to_string(), number::significant),
-                required,
-                verdict(w.resting_holds)
-            );
-        }
-        for (k, note) in notes.iter().enumerate() {
-            out!("  [{}] t_r*: {note}", k + 1);
-        }
-    }
-    if let Some(reason) = &report.not_applicable {
-        out!("  Not applicable: {reason}.");
-    }
-    out!();
-    out!("Assumptions");
-    for check in &report.checks {
-        let mut parts = check.detail.split("; ");
-        out!("  {:<10} {}: {}", check.status.keyword(), check.assumption, parts.next().unwrap_or_default());
-        for part in parts {
-            out!("  {:<10}   {part}", "");
-        }
-    }
-    text
 }

@@ -9,7 +9,7 @@ use resilient_output::{check_directory, scenario_settings, schedule_seeds, write
 
 use crate::cli::MapArgs;
 use crate::commands::parallel::{pool, run_estimated};
-use crate::commands::theorem;
+use crate::commands::theorem_bounds;
 use crate::commands::threshold::{parameter, window};
 use crate::commands::{begin_outputs, write_manifest};
 use crate::failure::{Failure, input, output, run as run_failure};
@@ -107,20 +107,21 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     let table = records_csv(&plan, &records);
     let map = ResilienceMap::new(&plan, x, y, records);
     let mut overlays = Vec::new();
-    match theorem::bounds(plan.base()) {
-        Ok(bounds) => {
+    match theorem_bounds(plan.base()) {
+        Ok(bounds) if bounds.not_applicable.is_none() => {
             for parameter in [x_parameter, y_parameter] {
                 let target = target_of(parameter).unwrap_or(Target::All);
-                if let Ok(bound) = bounds.for_parameter(parameter, target) {
+                if let Ok(bound) = bounds.bound_for(parameter, target) {
                     overlays.push((parameter, bound));
                 }
             }
-            if let Ok(bound) = &bounds.duration
+            if let Ok(bound) = bounds.bound_for(ScheduleParameter::Duration, Target::All)
                 && !overlays.iter().any(|(p, _)| *p == ScheduleParameter::Duration)
             {
-                overlays.push((ScheduleParameter::Duration, bound.clone()));
+                overlays.push((ScheduleParameter::Duration, bound));
             }
         }
+        Ok(bounds) => println!("theorem bounds: none — {}", bounds.not_applicable.unwrap_or_default()),
         Err(reason) => println!("theorem bounds: none — {reason}"),
     }
     for (parameter, bound) in &overlays {

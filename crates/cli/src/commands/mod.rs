@@ -11,7 +11,6 @@ mod parallel;
 mod plot;
 mod simulate;
 mod sweep;
-mod theorem;
 mod threshold;
 
 use std::path::Path;
@@ -37,6 +36,14 @@ pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Paper(args) => paper::run(args),
         Command::Plot(args) => plot::run(args),
     }
+}
+
+/// The bounds of Theorems 1–2 for `scenario` with the default options of `resilient bounds` (θ̄ = λ̄ = ϑ_i = 1,
+/// Lipschitz constants estimated over the default box), for the commands that compare with them (`threshold`,
+/// `map`). The bounds do not depend on the scenario's own run, so it is not checked.
+pub fn theorem_bounds(scenario: &resilient_simulation::Scenario) -> Result<resilient_bounds::BoundsReport, String> {
+    let options = resilient_bounds::AnalysisOptions { check_run: false, ..Default::default() };
+    resilient_bounds::analyse(scenario, &options).map_err(|e| format!("the bounds: {e}"))
 }
 
 /// The command line as typed, for summaries and manifests, starting `resilient` whatever path ran the binary (so a

@@ -2,11 +2,12 @@
 
 use std::process::ExitCode;
 
+use resilient_bounds::Theorem;
 use resilient_experiments::{ScheduleParameter, SearchSettings, Target, ThresholdError, ThresholdProblem};
 
 use crate::cli::ThresholdArgs;
 use crate::commands::parallel::pool;
-use crate::commands::theorem;
+use crate::commands::theorem_bounds;
 use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
 
@@ -81,12 +82,9 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
     problem.range(&settings).map_err(flag)?;
     let pool = pool(args.threads)?;
     // Theorems 1–2 bound durations and resting times only: for the other parameters the bounds are not computed.
-    let bound = match problem.parameter() {
-        ScheduleParameter::Duration | ScheduleParameter::Resting => {
-            theorem::bounds(&scenario).and_then(|bounds| bounds.for_parameter(problem.parameter(), problem.target()))
-        }
-        other => theorem::TheoremBounds::none().for_parameter(other, problem.target()),
-    };
+    let bound = Theorem::bounding(problem.parameter()).and_then(|_| {
+        theorem_bounds(&scenario).and_then(|bounds| bounds.bound_for(problem.parameter(), problem.target()))
+    });
     let mut report = pool.install(|| problem.run(&settings, bound.clone().ok())).map_err(flag)?;
     report.bound_note = bound.err();
     if args.json {

@@ -25,7 +25,7 @@ fn threshold_reports_the_empirical_value_beside_the_theorem_bound() {
     assert!(stdout.contains("where window 2 would grow into window 3 on channel 1"), "{stdout}");
     assert!(stdout.contains("empirical threshold: t_d = "), "{stdout}");
     // Theorem 1 for the paper's case with the default box: t_d* ≈ 1.55e-6 s (see `resilient bounds`).
-    assert!(stdout.contains("theorem bound: t_d* = 1.552e-6 s (Theorem 1)"), "{stdout}");
+    assert!(stdout.contains("theorem bound: t_d* ≈ 1.55 × 10^-6 s (Theorem 1)"), "{stdout}");
     assert!(stdout.contains("ratio (empirical / bound) = "), "{stdout}");
     args.push("--json");
     let out = resilient(&args);
@@ -209,7 +209,7 @@ fn map_writes_the_grid_and_the_heat_map() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
     assert!(stdout.contains("3 × 3 = 9 runs (duration × delay)"), "{stdout}");
-    assert!(stdout.contains("theorem bound on the duration: t_d* = 1.552e-6 s (Theorem 1)"), "{stdout}");
+    assert!(stdout.contains("theorem bound on the duration: t_d* ≈ 1.55 × 10^-6 s (Theorem 1)"), "{stdout}");
     let csv = std::fs::read_to_string(out_dir.join("map.csv")).unwrap();
     assert_eq!(csv.lines().count(), 10);
     assert!(csv.starts_with("run,duration,delay,converged,"));

@@ -19,7 +19,7 @@ fn json_of(args: &[&str]) -> serde_json::Value {
 fn an_unneeded_resting_time_is_unbounded_in_words_not_inf() {
     let args = ["threshold", "paper:sufficient-resting", "--vary", "resting", "--points", "4"];
     let stdout = stdout_of(&args);
-    assert!(stdout.contains("theorem bound: t_r* ≈ 10^310 s (Theorem 2)"), "{stdout}");
+    assert!(stdout.contains("theorem bound: t_r* ≈ 2.38 × 10^310 s (Theorem 2)"), "{stdout}");
     assert!(
         stdout.contains("ratio (bound / empirical): unbounded — the run converges at every resting time down to 0 s"),
         "{stdout}"

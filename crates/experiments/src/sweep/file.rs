@@ -19,7 +19,7 @@
 use serde::Deserialize;
 
 use super::{Axis, AxisValues, Design, Distribution, SweepError, Targets, field};
-use crate::variation::{ScheduleParameter, Target};
+use resilient_anomaly::{ScheduleParameter, Target};
 
 /// Overrides of the base scenario's settings (the flags of `resilient simulate`).
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]

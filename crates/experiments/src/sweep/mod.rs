@@ -15,7 +15,8 @@ mod table;
 use rayon::prelude::*;
 use resilient_simulation::{Scenario, simulate};
 
-use crate::variation::{ScheduleChange, ScheduleParameter, Target, VariationError, channels_text};
+use crate::variation::{ScheduleChange, VariationError, channels_text};
+use resilient_anomaly::{ScheduleParameter, Target};
 
 pub use file::{SettingsOverrides, SweepFile};
 pub use shard::{Shard, ShardError};
