@@ -779,8 +779,7 @@ impl ThresholdProblem<'_> {
     fn compare(&self, bound: TheoremBound, outcome: ThresholdOutcome) -> Comparison {
         let symbol = self.parameter.symbol();
         let unit = self.parameter.unit();
-        let no_ratio =
-            |note: String| Comparison { bound: bound.clone(), ratio_log10: None, relation: "none", note: Some(note) };
+        let no_ratio = |note: String| Comparison { bound, ratio_log10: None, relation: "none", note: Some(note) };
         let (value, relation) = match outcome {
             ThresholdOutcome::Found { converges, .. } => (converges, "="),
             ThresholdOutcome::NeverFails { up_to } => (up_to, ">"),
