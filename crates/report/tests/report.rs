@@ -292,7 +292,7 @@ fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, Some(Target::Window(3))).unwrap();
     let settings = SearchSettings { tolerance: 1e-3, points: 4, minimum: None, maximum: None };
     let bound = TheoremBound::seconds(Theorem::Duration, 1.552e-6);
-    let search = problem.run(&settings, Some(bound.clone())).unwrap();
+    let search = problem.run(&settings, Some(bound)).unwrap();
     assert!(matches!(search.search.outcome, ThresholdOutcome::FailsEverywhere { .. }), "{:?}", search.search.outcome);
     let entry = ThresholdEntry {
         spec: THRESHOLD_SPECS[0],
