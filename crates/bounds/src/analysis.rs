@@ -98,7 +98,7 @@ impl BoundInputs {
         lambda_bar: f64,
         vartheta: &[f64],
     ) -> Result<Self, BoundsError> {
-        let system = &scenario.system;
+        let system = &scenario.system();
         let network = system.network();
         let controllers = system.controllers();
         let m = network.len();
@@ -125,7 +125,7 @@ impl BoundInputs {
             lambda_bar,
             vartheta,
             initial_errors,
-            durations: scenario.schedule.windows().iter().map(|w| w.duration).collect(),
+            durations: scenario.schedule().windows().iter().map(|w| w.duration).collect(),
         };
         inputs.validate()?;
         Ok(inputs)
@@ -140,7 +140,7 @@ impl BoundInputs {
 /// 3. Theorem 1 and, per window, Theorem 2, from [`BoundInputs::from_scenario`].
 /// 4. With [`AnalysisOptions::check_run`], the scenario's own run: does it leave the box, does ‖θ̂_i‖ reach θ̄?
 pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsReport, BoundsError> {
-    let network = scenario.system.network();
+    let network = scenario.system().network();
     let m = network.len();
     let overrides = &options.lipschitz;
     for (field, value) in
@@ -185,11 +185,14 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
                     return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
                 }
             }
-            let mut baseline = scenario.clone();
-            baseline.schedule = AnomalySchedule::none();
-            baseline.settings.sample_interval = dense_sampling(&scenario.settings);
-            let (result, check) =
-                run_and_check(&baseline, None).map_err(|source| BoundsError::Simulation { run: "baseline", source })?;
+            let simulation = |source| BoundsError::Simulation { run: "baseline", source };
+            let baseline = scenario
+                .modified(|p| {
+                    p.schedule = AnomalySchedule::none();
+                    p.settings.sample_interval = dense_sampling(scenario.settings());
+                })
+                .map_err(|e| simulation(e.into()))?;
+            let (result, check) = run_and_check(&baseline, None).map_err(simulation)?;
             let boxes = check.visited.iter().map(|b| b.enlarged(relative_margin, absolute_margin)).collect();
             let divergence = result.metrics.divergence.clone();
             baseline_result = Some((result, check));
@@ -215,7 +218,7 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
         BoundInputs::from_scenario(scenario, constants, options.theta_bar, options.lambda_bar, &options.vartheta)?;
     let mut duration = inputs.duration_bound()?;
     let mut resting = inputs.resting_bound()?;
-    let schedule = &scenario.schedule;
+    let schedule = &scenario.schedule();
     let not_applicable = (!schedule.is_replay_only()).then(|| {
         let mut kinds: Vec<&str> = Vec::new();
         for kind in schedule.windows().iter().filter(|w| !w.kind.is_replay()).map(|w| w.kind.name()) {
@@ -260,11 +263,11 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
                 RunCheck { left_box: divergence_exit(network, &result, &state_box.boxes), ..check }
             }
             _ => {
-                let mut run = scenario.clone();
-                run.settings.sample_interval = dense_sampling(&scenario.settings);
-                run_and_check(&run, Some(&state_box.boxes))
-                    .map_err(|source| BoundsError::Simulation { run: "anomalous", source })?
-                    .1
+                let simulation = |source| BoundsError::Simulation { run: "anomalous", source };
+                let run = scenario
+                    .modified(|p| p.settings.sample_interval = dense_sampling(scenario.settings()))
+                    .map_err(|e| simulation(e.into()))?;
+                run_and_check(&run, Some(&state_box.boxes)).map_err(simulation)?.1
             }
         };
         Some(check)
@@ -272,10 +275,10 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
         None
     };
     let checks = assumption_checks(scenario, options, &inputs, &state_box, run.as_ref(), not_applicable.as_deref());
-    let controllers = scenario.system.controllers();
+    let controllers = scenario.system().controllers();
     Ok(BoundsReport {
-        scenario: scenario.name.clone(),
-        description: scenario.description.clone(),
+        scenario: scenario.name().to_string(),
+        description: scenario.description().to_string(),
         gains: controllers.iter().map(|c| c.design().gain()).collect(),
         c_max_per_subsystem: controllers.iter().map(|c| c.design().c_max()).collect(),
         b_max_per_subsystem: controllers.iter().map(|c| c.design().b_max()).collect(),
@@ -361,7 +364,7 @@ fn estimate_constants(
     sampling: &SamplingSettings,
 ) -> Result<LipschitzReport, BoundsError> {
     use rayon::prelude::*;
-    let m = scenario.system.network().len();
+    let m = scenario.system().network().len();
     let estimates: Vec<Result<SubsystemConstants, BoundsError>> =
         (0..m).into_par_iter().map(|i| subsystem_constants(scenario, overrides, boxes, sampling, i)).collect();
     let (mut alpha, mut beta, mut pi, mut omega) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
@@ -387,8 +390,8 @@ fn subsystem_constants(
     sampling: &SamplingSettings,
     i: usize,
 ) -> Result<SubsystemConstants, BoundsError> {
-    let network = scenario.system.network();
-    let controllers = scenario.system.controllers();
+    let network = scenario.system().network();
+    let controllers = scenario.system().controllers();
     let (mut alpha, mut beta, mut pi, mut omega) = (None, None, None, None);
     let dynamics = network.subsystem(i);
     let n = network.order(i);
@@ -515,16 +518,16 @@ fn assumption_checks(
         None => check(
             "replay anomalies (Section II.B)",
             CheckStatus::Holds,
-            if scenario.schedule.is_empty() {
+            if scenario.schedule().is_empty() {
                 "no anomaly window".into()
             } else {
-                format!("{} replay windows", scenario.schedule.windows().len())
+                format!("{} replay windows", scenario.schedule().windows().len())
             },
         ),
     }
     // Eq. 25 has one anomaly at a time (an interval and its channel set B_h): windows that overlap in time on
     // different channels are not separate anomalies, and Theorem 2 is not evaluated across an overlap.
-    let windows = scenario.schedule.windows();
+    let windows = scenario.schedule().windows();
     let overlaps: Vec<String> = (1..windows.len())
         .filter(|&h| windows[h].start < windows[h - 1].end())
         .map(|h| format!("windows {} and {}", h, h + 1))
@@ -541,7 +544,7 @@ fn assumption_checks(
         );
     }
     // ‖θ̂_i‖ < θ̄ and |λ̂_i| < λ̄ (after eq. 13): by projection, or else only as far as the run shows.
-    let controllers = scenario.system.controllers();
+    let controllers = scenario.system().controllers();
     let (theta_bar, lambda_bar) = (options.theta_bar, options.lambda_bar);
     let mut failures = Vec::new();
     let mut unchecked = Vec::new();

@@ -84,8 +84,8 @@ pub(crate) fn run_and_check(
     scenario: &Scenario,
     limits: Option<&[StateBox]>,
 ) -> Result<(SimulationResult, RunCheck), SimulationError> {
-    let network = scenario.system.network();
-    let mut watch = RunWatch::new(network, scenario.system.initial_state(), limits);
+    let network = scenario.system().network();
+    let mut watch = RunWatch::new(network, scenario.system().initial_state(), limits);
     let result = simulate_observed(scenario, &mut watch)?;
     let left_box = watch.exit.take().or_else(|| divergence_exit(network, &result, watch.limits.unwrap_or(&[])));
     let check = RunCheck {

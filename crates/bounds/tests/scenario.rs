@@ -11,7 +11,7 @@ use resilient_bounds::{
 use resilient_cases::PaperScenario;
 use resilient_controller::{ControllerSettings, Projection};
 use resilient_model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
-use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
+use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
 
 use common::sup_u_abs_sin_u;
 
@@ -215,8 +215,12 @@ fn the_baseline_stays_in_its_own_box_and_a_given_box_can_be_left() {
 /// plant state just before: the exit names that state and its own range, not the first coordinate's.
 #[test]
 fn a_step_size_divergence_leaves_the_box_through_its_largest_state() {
-    let mut scenario = PaperScenario::BoundedDuration.scenario();
-    scenario.settings.integrator = resilient_simulation::IntegratorChoice::Dp5 { rtol: 1e-10, atol: 1e-12 };
+    let scenario = PaperScenario::BoundedDuration.scenario();
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.integrator = resilient_simulation::IntegratorChoice::Dp5 { rtol: 1e-10, atol: 1e-12 };
+        })
+        .expect("valid settings");
     // A box wide enough to hold every output sample, so only the divergence can leave it.
     let boxes = vec![StateBox::symmetric(2, 1e4).unwrap(); 4];
     let given = LipschitzOverrides { alpha: Some(1.0), beta: Some(1.0), pi: Some(1.0), omega: Some(1.0) };
@@ -290,13 +294,15 @@ fn plain_scenario_with(
     let controllers = gains.iter().map(|&g| ControllerSettings::paper(g)).collect();
     let initial = if explosive { vec![3.0, 2.0, 3.0, 2.0] } else { vec![0.5, 0.0, -0.5, 0.2] };
     let system = ClosedLoopSystem::new(network, controllers, initial).unwrap();
-    Scenario {
+    ScenarioParameters {
         name: "plain".into(),
         description: "two subsystems without gradients".into(),
         system,
         schedule,
         settings: SimulationSettings { horizon: 2.0, ..SimulationSettings::default() },
     }
+    .check()
+    .expect("a valid scenario")
 }
 
 #[test]
@@ -390,11 +396,20 @@ fn non_replay_windows_give_no_bound() {
 
 #[test]
 fn projection_decides_the_estimate_check() {
-    let mut scenario = PaperScenario::Baseline.scenario();
-    scenario.settings.horizon = 3.0;
-    scenario
-        .system
-        .modify_controllers(|s| s.projection = Some(Projection { weight_bound: 5.0, bounding_parameter_bound: 5.0 }))
+    let scenario = PaperScenario::Baseline.scenario();
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.horizon = 3.0;
+        })
+        .expect("valid settings");
+    let scenario = scenario
+        .modified(|p| {
+            p.system
+                .modify_controllers(|s| {
+                    s.projection = Some(Projection { weight_bound: 5.0, bounding_parameter_bound: 5.0 })
+                })
+                .unwrap()
+        })
         .unwrap();
     let given = LipschitzOverrides { alpha: Some(1.0), beta: Some(1.0), pi: Some(1.0), omega: Some(1.0) };
     let options = AnalysisOptions { lipschitz: given, ..AnalysisOptions::default() };
@@ -412,11 +427,20 @@ fn projection_decides_the_estimate_check() {
 /// a ball of radius θ̄ = 1, and the projection never brings it in, so the assumption fails with projection on too.
 #[test]
 fn estimates_that_start_outside_the_projection_fail_the_check() {
-    let mut scenario = PaperScenario::Baseline.scenario();
-    scenario.settings.horizon = 3.0;
-    scenario
-        .system
-        .modify_controllers(|s| s.projection = Some(Projection { weight_bound: 1.0, bounding_parameter_bound: 1.0 }))
+    let scenario = PaperScenario::Baseline.scenario();
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.horizon = 3.0;
+        })
+        .expect("valid settings");
+    let scenario = scenario
+        .modified(|p| {
+            p.system
+                .modify_controllers(|s| {
+                    s.projection = Some(Projection { weight_bound: 1.0, bounding_parameter_bound: 1.0 })
+                })
+                .unwrap()
+        })
         .unwrap();
     let given = LipschitzOverrides { alpha: Some(1.0), beta: Some(1.0), pi: Some(1.0), omega: Some(1.0) };
     let options = AnalysisOptions { lipschitz: given, ..AnalysisOptions::default() };
@@ -426,11 +450,14 @@ fn estimates_that_start_outside_the_projection_fail_the_check() {
     assert!(check.detail.contains("‖θ̂_i(0)‖ = 3.1623"), "{}", check.detail);
     assert!(check.detail.contains("never brings an estimate inside"), "{}", check.detail);
     // Starting inside (θ̂_i(0) = 0.1·1, norm 0.316; λ̂_i(0) = 0.5), the projection keeps the run inside.
-    scenario
-        .system
-        .modify_controllers(|s| {
-            s.initial_weights = vec![0.1; 10];
-            s.initial_bounding_parameter = 0.5;
+    let scenario = scenario
+        .modified(|p| {
+            p.system
+                .modify_controllers(|s| {
+                    s.initial_weights = vec![0.1; 10];
+                    s.initial_bounding_parameter = 0.5;
+                })
+                .unwrap()
         })
         .unwrap();
     let report = analyse(&scenario, &options).unwrap();

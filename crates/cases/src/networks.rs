@@ -16,7 +16,7 @@ use std::sync::Arc;
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode, splitmix64};
 use resilient_controller::ControllerSettings;
 use resilient_model::{NetworkBuilder, SubsystemDynamics};
-use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
+use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
 
 use crate::paper::{DELAY, GAINS, INITIAL_STATE, LENGTHS, MASSES, UNCERTAINTIES};
 use crate::pendulum::{Coupling, Pendulum};
@@ -245,7 +245,7 @@ impl NetworkSpec {
             recorded_subsystems: Some((0..n.min(4)).collect()),
             ..SimulationSettings::default()
         };
-        Scenario {
+        ScenarioParameters {
             name: format!("{name}:attacked={}:seed={}", self.attacked_fraction, self.seed),
             description: format!(
                 "{n} pendulums, {} edges, {} attacked channel{} replayed (τ = 0.18 s) in [2, 2.5), [5, 5.5), [8, 8.5) s",
@@ -257,6 +257,8 @@ impl NetworkSpec {
             schedule,
             settings,
         }
+        .check()
+        .expect("generated networks are valid")
     }
 }
 

@@ -14,7 +14,7 @@ use std::sync::Arc;
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
 use resilient_controller::ControllerSettings;
 use resilient_model::NetworkBuilder;
-use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
+use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
 
 use crate::pendulum::{Coupling, Pendulum, PendulumUncertainty};
 
@@ -133,13 +133,15 @@ impl PaperScenario {
     pub fn scenario(self) -> Scenario {
         let schedule =
             AnomalySchedule::new(self.windows(), ReplayMode::Measurements, 4).expect("the paper's schedules are valid");
-        Scenario {
+        ScenarioParameters {
             name: self.name().to_string(),
             description: self.description().to_string(),
             system: paper_system(),
             schedule,
             settings: SimulationSettings::default(),
         }
+        .check()
+        .expect("the paper's scenarios are valid")
     }
 }
 

@@ -5,9 +5,13 @@ use resilient_cases::PaperScenario;
 use resilient_simulation::{IntegratorChoice, SimulationResult, simulate};
 
 fn run(scenario: PaperScenario, integrator: IntegratorChoice) -> SimulationResult {
-    let mut s = scenario.scenario();
-    s.settings.integrator = integrator;
-    s.settings.sample_interval = 0.01;
+    let s = scenario.scenario();
+    let s = s
+        .modified(|p| {
+            p.settings.integrator = integrator;
+            p.settings.sample_interval = 0.01;
+        })
+        .expect("valid settings");
     simulate(&s).unwrap()
 }
 

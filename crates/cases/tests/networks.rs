@@ -4,10 +4,14 @@ use resilient_cases::networks::NetworkSpec;
 use resilient_simulation::{IntegratorChoice, SimulationResult, simulate};
 
 fn run_in_pool(threads: usize, name: &str) -> SimulationResult {
-    let mut scenario = NetworkSpec::parse(name).unwrap().scenario();
-    scenario.settings.horizon = 2.6;
-    scenario.settings.integrator = IntegratorChoice::Rk4 { dt: 0.01 };
-    scenario.settings.sample_interval = 0.1;
+    let scenario = NetworkSpec::parse(name).unwrap().scenario();
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.horizon = 2.6;
+            p.settings.integrator = IntegratorChoice::Rk4 { dt: 0.01 };
+            p.settings.sample_interval = 0.1;
+        })
+        .expect("valid settings");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| simulate(&scenario).unwrap())
 }
@@ -40,7 +44,7 @@ fn generated_networks_record_a_few_subsystems_and_measure_all() {
 fn unattacked_generated_networks_converge_within_their_default_horizon() {
     for name in ["ring:8:attacked=0", "grid:3x3:attacked=0"] {
         let scenario = NetworkSpec::parse(name).unwrap().scenario();
-        assert_eq!(scenario.settings.horizon, resilient_cases::networks::NETWORK_HORIZON);
+        assert_eq!(scenario.settings().horizon, resilient_cases::networks::NETWORK_HORIZON);
         let result = simulate(&scenario).unwrap();
         assert!(result.metrics.converged, "{name}: tail error {:?}", result.metrics.tail_error);
     }

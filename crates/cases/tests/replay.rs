@@ -5,10 +5,14 @@ use resilient_cases::PaperScenario;
 use resilient_simulation::{SimulationResult, Trajectory, simulate};
 
 fn run(mode: ReplayMode) -> (resilient_simulation::Scenario, SimulationResult) {
-    let mut scenario = PaperScenario::BoundedDuration.scenario();
-    scenario.settings.horizon = 2.0;
-    scenario.settings.record_weights = true;
-    scenario.set_replay_mode(mode);
+    let scenario = PaperScenario::BoundedDuration
+        .scenario()
+        .modified(|p| {
+            p.settings.horizon = 2.0;
+            p.settings.record_weights = true;
+            p.schedule.set_replay_mode(mode);
+        })
+        .expect("valid settings");
     let result = simulate(&scenario).unwrap();
     assert!(result.metrics.divergence.is_none());
     (scenario, result)
@@ -54,7 +58,7 @@ fn received_values_are_the_true_states_tau_earlier() {
 fn neighbours_controllers_read_the_replayed_channel() {
     let (scenario, result) = run(ReplayMode::Measurements);
     let t = &result.trajectory;
-    let network = scenario.system.network();
+    let network = scenario.system().network();
     let k = t.rows().position(|r| (r[0] - 1.0).abs() < 1e-9).unwrap();
     let row = |prefix: &str| -> Vec<f64> {
         (1..=4)
@@ -65,7 +69,7 @@ fn neighbours_controllers_read_the_replayed_channel() {
     let received = row("r");
     let truth = row("x");
     for i in [1usize, 3] {
-        let controller = &scenario.system.controllers()[i];
+        let controller = &scenario.system().controllers()[i];
         let dynamics = network.subsystem(i);
         let weights: Vec<f64> = (1..=10).map(|w| value(t, k, &format!("theta{}_{w}", i + 1))).collect();
         let lambda = value(t, k, &format!("lambda{}", i + 1));
@@ -88,10 +92,10 @@ fn neighbours_controllers_read_the_replayed_channel() {
 fn controller_mode_replays_the_estimates_too() {
     let (scenario, result) = run(ReplayMode::Controller);
     let t = &result.trajectory;
-    let network = scenario.system.network();
+    let network = scenario.system().network();
     let k = t.rows().position(|r| (r[0] - 1.2).abs() < 1e-9).unwrap();
     let i = 0;
-    let controller = &scenario.system.controllers()[i];
+    let controller = &scenario.system().controllers()[i];
     let dynamics = network.subsystem(i);
     let received: Vec<f64> =
         (1..=4).flat_map(|s| (1..=2).map(move |c| (s, c))).map(|(s, c)| value(t, k, &format!("r{s}_{c}"))).collect();

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::overrides::Overrides;
+use crate::overrides::RunFlags;
 
 /// Resilient distributed control for uncertain nonlinear interconnected systems under network anomaly.
 ///
@@ -129,7 +129,7 @@ pub struct SimulateArgs {
     pub list: bool,
     /// Changes to the scenario's settings.
     #[command(flatten)]
-    pub overrides: Overrides,
+    pub overrides: RunFlags,
 }
 
 /// `resilient bounds`.
@@ -171,7 +171,7 @@ pub struct BoundsArgs {
     pub json: bool,
     /// Changes to the scenario's settings (they change the runs behind the box and the checks).
     #[command(flatten)]
-    pub overrides: Overrides,
+    pub overrides: RunFlags,
 }
 
 /// `resilient threshold`.
@@ -207,7 +207,7 @@ pub struct ThresholdArgs {
     pub json: bool,
     /// Changes to the scenario's settings.
     #[command(flatten)]
-    pub overrides: Overrides,
+    pub overrides: RunFlags,
 }
 
 /// `resilient sweep`.
@@ -286,7 +286,7 @@ pub struct MapArgs {
     pub yes: bool,
     /// Changes to the scenario's settings.
     #[command(flatten)]
-    pub overrides: Overrides,
+    pub overrides: RunFlags,
 }
 
 /// `resilient bench-sweep`.

@@ -1,32 +1,86 @@
-//! Flags that change a scenario's settings, shared by the commands that run scenarios.
+//! The flags that change a scenario's settings, shared by the commands that run scenarios: a clap layer over
+//! [`resilient_simulation::Overrides`], which applies them (the same values a sweep file's `[settings]` and the
+//! Python keywords give).
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 
 use resilient_anomaly::ReplayMode;
-use resilient_controller::{BoundingChoice, StandardBound};
-use resilient_simulation::{IntegratorChoice, Scenario};
+use resilient_controller::StandardBound;
+use resilient_simulation::{
+    IntegratorKind, Override, OverrideError, Overrides, Scenario, ScenarioError, Setting, SettingError,
+};
 
 use crate::failure::{Failure, input};
 
-/// The RK4 step when `--integrator rk4` switches a scenario from dp5.
-pub const DEFAULT_DT: f64 = 1e-3;
-/// The DP5 relative tolerance when `--integrator dp5` switches a scenario from rk4.
-pub const DEFAULT_RTOL: f64 = resilient_scenario::DEFAULT_RTOL;
-/// The DP5 absolute tolerance when `--integrator dp5` switches a scenario from rk4.
-pub const DEFAULT_ATOL: f64 = resilient_scenario::DEFAULT_ATOL;
+/// `--omega`: the standard bounding functions Ω.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OmegaFlag {
+    /// Ω = 1.
+    One,
+    /// Ω = ‖x‖₂.
+    Norm,
+    /// Ω = ‖x‖₁.
+    Norm1,
+}
+
+impl From<OmegaFlag> for StandardBound {
+    fn from(flag: OmegaFlag) -> Self {
+        match flag {
+            OmegaFlag::One => StandardBound::One,
+            OmegaFlag::Norm => StandardBound::EuclideanNorm,
+            OmegaFlag::Norm1 => StandardBound::ManhattanNorm,
+        }
+    }
+}
+
+/// `--integrator`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorFlag {
+    /// Fixed-step classical RK4.
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4).
+    Dp5,
+}
+
+impl From<IntegratorFlag> for IntegratorKind {
+    fn from(flag: IntegratorFlag) -> Self {
+        match flag {
+            IntegratorFlag::Rk4 => IntegratorKind::Rk4,
+            IntegratorFlag::Dp5 => IntegratorKind::Dp5,
+        }
+    }
+}
+
+/// `--replay`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ReplayFlag {
+    /// The readers get the replayed states; the controllers' own estimates stay current.
+    Measurements,
+    /// Eq. 25 literally: an attacked controller runs on its estimates of τ ago.
+    Controller,
+}
+
+impl From<ReplayFlag> for ReplayMode {
+    fn from(flag: ReplayFlag) -> Self {
+        match flag {
+            ReplayFlag::Measurements => ReplayMode::Measurements,
+            ReplayFlag::Controller => ReplayMode::Controller,
+        }
+    }
+}
 
 /// Overrides of a scenario's settings.
 #[derive(Debug, Clone, Default, Args)]
-pub struct Overrides {
+pub struct RunFlags {
     /// Bounding function Ω of every controller: one (Ω = 1), norm (‖x‖₂), norm1 (‖x‖₁).
-    #[arg(long, value_name = "one|norm|norm1")]
-    pub omega: Option<String>,
+    #[arg(long, value_enum, value_name = "one|norm|norm1")]
+    pub omega: Option<OmegaFlag>,
     /// Width σ of every Gaussian basis.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub sigma: Option<f64>,
     /// Integrator: rk4 (fixed step, default) or dp5 (adaptive Dormand–Prince 5(4)).
-    #[arg(long, value_name = "rk4|dp5")]
-    pub integrator: Option<String>,
+    #[arg(long, value_enum, value_name = "rk4|dp5")]
+    pub integrator: Option<IntegratorFlag>,
     /// RK4 step in seconds (default 1e-3).
     #[arg(long, value_name = "DT", allow_negative_numbers = true)]
     pub dt: Option<f64>,
@@ -43,91 +97,95 @@ pub struct Overrides {
     #[arg(long, value_name = "DT_OUT", allow_negative_numbers = true)]
     pub sample: Option<f64>,
     /// Replay mode: measurements (replayed states, current estimates) or controller (eq. 25 literally).
-    #[arg(long, value_name = "measurements|controller")]
-    pub replay: Option<String>,
+    #[arg(long, value_enum, value_name = "measurements|controller")]
+    pub replay: Option<ReplayFlag>,
     /// Largest trajectory table one run may hold in memory (samples × columns × 8 bytes), e.g. 512M, 16G
     /// (default 4GiB); a run above it is refused before it starts.
     #[arg(long, value_name = "SIZE")]
     pub max_memory: Option<String>,
 }
 
-fn positive(flag: &str, value: f64) -> Result<f64, Failure> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(input(format!("{flag} must be a finite number > 0, got {value}")))
+/// The command line's spelling of an override: `--dt`, `--max-memory`.
+pub fn flag(field: Override) -> String {
+    format!("--{}", field.key().replace('_', "-"))
+}
+
+/// The command line's spelling of a simulation setting: its flag, or the scenario-file key of the settings that
+/// have none (`metric_interval`).
+pub fn setting_flag(setting: Setting) -> String {
+    match setting {
+        Setting::Horizon => "--horizon".into(),
+        Setting::Sample => "--sample".into(),
+        Setting::Dt => "--dt".into(),
+        Setting::Rtol => "--rtol".into(),
+        Setting::Atol => "--atol".into(),
+        Setting::Record => "--record".into(),
+        Setting::MaxMemory => "--max-memory".into(),
+        Setting::Delay => "the replay delay".into(),
+        other => format!("`{}`", other.key()),
     }
 }
 
-impl Overrides {
-    /// Applies the overrides to `scenario`.
-    pub fn apply(&self, scenario: &mut Scenario) -> Result<(), Failure> {
-        if let Some(omega) = &self.omega {
-            let bound = StandardBound::from_keyword(omega)
-                .ok_or_else(|| input(format!("--omega must be one, norm or norm1, got `{omega}`")))?;
-            scenario
-                .system
-                .set_bounding(BoundingChoice::Standard(bound))
-                .map_err(|e| input(format!("--omega: {e}")))?;
+/// A setting out of range, in the command line's words: `--dt: 0.5 s is longer than … (use a smaller --dt)`.
+pub fn setting_message(error: &SettingError) -> String {
+    format!("{}: {}", setting_flag(error.setting()), error.describe(&setting_flag))
+}
+
+/// A scenario that does not check, in the command line's words.
+pub fn scenario_failure(error: ScenarioError) -> Failure {
+    match &error {
+        ScenarioError::Setting(setting) => input(setting_message(setting)),
+        _ => input(error),
+    }
+}
+
+/// A run that cannot be carried out, in the command line's words: a refused setting (the replay history above the
+/// memory limit) is bad input, like the scenario's own.
+pub fn simulation_failure(error: resilient_simulation::SimulationError) -> Failure {
+    match error {
+        resilient_simulation::SimulationError::Scenario(error) => scenario_failure(error),
+        other => input(other),
+    }
+}
+
+/// An override that cannot be applied, in the command line's words (bad input).
+pub fn override_failure(error: OverrideError) -> Failure {
+    match error {
+        OverrideError::Scenario(error) => scenario_failure(error),
+        other => input(other.describe(&flag)),
+    }
+}
+
+impl RunFlags {
+    /// The flags as the library's overrides.
+    pub fn overrides(&self) -> Result<Overrides, Failure> {
+        let max_memory = match &self.max_memory {
+            Some(size) => Some(resilient_cli::values::parse_bytes("--max-memory", size).map_err(input)?),
+            None => None,
+        };
+        Ok(Overrides {
+            omega: self.omega.map(StandardBound::from),
+            sigma: self.sigma,
+            integrator: self.integrator.map(IntegratorKind::from),
+            dt: self.dt,
+            rtol: self.rtol,
+            atol: self.atol,
+            horizon: self.horizon,
+            sample: self.sample,
+            replay: self.replay.map(ReplayMode::from),
+            max_memory,
+        })
+    }
+
+    /// `scenario` with the flags applied and checked; warns when `--horizon` cuts the schedule.
+    pub fn apply(&self, scenario: &Scenario) -> Result<Scenario, Failure> {
+        let changed = self.overrides()?.apply(scenario).map_err(override_failure)?;
+        if self.horizon.is_some()
+            && let Some(warning) = horizon_warning(&changed)
+        {
+            eprintln!("warning: {warning}");
         }
-        if let Some(sigma) = self.sigma {
-            let sigma = positive("--sigma", sigma)?;
-            scenario.system.set_basis_width(sigma).map_err(|e| input(format!("--sigma: {e}")))?;
-        }
-        if let Some(kind) = &self.integrator {
-            scenario.settings.integrator = match (kind.as_str(), scenario.settings.integrator) {
-                ("rk4", IntegratorChoice::Rk4 { dt }) => IntegratorChoice::Rk4 { dt },
-                ("rk4", _) => IntegratorChoice::Rk4 { dt: DEFAULT_DT },
-                ("dp5", IntegratorChoice::Dp5 { rtol, atol }) => IntegratorChoice::Dp5 { rtol, atol },
-                ("dp5", _) => IntegratorChoice::Dp5 { rtol: DEFAULT_RTOL, atol: DEFAULT_ATOL },
-                _ => return Err(input(format!("--integrator must be rk4 or dp5, got `{kind}`"))),
-            };
-        }
-        if let Some(dt) = self.dt {
-            let dt = positive("--dt", dt)?;
-            scenario.settings.integrator = match scenario.settings.integrator {
-                IntegratorChoice::Rk4 { .. } => IntegratorChoice::Rk4 { dt },
-                IntegratorChoice::Dp5 { .. } => {
-                    return Err(input("--dt applies to the rk4 integrator; dp5 takes --rtol and --atol"));
-                }
-            };
-        }
-        for (flag, value) in [("--rtol", self.rtol), ("--atol", self.atol)] {
-            if let Some(value) = value {
-                let value = positive(flag, value)?;
-                scenario.settings.integrator = match scenario.settings.integrator {
-                    IntegratorChoice::Dp5 { rtol, atol } => {
-                        if flag == "--rtol" {
-                            IntegratorChoice::Dp5 { rtol: value, atol }
-                        } else {
-                            IntegratorChoice::Dp5 { rtol, atol: value }
-                        }
-                    }
-                    IntegratorChoice::Rk4 { .. } => {
-                        return Err(input(format!("{flag} applies to the dp5 integrator (add --integrator dp5)")));
-                    }
-                };
-            }
-        }
-        if let Some(horizon) = self.horizon {
-            scenario.settings.horizon = positive("--horizon", horizon)?;
-            if let Some(warning) = horizon_warning(scenario) {
-                eprintln!("warning: {warning}");
-            }
-        }
-        if let Some(sample) = self.sample {
-            scenario.settings.sample_interval = positive("--sample", sample)?;
-        }
-        if let Some(replay) = &self.replay {
-            let mode = ReplayMode::from_keyword(replay)
-                .ok_or_else(|| input(format!("--replay must be measurements or controller, got `{replay}`")))?;
-            scenario.set_replay_mode(mode);
-        }
-        if let Some(size) = &self.max_memory {
-            scenario.settings.max_memory_bytes =
-                resilient_cli::values::parse_bytes("--max-memory", size).map_err(input)?;
-        }
-        Ok(())
+        Ok(changed)
     }
 }
 
@@ -135,8 +193,8 @@ impl Overrides {
 /// do not act in the run, a window that ends after it is cut there. (A scenario file whose own horizon does that is
 /// refused or warned about when it is read; the flag is the quick way to look at the start of a run, so it warns.)
 pub fn horizon_warning(scenario: &Scenario) -> Option<String> {
-    let horizon = scenario.settings.horizon;
-    let windows = scenario.schedule.windows();
+    let horizon = scenario.settings().horizon;
+    let windows = scenario.schedule().windows();
     let ignored: Vec<usize> = (0..windows.len()).filter(|&k| windows[k].start >= horizon).collect();
     let cut: Vec<usize> =
         (0..windows.len()).filter(|&k| windows[k].start < horizon && windows[k].end() > horizon).collect();

@@ -41,7 +41,7 @@ pub fn default_range(
     target: Option<Target>,
 ) -> Result<(f64, f64), String> {
     let problem = ThresholdProblem::new(base, parameter, target).map_err(|e| e.to_string())?;
-    let tolerance = match base.settings.integrator {
+    let tolerance = match base.settings().integrator {
         IntegratorChoice::Rk4 { dt } => dt.max(1e-3),
         IntegratorChoice::Dp5 { .. } => 1e-3,
     };
@@ -110,7 +110,7 @@ impl ResilienceMap {
     /// Gathers a map from its plan's records.
     pub fn new(plan: &SweepPlan, x: MapAxis, y: MapAxis, records: Vec<RunRecord>) -> Self {
         let base = plan.base();
-        let integrator = match base.settings.integrator {
+        let integrator = match base.settings().integrator {
             IntegratorChoice::Rk4 { dt } => format!("RK4 dt = {dt} s"),
             IntegratorChoice::Dp5 { rtol, atol } => format!("DP5 rtol = {rtol}, atol = {atol}"),
         };
@@ -122,8 +122,8 @@ impl ResilienceMap {
             _ => Target::All,
         };
         Self {
-            scenario: base.name.clone(),
-            settings: format!("{integrator}, T = {} s", base.settings.horizon),
+            scenario: base.name().to_string(),
+            settings: format!("{integrator}, T = {} s", base.settings().horizon),
             descriptions: (x.parameter.describe(target(x.parameter)), y.parameter.describe(target(y.parameter))),
             x,
             y,

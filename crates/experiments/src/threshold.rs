@@ -339,7 +339,7 @@ impl<'a> ThresholdProblem<'a> {
     /// The targeted windows that have a magnitude: `(kind, the kind's parameters)`, in start order.
     fn magnitude_windows(&self) -> Vec<(&'static str, Vec<(String, f64)>)> {
         self.base
-            .schedule
+            .schedule()
             .windows()
             .iter()
             .enumerate()
@@ -418,19 +418,13 @@ impl<'a> ThresholdProblem<'a> {
 
     /// The base scenario with the parameter set to `value`.
     pub fn scenario_at(&self, value: f64) -> Result<Scenario, VariationError> {
-        let schedule = self.change(value).apply(&self.base.schedule, self.base.system.network().len())?;
-        Ok(Scenario {
-            name: self.base.name.clone(),
-            description: self.base.description.clone(),
-            system: self.base.system.clone(),
-            schedule,
-            settings: self.base.settings.clone(),
-        })
+        let schedule = self.change(value).apply(self.base.schedule(), self.base.system().network().len())?;
+        Ok(self.base.with_schedule(schedule)?)
     }
 
     /// The parameter's value in the base scenario (the largest over the targeted windows or resting times).
     pub fn current_value(&self) -> Result<f64, VariationError> {
-        let windows = self.base.schedule.windows();
+        let windows = self.base.schedule().windows();
         if windows.is_empty() {
             return Err(VariationError::NoWindows(match self.parameter {
                 ScheduleParameter::Duration => "duration",
@@ -445,9 +439,9 @@ impl<'a> ThresholdProblem<'a> {
             (ScheduleParameter::Duration, Target::Window(k)) => {
                 windows.get(k.wrapping_sub(1)).map_or(0.0, |w| w.duration)
             }
-            (ScheduleParameter::Resting, Target::All) => pick(self.base.schedule.resting_times()).max(0.0),
+            (ScheduleParameter::Resting, Target::All) => pick(self.base.schedule().resting_times()).max(0.0),
             (ScheduleParameter::Resting, Target::Window(k)) => {
-                self.base.schedule.resting_times().get(k.wrapping_sub(1)).copied().unwrap_or(0.0).max(0.0)
+                self.base.schedule().resting_times().get(k.wrapping_sub(1)).copied().unwrap_or(0.0).max(0.0)
             }
             (ScheduleParameter::Magnitude, Target::All) => {
                 pick(windows.iter().filter_map(|w| w.kind.magnitude().map(|m| m.1.abs())).collect()).max(0.0)
@@ -455,7 +449,7 @@ impl<'a> ThresholdProblem<'a> {
             (ScheduleParameter::Magnitude, Target::Window(k)) => {
                 windows.get(k.wrapping_sub(1)).and_then(|w| w.kind.magnitude()).map_or(0.0, |m| m.1.abs())
             }
-            (_, Target::All) => self.base.schedule.max_delay(),
+            (_, Target::All) => self.base.schedule().max_delay(),
             (_, Target::Window(k)) => windows.get(k.wrapping_sub(1)).and_then(|w| w.delay()).unwrap_or(0.0),
         })
     }
@@ -473,8 +467,8 @@ impl<'a> ThresholdProblem<'a> {
     /// window would overlap an earlier one on a channel) up to where the last window reaches the convergence
     /// window; for delays, from the step `dt` (RK4 reads completed steps only) up to 10 × the scenario's τ.
     fn limits(&self, tolerance: f64) -> Result<Limits, ThresholdError> {
-        let settings = &self.base.settings;
-        let windows = self.base.schedule.windows();
+        let settings = &self.base.settings();
+        let windows = self.base.schedule().windows();
         let settled = settings.horizon - settings.convergence_window;
         let window_text = format!("[{}, {}] s", number::short(settled), number::short(settings.horizon));
         let shares_channel = |a: usize, b: usize| windows[a].channels.iter().find(|c| windows[b].channels.contains(c));
@@ -756,7 +750,7 @@ impl<'a> ThresholdProblem<'a> {
             _ => None,
         };
         Ok(ThresholdReport {
-            scenario: self.base.name.clone(),
+            scenario: self.base.name().to_string(),
             parameter: self.parameter,
             target: self.target,
             larger_is_worse: self.larger_is_worse(),
@@ -809,7 +803,7 @@ impl ThresholdProblem<'_> {
 
     /// How the run at the benign end (`probe`, which failed) ended, and what to try.
     fn benign_failure(&self, probe: &Probe) -> BenignFailure {
-        let settings = &self.base.settings;
+        let settings = &self.base.settings();
         let symbol = self.parameter.symbol();
         let unit = self.parameter.unit();
         let at = format!("{symbol} = {}{unit}", number::short(probe.value));

@@ -82,6 +82,9 @@ pub enum VariationError {
     /// The changed schedule is invalid.
     #[error("{0}")]
     Schedule(#[from] ScheduleError),
+    /// The changed schedule does not fit the scenario's settings (e.g. a delay below the RK4 step).
+    #[error("{0}")]
+    Scenario(#[from] resilient_simulation::ScenarioError),
 }
 
 /// Changes to a base schedule, applied in a fixed order: the number of windows, the start, the durations, the

@@ -82,7 +82,7 @@ fn check(base: usize, mutations: &[Mutation]) -> Result<(), TestCaseError> {
         }
     };
     let scenario = match resilient_cases::builtin(&file.base) {
-        Some(Ok(scenario)) if scenario.system.network().len() <= 16 => scenario,
+        Some(Ok(scenario)) if scenario.system().network().len() <= 16 => scenario,
         Some(Err(message)) => {
             prop_assert!(!message.is_empty());
             return Ok(());

@@ -14,13 +14,17 @@ use resilient_experiments::sweep::{
 };
 use resilient_experiments::{ScheduleParameter, Target};
 use resilient_model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
-use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
+use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
 
 fn short_paper(scenario: PaperScenario) -> Scenario {
-    let mut scenario = scenario.scenario();
-    scenario.settings.horizon = 3.5;
-    scenario.settings.integrator = resilient_simulation::IntegratorChoice::Rk4 { dt: 2e-3 };
+    let scenario = scenario.scenario();
+
     scenario
+        .modified(|p| {
+            p.settings.horizon = 3.5;
+            p.settings.integrator = resilient_simulation::IntegratorChoice::Rk4 { dt: 2e-3 };
+        })
+        .expect("valid settings")
 }
 
 fn random_plan() -> SweepPlan {
@@ -137,7 +141,7 @@ fn a_grid_enumerates_every_combination_with_the_last_parameter_fastest() {
     assert_eq!(plan.point(3).duration, Some(0.4));
     assert_eq!(plan.point(4).channels, Some(vec![1, 2]));
     let scenario = plan.scenario(4).unwrap();
-    assert!(scenario.schedule.windows().iter().all(|w| w.duration == 0.4 && w.channels == vec![1, 2]));
+    assert!(scenario.schedule().windows().iter().all(|w| w.duration == 0.4 && w.channels == vec![1, 2]));
 }
 
 /// A subsystem that counts its evaluations: a run that starts evaluates it.
@@ -172,13 +176,15 @@ fn a_bad_range_is_rejected_before_any_run_starts() {
         1,
     )
     .unwrap();
-    let base = Scenario {
+    let base = ScenarioParameters {
         name: "counting".into(),
         description: String::new(),
         system,
         schedule,
         settings: SimulationSettings { horizon: 3.0, ..Default::default() },
-    };
+    }
+    .check()
+    .expect("a valid scenario");
     // Durations up to 1.2 s: from 1.0 s on, window 1 grows into window 2 (which starts 1 s after it).
     let file =
         SweepFile::parse("base = \"counting\"\n[grid]\nduration = { from = 0.2, to = 1.2, step = 0.1 }\n").unwrap();

@@ -125,14 +125,14 @@ pub const MANIFEST_JSON: &str = "manifest.json";
 /// convergence settings, replay mode, the controllers (γ, Ω, basis) and the schedule with its kinds' parameters and
 /// resting times. For manifests of commands that run many variants of one scenario (sweeps, maps).
 pub fn scenario_settings(scenario: &Scenario) -> serde_json::Value {
-    let settings = &scenario.settings;
+    let settings = &scenario.settings();
     let integrator = match settings.integrator {
         IntegratorChoice::Rk4 { dt } => json!({ "kind": "rk4", "dt": dt }),
         IntegratorChoice::Dp5 { rtol, atol } => json!({ "kind": "dp5", "rtol": rtol, "atol": atol }),
     };
-    let controllers = scenario.system.controllers();
+    let controllers = scenario.system().controllers();
     let windows: Vec<serde_json::Value> = scenario
-        .schedule
+        .schedule()
         .windows()
         .iter()
         .map(|w| {
@@ -147,9 +147,9 @@ pub fn scenario_settings(scenario: &Scenario) -> serde_json::Value {
         })
         .collect();
     json!({
-        "scenario": scenario.name,
-        "description": scenario.description,
-        "subsystems": scenario.system.network().len(),
+        "scenario": scenario.name(),
+        "description": scenario.description(),
+        "subsystems": scenario.system().network().len(),
         "integrator": integrator,
         "horizon": settings.horizon,
         "sample": settings.sample_interval,
@@ -160,19 +160,19 @@ pub fn scenario_settings(scenario: &Scenario) -> serde_json::Value {
         "record_weights": settings.record_weights,
         "recorded_subsystems": settings.recorded_subsystems.as_ref().map(|r| r.iter().map(|i| i + 1).collect::<Vec<_>>()),
         "max_memory_bytes": settings.max_memory_bytes,
-        "replay": scenario.schedule.replay_mode().keyword(),
+        "replay": scenario.schedule().replay_mode().keyword(),
         "gains": controllers.iter().map(|c| c.design().gain()).collect::<Vec<_>>(),
         "omega": controllers.iter().map(|c| c.bounding_function().describe()).collect::<Vec<_>>(),
         "basis": controllers.iter().map(|c| c.basis().describe()).collect::<Vec<_>>(),
         "schedule": windows,
-        "resting_times": scenario.schedule.resting_times(),
+        "resting_times": scenario.schedule().resting_times(),
     })
 }
 
 /// The seeds of a scenario's random anomaly kinds (packet drop, noise), in window order, without repeats.
 pub fn schedule_seeds(scenario: &Scenario) -> Vec<u64> {
     let mut seeds = Vec::new();
-    for window in scenario.schedule.windows() {
+    for window in scenario.schedule().windows() {
         for (name, value) in window.kind.parameters() {
             let seed = value as u64;
             if name == "seed" && !seeds.contains(&seed) {

@@ -120,8 +120,8 @@ impl RunSummary {
     /// The summary of `result`, a run of `scenario` started by `command`.
     pub fn new(scenario: &Scenario, result: &SimulationResult, command: String) -> Self {
         let metrics = &result.metrics;
-        let controllers = scenario.system.controllers();
-        let (integrator, dt) = match scenario.settings.integrator {
+        let controllers = scenario.system().controllers();
+        let (integrator, dt) = match scenario.settings().integrator {
             IntegratorChoice::Rk4 { dt } => {
                 (IntegratorSummary { kind: "rk4".into(), dt: Some(dt), rtol: None, atol: None }, Some(dt))
             }
@@ -130,7 +130,7 @@ impl RunSummary {
             }
         };
         let schedule = scenario
-            .schedule
+            .schedule()
             .windows()
             .iter()
             .map(|w| WindowSummary {
@@ -145,12 +145,12 @@ impl RunSummary {
         Self {
             version: env!("CARGO_PKG_VERSION").to_string(),
             command,
-            scenario: scenario.name.clone(),
-            description: scenario.description.clone(),
-            horizon: scenario.settings.horizon,
+            scenario: scenario.name().to_string(),
+            description: scenario.description().to_string(),
+            horizon: scenario.settings().horizon,
             dt,
             integrator,
-            sample: scenario.settings.sample_interval,
+            sample: scenario.settings().sample_interval,
             mse: metrics.mse.clone(),
             converged: metrics.converged,
             diverged: metrics.divergence.as_ref().map(|d| DivergenceSummary {
@@ -170,16 +170,16 @@ impl RunSummary {
             segments: result.segments,
             history_segments: result.history_segments,
             wall_seconds: result.wall_seconds,
-            replay: scenario.schedule.replay_mode().keyword().to_string(),
+            replay: scenario.schedule().replay_mode().keyword().to_string(),
             omega: controllers.iter().map(|c| c.bounding_function().describe()).collect(),
             basis: controllers.iter().map(|c| c.basis().describe()).collect(),
             gains: controllers.iter().map(|c| c.design().gain()).collect(),
-            divergence_threshold: scenario.settings.divergence_threshold,
-            convergence_tolerance: scenario.settings.convergence_tolerance,
-            convergence_window: scenario.settings.convergence_window,
-            metric_interval: scenario.settings.metric_interval,
+            divergence_threshold: scenario.settings().divergence_threshold,
+            convergence_tolerance: scenario.settings().convergence_tolerance,
+            convergence_window: scenario.settings().convergence_window,
+            metric_interval: scenario.settings().metric_interval,
             schedule,
-            resting_times: scenario.schedule.resting_times(),
+            resting_times: scenario.schedule().resting_times(),
         }
     }
 

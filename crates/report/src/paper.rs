@@ -11,7 +11,7 @@ use resilient_experiments::{
     ThresholdReport,
 };
 use resilient_output::RunSummary;
-use resilient_simulation::{IntegratorChoice, Scenario, Trajectory, simulate};
+use resilient_simulation::{Overrides, Scenario, Trajectory, simulate};
 
 use crate::ReportError;
 use crate::claims::{Claim, claims};
@@ -95,19 +95,8 @@ impl ReportSettings {
 
 /// A paper scenario under a reading and the report's settings.
 pub fn scenario(paper: PaperScenario, reading: Reading, settings: &ReportSettings) -> Result<Scenario, ReportError> {
-    let mut scenario = paper.scenario();
-    if let Some(horizon) = settings.horizon {
-        scenario.settings.horizon = horizon;
-    }
-    if let Some(dt) = settings.dt {
-        scenario.settings.integrator = IntegratorChoice::Rk4 { dt };
-    }
-    reading.apply(&mut scenario).map_err(|e| ReportError::Settings(e.to_string()))?;
-    scenario
-        .settings
-        .validate(&scenario.schedule, scenario.system.network().len())
-        .map_err(|e| ReportError::Settings(e.to_string()))?;
-    Ok(scenario)
+    let overrides = Overrides { horizon: settings.horizon, dt: settings.dt, ..reading.overrides() };
+    overrides.apply(&paper.scenario()).map_err(|e| ReportError::Settings(e.to_string()))
 }
 
 /// The `resilient simulate` command that repeats one run.

@@ -2,8 +2,8 @@
 //! takes for it.
 
 use resilient_anomaly::ReplayMode;
-use resilient_controller::{BoundingChoice, StandardBound};
-use resilient_simulation::{Scenario, ScenarioError};
+use resilient_controller::StandardBound;
+use resilient_simulation::Overrides;
 use serde::Serialize;
 
 /// One reading of the choices the paper leaves open: the bounding function Ω_i and what a replay replays.
@@ -92,16 +92,13 @@ impl Reading {
         }
     }
 
-    /// Applies the reading to a scenario.
-    pub fn apply(self, scenario: &mut Scenario) -> Result<(), ScenarioError> {
+    /// The reading as changes to a scenario.
+    pub fn overrides(self) -> Overrides {
         match self {
-            Reading::Defaults => Ok(()),
-            Reading::OmegaOne => scenario.system.set_bounding(BoundingChoice::Standard(StandardBound::One)),
-            Reading::OmegaNorm1 => scenario.system.set_bounding(BoundingChoice::Standard(StandardBound::ManhattanNorm)),
-            Reading::ReplayController => {
-                scenario.set_replay_mode(ReplayMode::Controller);
-                Ok(())
-            }
+            Reading::Defaults => Overrides::default(),
+            Reading::OmegaOne => Overrides { omega: Some(StandardBound::One), ..Overrides::default() },
+            Reading::OmegaNorm1 => Overrides { omega: Some(StandardBound::ManhattanNorm), ..Overrides::default() },
+            Reading::ReplayController => Overrides { replay: Some(ReplayMode::Controller), ..Overrides::default() },
         }
     }
 }
@@ -121,10 +118,9 @@ mod tests {
     fn readings_change_what_they_say() {
         for reading in Reading::ALL {
             assert_eq!(Reading::from_keyword(reading.keyword()), Some(reading));
-            let mut scenario = PaperScenario::BoundedDuration.scenario();
-            reading.apply(&mut scenario).unwrap();
-            let omega = scenario.system.controllers()[0].bounding_function().describe();
-            let replay = scenario.schedule.replay_mode();
+            let scenario = reading.overrides().apply(&PaperScenario::BoundedDuration.scenario()).unwrap();
+            let omega = scenario.system().controllers()[0].bounding_function().describe();
+            let replay = scenario.schedule().replay_mode();
             let expected = match reading {
                 Reading::Defaults => ("norm", ReplayMode::Measurements),
                 Reading::OmegaOne => ("one", ReplayMode::Measurements),

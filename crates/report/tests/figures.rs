@@ -11,8 +11,12 @@ use resilient_report::figures::{
 use resilient_simulation::simulate;
 
 fn run(paper: PaperScenario, horizon: f64) -> (RunSummary, RunPlot) {
-    let mut scenario = paper.scenario();
-    scenario.settings.horizon = horizon;
+    let scenario = paper.scenario();
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.horizon = horizon;
+        })
+        .expect("valid settings");
     let result = simulate(&scenario).unwrap();
     let summary = RunSummary::new(&scenario, &result, String::new());
     let plot = RunPlot::new(&summary, &result.trajectory).unwrap();

@@ -287,8 +287,12 @@ fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
     use resilient_report::paper::ThresholdEntry;
 
     // Window 3 alone almost gone, the other five windows still make the run diverge (as under `norm1`).
-    let mut scenario = PaperScenario::BoundedDuration.scenario();
-    scenario.settings.horizon = 10.0;
+    let scenario = PaperScenario::BoundedDuration.scenario();
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.horizon = 10.0;
+        })
+        .expect("valid settings");
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, Some(Target::Window(3))).unwrap();
     let settings = SearchSettings { tolerance: 1e-3, points: 4, minimum: None, maximum: None };
     let bound = TheoremBound::seconds(Theorem::Duration, 1.552e-6);

@@ -28,8 +28,12 @@ fn paper_scenario_rk4(bencher: divan::Bencher, scenario: PaperScenario) {
 /// Each paper scenario with DP5 at two tolerances (see `resilient bench precision` for the errors they reach).
 #[divan::bench(args = [1e-8, 1e-10], consts = [0usize, 1, 2, 3, 4], sample_count = 20)]
 fn paper_scenario_dp5<const SCENARIO: usize>(bencher: divan::Bencher, rtol: f64) {
-    let mut scenario = SCENARIOS[SCENARIO].scenario();
-    scenario.settings.integrator = IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 };
+    let scenario = SCENARIOS[SCENARIO].scenario();
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.integrator = IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 };
+        })
+        .expect("valid settings");
     bencher.bench(|| simulate(divan::black_box(&scenario)).unwrap());
 }
 
@@ -49,8 +53,12 @@ fn handwritten_rk4_baseline(recurrence: bool) -> [f64; 4] {
 /// hand-written loop.
 #[divan::bench(sample_count = 20)]
 fn engine_rk4_baseline_metrics_only(bencher: divan::Bencher) {
-    let mut scenario = PaperScenario::Baseline.scenario();
-    scenario.settings.sample_interval = 15.0;
+    let scenario = PaperScenario::Baseline.scenario();
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.sample_interval = 15.0;
+        })
+        .expect("valid settings");
     bencher.bench(|| simulate(divan::black_box(&scenario)).unwrap());
 }
 

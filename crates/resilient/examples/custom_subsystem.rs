@@ -13,7 +13,7 @@ use resilient::anomaly::{AnomalySchedule, AnomalyWindow, Bias, ComponentValues, 
 use resilient::bounds::{AnalysisOptions, analyse};
 use resilient::controller::ControllerSettings;
 use resilient::model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
-use resilient::simulation::{ClosedLoopSystem, IntegratorChoice, Scenario, SimulationSettings, simulate};
+use resilient::simulation::{ClosedLoopSystem, IntegratorChoice, ScenarioParameters, SimulationSettings, simulate};
 
 /// x1' = x2, x2' = a·sin(x1) − c·x2 + u + η + k·sin(neighbour x1): an unstable pendulum (a > 0) with a known
 /// coupling and an uncertainty η = d·x1·x2 the controller does not know.
@@ -75,16 +75,18 @@ fn main() {
         horizon: 10.0,
         ..SimulationSettings::default()
     };
-    let scenario = Scenario {
+    let scenario = ScenarioParameters {
         name: "two inverted pendulums".into(),
         description: "replay on both channels, then a bias on the right one".into(),
         system,
         schedule,
         settings,
-    };
+    }
+    .check()
+    .expect("a valid scenario");
 
     let result = simulate(&scenario).expect("the run can be carried out");
-    println!("{}: {}", scenario.name, scenario.description);
+    println!("{}: {}", scenario.name(), scenario.description());
     for (i, mse) in result.metrics.mse.iter().enumerate() {
         println!("  MSE(x{}1) = {mse:.4}", i + 1);
     }

@@ -26,7 +26,7 @@
 //! use resilient::simulation::simulate;
 //!
 //! let mut scenario = PaperScenario::Baseline.scenario();
-//! scenario.settings.horizon = 2.0;
+//! scenario.settings().horizon = 2.0;
 //! let result = simulate(&scenario).unwrap();
 //! assert!(result.metrics.divergence.is_none());
 //! ```

@@ -11,8 +11,12 @@ use support::handwritten;
 fn the_engine_reproduces_a_hand_written_loop() {
     let horizon = 5.0;
     let (mse, last) = handwritten::run(1e-3, horizon);
-    let mut scenario = PaperScenario::Baseline.scenario();
-    scenario.settings.horizon = horizon;
+    let scenario = PaperScenario::Baseline.scenario();
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.horizon = horizon;
+        })
+        .expect("valid settings");
     let result = simulate(&scenario).unwrap();
     for i in 0..4 {
         let relative = (result.metrics.mse[i] - mse[i]).abs() / mse[i];

@@ -12,7 +12,9 @@ use resilient_controller::{
     BasisChoice, BoundingChoice, CentreLayout, ControllerSettings, GaussianRbfSettings, Projection, StandardBound,
 };
 use resilient_model::NetworkBuilder;
-use resilient_simulation::{ClosedLoopSystem, IntegratorChoice, Scenario, ScenarioError, SimulationSettings};
+use resilient_simulation::{
+    ClosedLoopSystem, IntegratorChoice, ScenarioError, ScenarioParameters, Setting, SimulationSettings,
+};
 use toml::Spanned;
 
 use crate::dynamics::{ExpressionBound, ExpressionSubsystem};
@@ -47,11 +49,6 @@ pub const KINDS: &[&str] = &["replay", "hold", "drop", "bias", "ramp", "scale", 
 
 /// Sampling period of `drop` and redraw period of `noise` when the file gives none, in seconds.
 pub const DEFAULT_PACKET_PERIOD: f64 = 0.01;
-
-/// dp5 tolerances when the file gives none.
-pub const DEFAULT_RTOL: f64 = 1e-8;
-/// See [`DEFAULT_RTOL`].
-pub const DEFAULT_ATOL: f64 = 1e-10;
 
 type Result<T> = std::result::Result<T, ScenarioFileError>;
 
@@ -395,7 +392,7 @@ impl Builder<'_> {
         let schedule = AnomalySchedule::new(windows, replay_mode, declared.len())
             .map_err(|e| self.schedule_error(e, &origins, &raw.anomaly, &declared))?;
 
-        let settings = self.simulation(raw.simulation.as_ref(), &schedule, declared.len(), raw.output.as_ref())?;
+        let settings = self.simulation(raw.simulation.as_ref(), raw.output.as_ref())?;
         if let Some(origin) = origins.iter().find(|o| o.start >= settings.horizon) {
             return Err(self.error(
                 origin.at.clone(),
@@ -408,10 +405,37 @@ impl Builder<'_> {
             .with_help("remove the window or lengthen `horizon` in [simulation]; a window that ends after the horizon is cut there"));
         }
         let description = raw.description.map(|d| d.into_inner()).unwrap_or_default();
-        Ok(ScenarioFile {
-            scenario: Scenario { name: self.source.file.to_string(), description, system, schedule, settings },
-            expressions,
-        })
+        let parameters =
+            ScenarioParameters { name: self.source.file.to_string(), description, system, schedule, settings };
+        let scenario = parameters.check().map_err(|e| self.scenario_error(e, raw.simulation.as_ref()))?;
+        Ok(ScenarioFile { scenario, expressions })
+    }
+
+    /// A scenario that does not check, at the key of `[simulation]` it names (the whole file when the setting is a
+    /// default), spelled as the file's keys.
+    fn scenario_error(&self, error: ScenarioError, simulation: Option<&Spanned<RawSimulation>>) -> ScenarioFileError {
+        let ScenarioError::Setting(setting) = &error else {
+            return ScenarioFileError::whole_file(self.source.file, error.to_string());
+        };
+        let Some(raw) = simulation else {
+            return ScenarioFileError::whole_file(self.source.file, error.to_string());
+        };
+        let values = raw.get_ref();
+        let value = match setting.setting() {
+            Setting::Dt => values.dt.as_ref(),
+            Setting::Rtol => values.rtol.as_ref(),
+            Setting::Atol => values.atol.as_ref(),
+            Setting::Horizon => values.horizon.as_ref(),
+            Setting::Sample => values.sample.as_ref(),
+            Setting::MetricInterval => values.metric_interval.as_ref(),
+            Setting::DivergenceThreshold => values.divergence_threshold.as_ref(),
+            Setting::ConvergenceTolerance => values.convergence_tolerance.as_ref(),
+            Setting::ConvergenceWindow => values.convergence_window.as_ref(),
+            _ => None,
+        };
+        let key = |s: Setting| format!("`{}`", s.key());
+        let at = value.map_or(span(raw), span);
+        self.error(at, format!("[simulation], `{}`", setting.setting().key()), setting.describe(&key))
     }
 
     fn controller(
@@ -914,8 +938,6 @@ impl Builder<'_> {
     fn simulation(
         &self,
         raw: Option<&Spanned<RawSimulation>>,
-        schedule: &AnomalySchedule,
-        subsystem_count: usize,
         output: Option<&Spanned<crate::raw::RawOutput>>,
     ) -> Result<SimulationSettings> {
         let mut settings = SimulationSettings::default();
@@ -923,9 +945,6 @@ impl Builder<'_> {
             settings.record_weights = *weights.get_ref();
         }
         let Some(raw) = raw else {
-            settings
-                .validate(schedule, subsystem_count)
-                .map_err(|e| ScenarioFileError::whole_file(self.source.file, e.to_string()))?;
             return Ok(settings);
         };
         let table = "[simulation]";
@@ -950,14 +969,17 @@ impl Builder<'_> {
             wrong(&simulation.atol, "atol", "dp5")?;
             let dt = match &simulation.dt {
                 Some(v) => self.positive(v, &here("dt"))?,
-                None => 1e-3,
+                None => IntegratorChoice::DEFAULT_DT,
             };
             IntegratorChoice::Rk4 { dt }
         } else {
             wrong(&simulation.dt, "dt", "rk4")?;
             let rtol = simulation.rtol.as_ref().map(|v| self.positive(v, &here("rtol"))).transpose()?;
             let atol = simulation.atol.as_ref().map(|v| self.positive(v, &here("atol"))).transpose()?;
-            IntegratorChoice::Dp5 { rtol: rtol.unwrap_or(DEFAULT_RTOL), atol: atol.unwrap_or(DEFAULT_ATOL) }
+            IntegratorChoice::Dp5 {
+                rtol: rtol.unwrap_or(IntegratorChoice::DEFAULT_RTOL),
+                atol: atol.unwrap_or(IntegratorChoice::DEFAULT_ATOL),
+            }
         };
         let fields: [(&str, &Option<Number>, &mut f64); 6] = [
             ("horizon", &simulation.horizon, &mut settings.horizon),
@@ -972,23 +994,6 @@ impl Builder<'_> {
                 *target = self.positive(v, &here(key))?;
             }
         }
-        settings.validate(schedule, subsystem_count).map_err(|e| match e {
-            ScenarioError::Setting { field, message } => {
-                let value = match field {
-                    "dt" => simulation.dt.as_ref(),
-                    "rtol" => simulation.rtol.as_ref(),
-                    "atol" => simulation.atol.as_ref(),
-                    "horizon" => simulation.horizon.as_ref(),
-                    "sample" => simulation.sample.as_ref(),
-                    "metric_interval" => simulation.metric_interval.as_ref(),
-                    "convergence_window" => simulation.convergence_window.as_ref(),
-                    _ => None,
-                };
-                let at = value.map_or(span(raw), span);
-                self.error(at, here(field), message.replace(" (use a smaller --dt)", ""))
-            }
-            other => ScenarioFileError::whole_file(self.source.file, other.to_string()),
-        })?;
         Ok(settings)
     }
 }

@@ -51,14 +51,14 @@ pub mod report;
 
 mod build;
 mod raw;
-mod suggest;
+pub(crate) use resilient_text::suggest;
 
 use std::path::Path;
 use std::sync::Arc;
 
 use resilient_simulation::Scenario;
 
-pub use build::{DEFAULT_ATOL, DEFAULT_RTOL, MAX_GENERATED_WINDOWS, MAX_ORDER, MAX_SUBSYSTEMS, MAX_WINDOW_CHANNELS};
+pub use build::{MAX_GENERATED_WINDOWS, MAX_ORDER, MAX_SUBSYSTEMS, MAX_WINDOW_CHANNELS};
 pub use dynamics::{ExpressionBound, ExpressionSubsystem};
 pub use error::{Location, ScenarioFileError};
 pub use report::{report, warnings};

@@ -33,9 +33,9 @@ fn matrix(values: &[f64], n: usize) -> String {
 /// The warnings about a scenario that is valid but outside what the theory covers, or that the run will cut short.
 pub fn warnings(scenario: &Scenario) -> Vec<String> {
     let mut warnings = Vec::new();
-    let network = scenario.system.network();
-    let horizon = scenario.settings.horizon;
-    for (i, controller) in scenario.system.controllers().iter().enumerate() {
+    let network = scenario.system().network();
+    let horizon = scenario.settings().horizon;
+    for (i, controller) in scenario.system().controllers().iter().enumerate() {
         let gain = controller.design().gain();
         if gain <= 1.0 {
             warnings.push(format!(
@@ -59,7 +59,7 @@ pub fn warnings(scenario: &Scenario) -> Vec<String> {
                 ));
             }
         }
-        let x0 = network.block(scenario.system.initial_state(), i);
+        let x0 = network.block(scenario.system().initial_state(), i);
         let omega = controller.bounding_function().evaluate(x0);
         if omega < 0.0 {
             warnings.push(format!(
@@ -70,7 +70,7 @@ pub fn warnings(scenario: &Scenario) -> Vec<String> {
             ));
         }
     }
-    for (k, window) in scenario.schedule.windows().iter().enumerate() {
+    for (k, window) in scenario.schedule().windows().iter().enumerate() {
         if window.end() > horizon {
             warnings.push(format!(
                 "anomaly window {} [{} s, {} s) ends after the horizon T = {} s; the run covers [{} s, {} s) of it",
@@ -89,12 +89,12 @@ pub fn warnings(scenario: &Scenario) -> Vec<String> {
 /// The report of `resilient check` for a scenario; `expressions` adds the expressions of a scenario file.
 pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>) -> String {
     let mut out = String::new();
-    let network = scenario.system.network();
-    let controllers = scenario.system.controllers();
+    let network = scenario.system().network();
+    let controllers = scenario.system().controllers();
     let m = network.len();
-    let _ = writeln!(out, "scenario {}", scenario.name);
-    if !scenario.description.is_empty() {
-        let _ = writeln!(out, "  {}", scenario.description);
+    let _ = writeln!(out, "scenario {}", scenario.name());
+    if !scenario.description().is_empty() {
+        let _ = writeln!(out, "  {}", scenario.description());
     }
     let _ = writeln!(out);
     let _ = writeln!(
@@ -121,7 +121,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
             number(c.design().gain()),
             c.bounding_function().describe(),
             c.basis().describe(),
-            list(network.block(scenario.system.initial_state(), i))
+            list(network.block(scenario.system().initial_state(), i))
         );
     }
     let _ = writeln!(out);
@@ -189,7 +189,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
         number(gamma)
     );
     let _ = writeln!(out);
-    let schedule = &scenario.schedule;
+    let schedule = &scenario.schedule();
     if schedule.is_empty() {
         let _ = writeln!(out, "anomaly schedule: none");
     } else {
@@ -233,7 +233,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
             );
         }
     }
-    let settings = &scenario.settings;
+    let settings = &scenario.settings();
     let integrator = match settings.integrator {
         IntegratorChoice::Rk4 { dt } => format!("rk4, dt = {} s", number(dt)),
         IntegratorChoice::Dp5 { rtol, atol } => format!("dp5, rtol = {}, atol = {}", number(rtol), number(atol)),

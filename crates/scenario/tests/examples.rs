@@ -15,12 +15,12 @@ fn example(name: &str) -> (String, ScenarioFile) {
 fn the_third_order_example_runs_and_converges() {
     let (text, file) = example("third-order-arm.toml");
     assert!(text.starts_with("# A third-order subsystem"), "a comment header says what it shows");
-    let network = file.scenario.system.network();
+    let network = file.scenario.system().network();
     assert_eq!(network.order(0), 3);
     assert_eq!(network.max_order(), 3);
-    assert_eq!(file.scenario.schedule.windows().len(), 4);
-    assert!((file.scenario.schedule.resting_times()[0] - 2.6).abs() < 1e-12);
-    let design = file.scenario.system.controllers()[0].design();
+    assert_eq!(file.scenario.schedule().windows().len(), 4);
+    assert!((file.scenario.schedule().resting_times()[0] - 2.6).abs() < 1e-12);
+    let design = file.scenario.system().controllers()[0].design();
     assert_eq!((design.c_max(), design.b_max()), (6.0, 11.0), "the header's constants");
     assert!(file.warnings().is_empty(), "{:?}", file.warnings());
     let result = simulate(&file.scenario).unwrap();
@@ -32,7 +32,7 @@ fn the_third_order_example_runs_and_converges() {
 fn the_ring_example_runs_and_converges() {
     let (text, file) = example("ring-of-ten.toml");
     assert!(text.starts_with("# Ten pendulums on a ring"), "a comment header says what it shows");
-    let network = file.scenario.system.network();
+    let network = file.scenario.system().network();
     assert_eq!(network.len(), 10);
     assert_eq!(network.edge_count(), 20);
     for i in 0..10 {
@@ -42,7 +42,7 @@ fn the_ring_example_runs_and_converges() {
         got.sort_unstable();
         assert_eq!(got, expected, "p{} reads its two ring neighbours", i + 1);
     }
-    let windows = file.scenario.schedule.windows();
+    let windows = file.scenario.schedule().windows();
     assert_eq!(windows.len(), 6);
     assert!(windows.iter().any(|w| w.channels == [0, 3, 6]));
     assert!(windows.iter().any(|w| w.channels == [1, 4]));

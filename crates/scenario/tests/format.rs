@@ -37,9 +37,9 @@ interconnection = { left = "left.x1*left.x2" }
 #[test]
 fn defaults_and_parameters_are_layered() {
     let file = load(TWO);
-    let network = file.scenario.system.network();
+    let network = file.scenario.system().network();
     assert_eq!(network.len(), 2);
-    assert_eq!(file.scenario.system.initial_state(), &[1.0, -1.0, 1.0, -1.0]);
+    assert_eq!(file.scenario.system().initial_state(), &[1.0, -1.0, 1.0, -1.0]);
     let x = [0.3, 0.7];
     // left: k = 2 from [parameters], c = 0.25 from [defaults] parameters (shadowing [parameters]).
     assert_eq!(network.subsystem(0).nominal_dynamics(&x), -2.0 * 0.3f64.sin() - 0.25 * 0.7);
@@ -47,16 +47,16 @@ fn defaults_and_parameters_are_layered() {
     assert_eq!(network.subsystem(1).nominal_dynamics(&x), -3.0 * 0.3f64.sin() - 0.25 * 0.7);
     assert_eq!(network.subsystem(1).model_uncertainty(&x, 2.0), 0.3 * 2f64.cos());
     assert_eq!(network.subsystem(0).model_uncertainty(&x, 2.0), 0.0, "no uncertainty given: η = 0");
-    let gains: Vec<f64> = file.scenario.system.controllers().iter().map(|c| c.design().gain()).collect();
+    let gains: Vec<f64> = file.scenario.system().controllers().iter().map(|c| c.design().gain()).collect();
     assert_eq!(gains, [2.0, 0.8]);
     // Defaults of docs/model.md §3 for everything not given.
-    let controller = &file.scenario.system.controllers()[0];
+    let controller = &file.scenario.system().controllers()[0];
     assert_eq!(controller.weight_count(), 10);
     assert_eq!(controller.initial_weights(), &[1.0; 10]);
     assert_eq!(controller.bounding_function().describe(), "norm");
-    assert_eq!(file.scenario.settings.integrator, IntegratorChoice::Rk4 { dt: 1e-3 });
-    assert_eq!(file.scenario.settings.horizon, 15.0);
-    assert!(file.scenario.schedule.is_empty());
+    assert_eq!(file.scenario.settings().integrator, IntegratorChoice::Rk4 { dt: 1e-3 });
+    assert_eq!(file.scenario.settings().horizon, 15.0);
+    assert!(file.scenario.schedule().is_empty());
     // γ = 0.8 ≤ 1 is allowed, with a warning.
     let warnings = file.warnings();
     assert_eq!(warnings.len(), 1, "{warnings:?}");
@@ -98,7 +98,7 @@ nominal = "0"
 interconnection = { b = "b.x1", a = "10*a.x1" }
 "#;
     let file = load(text);
-    let network = file.scenario.system.network();
+    let network = file.scenario.system().network();
     // One expression: the neighbours it reads, in network order. A table: the file's order.
     assert_eq!(network.neighbours(2), &[0, 1]);
     assert_eq!(network.neighbours(3), &[1, 0]);
@@ -141,7 +141,7 @@ gain = 2
 nominal = "0"
 "#;
     let file = load(text);
-    let network = file.scenario.system.network();
+    let network = file.scenario.system().network();
     let from_file = network.subsystem(0);
     let native = Pendulum::paper(
         15.0,
@@ -199,7 +199,7 @@ initial_weights = [1, -1]
 weight_adaptation_gain = [0.5, 0]
 "#;
     let file = load(text);
-    let controllers = file.scenario.system.controllers();
+    let controllers = file.scenario.system().controllers();
     let arm = &controllers[0];
     assert_eq!(arm.weight_count(), 27, "3 centres per axis on a grid over 3 axes");
     assert_eq!(arm.basis().describe(), "27 Gaussian RBFs, σ = 0.7");
@@ -280,7 +280,7 @@ dt = 0.01
 sample = 0.5
 "#;
     let file = load(text);
-    let schedule = &file.scenario.schedule;
+    let schedule = &file.scenario.schedule();
     assert_eq!(schedule.replay_mode(), ReplayMode::Controller);
     let windows = schedule.windows();
     assert_eq!(windows.len(), 4 + 2 + 1);
@@ -292,8 +292,8 @@ sample = 0.5
     assert_eq!(windows[1].channels, [1]);
     assert_eq!(windows[1].delay(), Some(0.05));
     assert_eq!(windows[6].channels, [0, 1, 2]);
-    assert_eq!(file.scenario.settings.sample_interval, 0.5);
-    assert_eq!(file.scenario.settings.integrator, IntegratorChoice::Rk4 { dt: 0.01 });
+    assert_eq!(file.scenario.settings().sample_interval, 0.5);
+    assert_eq!(file.scenario.settings().integrator, IntegratorChoice::Rk4 { dt: 0.01 });
     // The last window ends after the horizon: valid, cut there, with a warning.
     let warnings = file.warnings();
     assert_eq!(warnings.len(), 1, "{warnings:?}");
@@ -310,7 +310,7 @@ fn simulation_and_output_keys() {
          metric_interval = 0.002\ndivergence_threshold = 1e3\nconvergence_tolerance = 0.1\nconvergence_window = 0.5\n\
          \n[output]\nweights = true\n"
     ));
-    let settings = &file.scenario.settings;
+    let settings = &file.scenario.settings();
     assert_eq!(settings.integrator, IntegratorChoice::Dp5 { rtol: 1e-7, atol: 1e-9 });
     assert_eq!((settings.horizon, settings.sample_interval, settings.metric_interval), (4.0, 0.02, 0.002));
     assert_eq!(
@@ -320,8 +320,11 @@ fn simulation_and_output_keys() {
     assert!(settings.record_weights);
     let file = load(&format!("{base}\n[simulation]\nintegrator = \"dp5\"\n"));
     assert_eq!(
-        file.scenario.settings.integrator,
-        IntegratorChoice::Dp5 { rtol: resilient_scenario::DEFAULT_RTOL, atol: resilient_scenario::DEFAULT_ATOL }
+        file.scenario.settings().integrator,
+        IntegratorChoice::Dp5 {
+            rtol: resilient_simulation::IntegratorChoice::DEFAULT_RTOL,
+            atol: resilient_simulation::IntegratorChoice::DEFAULT_ATOL
+        }
     );
 }
 

@@ -89,19 +89,28 @@ fn check(base: usize, mutations: &[Mutation]) -> Result<(), TestCaseError> {
 
 /// Runs a valid mutant for 0.02 s (small ones only): every sample finite, or a divergence, or a refusal of its
 /// settings with a message.
-fn run_briefly(mut scenario: resilient_simulation::Scenario) -> Result<(), TestCaseError> {
-    if scenario.system.network().len() > 12 || scenario.schedule.windows().len() > 32 {
+fn run_briefly(scenario: resilient_simulation::Scenario) -> Result<(), TestCaseError> {
+    if scenario.system().network().len() > 12 || scenario.schedule().windows().len() > 32 {
         return Ok(());
     }
-    let settings = &mut scenario.settings;
-    settings.horizon = settings.horizon.min(0.02);
-    settings.sample_interval = settings.sample_interval.max(1e-3);
-    settings.metric_interval = settings.metric_interval.max(1e-3);
-    if let resilient_simulation::IntegratorChoice::Rk4 { dt } = settings.integrator
+    if let resilient_simulation::IntegratorChoice::Rk4 { dt } = scenario.settings().integrator
         && dt < 1e-4
     {
         return Ok(());
     }
+    let shortened = scenario.modified(|p| {
+        let settings = &mut p.settings;
+        settings.horizon = settings.horizon.min(0.02);
+        settings.sample_interval = settings.sample_interval.max(1e-3);
+        settings.metric_interval = settings.metric_interval.max(1e-3);
+    });
+    let scenario = match shortened {
+        Ok(scenario) => scenario,
+        Err(refusal) => {
+            prop_assert!(!refusal.to_string().is_empty(), "a refusal says why");
+            return Ok(());
+        }
+    };
     match resilient_simulation::simulate(&scenario) {
         Ok(result) => {
             for row in result.trajectory.rows() {

@@ -55,7 +55,7 @@ fn evaluation_does_not_allocate() {
     for round in 0..1000 {
         let t = round as f64 * 1e-3;
         for scenario in [&paper, &large] {
-            let network = scenario.system.network();
+            let network = scenario.system().network();
             for i in 0..network.len() {
                 let dynamics = network.subsystem(i);
                 let state = network.block(&x, i);
@@ -64,7 +64,7 @@ fn evaluation_does_not_allocate() {
                 sum += dynamics.interconnection(&neighbours);
                 assert!(dynamics.nominal_gradient(state, &mut gradient[..state.len()]));
                 assert!(dynamics.interconnection_gradient(&neighbours, &mut gradient[..neighbours.dimension()]));
-                let omega = scenario.system.controllers()[i].bounding_function();
+                let omega = scenario.system().controllers()[i].bounding_function();
                 sum += omega.evaluate(state);
                 omega.gradient(state, &mut gradient[..state.len()]);
             }

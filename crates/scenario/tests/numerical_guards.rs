@@ -169,17 +169,16 @@ fn a_history_that_would_not_fit_in_memory_is_refused_before_the_run() {
     // The pre-run memory check's message (a run of 10⁶ s at this step would not return).
     let error = simulate(&file.scenario).unwrap_err().to_string();
     assert!(error.contains("replay history") && error.contains("above the limit of 4.3 GB"), "{error}");
-    assert!(error.contains("--max-memory"), "{error}");
+    assert!(error.contains("raise the limit (`max_memory`)"), "the engine names its own setting: {error}");
 }
 
 #[test]
 fn a_trajectory_that_would_not_fit_in_memory_is_refused_before_the_run() {
     let text = file("0", 1.0, "[simulation]\nhorizon = 1000\nsample = 0.00005\n");
-    let mut scenario = load_str(&text, "guard.toml").unwrap().scenario;
-    // 2·10⁷ + 1 samples × 7 columns × 8 bytes = 1.1 GB: within 4 GiB. Lower the limit to see the refusal.
+    let scenario = load_str(&text, "guard.toml").unwrap().scenario;
+    // 2·10⁷ + 1 samples × 7 columns × 8 bytes = 1.1 GB: within 4 GiB (the file loads). Lower the limit to see the
+    // refusal, which comes before any run.
     assert_eq!(scenario.trajectory_shape(), (20_000_001, 7));
-    assert!(scenario.check_memory().is_ok());
-    scenario.settings.max_memory_bytes = 1 << 30;
-    let error = simulate(&scenario).unwrap_err().to_string();
+    let error = scenario.modified(|p| p.settings.max_memory_bytes = 1 << 30).unwrap_err().to_string();
     assert!(error.contains("20000001 samples × 7 columns = 1.1 GB in memory, above the limit of 1.1 GB"), "{error}");
 }

@@ -17,9 +17,9 @@ fn every_paper_file_reproduces_the_builtin_trajectory() {
     for scenario in PaperScenario::ALL {
         let file = load_file(paper_file(scenario)).unwrap_or_else(|e| panic!("{e}"));
         let native = scenario.scenario();
-        assert_eq!(file.scenario.description, native.description);
-        assert_eq!(file.scenario.settings, native.settings, "{scenario}");
-        assert_eq!(file.scenario.schedule.windows().len(), native.schedule.windows().len());
+        assert_eq!(file.scenario.description(), native.description());
+        assert_eq!(file.scenario.settings(), native.settings(), "{scenario}");
+        assert_eq!(file.scenario.schedule().windows().len(), native.schedule().windows().len());
         assert!(file.warnings().is_empty(), "{scenario}: {:?}", file.warnings());
 
         let from_file = simulate(&file.scenario).unwrap();

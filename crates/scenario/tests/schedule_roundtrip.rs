@@ -234,7 +234,7 @@ proptest! {
         let expected = AnomalySchedule::new(engine, mode, orders.len()).expect("the generated schedule is valid");
         let text = write_file(&orders, &windows, mode, style);
         let file = load_str(&text, "roundtrip.toml").map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
-        assert_same_schedule(&expected, &file.scenario.schedule, &text)?;
+        assert_same_schedule(&expected, file.scenario.schedule(), &text)?;
     }
 
     #[test]
@@ -252,7 +252,7 @@ proptest! {
             first + count as f64 * (duration + resting) + 1.0
         );
         let file = load_str(&text, "periodic.toml").map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
-        let windows = file.scenario.schedule.windows();
+        let windows = file.scenario.schedule().windows();
         prop_assert_eq!(windows.len(), count);
         let period = duration + resting;
         for (k, w) in windows.iter().enumerate() {
@@ -260,7 +260,7 @@ proptest! {
             prop_assert!(same(w.duration, duration));
             prop_assert!(same(w.delay().unwrap(), delay));
         }
-        for (k, r) in file.scenario.schedule.resting_times().iter().enumerate() {
+        for (k, r) in file.scenario.schedule().resting_times().iter().enumerate() {
             let expected = (first + (k + 1) as f64 * period) - (first + k as f64 * period + duration);
             prop_assert!(same(*r, expected), "resting time {}: {} vs {}", k, r, expected);
             prop_assert!((r - resting).abs() <= 1e-9 * (1.0 + first + count as f64 * period), "{} vs {}", r, resting);

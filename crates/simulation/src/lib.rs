@@ -13,9 +13,11 @@ mod dp5;
 mod history;
 mod integrator;
 mod metrics;
+mod overrides;
 mod rk4;
 mod sample;
 mod scenario;
+mod settings;
 mod simulator;
 mod system;
 mod trajectory;
@@ -25,11 +27,12 @@ pub use dp5::Dp5;
 pub use history::{History, MAX_COEFFICIENTS, hermite, hermite_coefficients};
 pub use integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 pub use metrics::{Divergence, Metrics};
+pub use overrides::{IntegratorKind, Override, OverrideError, Overrides};
 pub use rk4::Rk4;
 pub use sample::{Sample, SampleObserver};
-pub use scenario::{
-    ClosedLoopSystem, DEFAULT_MAX_MEMORY_BYTES, IntegratorChoice, MAX_SAMPLES, Scenario, ScenarioError,
-    SimulationSettings,
+pub use scenario::{ClosedLoopSystem, Scenario, ScenarioError, ScenarioParameters};
+pub use settings::{
+    DEFAULT_MAX_MEMORY_BYTES, IntegratorChoice, MAX_SAMPLES, MAX_STEPS, Setting, SettingError, SimulationSettings,
 };
 pub use simulator::{SimulationError, SimulationResult, simulate, simulate_observed};
 pub use system::DelaySystem;

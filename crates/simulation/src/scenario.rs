@@ -2,12 +2,14 @@
 
 use std::sync::Arc;
 
-use resilient_anomaly::{AnomalySchedule, ReplayMode};
+use resilient_anomaly::AnomalySchedule;
 use resilient_controller::{
     AdaptiveController, BasisChoice, BoundingChoice, ControllerCache, ControllerError, ControllerSettings,
     GaussianRbfSettings,
 };
 use resilient_model::Network;
+
+use crate::settings::{SettingError, SimulationSettings};
 
 /// Why a scenario or its settings are invalid.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -34,16 +36,11 @@ pub enum ScenarioError {
     #[error("initial state: {0}")]
     InitialState(String),
     /// A simulation setting is out of range.
-    #[error("simulation setting `{field}` {message}")]
-    Setting {
-        /// The setting.
-        field: &'static str,
-        /// What is wrong.
-        message: String,
-    },
-    /// An override cannot be applied.
-    #[error("{0}")]
-    Override(String),
+    #[error(transparent)]
+    Setting(#[from] SettingError),
+    /// The width σ of the Gaussian bases was set on a system with another basis.
+    #[error("the width σ applies to Gaussian bases only; this scenario has a custom basis")]
+    CustomBasis,
     /// The schedule does not fit the network (e.g. a bias with the wrong number of offsets).
     #[error(transparent)]
     Schedule(#[from] resilient_anomaly::ScheduleError),
@@ -132,9 +129,7 @@ impl ClosedLoopSystem {
     /// Sets the width σ of every Gaussian basis; an error when a controller has a custom basis.
     pub fn set_basis_width(&mut self, width: f64) -> Result<(), ScenarioError> {
         if self.controller_settings.iter().any(|s| !matches!(s.basis, BasisChoice::Gaussian(_))) {
-            return Err(ScenarioError::Override(
-                "--sigma applies to Gaussian bases only; this scenario has a custom basis".into(),
-            ));
+            return Err(ScenarioError::CustomBasis);
         }
         self.modify_controllers(|s| {
             if let BasisChoice::Gaussian(g) = &mut s.basis {
@@ -201,178 +196,112 @@ fn build_controllers(
     Ok(built)
 }
 
-/// Which integrator runs the simulation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum IntegratorChoice {
-    /// Classical fixed-step RK4 (the default, dt = 1e-3 s).
-    Rk4 {
-        /// The step size in seconds.
-        dt: f64,
-    },
-    /// Adaptive Dormand–Prince 5(4) with error control and its own dense output as history.
-    Dp5 {
-        /// Relative tolerance.
-        rtol: f64,
-        /// Absolute tolerance.
-        atol: f64,
-    },
-}
-
-impl IntegratorChoice {
-    /// `rk4` or `dp5`.
-    pub fn keyword(&self) -> &'static str {
-        match self {
-            IntegratorChoice::Rk4 { .. } => "rk4",
-            IntegratorChoice::Dp5 { .. } => "dp5",
-        }
-    }
-}
-
-/// How to run a scenario (docs/model.md §5–6).
-#[derive(Debug, Clone, PartialEq)]
-pub struct SimulationSettings {
-    /// The integrator.
-    pub integrator: IntegratorChoice,
-    /// The horizon `T` in seconds (15 s for the paper's case).
-    pub horizon: f64,
-    /// Interval of the trajectory samples (default 0.01 s), independent of the step.
-    pub sample_interval: f64,
-    /// Interval of the metric grid δ (MSE, convergence; default 1e-3 s, docs/model.md §6).
-    pub metric_interval: f64,
-    /// A run diverges when any |x| exceeds this (default 1e6, docs/model.md §5).
-    pub divergence_threshold: f64,
-    /// Convergence: `max_i max_{t ∈ [T − window, T]} Σ_k |z_ik| <` this (default 0.05, docs/model.md §6).
-    pub convergence_tolerance: f64,
-    /// Convergence window at the end of the horizon (default 1 s, docs/model.md §6).
-    pub convergence_window: f64,
-    /// Write every weight θ̂_ik to the trajectory, not only ‖θ̂_i‖.
-    pub record_weights: bool,
-    /// The subsystems (0-based) whose signals the trajectory holds; `None` = all. Metrics always cover all.
-    pub recorded_subsystems: Option<Vec<usize>>,
-    /// A run whose trajectory table (samples × columns × 8 bytes, see [`Scenario::trajectory_shape`]) or whose
-    /// replay history (RK4: the steps within τ_max, each holding every replayed component) would be larger than
-    /// this is refused before it starts (default [`DEFAULT_MAX_MEMORY_BYTES`]).
-    pub max_memory_bytes: u64,
-}
-
-/// The default limit on the trajectory table, and on the replay history, of one run: 4 GiB.
-pub const DEFAULT_MAX_MEMORY_BYTES: u64 = 4 << 30;
-
-impl Default for SimulationSettings {
-    fn default() -> Self {
-        Self {
-            integrator: IntegratorChoice::Rk4 { dt: 1e-3 },
-            horizon: 15.0,
-            sample_interval: 0.01,
-            metric_interval: 1e-3,
-            divergence_threshold: 1e6,
-            convergence_tolerance: 0.05,
-            convergence_window: 1.0,
-            record_weights: false,
-            recorded_subsystems: None,
-            max_memory_bytes: DEFAULT_MAX_MEMORY_BYTES,
-        }
-    }
-}
-
-/// Largest number of trajectory samples a run may hold (a guard against `--sample 1e-9`).
-pub const MAX_SAMPLES: usize = 20_000_000;
-
-impl SimulationSettings {
-    /// Checks every setting against the schedule it will run.
-    pub fn validate(&self, schedule: &AnomalySchedule, subsystem_count: usize) -> Result<(), ScenarioError> {
-        let positive = |field: &'static str, value: f64| {
-            if !value.is_finite() || value <= 0.0 {
-                Err(ScenarioError::Setting { field, message: format!("must be a finite number > 0, got {value}") })
-            } else {
-                Ok(())
-            }
-        };
-        positive("horizon", self.horizon)?;
-        positive("sample", self.sample_interval)?;
-        positive("metric_interval", self.metric_interval)?;
-        positive("divergence_threshold", self.divergence_threshold)?;
-        positive("convergence_tolerance", self.convergence_tolerance)?;
-        positive("convergence_window", self.convergence_window)?;
-        match self.integrator {
-            IntegratorChoice::Rk4 { dt } => {
-                positive("dt", dt)?;
-                if dt > self.horizon {
-                    return Err(ScenarioError::Setting {
-                        field: "dt",
-                        message: format!("{dt} s is longer than the horizon {} s", self.horizon),
-                    });
-                }
-                if let Some(tau) = schedule.min_delay()
-                    && tau < dt * (1.0 - 1e-12)
-                {
-                    return Err(ScenarioError::Setting {
-                        field: "dt",
-                        message: format!(
-                            "{dt} s is longer than the smallest replay delay τ = {tau} s; RK4 reads x(t − τ) \
-                                 from completed steps only, so it needs dt ≤ τ (use a smaller --dt)"
-                        ),
-                    });
-                }
-                let steps = self.horizon / dt;
-                if steps > 1e10 {
-                    return Err(ScenarioError::Setting {
-                        field: "dt",
-                        message: format!("{dt} s gives {steps:.2e} steps over {} s; the limit is 1e10", self.horizon),
-                    });
-                }
-            }
-            IntegratorChoice::Dp5 { rtol, atol } => {
-                positive("rtol", rtol)?;
-                positive("atol", atol)?;
-                if rtol < 1e-14 {
-                    return Err(ScenarioError::Setting {
-                        field: "rtol",
-                        message: format!("{rtol} is below what f64 arithmetic can deliver (1e-14)"),
-                    });
-                }
-            }
-        }
-        if let Some(recorded) = &self.recorded_subsystems
-            && let Some(bad) = recorded.iter().find(|&&i| i >= subsystem_count)
-        {
-            return Err(ScenarioError::Setting {
-                field: "record",
-                message: format!("subsystem {} does not exist (the network has {subsystem_count})", bad + 1),
-            });
-        }
-        for (field, interval) in [("sample", self.sample_interval), ("metric_interval", self.metric_interval)] {
-            let samples = self.horizon / interval;
-            if samples > MAX_SAMPLES as f64 {
-                return Err(ScenarioError::Setting {
-                    field,
-                    message: format!(
-                        "{interval} s gives {samples:.3e} samples over {} s; the limit is {MAX_SAMPLES}",
-                        self.horizon
-                    ),
-                });
-            }
-        }
-        Ok(())
-    }
-}
-
-/// A named closed-loop system, anomaly schedule and settings: everything a run needs.
+/// Everything a run needs, as plain values: a named closed-loop system, an anomaly schedule and the settings.
+/// [`check`](Self::check) validates them once into a [`Scenario`], which every run and analysis takes.
 #[derive(Debug, Clone)]
-pub struct Scenario {
+pub struct ScenarioParameters {
     /// Name (`paper:bounded-duration`, a file name, …).
     pub name: String,
     /// One line saying what the scenario shows.
     pub description: String,
-    /// The closed loop.
+    /// The closed loop (validated when it was built).
     pub system: ClosedLoopSystem,
-    /// The anomaly windows.
+    /// The anomaly windows (validated when they were scheduled).
     pub schedule: AnomalySchedule,
     /// How to run it.
     pub settings: SimulationSettings,
 }
 
+impl ScenarioParameters {
+    /// Checks the settings against the schedule and the network (docs/model.md §5), the schedule's kinds against
+    /// the orders of the channels they attack, and the trajectory's size against the memory limit.
+    pub fn check(self) -> Result<Scenario, ScenarioError> {
+        let network = self.system.network();
+        self.settings.check(&self.schedule, network.len())?;
+        let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
+        self.schedule.check_orders(&orders)?;
+        let scenario = Scenario {
+            name: self.name,
+            description: self.description,
+            system: self.system,
+            schedule: self.schedule,
+            settings: self.settings,
+        };
+        scenario.check_memory()?;
+        Ok(scenario)
+    }
+}
+
+/// A checked scenario: a named closed-loop system, anomaly schedule and settings that fit each other. Built by
+/// [`ScenarioParameters::check`]; changed by [`Scenario::modified`], which checks again.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    name: String,
+    description: String,
+    system: ClosedLoopSystem,
+    schedule: AnomalySchedule,
+    settings: SimulationSettings,
+}
+
 impl Scenario {
+    /// Name (`paper:bounded-duration`, a file name, …).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// One line saying what the scenario shows.
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+
+    /// The closed loop.
+    pub fn system(&self) -> &ClosedLoopSystem {
+        &self.system
+    }
+
+    /// The anomaly windows.
+    pub fn schedule(&self) -> &AnomalySchedule {
+        &self.schedule
+    }
+
+    /// How it runs.
+    pub fn settings(&self) -> &SimulationSettings {
+        &self.settings
+    }
+
+    /// The scenario as plain values again, to change and [`check`](ScenarioParameters::check).
+    pub fn into_parameters(self) -> ScenarioParameters {
+        ScenarioParameters {
+            name: self.name,
+            description: self.description,
+            system: self.system,
+            schedule: self.schedule,
+            settings: self.settings,
+        }
+    }
+
+    /// Checks that `schedule` fits this scenario's settings and network, as [`with_schedule`](Self::with_schedule)
+    /// does, without building the scenario.
+    pub fn check_schedule(&self, schedule: &AnomalySchedule) -> Result<(), ScenarioError> {
+        let network = self.system.network();
+        self.settings.check(schedule, network.len())?;
+        let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
+        schedule.check_orders(&orders)?;
+        Ok(())
+    }
+
+    /// This scenario under another anomaly schedule (the trajectory's size does not depend on it).
+    pub fn with_schedule(&self, schedule: AnomalySchedule) -> Result<Scenario, ScenarioError> {
+        self.check_schedule(&schedule)?;
+        Ok(Scenario { schedule, ..self.clone() })
+    }
+
+    /// A copy changed by `change` and checked again.
+    pub fn modified(&self, change: impl FnOnce(&mut ScenarioParameters)) -> Result<Scenario, ScenarioError> {
+        let mut parameters = self.clone().into_parameters();
+        change(&mut parameters);
+        parameters.check()
+    }
     /// The trajectory table a run writes: (samples, columns). Samples are `k · sample_interval` up to the horizon;
     /// the columns are `t`, then per recorded subsystem its states, received states, `u`, λ̂, ‖θ̂‖ (and every θ̂_ik
     /// with `record_weights`), and `J`.
@@ -401,28 +330,19 @@ impl Scenario {
     }
 
     /// Refuses a run whose trajectory table would exceed `settings.max_memory_bytes`.
-    pub fn check_memory(&self) -> Result<(), ScenarioError> {
+    fn check_memory(&self) -> Result<(), SettingError> {
         let (samples, columns) = self.trajectory_shape();
         let bytes = self.trajectory_bytes();
         let limit = self.settings.max_memory_bytes;
         if bytes > limit as f64 {
-            return Err(ScenarioError::Setting {
-                field: "sample",
-                message: format!(
-                    "{} s gives a trajectory of {samples} samples × {columns} columns = {} in memory, above the \
-                     limit of {}; sample less often (--sample), record fewer subsystems (--record), or raise the \
-                     limit (--max-memory)",
-                    self.settings.sample_interval,
-                    resilient_text::duration::bytes(bytes),
-                    resilient_text::duration::bytes(limit as f64)
-                ),
+            return Err(SettingError::TrajectoryTooLarge {
+                interval: self.settings.sample_interval,
+                samples,
+                columns,
+                bytes,
+                limit,
             });
         }
         Ok(())
-    }
-
-    /// Sets the replay mode.
-    pub fn set_replay_mode(&mut self, mode: ReplayMode) {
-        self.schedule.set_replay_mode(mode);
     }
 }

@@ -11,7 +11,8 @@ use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, Step
 use crate::metrics::{Divergence, Metrics};
 use crate::rk4::Rk4;
 use crate::sample::{Sample, SampleObserver};
-use crate::scenario::{IntegratorChoice, Scenario, ScenarioError};
+use crate::scenario::{Scenario, ScenarioError};
+use crate::settings::{IntegratorChoice, SettingError};
 use crate::system::DelaySystem;
 use crate::trajectory::Trajectory;
 
@@ -60,37 +61,24 @@ pub fn simulate_observed(
     scenario: &Scenario,
     observer: &mut dyn SampleObserver,
 ) -> Result<SimulationResult, SimulationError> {
-    scenario.settings.validate(&scenario.schedule, scenario.system.network().len())?;
-    scenario.check_memory()?;
-    let network = scenario.system.network();
-    let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
-    scenario.schedule.check_orders(&orders).map_err(ScenarioError::Schedule)?;
-    match scenario.settings.integrator {
+    match scenario.settings().integrator {
         IntegratorChoice::Rk4 { dt } => {
             let start = Instant::now();
-            let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, scenario.settings.horizon);
+            let mut closed_loop = ClosedLoop::new(scenario.system(), scenario.schedule(), scenario.settings().horizon);
             let mut integrator = Rk4::new(dt, closed_loop.recorded_components());
             // Segments alive at once: the steps within τ_max (no more than the run has), plus the short steps the
             // breakpoints inside τ_max add.
-            let reach = scenario.schedule.max_delay().min(scenario.settings.horizon);
+            let reach = scenario.schedule().max_delay().min(scenario.settings().horizon);
             let segments =
                 (reach / dt).ceil() + most_breakpoints_within(closed_loop.plan().boundaries(), reach) as f64 + 3.0;
             let width = closed_loop.recorded_components().len();
             let bytes = segments * (2 + width * integrator.history_coefficients()) as f64 * 8.0;
-            let limit = scenario.settings.max_memory_bytes;
+            let limit = scenario.settings().max_memory_bytes;
             if width > 0 && bytes > limit as f64 {
-                return Err(ScenarioError::Setting {
-                    field: "delay",
-                    message: format!(
-                        "τ = {} s at dt = {dt} s keeps {segments:.0} steps of {width} replayed components in the \
-                         replay history, {} in memory, above the limit of {}; use a larger --dt, a shorter delay, \
-                         or raise the limit (--max-memory)",
-                        scenario.schedule.max_delay(),
-                        resilient_text::duration::bytes(bytes),
-                        resilient_text::duration::bytes(limit as f64)
-                    ),
-                }
-                .into());
+                let delay = scenario.schedule().max_delay();
+                let too_large =
+                    SettingError::HistoryTooLarge { delay, dt, steps: segments, components: width, bytes, limit };
+                return Err(ScenarioError::Setting(too_large).into());
             }
             let capacity = segments as usize;
             let mut result = run(scenario, &mut closed_loop, &mut integrator, capacity, observer)?;
@@ -99,8 +87,8 @@ pub fn simulate_observed(
         }
         IntegratorChoice::Dp5 { rtol, atol } => {
             let start = Instant::now();
-            let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, scenario.settings.horizon);
-            let min_step = MIN_STEP_FRACTION * scenario.settings.horizon;
+            let mut closed_loop = ClosedLoop::new(scenario.system(), scenario.schedule(), scenario.settings().horizon);
+            let min_step = MIN_STEP_FRACTION * scenario.settings().horizon;
             let mut integrator = Dp5::new(rtol, atol, min_step, closed_loop.recorded_components());
             let mut result = run(scenario, &mut closed_loop, &mut integrator, 64, observer)?;
             result.wall_seconds = start.elapsed().as_secs_f64();
@@ -117,15 +105,20 @@ fn run<I: Integrator>(
     capacity: usize,
     external: &mut dyn SampleObserver,
 ) -> Result<SimulationResult, SimulationError> {
-    let settings = &scenario.settings;
+    let settings = &scenario.settings();
     let horizon = settings.horizon;
     integrator.reset(0.0, closed_loop.initial_state());
     let y0 = integrator.state();
     let recorded_initial: Vec<f64> = closed_loop.recorded_components().iter().map(|&c| y0[c]).collect();
-    let mut history =
-        History::new(0.0, recorded_initial, integrator.history_coefficients(), scenario.schedule.max_delay(), capacity);
+    let mut history = History::new(
+        0.0,
+        recorded_initial,
+        integrator.history_coefficients(),
+        scenario.schedule().max_delay(),
+        capacity,
+    );
     let mut scratch = closed_loop.scratch();
-    let mut observer = Observer::new(closed_loop, &scenario.schedule, settings);
+    let mut observer = Observer::new(closed_loop, scenario.schedule(), settings);
     let segment_count = closed_loop.plan().len();
     let mut peak_history = 0;
     'segments: for k in 0..segment_count {
@@ -195,7 +188,7 @@ impl<'s> Observer<'s> {
     fn new(
         closed_loop: &ClosedLoop<'_>,
         schedule: &'s AnomalySchedule,
-        settings: &crate::scenario::SimulationSettings,
+        settings: &crate::settings::SimulationSettings,
     ) -> Self {
         let network = closed_loop.system().network();
         let m = network.len();

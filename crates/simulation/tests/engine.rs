@@ -8,7 +8,7 @@ use common::*;
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow};
 use resilient_controller::{Basis, ControllerSettings, GaussianRbf};
 use resilient_model::NetworkBuilder;
-use resilient_simulation::{ClosedLoopSystem, IntegratorChoice, Scenario, SimulationSettings, simulate};
+use resilient_simulation::{ClosedLoopSystem, IntegratorChoice, ScenarioParameters, SimulationSettings, simulate};
 
 fn rk4(dt: f64, horizon: f64) -> SimulationSettings {
     SimulationSettings { integrator: IntegratorChoice::Rk4 { dt }, horizon, ..Default::default() }
@@ -50,17 +50,19 @@ fn lyapunov_function_decreases_without_anomaly() {
     let initial = vec![0.8, -0.5, 1.2, 0.3, 0.2, -0.4];
     let system = ClosedLoopSystem::new(network, controllers, initial).unwrap();
     let settings = SimulationSettings { record_weights: true, sample_interval: 0.005, ..rk4(1e-3, 10.0) };
-    let scenario = Scenario {
+    let scenario = ScenarioParameters {
         name: "lyapunov".into(),
         description: String::new(),
         system,
         schedule: AnomalySchedule::none(),
         settings,
-    };
+    }
+    .check()
+    .expect("a valid scenario");
     let result = simulate(&scenario).unwrap();
     assert!(result.metrics.divergence.is_none());
     let trajectory = &result.trajectory;
-    let designs: Vec<_> = scenario.system.controllers().iter().map(|c| c.design().clone()).collect();
+    let designs: Vec<_> = scenario.system().controllers().iter().map(|c| c.design().clone()).collect();
     let offsets = [0usize, 2, 3, 6];
     let lyapunov = |row: &[f64]| -> (f64, f64) {
         let (mut v, mut dissipation) = (0.0, 0.0);

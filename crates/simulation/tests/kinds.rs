@@ -12,7 +12,7 @@ use resilient_anomaly::{
 };
 use resilient_model::NetworkBuilder;
 use resilient_simulation::{
-    ClosedLoopSystem, IntegratorChoice, Scenario, SimulationResult, SimulationSettings, simulate,
+    ClosedLoopSystem, IntegratorChoice, ScenarioParameters, SimulationResult, SimulationSettings, simulate,
 };
 
 const START: f64 = 0.5;
@@ -176,7 +176,9 @@ fn a_mixed_schedule_validates_and_runs() {
     let schedule = AnomalySchedule::new(windows.clone(), ReplayMode::Measurements, 3).unwrap();
     assert!(!schedule.is_replay_only());
     let settings = SimulationSettings { horizon: 4.0, ..Default::default() };
-    let scenario = Scenario { name: "mixed".into(), description: String::new(), system, schedule, settings };
+    let scenario = ScenarioParameters { name: "mixed".into(), description: String::new(), system, schedule, settings }
+        .check()
+        .expect("a valid scenario");
     let result = simulate(&scenario).unwrap();
     assert!(result.metrics.divergence.is_none());
     assert!(result.trajectory.rows().all(|r| r.iter().all(|v| v.is_finite())));
@@ -185,8 +187,7 @@ fn a_mixed_schedule_validates_and_runs() {
     let error = AnomalySchedule::new(overlapping, ReplayMode::Measurements, 3).unwrap_err().to_string();
     assert!(error.contains("overlap on channel 2"), "{error}");
     // A bias with three offsets on a two-state channel is refused before the run.
-    let mut scenario = scenario;
-    scenario.schedule = AnomalySchedule::new(
+    let schedule = AnomalySchedule::new(
         vec![AnomalyWindow {
             start: 1.0,
             duration: 1.0,
@@ -197,6 +198,6 @@ fn a_mixed_schedule_validates_and_runs() {
         3,
     )
     .unwrap();
-    let error = simulate(&scenario).unwrap_err().to_string();
+    let error = scenario.with_schedule(schedule).unwrap_err().to_string();
     assert!(error.contains("3 values") && error.contains("2 states"), "{error}");
 }

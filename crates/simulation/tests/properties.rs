@@ -9,7 +9,9 @@ use proptest::prelude::*;
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
 use resilient_controller::{Basis, ControllerSettings, GaussianRbf};
 use resilient_model::NetworkBuilder;
-use resilient_simulation::{ClosedLoopSystem, IntegratorChoice, Scenario, SimulationSettings, simulate};
+use resilient_simulation::{
+    ClosedLoopSystem, IntegratorChoice, Scenario, ScenarioParameters, SimulationSettings, simulate,
+};
 
 /// A random subsystem: order, gain, a nominal term a·sin(x1) + b·x_n, an uncertainty c·sin(x1)·x_n or an exactly
 /// representable θ*ᵀπ(x), and couplings e·sin(neighbour x1).
@@ -102,7 +104,9 @@ fn build(
     }
     let schedule = AnomalySchedule::new(accepted, ReplayMode::Measurements, m).unwrap();
     let settings = SimulationSettings { integrator, horizon: 3.0, sample_interval: 0.01, ..Default::default() };
-    Scenario { name: "random".into(), description: String::new(), system, schedule, settings }
+    ScenarioParameters { name: "random".into(), description: String::new(), system, schedule, settings }
+        .check()
+        .expect("a valid scenario")
 }
 
 fn rk4(dt: f64) -> IntegratorChoice {
@@ -156,13 +160,17 @@ proptest! {
     fn lyapunov_function_never_increases_without_anomaly(
         subsystems in proptest::collection::vec(subsystem(), 1..=3),
     ) {
-        let mut scenario = build(&subsystems, &[], true, rk4(1e-3));
-        scenario.settings.record_weights = true;
+        let scenario = build(&subsystems, &[], true, rk4(1e-3));
+        let scenario = scenario
+            .modified(|p| {
+                p.settings.record_weights = true;
+            })
+            .expect("valid settings");
         let result = simulate(&scenario).unwrap();
         prop_assume!(result.metrics.divergence.is_none());
         let t = &result.trajectory;
-        let controllers = scenario.system.controllers();
-        let offsets = scenario.system.network().state_offsets().to_vec();
+        let controllers = scenario.system().controllers();
+        let offsets = scenario.system().network().state_offsets().to_vec();
         let mut previous = f64::INFINITY;
         for row in t.rows() {
             let mut v = 0.0;

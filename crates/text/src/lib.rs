@@ -9,11 +9,13 @@
 //!   [`number::ratio`] and [`number::percent`];
 //! * [`duration`] — elapsed times (`40 ms`, `45.0 s`, `3 min 20 s`) and byte counts;
 //! * [`list`] — counts with their noun in the singular or plural, numbered items, `1–3` ranges;
-//! * [`Relation`] — whether a value is stated exactly (`=`) or approximately (`≈`), so that no caller inspects text.
+//! * [`Relation`] — whether a value is stated exactly (`=`) or approximately (`≈`), so that no caller inspects text;
+//! * [`suggest`] — "did you mean": the closest valid word to a typo.
 
 pub mod duration;
 pub mod list;
 pub mod number;
 mod relation;
+pub mod suggest;
 
 pub use relation::{Relation, Stated};

@@ -13,6 +13,7 @@ use resilient_cases::networks::NetworkSpec;
 use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate};
 
 use crate::failure::{Failure, input};
+use crate::overrides::{scenario_failure, simulation_failure};
 use crate::{memory, scenarios};
 use resilient_text::number;
 
@@ -109,14 +110,18 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
         };
         let before = memory::reset_peak();
         let spec = NetworkSpec::parse(&format!("{name}:attacked={}", args.attacked)).map_err(input)?;
-        let mut scenario = spec.scenario();
-        scenario.settings.horizon = args.horizon;
-        scenario.settings.integrator = IntegratorChoice::Rk4 { dt: args.dt };
-        scenario.settings.sample_interval = args.horizon / 10.0;
-        let n = scenario.system.network().len();
+        let scenario = spec
+            .scenario()
+            .modified(|p| {
+                p.settings.horizon = args.horizon;
+                p.settings.integrator = IntegratorChoice::Rk4 { dt: args.dt };
+                p.settings.sample_interval = args.horizon / 10.0;
+            })
+            .map_err(scenario_failure)?;
+        let n = scenario.system().network().len();
         let built = memory::current_bytes() - before;
         let start = Instant::now();
-        let result = simulate(&scenario).map_err(input)?;
+        let result = simulate(&scenario).map_err(simulation_failure)?;
         let wall = start.elapsed().as_secs_f64();
         let peak = memory::peak_bytes() - before;
         let per_step = 1e9 * wall / (result.statistics.steps as f64 * n as f64);
@@ -145,7 +150,7 @@ fn timed(scenario: &Scenario, repeat: usize) -> Result<(SimulationResult, f64), 
     let mut last = None;
     for _ in 0..repeat.max(1) {
         let start = Instant::now();
-        let result = simulate(scenario).map_err(input)?;
+        let result = simulate(scenario).map_err(simulation_failure)?;
         walls.push(start.elapsed().as_secs_f64());
         last = Some(result);
     }
@@ -165,20 +170,21 @@ fn max_error(result: &SimulationResult, reference: &SimulationResult) -> f64 {
 }
 
 fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
-    let mut base = scenarios::load(&args.scenario)?;
+    let base = scenarios::load(&args.scenario)?;
     if let Some(dir) = &args.plot {
         // Checked before the runs: a directory holding other files is refused without --force.
         let own = |name: &str| matches!(name, "precision.svg" | "precision.png" | "precision.csv");
         resilient_output::prepare_directory_for(dir, args.force, own).map_err(crate::failure::output)?;
     }
-    base.settings.horizon = args.horizon;
-    base.settings.sample_interval = 0.01;
     let with = |integrator| {
-        let mut s = base.clone();
-        s.settings.integrator = integrator;
-        s
+        base.modified(|p| {
+            p.settings.horizon = args.horizon;
+            p.settings.sample_interval = 0.01;
+            p.settings.integrator = integrator;
+        })
+        .map_err(scenario_failure)
     };
-    let (reference, _) = timed(&with(IntegratorChoice::Dp5 { rtol: 1e-13, atol: 1e-15 }), 1)?;
+    let (reference, _) = timed(&with(IntegratorChoice::Dp5 { rtol: 1e-13, atol: 1e-15 })?, 1)?;
     if reference.metrics.divergence.is_some() {
         return Err(input("the reference run diverges inside the horizon; choose a shorter --horizon"));
     }
@@ -202,7 +208,7 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
     );
     let mut rows: Vec<(IntegratorChoice, String, f64, f64)> = Vec::new();
     for (label, integrator) in settings {
-        let scenario = with(integrator);
+        let scenario = with(integrator)?;
         let (result, wall) = timed(&scenario, args.repeat)?;
         rows.push((integrator, label.clone(), 1e3 * wall, max_error(&result, &reference)));
         println!(

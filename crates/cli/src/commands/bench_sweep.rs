@@ -9,12 +9,13 @@ use std::time::Instant;
 use resilient_experiments::map::linspace;
 use resilient_experiments::sweep::{Axis, AxisValues, Design, SweepPlan, Targets, run_sweep};
 use resilient_experiments::{ScheduleParameter, Target};
-use resilient_simulation::IntegratorChoice;
+use resilient_simulation::Overrides;
 use resilient_text::list::count;
 
 use crate::cli::BenchSweepArgs;
 use crate::commands::parallel::pool;
 use crate::failure::{Failure, input, run as run_failure};
+use crate::overrides::override_failure;
 use crate::scenarios;
 
 fn median(values: &mut [f64]) -> f64 {
@@ -46,15 +47,9 @@ pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
     if !(1..=100_000).contains(&args.runs) || !(1..=1000).contains(&args.repeats) {
         return Err(input("--runs must be in 1..=100000 and --repeats in 1..=1000"));
     }
-    let mut scenario = scenarios::load(&args.scenario)?;
-    if !(args.dt.is_finite() && args.dt > 0.0) {
-        return Err(input(format!("--dt must be a finite number > 0, got {}", args.dt)));
-    }
-    scenario.settings.integrator = IntegratorChoice::Rk4 { dt: args.dt };
-    if let Some(horizon) = args.horizon {
-        scenario.settings.horizon = horizon;
-    }
-    let tau = scenario.schedule.max_delay();
+    let overrides = Overrides { dt: Some(args.dt), horizon: args.horizon, ..Overrides::default() };
+    let scenario = overrides.apply(&scenarios::load(&args.scenario)?).map_err(override_failure)?;
+    let tau = scenario.schedule().max_delay();
     if tau <= 0.0 {
         return Err(input(format!(
             "{}: the benchmark varies the replay delay, and this scenario has none",
@@ -72,12 +67,12 @@ pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
     let pools: Vec<rayon::ThreadPool> = threads.iter().map(|&n| pool(Some(n))).collect::<Result<_, _>>()?;
     println!(
         "sweep benchmark: {}, {} per measurement (τ from {:.4} to {:.4} s), RK4 dt = {} s, T = {} s, {}",
-        plan.base().name,
+        plan.base().name(),
         count(plan.len(), "run", "runs"),
         first,
         last,
         args.dt,
-        plan.base().settings.horizon,
+        plan.base().settings().horizon,
         count(args.repeats, "repeat", "repeats")
     );
     // Warm up (page in the code, fill the caches), then measure, alternating the thread counts.

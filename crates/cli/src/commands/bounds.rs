@@ -12,8 +12,7 @@ use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
 
 pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
-    let mut scenario = scenarios::load(&args.scenario)?;
-    args.overrides.apply(&mut scenario)?;
+    let scenario = args.overrides.apply(&scenarios::load(&args.scenario)?)?;
     let options = options(&args, &scenario)?;
     let report = analyse(&scenario, &options).map_err(input)?;
     let text = if args.json {
@@ -65,7 +64,7 @@ fn options(args: &BoundsArgs, scenario: &Scenario) -> Result<AnalysisOptions, Fa
         ..defaults
     };
     if let Some(vartheta) = &args.vartheta {
-        let m = scenario.system.network().len();
+        let m = scenario.system().network().len();
         if vartheta.len() != 1 && vartheta.len() != m {
             return Err(input(format!(
                 "--vartheta has {} values; give one value or one per subsystem ({m})",
@@ -92,7 +91,7 @@ fn options(args: &BoundsArgs, scenario: &Scenario) -> Result<AnalysisOptions, Fa
 
 /// `--box`, checked against the scenario's subsystems (see [`resilient_cli::values::parse_box`]).
 fn parse_box(spec: &str, scenario: &Scenario) -> Result<Vec<StateBox>, Failure> {
-    let network = scenario.system.network();
+    let network = scenario.system().network();
     let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
     resilient_cli::values::parse_box(spec, &orders).map_err(input)
 }

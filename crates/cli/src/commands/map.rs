@@ -51,8 +51,8 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
         return Err(input(format!("--x and --y are both `{}`; choose two different parameters", args.x)));
     }
     let target = window(args.window)?;
-    let (mut scenario, source) = scenarios::load_with_source(&args.scenario)?;
-    args.overrides.apply(&mut scenario)?;
+    let (scenario, source) = scenarios::load_with_source(&args.scenario)?;
+    let scenario = args.overrides.apply(&scenario)?;
     let mut targets = Targets::default();
     if let Some(target) = target {
         for p in [x_parameter, y_parameter] {
@@ -95,7 +95,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     check_directory(&args.out, args.force).map_err(output)?;
     println!(
         "map of {}: {} × {} = {} runs ({} × {})",
-        plan.base().name,
+        plan.base().name(),
         x.values.len(),
         y.values.len(),
         plan.len(),

@@ -12,6 +12,7 @@ use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulat
 use crate::cli::SimulateArgs;
 use crate::commands::{begin_outputs, command_line, write_manifest};
 use crate::failure::{Failure, input, output, run as run_failure};
+use crate::overrides::{scenario_failure, simulation_failure};
 use crate::scenarios;
 use resilient_text::number;
 
@@ -31,18 +32,27 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
         return Ok(ExitCode::SUCCESS);
     }
     let spec = args.scenario.as_deref().expect("clap requires a scenario without --list");
-    let (mut scenario, source) = scenarios::load_with_source(spec)?;
-    args.overrides.apply(&mut scenario)?;
-    scenario.settings.record_weights |= args.weights;
-    if let Some(record) = &args.record {
-        scenario.settings.recorded_subsystems =
-            resilient_cli::values::parse_record(record, scenario.system.network().len()).map_err(input)?;
-    }
+    let (scenario, source) = scenarios::load_with_source(spec)?;
+    let scenario = args.overrides.apply(&scenario)?;
+    let recorded = match &args.record {
+        Some(record) => {
+            Some(resilient_cli::values::parse_record(record, scenario.system().network().len()).map_err(input)?)
+        }
+        None => None,
+    };
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.record_weights |= args.weights;
+            if let Some(recorded) = recorded {
+                p.settings.recorded_subsystems = recorded;
+            }
+        })
+        .map_err(scenario_failure)?;
     // Refuse an output directory before the run, not after it.
     if let Some(dir) = &args.out {
         check_directory(dir, args.force).map_err(output)?;
     }
-    let result = simulate(&scenario).map_err(input)?;
+    let result = simulate(&scenario).map_err(simulation_failure)?;
     print_table(&scenario, &result);
     if let Some(dir) = &args.out {
         begin_outputs(dir, args.force)?;
@@ -68,9 +78,9 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
 
 /// The terminal table: per subsystem MSE and final Σ|z|, then the verdict.
 pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
-    let settings = &scenario.settings;
-    let controller = &scenario.system.controllers()[0];
-    println!("{} — {}", scenario.name, scenario.description);
+    let settings = &scenario.settings();
+    let controller = &scenario.system().controllers()[0];
+    println!("{} — {}", scenario.name(), scenario.description());
     let integrator = match settings.integrator {
         IntegratorChoice::Rk4 { dt } => format!("RK4 dt = {dt} s"),
         IntegratorChoice::Dp5 { rtol, atol } => format!("DP5 rtol = {rtol}, atol = {atol}"),
@@ -80,7 +90,7 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         settings.horizon,
         controller.bounding_function().describe(),
         controller.basis().describe(),
-        scenario.schedule.replay_mode().keyword()
+        scenario.schedule().replay_mode().keyword()
     );
     println!();
     // A diverged run's headline is its divergence (docs/model.md §6); its MSE covers only the time before it.

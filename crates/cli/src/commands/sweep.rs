@@ -13,8 +13,8 @@ use crate::cli::SweepArgs;
 use crate::commands::parallel::{pool, run_estimated};
 use crate::commands::{begin_outputs, command_line, write_manifest};
 use crate::failure::{Failure, input, output, run as run_failure};
-use crate::overrides::Overrides;
 use crate::scenarios;
+use resilient_simulation::Override;
 use resilient_text::duration;
 
 /// Refuses `--parquet` in a build without the feature, before anything runs.
@@ -82,23 +82,12 @@ pub fn load_plan(path: &Path) -> Result<(SweepPlan, Vec<u8>, ScenarioSource), Fa
     let bytes = std::fs::read(path).map_err(|e| input(format!("{name}: {e}")))?;
     let text = std::str::from_utf8(&bytes).map_err(|_| input(format!("{name}: not UTF-8 text")))?;
     let file = SweepFile::parse(text).map_err(|e| input(format!("{name}: {e}")))?;
-    let (mut scenario, base_source) =
+    let (scenario, base_source) =
         scenarios::load_with_source(&base_spec(path, &file.base)).map_err(|e| input(format!("{name}: base: {e}")))?;
-    let settings = &file.settings;
-    Overrides {
-        omega: settings.omega.clone(),
-        sigma: settings.sigma,
-        integrator: settings.integrator.clone(),
-        dt: settings.dt,
-        rtol: settings.rtol,
-        atol: settings.atol,
-        horizon: settings.horizon,
-        sample: settings.sample,
-        replay: settings.replay.clone(),
-        ..Overrides::default()
-    }
-    .apply(&mut scenario)
-    .map_err(|e| input(format!("{name}: [settings]: {e}")))?;
+    let overrides = file.settings.overrides().map_err(|e| input(format!("{name}: {e}")))?;
+    let key = |field: Override| format!("`{}`", field.key());
+    let scenario =
+        overrides.apply(&scenario).map_err(|e| input(format!("{name}: [settings]: {}", e.describe(&key))))?;
     let (design, targets) = file.design().map_err(|e| input(format!("{name}: {e}")))?;
     let plan = SweepPlan::new(scenario, design, targets).map_err(|e| input(format!("{name}: {e}")))?;
     Ok((plan, bytes, base_source))
@@ -129,7 +118,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         args.file.display(),
         plan.len(),
         varied.join(" × "),
-        plan.base().name
+        plan.base().name()
     );
     let (records, wall) = run_estimated(&plan, &runs, &pool, args.yes)?;
     let table = records_csv(&plan, &records);

@@ -41,7 +41,7 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
         Some(_) => ScheduleParameter::Magnitude,
         None => parameter(&args.vary, "--vary", &searchable).map_err(|_| {
             let words = ["duration", "resting", "delay", "magnitude", "bias", "ramp", "scale", "noise", "drop"];
-            let suggestion = crate::scenarios::closest(&args.vary, &words)
+            let suggestion = resilient_text::suggest::closest(&args.vary, &words)
                 .map(|s| format!(" (did you mean `{s}`?)"))
                 .unwrap_or_default();
             input(format!(
@@ -52,11 +52,9 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
         })?,
     };
     let target = window(args.window)?;
-    let mut scenario = scenarios::load(&args.scenario)?;
-    args.overrides.apply(&mut scenario)?;
-    scenario.settings.validate(&scenario.schedule, scenario.system.network().len()).map_err(input)?;
+    let scenario = args.overrides.apply(&scenarios::load(&args.scenario)?)?;
     if let Some(kind) = kind {
-        let windows = scenario.schedule.windows();
+        let windows = scenario.schedule().windows();
         let matching = match target {
             Some(Target::Window(k)) => windows.get(k - 1).is_some_and(|w| w.kind.name() == kind),
             _ => windows.iter().any(|w| w.kind.name() == kind),

@@ -152,7 +152,7 @@ fn a_sweep_over_a_bad_range_is_rejected_before_any_run_starts() {
     for (body, fragment) in [
         ("[grid]\ndelay = [0.0005]\n", "longer than the smallest replay delay"),
         ("[grid]\nduration = [-1]\n", "grid.duration: durations must be finite and > 0"),
-        ("[grid]\nduration = [1]\n[settings]\ndt = -1\n", "[settings]: --dt must be a finite number > 0"),
+        ("[grid]\nduration = [1]\n[settings]\ndt = -1\n", "[settings]: `dt` must be a finite number > 0"),
         ("[grid]\nwindow = [1]\n", "unknown field `window`"),
     ] {
         std::fs::write(&file, format!("base = \"paper:bounded-duration\"\n{body}")).unwrap();

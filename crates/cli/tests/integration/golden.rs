@@ -124,6 +124,8 @@ fn normalise(text: &str, work: &Path) -> String {
         // Durations as printed: "13.6 ms", "in 1.9 s", "(33.0 runs/s)".
         (r"\b[0-9]+(\.[0-9]+)? (ms|µs|ns)\b", "<time>"),
         (r"\bin [0-9]+(\.[0-9]+)? s\b", "in <time>"),
+        // A sweep's estimate, from a timed first run: `estimated 1.2 s (from one run of 1.1 s)`.
+        (r"\b(estimated|one run of) [0-9]+(\.[0-9]+)? (s|min [0-9]+ s|h)\b", "$1 <time>"),
         (r"[0-9]+(\.[0-9]+)? runs/s", "<rate>"),
         (r"(wall time|took|ran for)[^\n|]*", "$1 <time>"),
     ];

@@ -64,8 +64,8 @@ fn bad_input_exits_with_code_2_and_creates_nothing() {
     for (flag, value, fragment) in [
         ("--dt", "0", "--dt must be a finite number > 0"),
         ("--dt", "0.5", "smallest replay delay"),
-        ("--omega", "norm3", "--omega must be one, norm or norm1"),
-        ("--replay", "both", "--replay must be"),
+        ("--omega", "norm3", "invalid value 'norm3' for '--omega <one|norm|norm1>'"),
+        ("--replay", "both", "invalid value 'both' for '--replay <measurements|controller>'"),
         ("--sigma", "-1", "--sigma must be"),
         ("--horizon", "nan", "--horizon must be"),
     ] {

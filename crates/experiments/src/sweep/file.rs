@@ -18,6 +18,10 @@
 
 use serde::Deserialize;
 
+use resilient_anomaly::ReplayMode;
+use resilient_controller::StandardBound;
+use resilient_simulation::{IntegratorKind, Overrides};
+
 use super::{Axis, AxisValues, Design, Distribution, SweepError, Targets, field};
 use resilient_anomaly::{ScheduleParameter, Target};
 
@@ -43,6 +47,37 @@ pub struct SettingsOverrides {
     pub sample: Option<f64>,
     /// Replay mode: `measurements` or `controller`.
     pub replay: Option<String>,
+}
+
+impl SettingsOverrides {
+    /// The settings as the library's overrides; a keyword that is not one of the choices names its key.
+    pub fn overrides(&self) -> Result<Overrides, SweepError> {
+        fn choice<T>(
+            key: &str,
+            value: &Option<String>,
+            parse: fn(&str) -> Option<T>,
+            choices: &str,
+        ) -> Result<Option<T>, SweepError> {
+            match value {
+                None => Ok(None),
+                Some(text) => parse(text)
+                    .map(Some)
+                    .ok_or_else(|| field(format!("[settings] {key}"), format!("must be {choices}, got `{text}`"))),
+            }
+        }
+        Ok(Overrides {
+            omega: choice("omega", &self.omega, StandardBound::from_keyword, "one, norm or norm1")?,
+            sigma: self.sigma,
+            integrator: choice("integrator", &self.integrator, IntegratorKind::from_keyword, "rk4 or dp5")?,
+            dt: self.dt,
+            rtol: self.rtol,
+            atol: self.atol,
+            horizon: self.horizon,
+            sample: self.sample,
+            replay: choice("replay", &self.replay, ReplayMode::from_keyword, "measurements or controller")?,
+            max_memory: None,
+        })
+    }
 }
 
 /// A sweep file as written.

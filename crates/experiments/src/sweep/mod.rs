@@ -282,7 +282,7 @@ impl SweepPlan {
     /// [`MAX_RUNS`] runs) and builds every run's schedule and checks its settings, so that a sweep that cannot be
     /// run in full is rejected before anything runs.
     pub fn new(base: Scenario, design: Design, targets: Targets) -> Result<Self, SweepError> {
-        let channel_count = base.system.network().len();
+        let channel_count = base.system().network().len();
         let (section, mut varied): (&str, Vec<ScheduleParameter>) = match &design {
             Design::Grid(axes) => ("grid", axes.iter().map(|a| a.parameter).collect()),
             Design::Random { distributions, .. } => ("random", distributions.iter().map(|d| d.0).collect()),
@@ -363,7 +363,7 @@ impl SweepPlan {
 
     /// Number of subsystems (MSE columns).
     pub fn subsystems(&self) -> usize {
-        self.base.system.network().len()
+        self.base.system().network().len()
     }
 
     /// The parameters of run `run`.
@@ -401,27 +401,19 @@ impl SweepPlan {
         }
     }
 
-    /// Sets `scenario` (a clone of the base) up for run `run`.
-    fn prepare(&self, scenario: &mut Scenario, point: &RunPoint) -> Result<(), String> {
+    /// The scenario of the run at `point`.
+    fn prepare(&self, point: &RunPoint) -> Result<Scenario, String> {
         let schedule = self
             .change(point)
-            .apply(&self.base.schedule, self.subsystems())
+            .apply(self.base.schedule(), self.subsystems())
             .map_err(|e: VariationError| e.to_string())?;
-        scenario.settings.validate(&schedule, scenario.system.network().len()).map_err(|e| e.to_string())?;
-        scenario.schedule = schedule;
-        Ok(())
+        self.base.with_schedule(schedule).map_err(|e| e.to_string())
     }
 
     /// The scenario of run `run`.
     pub fn scenario(&self, run: usize) -> Result<Scenario, SweepError> {
         let point = self.point(run);
-        let mut scenario = self.base.clone();
-        self.prepare(&mut scenario, &point).map_err(|message| SweepError::Run {
-            run,
-            point: point.describe(),
-            message,
-        })?;
-        Ok(scenario)
+        self.prepare(&point).map_err(|message| SweepError::Run { run, point: point.describe(), message })
     }
 
     fn preflight(&self) -> Result<(), SweepError> {
@@ -430,11 +422,9 @@ impl SweepPlan {
             let point = self.point(run);
             let result = self
                 .change(&point)
-                .apply(&self.base.schedule, channel_count)
+                .apply(self.base.schedule(), channel_count)
                 .map_err(|e| e.to_string())
-                .and_then(|schedule| {
-                    self.base.settings.validate(&schedule, self.base.system.network().len()).map_err(|e| e.to_string())
-                });
+                .and_then(|schedule| self.base.check_schedule(&schedule).map_err(|e| e.to_string()));
             result.err().map(|message| (point, message))
         };
         let invalid: Vec<usize> = (0..self.runs).into_par_iter().filter(|&r| check(r).is_some()).collect();
@@ -643,27 +633,24 @@ fn check_distribution(
     }
 }
 
-/// Runs `runs` (indices into `plan`) in parallel on the current rayon pool, one scenario clone per worker job,
-/// telling `progress` of each finished run. The records come back in the order of `runs`.
+/// Runs `runs` (indices into `plan`) in parallel on the current rayon pool, telling `progress` of each finished
+/// run. The records come back in the order of `runs`.
 pub fn run_sweep(plan: &SweepPlan, runs: &[usize], progress: &dyn Progress) -> Result<Vec<RunRecord>, SweepError> {
     runs.par_iter()
-        .map_init(
-            || plan.base.clone(),
-            |scenario, &run| {
-                let record = run_one(plan, scenario, run)?;
-                progress.finished(&record);
-                Ok(record)
-            },
-        )
+        .map(|&run| {
+            let record = run_one(plan, run)?;
+            progress.finished(&record);
+            Ok(record)
+        })
         .collect()
 }
 
-/// Runs one run of `plan` in `scenario` (a clone of the base, reused between runs).
-fn run_one(plan: &SweepPlan, scenario: &mut Scenario, run: usize) -> Result<RunRecord, SweepError> {
+/// Runs run `run` of `plan`.
+fn run_one(plan: &SweepPlan, run: usize) -> Result<RunRecord, SweepError> {
     let point = plan.point(run);
     let failure = |message: String| SweepError::Run { run, point: point.describe(), message };
-    plan.prepare(scenario, &point).map_err(failure)?;
-    let result = simulate(scenario).map_err(|e| failure(e.to_string()))?;
+    let scenario = plan.prepare(&point).map_err(failure)?;
+    let result = simulate(&scenario).map_err(|e| failure(e.to_string()))?;
     let metrics = result.metrics;
     Ok(RunRecord {
         run,

@@ -208,7 +208,7 @@ impl SweepMetadata {
             version: env!("CARGO_PKG_VERSION").into(),
             sweep,
             fingerprint,
-            base: plan.base().name.clone(),
+            base: plan.base().name().to_string(),
             total_runs: plan.len(),
             shard,
             runs: records.len(),

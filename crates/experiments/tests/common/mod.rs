@@ -15,7 +15,7 @@ use std::sync::Arc;
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
 use resilient_controller::{BasisChoice, BoundingChoice, ControllerSettings, GaussianRbfSettings, StandardBound};
 use resilient_model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
-use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
+use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
 
 /// `a` of `x' = a x + u`.
 pub const GROWTH: f64 = 1.0;
@@ -69,7 +69,15 @@ pub fn scenario(windows: &[(f64, f64)], delay: f64, horizon: f64) -> Scenario {
         windows.iter().map(|&(start, duration)| AnomalyWindow::replay(start, duration, delay, vec![0])).collect();
     let schedule = AnomalySchedule::new(windows, ReplayMode::Measurements, 1).unwrap();
     let settings = SimulationSettings { horizon, divergence_threshold: DIVERGENCE, ..SimulationSettings::default() };
-    Scenario { name: "made-up".into(), description: "x' = x + u under replay".into(), system, schedule, settings }
+    ScenarioParameters {
+        name: "made-up".into(),
+        description: "x' = x + u under replay".into(),
+        system,
+        schedule,
+        settings,
+    }
+    .check()
+    .expect("a valid scenario")
 }
 
 /// `x*`.

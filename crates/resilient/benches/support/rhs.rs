@@ -5,7 +5,7 @@ use resilient::simulation::{ClosedLoop, DelaySystem, History, Scenario};
 
 /// Times `ClosedLoop::rhs` of `scenario` at its initial state, outside or inside a replay window.
 pub fn bench(bencher: divan::Bencher, scenario: &Scenario, inside_window: bool) {
-    let mut closed_loop = ClosedLoop::new(&scenario.system, &scenario.schedule, 15.0);
+    let mut closed_loop = ClosedLoop::new(scenario.system(), scenario.schedule(), 15.0);
     let y = closed_loop.initial_state();
     let recorded: Vec<f64> = closed_loop.recorded_components().iter().map(|&c| y[c]).collect();
     let history = History::new(0.0, recorded, 4, 0.18, 16);

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
 use resilient_controller::{BasisChoice, BoundingChoice, ControllerSettings, GaussianRbfSettings, StandardBound};
 use resilient_model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
-use resilient_simulation::{ClosedLoopSystem, Scenario, SimulationSettings};
+use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
 
 pub type Function = Box<dyn Fn(&[f64]) -> f64 + Send + Sync>;
 pub type TimeFunction = Box<dyn Fn(&[f64], f64) -> f64 + Send + Sync>;
@@ -83,7 +83,9 @@ pub fn scalar_scenario(
     let network = builder.build().unwrap();
     let system = ClosedLoopSystem::new(network, vec![plain_controller(1.0)], vec![x0]).unwrap();
     let schedule = AnomalySchedule::new(windows, ReplayMode::Measurements, 1).unwrap();
-    Scenario { name: "scalar".into(), description: String::new(), system, schedule, settings }
+    ScenarioParameters { name: "scalar".into(), description: String::new(), system, schedule, settings }
+        .check()
+        .expect("a valid scenario")
 }
 
 /// x(t) for x'(t) = −x(t − τ), x = x0 on t ≤ 0: x0 Σ_{k=0}^{⌊t/τ⌋+1} (−1)^k (t − (k − 1)τ)^k / k!.

@@ -1,12 +1,19 @@
 //! "Did you mean": the closest candidate by edit distance.
 
-/// The candidate closest to `word` by edit distance, if it is close enough to be a plausible typo (at most a third
-/// of the candidate's length, at least 1 and at most 3 edits, and fewer edits than the longer word has characters);
-/// ties go to the earlier candidate.
+/// The candidate closest to `word`: the same word in other letter case; else the only candidate that starts with
+/// `word` (of 3 letters or more: `paper:bounded` for `paper:bounded-duration`); else the closest by edit distance,
+/// if it is close enough to be a plausible typo (at most a third of the candidate's length, at least 1 and at most 3
+/// edits, and fewer edits than the longer word has characters); ties go to the earlier candidate.
 pub fn closest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
     let lower = word.to_lowercase();
     if let Some(same) = candidates.iter().find(|c| c.to_lowercase() == lower && **c != word) {
         return Some(same);
+    }
+    let mut prefixed = candidates.iter().filter(|c| c.starts_with(word) && **c != word);
+    if word.chars().count() >= 3
+        && let (Some(only), None) = (prefixed.next(), prefixed.next())
+    {
+        return Some(only);
     }
     candidates
         .iter()
@@ -61,5 +68,10 @@ mod tests {
         assert_eq!(closest("zzz", &["name", "gain"]), None);
         assert_eq!(closest("x", &["t"]), None, "a one-letter name is not a typo of another one-letter name");
         assert_eq!(closest("aa", &["a", "b"]), Some("a"));
+        assert_eq!(
+            closest("paper:bounded", &["paper:baseline", "paper:bounded-duration"]),
+            Some("paper:bounded-duration")
+        );
+        assert_eq!(closest("initial", &["initial_state", "initial_weights"]), None, "a prefix of two is no answer");
     }
 }
