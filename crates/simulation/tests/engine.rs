@@ -295,9 +295,9 @@ fn a_non_finite_value_is_reported_as_divergence() {
 /// τ smaller than the RK4 step is refused with a message that says why and what to do.
 #[test]
 fn a_delay_shorter_than_the_step_is_refused() {
-    let scenario =
-        scalar_scenario(no_uncertainty(), 1.0, vec![AnomalyWindow::replay(0.5, 1.0, 0.005, vec![0])], rk4(0.01, 2.0));
-    let error = simulate(&scenario).unwrap_err().to_string();
+    let parameters =
+        scalar_parameters(no_uncertainty(), 1.0, vec![AnomalyWindow::replay(0.5, 1.0, 0.005, vec![0])], rk4(0.01, 2.0));
+    let error = parameters.check().unwrap_err().to_string();
     assert!(error.contains("dt") && error.contains("τ"), "{error}");
 }
 

@@ -74,6 +74,16 @@ pub fn scalar_scenario(
     windows: Vec<AnomalyWindow>,
     settings: SimulationSettings,
 ) -> Scenario {
+    scalar_parameters(uncertainty, x0, windows, settings).check().expect("a valid scenario")
+}
+
+/// The values of [`scalar_scenario`], unchecked.
+pub fn scalar_parameters(
+    uncertainty: TimeFunction,
+    x0: f64,
+    windows: Vec<AnomalyWindow>,
+    settings: SimulationSettings,
+) -> ScenarioParameters {
     let mut builder = NetworkBuilder::new();
     builder.add_subsystem(
         "s",
@@ -84,8 +94,6 @@ pub fn scalar_scenario(
     let system = ClosedLoopSystem::new(network, vec![plain_controller(1.0)], vec![x0]).unwrap();
     let schedule = AnomalySchedule::new(windows, ReplayMode::Measurements, 1).unwrap();
     ScenarioParameters { name: "scalar".into(), description: String::new(), system, schedule, settings }
-        .check()
-        .expect("a valid scenario")
 }
 
 /// x(t) for x'(t) = −x(t − τ), x = x0 on t ≤ 0: x0 Σ_{k=0}^{⌊t/τ⌋+1} (−1)^k (t − (k − 1)τ)^k / k!.
