@@ -25,8 +25,7 @@
 //! use resilient::cases::PaperScenario;
 //! use resilient::simulation::simulate;
 //!
-//! let mut scenario = PaperScenario::Baseline.scenario();
-//! scenario.settings().horizon = 2.0;
+//! let scenario = PaperScenario::Baseline.scenario().modified(|p| p.settings.horizon = 2.0).unwrap();
 //! let result = simulate(&scenario).unwrap();
 //! assert!(result.metrics.divergence.is_none());
 //! ```
