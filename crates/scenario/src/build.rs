@@ -17,7 +17,7 @@ use toml::Spanned;
 
 use crate::dynamics::{ExpressionBound, ExpressionSubsystem};
 use crate::error::{ScenarioFileError, Source};
-use crate::expression::parse::{CONSTANTS, FUNCTIONS, FUNCTIONS2, parse};
+use crate::expression::{CONSTANTS, FUNCTIONS, FUNCTIONS2, parse};
 use crate::expression::{Expression, Input, Resolved, Variable};
 use crate::raw::{
     ChannelReference, Number, Numbers, Parameters, RawAnomaly, RawChannels, RawFile, RawInterconnection, RawSimulation,

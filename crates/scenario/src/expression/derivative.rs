@@ -11,7 +11,8 @@
 //! levels deep in a debug build and about 100 in a release build, which a long sum reaches. A crash on a plain input
 //! is not acceptable, so derivatives are taken here, on our own tree, and compiled like any expression.)
 
-use super::parse::{Ast, BinaryOperator, Function, Function2};
+use super::functions::{BinaryOperator, Function, Function2};
+use super::tree::Ast;
 
 /// ∂ast/∂(variable `variable`), or `None` when the expression applies a discontinuous function to that variable.
 pub fn derivative(ast: &Ast, variable: usize) -> Option<Ast> {
@@ -206,7 +207,7 @@ fn call(f: Function, a: Ast) -> Ast {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expression::parse::{Resolved, Variable, parse};
+    use crate::expression::{Resolved, Variable, parse};
 
     fn resolver(name: &str) -> Result<Resolved, String> {
         match name {

@@ -1,7 +1,7 @@
 //! Expressions of scenario files, parsed once and evaluated by exmex into preassigned slots.
 //!
-//! [`parse`](parse::parse) reads the text with the usual precedence (see the grammar in [`parse`]), resolves every
-//! name, and folds constant subtrees. [`Expression::compile`] then hands exmex the tree written out with every
+//! [`parse`] reads the text ([`lexer`], then [`parser`] with the usual precedence; the grammar is in [`parser`]),
+//! resolves every name ([`names`]), and folds constant subtrees into the tree [`Ast`] ([`tree`]). [`Expression::compile`] then hands exmex the tree written out with every
 //! operation parenthesised, so exmex applies the operations in exactly the tree's order. (exmex's own priorities
 //! differ from the usual ones: it binds `/` tighter than `*` and unary minus tighter than `^`. Writing every
 //! operation out makes them irrelevant.) Variables get internal names `_s0000`, `_s0001`, … in slot order. exmex binds
@@ -18,16 +18,25 @@
 //! `ceil`, `round`, `trunc`) to a variable reports its gradient as not provided.
 
 pub mod derivative;
-pub mod parse;
+pub mod error;
+pub mod format;
+pub mod functions;
+pub mod lexer;
+pub mod names;
+pub mod parser;
+pub mod tree;
 
 use exmex::prelude::*;
 
 use derivative::derivative;
 
-pub use parse::{
-    Ast, BinaryOperator, CONSTANTS, ExpressionError, FUNCTIONS, FUNCTIONS2, Function, Function2, Parsed, Resolved,
-    Span, Variable, format_number,
-};
+pub use error::{ExpressionError, Span};
+pub use format::format_number;
+pub use functions::{BinaryOperator, FUNCTIONS, FUNCTIONS2, Function, Function2};
+pub use lexer::MAX_TOKENS;
+pub use names::{CONSTANTS, Resolved, Variable};
+pub use parser::{MAX_NESTING, MAX_VARIABLES, parse};
+pub use tree::{Ast, Parsed};
 
 /// The largest number of leaves (numbers and variable occurrences) exmex evaluates without allocating (its
 /// `N_NODES_ON_STACK`). Larger expressions are split into pieces of at most this size.
@@ -324,7 +333,7 @@ mod tests {
     }
 
     fn compile(text: &str) -> (Parsed, Expression) {
-        let parsed = parse::parse(text, &resolver).unwrap_or_else(|e| panic!("{text}: {e:?}"));
+        let parsed = parse(text, &resolver).unwrap_or_else(|e| panic!("{text}: {e:?}"));
         let expression = Expression::compile(text, &parsed, input).unwrap();
         (parsed, expression)
     }
@@ -430,7 +439,7 @@ mod tests {
         /// exmex, handed the parenthesised tree, computes exactly what the tree says, bit for bit.
         #[test]
         fn exmex_reproduces_the_tree_bit_for_bit(text in expression_text()) {
-            let parsed = match parse::parse(&text, &resolver) {
+            let parsed = match parse(&text, &resolver) {
                 Ok(parsed) => parsed,
                 // Constant subtrees that fold to NaN or inf are rejected; nothing to compare.
                 Err(e) => { prop_assert!(e.message.contains("evaluates to"), "{text}: {e:?}"); return Ok(()); }
