@@ -41,8 +41,8 @@
 //! problem (for expressions: the position and the bad token or unknown name).
 //!
 //! Expression-defined subsystems ([`ExpressionSubsystem`]) and bounding functions ([`ExpressionBound`]) implement the
-//! same traits as native models and go through the same engine. Their expressions are parsed once and evaluated by
-//! exmex without allocation (see [`expression`]).
+//! same traits as native models and go through the same engine. Their expressions are parsed once and compiled into
+//! flat programs that evaluate without allocation (see [`expression`]).
 
 pub mod dynamics;
 pub mod error;

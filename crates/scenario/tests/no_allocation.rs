@@ -1,10 +1,12 @@
 //! Evaluating file-defined dynamics allocates nothing: a counting global allocator watches the calls the simulator
-//! makes in its inner loop (and the gradients), for the paper's expressions and for one large enough to be split.
+//! makes in its inner loop (and the gradients), for the paper's expressions and for a program long enough to run on
+//! the large stack.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::PathBuf;
 
+use resilient_scenario::expression::MAX_STACK;
 use resilient_scenario::{load_file, load_str};
 
 struct Counting;
@@ -37,13 +39,16 @@ static GLOBAL: Counting = Counting;
 fn evaluation_does_not_allocate() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper/bounded-duration.toml");
     let paper = load_file(path).unwrap().scenario;
-    // 40 terms, 80 leaves: more than one exmex piece.
-    let long: String = (0..40).map(|k| format!("{}.5*x{}", k % 7, 1 + k % 3)).collect::<Vec<_>>().join(" - ");
+    // 100 terms, 200 leaves: a program of about 300 instructions, long enough for the large stack.
+    let long: String = (0..100).map(|k| format!("{}.5*x{}", k % 7, 1 + k % 3)).collect::<Vec<_>>().join(" - ");
     let text = format!(
         "[[subsystem]]\nname = \"a\"\norder = 3\ninitial_state = [1, 0, 0]\ngain = 2\nnominal = \"{long}\"\n\
          uncertainty = \"x1*sin(t)\"\nomega = \"1 + x1*x1 + abs(x2)\"\n"
     );
-    let large = load_str(&text, "large.toml").unwrap().scenario;
+    let large = load_str(&text, "large.toml").unwrap();
+    let program = large.expressions[0].dynamics.nominal().program();
+    assert_eq!(program.stack_size(), MAX_STACK, "{} instructions: the program runs on the small stack", program.len());
+    let large = large.scenario;
     let x = [0.3, -0.7, 1.1, 0.4, -0.2, 0.9, 0.5, -1.2];
     let mut gradient = [0.0; 8];
     let mut sum = 0.0;

@@ -7,9 +7,7 @@
 //! and `trunc` have no useful derivative for a Lipschitz estimate, so an expression using them on a variable has
 //! no gradient.
 //!
-//! (exmex offers symbolic derivatives too, but its recursion overflows the stack for expressions nested about 30
-//! levels deep in a debug build and about 100 in a release build, which a long sum reaches. A crash on a plain input
-//! is not acceptable, so derivatives are taken here, on our own tree, and compiled like any expression.)
+//! A derivative is a tree like any expression's, compiled into a [`Program`](super::program::Program) the same way.
 
 use super::functions::{BinaryOperator, Function, Function2};
 use super::tree::Ast;
@@ -207,6 +205,7 @@ fn call(f: Function, a: Ast) -> Ast {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::expression::program::evaluate_tree;
     use crate::expression::{Resolved, Variable, parse};
 
     fn resolver(name: &str) -> Result<Resolved, String> {
@@ -247,8 +246,9 @@ mod tests {
                         values
                     };
                     let h = 1e-6;
-                    let numeric = (parsed.ast.evaluate(&at(h)) - parsed.ast.evaluate(&at(-h))) / (2.0 * h);
-                    let symbolic = d.evaluate(&at(0.0));
+                    let numeric =
+                        (evaluate_tree(&parsed.ast, &at(h)) - evaluate_tree(&parsed.ast, &at(-h))) / (2.0 * h);
+                    let symbolic = evaluate_tree(&d, &at(0.0));
                     assert!(
                         (symbolic - numeric).abs() < 1e-6 * numeric.abs().max(1.0),
                         "∂({text})/∂{} at ({x}, {y}): {symbolic} vs {numeric}",

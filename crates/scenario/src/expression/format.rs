@@ -33,7 +33,7 @@ impl Ast {
                 }
             }
             Ast::Function(f, a) => {
-                out.push_str(f.exmex_name());
+                out.push_str(f.name());
                 out.push('(');
                 a.write(out, name, true);
                 out.push(')');

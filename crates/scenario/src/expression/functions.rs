@@ -1,6 +1,6 @@
 //! The operations of the expression language and the `f64` function each applies: the binary operators, the
-//! functions of one and of two arguments, and their names. Constant folding while parsing, the simplification of
-//! derivatives and the evaluator apply an operation by these `apply` methods.
+//! functions of one and of two arguments, and their names. These `apply` methods are the only definition of an
+//! operation: constant folding while parsing, the simplification of derivatives and the evaluator all call them.
 
 /// Functions of one argument, with the `f64` method each applies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,15 +89,12 @@ pub const FUNCTIONS2: [(&str, Function2); 3] =
     [("atan2", Function2::Atan2), ("min", Function2::Min), ("max", Function2::Max)];
 
 impl Function {
-    /// The name exmex knows the function by.
-    pub fn exmex_name(self) -> &'static str {
-        match self {
-            Function::Ln => "ln",
-            other => FUNCTIONS.iter().find(|(_, f)| *f == other).map(|(name, _)| *name).expect("listed"),
-        }
+    /// The function's name (`ln` for the natural logarithm, which files may also write `log`).
+    pub fn name(self) -> &'static str {
+        FUNCTIONS.iter().find(|(_, f)| *f == self).map(|(name, _)| *name).expect("listed")
     }
 
-    /// Applies the function (the same `f64` method exmex's operator calls).
+    /// Applies the function.
     #[inline]
     pub fn apply(self, a: f64) -> f64 {
         match self {
@@ -141,7 +138,7 @@ pub enum Function2 {
 }
 
 impl Function2 {
-    /// The name (exmex's binary operator of the same name).
+    /// The function's name.
     pub fn name(self) -> &'static str {
         FUNCTIONS2.iter().find(|(_, f)| *f == self).map(|(name, _)| *name).expect("listed")
     }

@@ -1,237 +1,70 @@
-//! Expressions of scenario files, parsed once and evaluated by exmex into preassigned slots.
+//! Expressions of scenario files: parsed once into a tree, compiled into flat programs, evaluated without
+//! allocation and without name lookup.
 //!
-//! [`parse`] reads the text ([`lexer`], then [`parser`] with the usual precedence; the grammar is in [`parser`]),
-//! resolves every name ([`names`]), and folds constant subtrees into the tree [`Ast`] ([`tree`]). [`Expression::compile`] then hands exmex the tree written out with every
-//! operation parenthesised, so exmex applies the operations in exactly the tree's order. (exmex's own priorities
-//! differ from the usual ones: it binds `/` tighter than `*` and unary minus tighter than `^`. Writing every
-//! operation out makes them irrelevant.) Variables get internal names `_s0000`, `_s0001`, … in slot order. exmex binds
-//! variables in alphabetical order, so its order is the slot order, and each exmex expression carries a slot table
-//! that says where every value comes from ([`Input`]). Evaluation gathers the values into a stack buffer and calls
-//! exmex: no allocation and no string lookup.
-//!
-//! exmex evaluates an expression of up to [`MAX_PIECE_LEAVES`] leaves (numbers and variable occurrences) without
-//! allocating. A larger tree is split at its root into pieces of at most that size, recombined by the same `f64`
-//! operation, so evaluation never allocates and the order of operations stays the tree's.
-//!
-//! Partial derivatives are taken symbolically on the tree ([`derivative`](mod@derivative)) and compiled the same way, so gradients
-//! also evaluate without allocation. An expression that applies a discontinuous function (`signum`, `floor`,
-//! `ceil`, `round`, `trunc`) to a variable reports its gradient as not provided.
+//! * [`parse`] reads the text ([`lexer`], then [`parser`] with the usual precedence; the grammar is in [`parser`]),
+//!   resolves every name ([`names`]) and folds constant subtrees, giving the tree [`Ast`] ([`tree`]). Every error
+//!   carries the span of the bad token ([`error`]); a constant that folds to an infinite or NaN value (`1/0`,
+//!   `exp(1000)`) is an error there.
+//! * [`Expression::compile`] compiles the tree into a [`Program`] ([`program`]): a flat list of instructions for
+//!   the accumulator machine of [`machine`], with numbers and inputs ([`Input`]) resolved, run on a fixed-size stack
+//!   on the call stack. The machine is the only evaluator. It applies every operation of the tree once, in the
+//!   tree's order, with the `f64` function constant folding uses ([`functions`]), so a file computes exactly what
+//!   the same formula written in Rust computes, to the last bit (`x^2` is `powf`, `sin` is `f64::sin`; only the
+//!   sign and payload of a NaN are left unspecified, as Rust leaves them). A value that becomes infinite or NaN
+//!   during a run (`1/x1` at `x1 = 0`) is returned as it is; the simulator reports it as a divergence.
+//! * Partial derivatives are taken symbolically on the tree ([`derivative`](mod@derivative)) and compiled into
+//!   programs the same way, so gradients also evaluate without allocation. An expression that applies a
+//!   discontinuous function (`signum`, `floor`, `ceil`, `round`, `trunc`) to a variable reports its gradient as not
+//!   provided.
+//! * [`format`](mod@format) writes a tree back as text, every operation parenthesised (what `resilient check` shows).
 
 pub mod derivative;
 pub mod error;
 pub mod format;
 pub mod functions;
 pub mod lexer;
+pub mod machine;
 pub mod names;
 pub mod parser;
+pub mod program;
 pub mod tree;
-
-use exmex::prelude::*;
-
-use derivative::derivative;
 
 pub use error::{ExpressionError, Span};
 pub use format::format_number;
 pub use functions::{BinaryOperator, FUNCTIONS, FUNCTIONS2, Function, Function2};
 pub use lexer::MAX_TOKENS;
+pub use machine::{Input, Inputs};
 pub use names::{CONSTANTS, Resolved, Variable};
 pub use parser::{MAX_NESTING, MAX_VARIABLES, parse};
+pub use program::{MAX_STACK, Program};
 pub use tree::{Ast, Parsed};
 
-/// The largest number of leaves (numbers and variable occurrences) exmex evaluates without allocating (its
-/// `N_NODES_ON_STACK`). Larger expressions are split into pieces of at most this size.
-pub const MAX_PIECE_LEAVES: usize = 32;
-
-/// Where the value of one variable comes from when an expression is evaluated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Input {
-    /// Component `k` (0-based) of the subsystem's own state `x_i`.
-    State(u32),
-    /// The time `t`.
-    Time,
-    /// Component `component` of the `neighbour`-th neighbour's state, in the subsystem's neighbour list `N_i`.
-    NeighbourState {
-        /// Position in the neighbour list.
-        neighbour: u32,
-        /// 0-based component.
-        component: u32,
-    },
-}
-
-/// The values an evaluation reads.
-pub trait Inputs {
-    /// The value of `input`.
-    fn value(&self, input: Input) -> f64;
-}
-
-/// One exmex expression of at most [`MAX_PIECE_LEAVES`] leaves, with its slot table.
-#[derive(Debug, Clone)]
-struct Piece {
-    /// Boxed: a `FlatEx` holds its nodes inline (several kB), and the compiled tree is built recursively.
-    flat: Box<FlatEx<f64>>,
-    inputs: Box<[Input]>,
-}
-
-impl Piece {
-    #[inline(never)]
-    fn new(ast: &Ast, inputs: &[Input]) -> Result<Self, String> {
-        let text = exmex_text(ast);
-        let flat = FlatEx::<f64>::parse(&text)
-            .map(Box::new)
-            .map_err(|e| format!("internal error: exmex rejected `{text}`: {e}"))?;
-        let inputs = slot_table(&flat, inputs)?;
-        if inputs.len() > MAX_PIECE_LEAVES {
-            return Err(format!("internal error: a piece of `{text}` has more than {MAX_PIECE_LEAVES} variables"));
-        }
-        Ok(Self { flat, inputs })
-    }
-
-    #[inline]
-    fn evaluate<I: Inputs>(&self, inputs: &I) -> f64 {
-        let mut buffer = [0.0f64; MAX_PIECE_LEAVES];
-        let values = &mut buffer[..self.inputs.len()];
-        for (value, input) in values.iter_mut().zip(self.inputs.iter()) {
-            *value = inputs.value(*input);
-        }
-        self.flat.eval(values).expect("the slot table has one value per exmex variable")
-    }
-}
-
-/// The slot table of an exmex expression: for each of its variables (alphabetical = slot order), the input.
-fn slot_table(flat: &FlatEx<f64>, inputs: &[Input]) -> Result<Box<[Input]>, String> {
-    flat.var_names()
-        .iter()
-        .map(|name| {
-            name.strip_prefix("_s")
-                .and_then(|digits| digits.parse::<usize>().ok())
-                .and_then(|slot| inputs.get(slot).copied())
-                .ok_or_else(|| format!("internal error: exmex reports an unknown variable `{name}`"))
-        })
-        .collect()
-}
-
-/// The evaluation tree: exmex pieces recombined by `f64` operations where the expression was too large for one.
-#[derive(Debug, Clone)]
-enum Compiled {
-    Constant(f64),
-    Piece(Box<Piece>),
-    Negate(Box<Compiled>),
-    Binary(BinaryOperator, Box<Compiled>, Box<Compiled>),
-    Function(Function, Box<Compiled>),
-    Function2(Function2, Box<Compiled>, Box<Compiled>),
-}
-
-impl Compiled {
-    fn new(ast: &Ast, inputs: &[Input]) -> Result<Self, String> {
-        if let Ast::Number(v) = ast {
-            return Ok(Compiled::Constant(*v));
-        }
-        if ast.leaves() <= MAX_PIECE_LEAVES {
-            return Ok(Compiled::Piece(Box::new(Piece::new(ast, inputs)?)));
-        }
-        let node = |a: &Ast| Compiled::new(a, inputs).map(Box::new);
-        Ok(match ast {
-            Ast::Negate(a) => Compiled::Negate(node(a)?),
-            Ast::Binary(op, a, b) => Compiled::Binary(*op, node(a)?, node(b)?),
-            Ast::Function(f, a) => Compiled::Function(*f, node(a)?),
-            Ast::Function2(f, a, b) => Compiled::Function2(*f, node(a)?, node(b)?),
-            Ast::Number(_) | Ast::Variable(_) => unreachable!("a leaf fits in one piece"),
-        })
-    }
-
-    #[inline]
-    fn evaluate<I: Inputs>(&self, inputs: &I) -> f64 {
-        match self {
-            Compiled::Constant(v) => *v,
-            Compiled::Piece(piece) => piece.evaluate(inputs),
-            Compiled::Negate(a) => -a.evaluate(inputs),
-            Compiled::Binary(op, a, b) => op.apply(a.evaluate(inputs), b.evaluate(inputs)),
-            Compiled::Function(f, a) => f.apply(a.evaluate(inputs)),
-            Compiled::Function2(f, a, b) => f.apply(a.evaluate(inputs), b.evaluate(inputs)),
-        }
-    }
-
-    fn pieces(&self) -> usize {
-        match self {
-            Compiled::Constant(_) => 0,
-            Compiled::Piece(_) => 1,
-            Compiled::Negate(a) | Compiled::Function(_, a) => a.pieces(),
-            Compiled::Binary(_, a, b) | Compiled::Function2(_, a, b) => a.pieces() + b.pieces(),
-        }
-    }
-}
-
-/// The tree as exmex text: every operation parenthesised, negative numbers as `(-v)`, variables `_s0000`, ….
-/// Non-finite numbers (which only derivatives can fold to, e.g. `d/dx (−2)^x`) are written `(0/0)`, `(1/0)`.
-fn exmex_text(ast: &Ast) -> String {
-    fn write(ast: &Ast, out: &mut String) {
-        match ast {
-            Ast::Number(v) if v.is_nan() => out.push_str("(0/0)"),
-            Ast::Number(v) if v.is_infinite() => out.push_str(if *v > 0.0 { "(1/0)" } else { "(-(1/0))" }),
-            Ast::Number(v) if v.is_sign_negative() => {
-                out.push_str("(-");
-                out.push_str(&format_number(-v));
-                out.push(')');
-            }
-            Ast::Number(v) => out.push_str(&format_number(*v)),
-            Ast::Variable(i) => out.push_str(&format!("_s{i:04}")),
-            Ast::Negate(a) => {
-                out.push_str("(-");
-                write(a, out);
-                out.push(')');
-            }
-            Ast::Binary(op, a, b) => {
-                out.push('(');
-                write(a, out);
-                out.push_str(op.symbol());
-                write(b, out);
-                out.push(')');
-            }
-            Ast::Function(f, a) => {
-                out.push_str(f.exmex_name());
-                out.push('(');
-                write(a, out);
-                out.push(')');
-            }
-            Ast::Function2(f, a, b) => {
-                out.push('(');
-                write(a, out);
-                out.push(' ');
-                out.push_str(f.name());
-                out.push(' ');
-                write(b, out);
-                out.push(')');
-            }
-        }
-    }
-    let mut out = String::new();
-    write(ast, &mut out);
-    out
-}
+use derivative::derivative;
 
 /// A compiled expression: evaluates without allocation, and gives its partial derivatives (unless it applies a
 /// discontinuous function to a variable).
 #[derive(Debug, Clone)]
 pub struct Expression {
-    text: String,
-    understood: String,
-    inputs: Vec<Input>,
-    value: Compiled,
-    derivatives: Option<Vec<Compiled>>,
+    text: Box<str>,
+    understood: Box<str>,
+    inputs: Box<[Input]>,
+    value: Program,
+    /// ∂/∂`inputs[k]` for every k, or `None` when not differentiable.
+    derivatives: Option<Box<[Program]>>,
 }
 
 impl Expression {
     /// Compiles a parsed expression; `input` says where each of its variables is read from. `text` is the expression
     /// as written (kept for display).
     pub fn compile(text: &str, parsed: &Parsed, input: impl Fn(Variable) -> Input) -> Result<Self, String> {
-        let inputs: Vec<Input> = parsed.variables.iter().map(|v| input(*v)).collect();
-        let value = Compiled::new(&parsed.ast, &inputs)?;
+        let inputs: Box<[Input]> = parsed.variables.iter().map(|v| input(*v)).collect();
+        let value = Program::compile(&parsed.ast, &inputs)?;
         let derivatives = (0..inputs.len())
             .map(|k| derivative(&parsed.ast, k))
             .collect::<Option<Vec<Ast>>>()
-            .map(|trees| trees.iter().map(|tree| Compiled::new(tree, &inputs)).collect::<Result<Vec<_>, _>>())
+            .map(|trees| trees.iter().map(|tree| Program::compile(tree, &inputs)).collect::<Result<Box<[_]>, _>>())
             .transpose()?;
-        Ok(Self { text: text.to_string(), understood: parsed.understood(), inputs, value, derivatives })
+        Ok(Self { text: text.into(), understood: parsed.understood().into(), inputs, value, derivatives })
     }
 
     /// The expression as written in the file.
@@ -254,10 +87,15 @@ impl Expression {
         self.inputs.is_empty()
     }
 
-    /// Number of exmex expressions evaluation calls (1 for expressions up to [`MAX_PIECE_LEAVES`] leaves, 0 for
-    /// constants).
-    pub fn piece_count(&self) -> usize {
-        self.value.pieces()
+    /// The program that computes the value.
+    pub fn program(&self) -> &Program {
+        &self.value
+    }
+
+    /// The programs of the partial derivatives, one per input (in the order of [`Expression::inputs`]), or `None`
+    /// when the expression is not differentiable.
+    pub fn derivative_programs(&self) -> Option<&[Program]> {
+        self.derivatives.as_deref()
     }
 
     /// True when the partial derivatives are available (no discontinuous function of a variable).
@@ -272,7 +110,7 @@ impl Expression {
     }
 
     /// Calls `sink(input, ∂f/∂input)` for every variable the expression reads and returns `true`, or returns
-    /// `false` (calling nothing) when exmex cannot differentiate the expression.
+    /// `false` (calling nothing) when the expression is not differentiable. Allocation-free.
     pub fn gradient<I: Inputs>(&self, inputs: &I, mut sink: impl FnMut(Input, f64)) -> bool {
         let Some(derivatives) = &self.derivatives else {
             return false;
@@ -289,12 +127,6 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    #[test]
-    fn the_compiled_tree_is_small() {
-        // The tree is built and walked recursively; its nodes must stay a few words.
-        assert!(std::mem::size_of::<Compiled>() <= 32, "{}", std::mem::size_of::<Compiled>());
-    }
-
     /// Inputs laid out as `State(k)` → `values[k]`, `Time` → `values[8]`, neighbour `(j, c)` → `values[9 + 2j + c]`.
     struct Flat<'a>(&'a [f64]);
     impl Inputs for Flat<'_> {
@@ -309,6 +141,9 @@ mod tests {
         }
     }
 
+    /// The value of parameter `k`.
+    const K: f64 = 0.75;
+
     fn resolver(name: &str) -> Result<Resolved, String> {
         if let Some(k) = name.strip_prefix('x').and_then(|k| k.parse::<usize>().ok()) {
             return Ok(Resolved::Variable(Variable::State(k - 1)));
@@ -317,7 +152,7 @@ mod tests {
             "t" => Ok(Resolved::Variable(Variable::Time)),
             "a.x1" => Ok(Resolved::Variable(Variable::NeighbourState { subsystem: 0, component: 0 })),
             "b.x2" => Ok(Resolved::Variable(Variable::NeighbourState { subsystem: 1, component: 1 })),
-            "k" => Ok(Resolved::Constant(0.75)),
+            "k" => Ok(Resolved::Constant(K)),
             other => Err(format!("unknown name `{other}`")),
         }
     }
@@ -332,15 +167,9 @@ mod tests {
         }
     }
 
-    fn compile(text: &str) -> (Parsed, Expression) {
+    fn compile(text: &str) -> Expression {
         let parsed = parse(text, &resolver).unwrap_or_else(|e| panic!("{text}: {e:?}"));
-        let expression = Expression::compile(text, &parsed, input).unwrap();
-        (parsed, expression)
-    }
-
-    fn reference(parsed: &Parsed, values: &[f64]) -> f64 {
-        let variables: Vec<f64> = parsed.variables.iter().map(|v| Flat(values).value(input(*v))).collect();
-        parsed.ast.evaluate(&variables)
+        Expression::compile(text, &parsed, input).unwrap()
     }
 
     const VALUES: [f64; 13] = [0.7, -1.3, 2.1, 0.4, -0.9, 1.7, 0.2, -2.2, 1.25, 0.33, -0.8, 1.9, -0.15];
@@ -357,22 +186,21 @@ mod tests {
             ("cos(0.5*exp(x1))", (0.5 * x1.exp()).cos()),
             ("a.x1*b.x2 + sin(t)", VALUES[9] * VALUES[12] + VALUES[8].sin()),
         ] {
-            let (_, expression) = compile(text);
+            let expression = compile(text);
             assert_eq!(expression.evaluate(&Flat(&VALUES)).to_bits(), native.to_bits(), "{text}");
-            assert_eq!(expression.piece_count(), 1);
         }
     }
 
     #[test]
     fn constants_and_derivatives() {
-        let (_, constant) = compile("k*4 - 1");
+        let constant = compile("k*4 - 1");
         assert!(constant.is_constant());
         assert_eq!(constant.evaluate(&Flat(&VALUES)), 2.0);
-        assert_eq!(constant.piece_count(), 0);
+        assert_eq!(constant.program().len(), 1);
         assert!(constant.gradient(&Flat(&VALUES), |_, _| panic!("no variable")));
 
         // ∂/∂x1 (x1²·sin x2 + t) = 2 x1 sin x2, ∂/∂x2 = x1² cos x2, ∂/∂t = 1.
-        let (_, expression) = compile("x1^2*sin(x2) + t");
+        let expression = compile("x1^2*sin(x2) + t");
         let (x1, x2) = (VALUES[0], VALUES[1]);
         let mut seen = Vec::new();
         assert!(expression.gradient(&Flat(&VALUES), |input, d| seen.push((input, d))));
@@ -386,72 +214,179 @@ mod tests {
             };
             assert!((d - expected).abs() < 1e-14, "{input:?}: {d} vs {expected}");
         }
-        let (_, not_smooth) = compile("floor(x1) + x2");
+        let not_smooth = compile("floor(x1) + x2");
         assert!(!not_smooth.is_differentiable());
+        assert!(not_smooth.derivative_programs().is_none());
         assert!(!not_smooth.gradient(&Flat(&VALUES), |_, _| {}));
     }
 
     #[test]
-    fn large_expressions_are_split_and_keep_their_order() {
-        // 40 terms of two leaves each: 80 leaves, more than one exmex piece.
+    fn long_expressions_keep_their_order() {
+        // 40 products: ((t0 − t1) − t2) − … with t_k = (k mod 7 + 0.5)·x_(1 + k mod 8), as Rust computes it.
         let text: String = (0..40).map(|k| format!("{}.5*x{}", k % 7, 1 + k % 8)).collect::<Vec<_>>().join(" - ");
-        let (parsed, expression) = compile(&text);
-        assert!(parsed.ast.leaves() > MAX_PIECE_LEAVES);
-        assert!(expression.piece_count() >= 3, "{}", expression.piece_count());
-        assert_eq!(expression.evaluate(&Flat(&VALUES)).to_bits(), reference(&parsed, &VALUES).to_bits());
+        let term = |k: usize| ((k % 7) as f64 + 0.5) * VALUES[k % 8];
+        let native = (1..40).fold(term(0), |sum, k| sum - term(k));
+        let expression = compile(&text);
+        assert_eq!(expression.evaluate(&Flat(&VALUES)).to_bits(), native.to_bits());
+        assert_eq!(expression.program().stack(), 1, "a left-leaning sum keeps one partial sum on the stack");
         let mut count = 0;
         assert!(expression.gradient(&Flat(&VALUES), |_, _| count += 1));
         assert_eq!(count, 8);
     }
 
-    /// Random expression text over the grammar, with every kind of node.
-    fn expression_text() -> impl Strategy<Value = String> {
+    /// An expression generated for the cross-check: its text, and its value computed by Rust code that shares
+    /// nothing with the parser or the evaluator.
+    #[derive(Debug, Clone)]
+    enum Term {
+        Name(&'static str),
+        Number(f64),
+        Negate(Box<Term>),
+        Binary(&'static str, Box<Term>, Box<Term>),
+        Call(&'static str, Box<Term>),
+        Call2(&'static str, Box<Term>, Box<Term>),
+    }
+
+    impl Term {
+        /// The text, operands of operators in parentheses unless they are names, numbers or calls.
+        fn text(&self) -> String {
+            let operand = |t: &Term| match t {
+                Term::Negate(_) | Term::Binary(..) => format!("({})", t.text()),
+                _ => t.text(),
+            };
+            match self {
+                Term::Name(name) => name.to_string(),
+                Term::Number(v) => format!("{v}"),
+                Term::Negate(a) => format!("-{}", operand(a)),
+                Term::Binary(op, a, b) => format!("{} {op} {}", operand(a), operand(b)),
+                Term::Call(f, a) => format!("{f}({})", a.text()),
+                Term::Call2(f, a, b) => format!("{f}({}, {})", a.text(), b.text()),
+            }
+        }
+
+        fn native(&self, values: &[f64]) -> f64 {
+            match self {
+                Term::Name(name) => match *name {
+                    "t" => values[8],
+                    "a.x1" => values[9],
+                    "b.x2" => values[12],
+                    "k" => K,
+                    x => values[x[1..].parse::<usize>().unwrap() - 1],
+                },
+                Term::Number(v) => *v,
+                Term::Negate(a) => -a.native(values),
+                Term::Binary(op, a, b) => {
+                    let (a, b) = (a.native(values), b.native(values));
+                    match *op {
+                        "+" => a + b,
+                        "-" => a - b,
+                        "*" => a * b,
+                        "/" => a / b,
+                        "^" => a.powf(b),
+                        other => unreachable!("{other}"),
+                    }
+                }
+                Term::Call(f, a) => {
+                    let a = a.native(values);
+                    match *f {
+                        "sin" => a.sin(),
+                        "cos" => a.cos(),
+                        "tan" => a.tan(),
+                        "exp" => a.exp(),
+                        "ln" => a.ln(),
+                        "tanh" => a.tanh(),
+                        "abs" => a.abs(),
+                        "sqrt" => a.sqrt(),
+                        "atan" => a.atan(),
+                        "floor" => a.floor(),
+                        other => unreachable!("{other}"),
+                    }
+                }
+                Term::Call2(f, a, b) => {
+                    let (a, b) = (a.native(values), b.native(values));
+                    match *f {
+                        "atan2" => a.atan2(b),
+                        "min" => a.min(b),
+                        "max" => a.max(b),
+                        other => unreachable!("{other}"),
+                    }
+                }
+            }
+        }
+    }
+
+    /// Random expressions over the grammar, with every kind of node, nested up to 8 levels.
+    fn term() -> impl Strategy<Value = Term> {
         let leaf = prop_oneof![
-            (0u32..8).prop_map(|k| format!("x{}", k + 1)),
-            Just("t".to_string()),
-            Just("a.x1".to_string()),
-            Just("b.x2".to_string()),
-            Just("k".to_string()),
-            (0.0f64..5.0).prop_map(|v| format!("{v}")),
-        ];
-        leaf.prop_recursive(6, 64, 3, |inner| {
             prop_oneof![
-                (inner.clone(), prop_oneof![Just("+"), Just("-"), Just("*"), Just("/"), Just("^")], inner.clone())
-                    .prop_map(|(a, op, b)| format!("{a} {op} {b}")),
-                (inner.clone(), prop_oneof![Just("+"), Just("-"), Just("*"), Just("/")], inner.clone())
-                    .prop_map(|(a, op, b)| format!("({a}) {op} ({b})")),
-                inner.clone().prop_map(|a| format!("-{a}")),
-                inner.clone().prop_map(|a| format!("-({a})")),
-                (
-                    prop_oneof![Just("sin"), Just("cos"), Just("exp"), Just("tanh"), Just("abs"), Just("sqrt")],
+                Just("x1"),
+                Just("x2"),
+                Just("x3"),
+                Just("x8"),
+                Just("t"),
+                Just("a.x1"),
+                Just("b.x2"),
+                Just("k")
+            ]
+            .prop_map(Term::Name),
+            prop_oneof![(0.0f64..5.0), Just(0.0), Just(1.0), Just(2.0)].prop_map(Term::Number),
+        ];
+        leaf.prop_recursive(8, 96, 2, |inner| {
+            prop_oneof![
+                3 => (prop_oneof![Just("+"), Just("-"), Just("*"), Just("/"), Just("^")], inner.clone(), inner.clone())
+                    .prop_map(|(op, a, b)| Term::Binary(op, Box::new(a), Box::new(b))),
+                1 => inner.clone().prop_map(|a| Term::Negate(Box::new(a))),
+                1 => (
+                    prop_oneof![
+                        Just("sin"),
+                        Just("cos"),
+                        Just("tan"),
+                        Just("exp"),
+                        Just("ln"),
+                        Just("tanh"),
+                        Just("abs"),
+                        Just("sqrt"),
+                        Just("atan"),
+                        Just("floor")
+                    ],
                     inner.clone()
                 )
-                    .prop_map(|(f, a)| format!("{f}({a})")),
-                (prop_oneof![Just("atan2"), Just("min"), Just("max")], inner.clone(), inner)
-                    .prop_map(|(f, a, b)| format!("{f}({a}, {b})")),
+                    .prop_map(|(f, a)| Term::Call(f, Box::new(a))),
+                1 => (prop_oneof![Just("atan2"), Just("min"), Just("max")], inner.clone(), inner)
+                    .prop_map(|(f, a, b)| Term::Call2(f, Box::new(a), Box::new(b))),
             ]
         })
     }
 
-    proptest! {
-        #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+    /// A value of an input: ordinary, or one where operations reach their edges (0, −0, 1, large).
+    fn value() -> impl Strategy<Value = f64> {
+        prop_oneof![6 => -3.0f64..3.0, 1 => Just(0.0), 1 => Just(-0.0), 1 => Just(1.0), 1 => Just(-1e3)]
+    }
 
-        /// exmex, handed the parenthesised tree, computes exactly what the tree says, bit for bit.
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+        /// The program computes what the same formula written as Rust code computes, bit for bit, at random
+        /// inputs. A NaN matches any NaN: Rust leaves the sign and payload of a NaN result unspecified (the
+        /// compiler may swap the operands of `a + b`, which picks the other NaN), so no evaluator can promise them.
         #[test]
-        fn exmex_reproduces_the_tree_bit_for_bit(text in expression_text()) {
+        fn programs_compute_what_rust_computes_bit_for_bit(
+            term in term(),
+            values in proptest::collection::vec(value(), 13),
+        ) {
+            let text = term.text();
             let parsed = match parse(&text, &resolver) {
                 Ok(parsed) => parsed,
-                // Constant subtrees that fold to NaN or inf are rejected; nothing to compare.
-                Err(e) => { prop_assert!(e.message.contains("evaluates to"), "{text}: {e:?}"); return Ok(()); }
+                // Constant subtrees that fold to NaN or inf are refused; nothing to compare.
+                Err(e) => {
+                    prop_assert!(e.message.contains("evaluates to"), "{text}: {e:?}");
+                    return Ok(());
+                }
             };
             let expression = Expression::compile(&text, &parsed, input).unwrap();
-            for shift in [0.0, 0.37, -1.1] {
-                let values: Vec<f64> = VALUES.iter().map(|v| v + shift).collect();
-                let got = expression.evaluate(&Flat(&values));
-                let want = reference(&parsed, &values);
-                prop_assert!(got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
-                    "{text}: exmex {got} vs tree {want} (as understood: {})", parsed.understood());
-            }
+            let got = expression.evaluate(&Flat(&values));
+            let want = term.native(&values);
+            prop_assert!(got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                "{text} at {values:?}: program {got} vs Rust {want} (as understood: {})", parsed.understood());
         }
     }
 }

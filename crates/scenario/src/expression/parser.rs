@@ -329,6 +329,7 @@ fn fold_binary(op: BinaryOperator, left: Ast, right: Ast, span: Span, text: &str
 mod tests {
     use super::*;
     use crate::expression::functions::Function;
+    use crate::expression::program::evaluate_tree;
 
     fn resolver(name: &str) -> Result<Resolved, String> {
         match name {
@@ -381,7 +382,7 @@ mod tests {
                     Variable::NeighbourState { .. } => x[3],
                 })
                 .collect();
-            assert_eq!(parsed.ast.evaluate(&variables), expected, "{text}");
+            assert_eq!(evaluate_tree(&parsed.ast, &variables), expected, "{text}");
         }
     }
 

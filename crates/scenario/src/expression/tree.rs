@@ -21,23 +21,12 @@ pub enum Ast {
 }
 
 impl Ast {
-    /// Number of leaves (numbers and variable occurrences): the nodes of exmex's flat representation.
+    /// Number of leaves (numbers and variable occurrences).
     pub fn leaves(&self) -> usize {
         match self {
             Ast::Number(_) | Ast::Variable(_) => 1,
             Ast::Negate(a) | Ast::Function(_, a) => a.leaves(),
             Ast::Binary(_, a, b) | Ast::Function2(_, a, b) => a.leaves() + b.leaves(),
-        }
-    }
-    /// Evaluates the tree directly (the reference semantics the compiled form must reproduce bit for bit).
-    pub fn evaluate(&self, variables: &[f64]) -> f64 {
-        match self {
-            Ast::Number(v) => *v,
-            Ast::Variable(i) => variables[*i],
-            Ast::Negate(a) => -a.evaluate(variables),
-            Ast::Binary(op, a, b) => op.apply(a.evaluate(variables), b.evaluate(variables)),
-            Ast::Function(f, a) => f.apply(a.evaluate(variables)),
-            Ast::Function2(f, a, b) => f.apply(a.evaluate(variables), b.evaluate(variables)),
         }
     }
 }
