@@ -1,7 +1,8 @@
 //! One evaluation of a compiled expression against the same formula written as Rust code: the paper's terms
 //! (α_i, η_i, a χ_ij, eq. 1–2), the gradient of α_i, and a sum of 40 products.
 //!
-//! Run with `cargo bench -p resilient-scenario --bench expression`.
+//! Run with `cargo bench -p resilient-scenario --bench expression`. Every sample times 1000 evaluations: a first
+//! call can be much slower than the others, which would otherwise make divan time single calls.
 
 use divan::black_box;
 use resilient_scenario::expression::parse;
@@ -44,13 +45,13 @@ const INTERCONNECTION: &str = "cos(0.5*exp(x1))";
 
 const STATE: State = State([0.3, -0.7]);
 
-#[divan::bench]
+#[divan::bench(sample_size = 1000)]
 fn nominal_expression(bencher: divan::Bencher) {
     let expression = compile(NOMINAL);
     bencher.bench_local(|| expression.evaluate(black_box(&STATE)));
 }
 
-#[divan::bench]
+#[divan::bench(sample_size = 1000)]
 fn nominal_native(bencher: divan::Bencher) {
     let (k, c) = (15.0 * 10.0 * 0.5 / 9.81, 2.0 / 9.81);
     bencher.bench_local(|| {
@@ -59,13 +60,13 @@ fn nominal_native(bencher: divan::Bencher) {
     });
 }
 
-#[divan::bench]
+#[divan::bench(sample_size = 1000)]
 fn uncertainty_expression(bencher: divan::Bencher) {
     let expression = compile(UNCERTAINTY);
     bencher.bench_local(|| expression.evaluate(black_box(&STATE)));
 }
 
-#[divan::bench]
+#[divan::bench(sample_size = 1000)]
 fn uncertainty_native(bencher: divan::Bencher) {
     bencher.bench_local(|| {
         let x = &black_box(&STATE).0;
@@ -73,19 +74,19 @@ fn uncertainty_native(bencher: divan::Bencher) {
     });
 }
 
-#[divan::bench]
+#[divan::bench(sample_size = 1000)]
 fn interconnection_expression(bencher: divan::Bencher) {
     let expression = compile(INTERCONNECTION);
     bencher.bench_local(|| expression.evaluate(black_box(&STATE)));
 }
 
-#[divan::bench]
+#[divan::bench(sample_size = 1000)]
 fn interconnection_native(bencher: divan::Bencher) {
     bencher.bench_local(|| (0.5 * black_box(&STATE).0[0].exp()).cos());
 }
 
 /// ∂α/∂x1 and ∂α/∂x2 through [`Expression::gradient`].
-#[divan::bench]
+#[divan::bench(sample_size = 1000)]
 fn nominal_gradient_expression(bencher: divan::Bencher) {
     let expression = compile(NOMINAL);
     bencher.bench_local(|| {
@@ -100,7 +101,7 @@ fn nominal_gradient_expression(bencher: divan::Bencher) {
 }
 
 /// `0.5*x1 - 1.5*x2 - 2.5*x1 - …`: 40 products, 80 leaves.
-#[divan::bench]
+#[divan::bench(sample_size = 1000)]
 fn long_sum_expression(bencher: divan::Bencher) {
     let text: String = (0..40).map(|k| format!("{}.5*x{}", k % 7, 1 + k % 2)).collect::<Vec<_>>().join(" - ");
     let expression = compile(&text);
