@@ -9,7 +9,7 @@ impl Ast {
     /// Writes the tree with every operation parenthesised, variables named by `name`, numbers exactly.
     pub fn write(&self, out: &mut String, name: &dyn Fn(usize) -> String, top: bool) {
         match self {
-            Ast::Number(v) => out.push_str(&format_number(*v)),
+            Ast::Number(v) => out.push_str(&resilient_text::number::display(*v)),
             Ast::Variable(i) => out.push_str(&name(*i)),
             Ast::Negate(a) => {
                 if !top {
@@ -48,11 +48,6 @@ impl Ast {
             }
         }
     }
-}
-
-/// A number as the shortest text that reads back to the same `f64` (`Display` of `f64`; never exponent notation).
-pub fn format_number(value: f64) -> String {
-    format!("{value}")
 }
 
 impl Parsed {

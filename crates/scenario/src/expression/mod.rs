@@ -30,7 +30,6 @@ pub mod program;
 pub mod tree;
 
 pub use error::{ExpressionError, Span};
-pub use format::format_number;
 pub use functions::{BinaryOperator, FUNCTIONS, FUNCTIONS2, Function, Function2};
 pub use lexer::MAX_TOKENS;
 pub use machine::{Input, Inputs};
