@@ -47,6 +47,58 @@ pub enum Command {
     Plot(PlotArgs),
 }
 
+/// `--out DIR` (required) and `--force`: where a command writes, and whether it may write over an earlier run.
+#[derive(Debug, Clone, Args)]
+pub struct OutputDirectory {
+    /// Write the outputs into this directory (created; a non-empty one needs --force).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Overwrite the files of an existing non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// `--out DIR` (optional) and `--force`.
+#[derive(Debug, Clone, Args)]
+pub struct OptionalOutputDirectory {
+    /// Write the outputs into this directory (created; a non-empty one needs --force).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Overwrite the files of an existing non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// `--threads N`.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct Threads {
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// `--tol S` and `--points N`: how a threshold search brackets and bisects.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct SearchFlags {
+    /// Bisect until the bracket is at most this wide, in seconds.
+    #[arg(long, value_name = "S", default_value_t = resilient_experiments::SearchSettings::default().tolerance, allow_negative_numbers = true)]
+    pub tol: f64,
+    /// Points of the bracketing scan (ends included).
+    #[arg(long, value_name = "N", default_value_t = resilient_experiments::SearchSettings::default().points)]
+    pub points: usize,
+}
+
+/// `--horizon T` and `--dt DT`: a shorter run, another RK4 step.
+#[derive(Debug, Clone, Copy, Default, Args)]
+pub struct HorizonAndStep {
+    /// Horizon T in seconds.
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub horizon: Option<f64>,
+    /// RK4 step in seconds (default 1e-3).
+    #[arg(long, value_name = "DT", allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+}
+
 /// `resilient paper`.
 #[derive(Debug, Args)]
 pub struct PaperArgs {
@@ -61,24 +113,19 @@ pub struct PaperArgs {
     /// `default` alone runs the defaults only.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub readings: Option<Vec<String>>,
-    /// A shorter horizon T in seconds, for quick checks (the report says its numbers are not the paper's setting).
-    #[arg(long, value_name = "T", allow_negative_numbers = true)]
-    pub horizon: Option<f64>,
-    /// Another RK4 step in seconds (default 1e-3).
-    #[arg(long, value_name = "DT", allow_negative_numbers = true)]
-    pub dt: Option<f64>,
-    /// Bisection tolerance of the threshold searches, in seconds.
-    #[arg(long, value_name = "S", default_value_t = 1e-3, allow_negative_numbers = true)]
-    pub tol: f64,
-    /// Points of each threshold search's bracketing scan.
-    #[arg(long, value_name = "N", default_value_t = 32)]
-    pub points: usize,
+    /// A shorter horizon or another RK4 step, for quick checks (the report says its numbers are not the paper's
+    /// setting).
+    #[command(flatten)]
+    pub run: HorizonAndStep,
+    /// How the threshold searches bracket and bisect.
+    #[command(flatten)]
+    pub search: SearchFlags,
     /// Skip the threshold searches.
     #[arg(long)]
     pub no_thresholds: bool,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_name = "N")]
-    pub threads: Option<usize>,
+    /// Worker threads.
+    #[command(flatten)]
+    pub threads: Threads,
 }
 
 /// `resilient plot`.
@@ -86,12 +133,10 @@ pub struct PaperArgs {
 pub struct PlotArgs {
     /// A directory written by `resilient simulate SCENARIO --out DIR` (trajectory.csv and summary.json).
     pub run: PathBuf,
-    /// Write the figures here instead of into the run's directory (new, empty, or holding only earlier figures).
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Write into an `--out` directory that holds other files.
-    #[arg(long)]
-    pub force: bool,
+    /// Write the figures here instead of into the run's directory (new, empty, or holding only earlier figures;
+    /// one that holds other files needs --force).
+    #[command(flatten)]
+    pub output: OptionalOutputDirectory,
 }
 
 /// `resilient check`.
@@ -109,11 +154,8 @@ pub struct SimulateArgs {
     #[arg(required_unless_present = "list")]
     pub scenario: Option<String>,
     /// Write trajectory.csv and summary.json into this directory (without it, print the table only).
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Overwrite the files of an existing non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OptionalOutputDirectory,
     /// Also write every weight θ̂_ik (columns theta{i}_{k}), not only ‖θ̂_i‖.
     #[arg(long)]
     pub weights: bool,
@@ -187,21 +229,18 @@ pub struct ThresholdArgs {
     /// Vary only window K (1-based, in start order); for resting, the resting time after window K (default 1).
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
-    /// Bisect until the bracket is at most this wide, in seconds.
-    #[arg(long, value_name = "S", default_value_t = 1e-3, allow_negative_numbers = true)]
-    pub tol: f64,
-    /// Points of the bracketing scan (ends included).
-    #[arg(long, value_name = "N", default_value_t = 32)]
-    pub points: usize,
+    /// How the search brackets and bisects.
+    #[command(flatten)]
+    pub search: SearchFlags,
     /// Lower end of the searched range, in seconds.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub min: Option<f64>,
     /// Upper end of the searched range, in seconds.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub max: Option<f64>,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_name = "N")]
-    pub threads: Option<usize>,
+    /// Worker threads.
+    #[command(flatten)]
+    pub threads: Threads,
     /// Print the report as JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -216,17 +255,14 @@ pub struct SweepArgs {
     /// The sweep file (TOML; see the README).
     pub file: PathBuf,
     /// Write results.csv and sweep.json (and results.parquet with --parquet) into this directory.
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
-    /// Overwrite the files of an existing non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OutputDirectory,
     /// Run only the K-th of N deterministic slices (runs r with r mod N = K − 1); join them with `resilient merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_name = "N")]
-    pub threads: Option<usize>,
+    /// Worker threads.
+    #[command(flatten)]
+    pub threads: Threads,
     /// Also write results.parquet (needs a build with the `parquet` feature).
     #[arg(long)]
     pub parquet: bool,
@@ -242,11 +278,8 @@ pub struct MergeArgs {
     #[arg(required = true)]
     pub shards: Vec<PathBuf>,
     /// Write the full results.csv and sweep.json (and results.parquet with --parquet) into this directory.
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
-    /// Overwrite the files of an existing non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OutputDirectory,
     /// Also write results.parquet (needs a build with the `parquet` feature).
     #[arg(long)]
     pub parquet: bool,
@@ -273,14 +306,11 @@ pub struct MapArgs {
     #[arg(long, value_name = "K")]
     pub window: Option<usize>,
     /// Write map.csv, map.svg and map.png into this directory.
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
-    /// Overwrite the files of an existing non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_name = "N")]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub output: OutputDirectory,
+    /// Worker threads.
+    #[command(flatten)]
+    pub threads: Threads,
     /// Start a large map without asking.
     #[arg(long)]
     pub yes: bool,
@@ -301,10 +331,7 @@ pub struct BenchSweepArgs {
     /// Measurements per thread count (the median is reported).
     #[arg(long, value_name = "N", default_value_t = 5)]
     pub repeats: usize,
-    /// RK4 step in seconds.
-    #[arg(long, value_name = "DT", default_value_t = 1e-3, allow_negative_numbers = true)]
-    pub dt: f64,
-    /// Horizon T in seconds (default: the scenario's).
-    #[arg(long, value_name = "T", allow_negative_numbers = true)]
-    pub horizon: Option<f64>,
+    /// The horizon (default: the scenario's) and the RK4 step of the runs.
+    #[command(flatten)]
+    pub run: HorizonAndStep,
 }

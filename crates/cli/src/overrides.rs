@@ -81,18 +81,15 @@ pub struct RunFlags {
     /// Integrator: rk4 (fixed step, default) or dp5 (adaptive Dormand–Prince 5(4)).
     #[arg(long, value_enum, value_name = "rk4|dp5")]
     pub integrator: Option<IntegratorFlag>,
-    /// RK4 step in seconds (default 1e-3).
-    #[arg(long, value_name = "DT", allow_negative_numbers = true)]
-    pub dt: Option<f64>,
     /// DP5 relative tolerance (default 1e-8).
     #[arg(long, value_name = "RTOL", allow_negative_numbers = true)]
     pub rtol: Option<f64>,
     /// DP5 absolute tolerance (default 1e-10).
     #[arg(long, value_name = "ATOL", allow_negative_numbers = true)]
     pub atol: Option<f64>,
-    /// Horizon T in seconds.
-    #[arg(long, value_name = "T", allow_negative_numbers = true)]
-    pub horizon: Option<f64>,
+    /// The horizon and the RK4 step.
+    #[command(flatten)]
+    pub run: crate::cli::HorizonAndStep,
     /// Trajectory sample interval in seconds (default 0.01).
     #[arg(long, value_name = "DT_OUT", allow_negative_numbers = true)]
     pub sample: Option<f64>,
@@ -167,10 +164,10 @@ impl RunFlags {
             omega: self.omega.map(StandardBound::from),
             sigma: self.sigma,
             integrator: self.integrator.map(IntegratorKind::from),
-            dt: self.dt,
+            dt: self.run.dt,
             rtol: self.rtol,
             atol: self.atol,
-            horizon: self.horizon,
+            horizon: self.run.horizon,
             sample: self.sample,
             replay: self.replay.map(ReplayMode::from),
             max_memory,
@@ -180,7 +177,7 @@ impl RunFlags {
     /// `scenario` with the flags applied and checked; warns when `--horizon` cuts the schedule.
     pub fn apply(&self, scenario: &Scenario) -> Result<Scenario, Failure> {
         let changed = self.overrides()?.apply(scenario).map_err(override_failure)?;
-        if self.horizon.is_some()
+        if self.run.horizon.is_some()
             && let Some(warning) = horizon_warning(&changed)
         {
             eprintln!("warning: {warning}");

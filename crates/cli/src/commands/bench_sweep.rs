@@ -9,7 +9,7 @@ use std::time::Instant;
 use resilient_experiments::map::linspace;
 use resilient_experiments::sweep::{Axis, AxisValues, Design, SweepPlan, Targets, run_sweep};
 use resilient_experiments::{ScheduleParameter, Target};
-use resilient_simulation::Overrides;
+use resilient_simulation::{IntegratorChoice, IntegratorKind, Overrides};
 use resilient_text::list::count;
 
 use crate::cli::BenchSweepArgs;
@@ -47,7 +47,14 @@ pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
     if !(1..=100_000).contains(&args.runs) || !(1..=1000).contains(&args.repeats) {
         return Err(input("--runs must be in 1..=100000 and --repeats in 1..=1000"));
     }
-    let overrides = Overrides { dt: Some(args.dt), horizon: args.horizon, ..Overrides::default() };
+    // The benchmark runs RK4, at the default step unless --dt says otherwise.
+    let dt = args.run.dt.unwrap_or(IntegratorChoice::DEFAULT_DT);
+    let overrides = Overrides {
+        integrator: Some(IntegratorKind::Rk4),
+        dt: Some(dt),
+        horizon: args.run.horizon,
+        ..Overrides::default()
+    };
     let scenario = overrides.apply(&scenarios::load(&args.scenario)?).map_err(override_failure)?;
     let tau = scenario.schedule().max_delay();
     if tau <= 0.0 {
@@ -71,7 +78,7 @@ pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
         count(plan.len(), "run", "runs"),
         first,
         last,
-        args.dt,
+        dt,
         plan.base().settings().horizon,
         count(args.repeats, "repeat", "repeats")
     );

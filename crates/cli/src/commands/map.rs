@@ -91,8 +91,8 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     let x = axis(x_parameter, "--x", &args.x_range)?;
     let y = axis(y_parameter, "--y", &args.y_range)?;
     let plan = map_plan(scenario, &x, &y, targets).map_err(|e| input(format!("the map: {e}")))?;
-    let pool = pool(args.threads)?;
-    check_directory(&args.out, args.force).map_err(output)?;
+    let pool = pool(args.threads.threads)?;
+    check_directory(&args.output.out, args.output.force).map_err(output)?;
     println!(
         "map of {}: {} × {} = {} runs ({} × {})",
         plan.base().name(),
@@ -129,9 +129,10 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     }
     let heat = map.heat_map(&overlays);
     let (converged, diverged, bounded) = map.counts();
-    begin_outputs(&args.out, args.force)?;
-    write_atomic(&args.out.join("map.csv"), &table.to_csv()).map_err(run_failure)?;
-    resilient_plot::write_figure(&heat, &args.out.join("map.svg"), &args.out.join("map.png")).map_err(run_failure)?;
+    begin_outputs(&args.output.out, args.output.force)?;
+    write_atomic(&args.output.out.join("map.csv"), &table.to_csv()).map_err(run_failure)?;
+    resilient_plot::write_figure(&heat, &args.output.out.join("map.svg"), &args.output.out.join("map.png"))
+        .map_err(run_failure)?;
     let axis_json =
         |axis: &MapAxis| serde_json::json!({ "parameter": axis.parameter.keyword(), "values": axis.values });
     let settings = serde_json::json!({
@@ -141,11 +142,17 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
         "window": args.window,
         "threads": pool.current_num_threads(),
     });
-    write_manifest(&args.out, vec![source], settings, schedule_seeds(plan.base()), &["map.csv", "map.svg", "map.png"])?;
+    write_manifest(
+        &args.output.out,
+        vec![source],
+        settings,
+        schedule_seeds(plan.base()),
+        &["map.csv", "map.svg", "map.png"],
+    )?;
     println!("{converged} converged, {diverged} diverged, {bounded} bounded but not converged");
     for note in heat.notes.iter().skip(2) {
         println!("{note}");
     }
-    println!("wrote {} (map.csv, map.svg, map.png)", args.out.display());
+    println!("wrote {} (map.csv, map.svg, map.png)", args.output.out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -13,7 +13,7 @@ use crate::failure::{Failure, input, output, run as run_failure};
 
 pub fn run(args: MergeArgs) -> Result<ExitCode, Failure> {
     check_parquet(args.parquet)?;
-    check_directory(&args.out, args.force).map_err(output)?;
+    check_directory(&args.output.out, args.output.force).map_err(output)?;
     let mut shards = Vec::with_capacity(args.shards.len());
     for dir in &args.shards {
         let (metadata, table) = read_shard(dir).map_err(input)?;
@@ -59,6 +59,6 @@ pub fn run(args: MergeArgs) -> Result<ExitCode, Failure> {
             }
         }
     }
-    write_table(&args.out, args.force, &table, &metadata, args.parquet, (sources, settings, seeds))?;
+    write_table(&args.output.out, args.output.force, &table, &metadata, args.parquet, (sources, settings, seeds))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -39,11 +39,11 @@ pub fn run(args: PaperArgs) -> Result<ExitCode, Failure> {
     };
     let settings = ReportSettings {
         readings,
-        horizon: args.horizon,
-        dt: args.dt,
+        horizon: args.run.horizon,
+        dt: args.run.dt,
         thresholds: (!args.no_thresholds).then_some(SearchSettings {
-            tolerance: args.tol,
-            points: args.points,
+            tolerance: args.search.tol,
+            points: args.search.points,
             minimum: None,
             maximum: None,
         }),
@@ -51,7 +51,7 @@ pub fn run(args: PaperArgs) -> Result<ExitCode, Failure> {
     };
     settings.validate().map_err(failure)?;
     prepare_report_directory(&args.out, args.force).map_err(failure)?;
-    let pool = pool(args.threads)?;
+    let pool = pool(args.threads.threads)?;
     let progress = |line: &str| eprintln!("{line}");
     let written = pool.install(|| {
         let report = PaperReport::build(&settings, &progress)?;

@@ -49,13 +49,13 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
         })
         .map_err(scenario_failure)?;
     // Refuse an output directory before the run, not after it.
-    if let Some(dir) = &args.out {
-        check_directory(dir, args.force).map_err(output)?;
+    if let Some(dir) = &args.output.out {
+        check_directory(dir, args.output.force).map_err(output)?;
     }
     let result = simulate(&scenario).map_err(simulation_failure)?;
     print_table(&scenario, &result);
-    if let Some(dir) = &args.out {
-        begin_outputs(dir, args.force)?;
+    if let Some(dir) = &args.output.out {
+        begin_outputs(dir, args.output.force)?;
         let summary = RunSummary::new(&scenario, &result, command_line());
         let trajectory = dir.join("trajectory.csv");
         let summary_path = dir.join("summary.json");

@@ -105,12 +105,12 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
     check_parquet(args.parquet)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose().map_err(input)?;
     let (plan, bytes, base_source) = load_plan(&args.file)?;
-    let pool = pool(args.threads)?;
+    let pool = pool(args.threads.threads)?;
     let runs: Vec<usize> = match shard {
         Some(shard) => shard.runs(plan.len()),
         None => (0..plan.len()).collect(),
     };
-    check_directory(&args.out, args.force).map_err(output)?;
+    check_directory(&args.output.out, args.output.force).map_err(output)?;
     let varied: Vec<&str> = plan.varied().iter().map(|p| p.keyword()).collect();
     let part = shard.map(|s| format!(", shard {s}: {} runs", runs.len())).unwrap_or_default();
     println!(
@@ -149,6 +149,6 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
     seeds.extend(schedule_seeds(plan.base()).into_iter().filter(|s| !seeds.contains(s)).collect::<Vec<_>>());
     let sweep_source = ScenarioSource::file(&args.file.display().to_string(), &args.file, &bytes);
     let manifest = (vec![sweep_source, base_source], settings, seeds);
-    write_table(&args.out, args.force, &table, &metadata, args.parquet, manifest)?;
+    write_table(&args.output.out, args.output.force, &table, &metadata, args.parquet, manifest)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -75,10 +75,11 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
         other => input(other),
     };
     let problem = ThresholdProblem::new(&scenario, parameter, target).map_err(flag)?;
-    let settings = SearchSettings { tolerance: args.tol, points: args.points, minimum: args.min, maximum: args.max };
+    let settings =
+        SearchSettings { tolerance: args.search.tol, points: args.search.points, minimum: args.min, maximum: args.max };
     // Check the range before starting the workers, so bad input fails fast.
     problem.range(&settings).map_err(flag)?;
-    let pool = pool(args.threads)?;
+    let pool = pool(args.threads.threads)?;
     // Theorems 1–2 bound durations and resting times only: for the other parameters the bounds are not computed.
     let bound = Theorem::bounding(problem.parameter()).and_then(|_| {
         theorem_bounds(&scenario).and_then(|bounds| bounds.bound_for(problem.parameter(), problem.target()))
