@@ -48,6 +48,7 @@ pub mod dynamics;
 pub mod error;
 pub mod expression;
 pub mod report;
+mod source;
 
 mod build;
 mod raw;
@@ -62,6 +63,7 @@ pub use build::{MAX_GENERATED_WINDOWS, MAX_ORDER, MAX_SUBSYSTEMS, MAX_WINDOW_CHA
 pub use dynamics::{ExpressionBound, ExpressionSubsystem};
 pub use error::{Location, ScenarioFileError};
 pub use report::{report, warnings};
+pub use source::{NameError, NamedScenario, is_file, named};
 
 /// A validated scenario file: the scenario the engine runs, and the expressions it was built from.
 #[derive(Debug, Clone)]

@@ -3,17 +3,15 @@
 use std::process::ExitCode;
 
 use crate::cli::CheckArgs;
-use crate::failure::Failure;
-use crate::scenarios;
+use crate::failure::{Failure, input};
 
 pub fn run(args: CheckArgs) -> Result<ExitCode, Failure> {
-    let (report, warnings) = if scenarios::is_file(&args.scenario) {
-        let file = scenarios::load_scenario_file(&args.scenario)?;
-        (file.report(), file.warnings().len())
-    } else {
-        let scenario = scenarios::load(&args.scenario)?;
-        (resilient_scenario::report(&scenario, None), resilient_scenario::warnings(&scenario).len())
+    let named = resilient_scenario::named(&args.scenario).map_err(input)?;
+    let report = match &named.file {
+        Some(file) => file.report(),
+        None => resilient_scenario::report(&named.scenario, None),
     };
+    let warnings = resilient_scenario::warnings(&named.scenario).len();
     print!("{report}");
     println!();
     println!(

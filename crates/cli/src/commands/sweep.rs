@@ -1,11 +1,11 @@
 //! `resilient sweep`: run a sweep file (or one shard of it) in parallel and write its table.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 use resilient_experiments::sweep::{
-    METADATA_JSON, PARQUET_AVAILABLE, RESULTS_CSV, RESULTS_PARQUET, Shard, SweepFile, SweepMetadata, SweepPlan,
-    SweepTable, fingerprint, records_csv,
+    METADATA_JSON, PARQUET_AVAILABLE, RESULTS_CSV, RESULTS_PARQUET, Shard, SweepMetadata, SweepPlan, SweepTable,
+    fingerprint, records_csv,
 };
 use resilient_output::{ScenarioSource, check_directory, scenario_settings, schedule_seeds, write_atomic};
 
@@ -13,8 +13,6 @@ use crate::cli::SweepArgs;
 use crate::commands::parallel::{pool, run_estimated};
 use crate::commands::{begin_outputs, command_line, write_manifest};
 use crate::failure::{Failure, input, output, run as run_failure};
-use crate::scenarios;
-use resilient_simulation::Override;
 use resilient_text::duration;
 
 /// Refuses `--parquet` in a build without the feature, before anything runs.
@@ -66,31 +64,14 @@ fn to_parquet(_table: &SweepTable) -> Result<Vec<u8>, Failure> {
     Err(input("--parquet: this build has no Parquet support"))
 }
 
-/// The base scenario of a sweep file: a built-in name, or a file relative to the sweep file's directory.
-fn base_spec(file: &Path, base: &str) -> String {
-    if resilient_cases::builtin(base).is_some() {
-        return base.to_string();
-    }
-    let relative = file.parent().map(|dir| dir.join(base)).unwrap_or_else(|| PathBuf::from(base));
-    if Path::new(base).is_relative() && relative.exists() { relative.display().to_string() } else { base.to_string() }
-}
-
-/// Reads and validates a sweep file into a plan; every error names the file. Also returns the file's bytes and
-/// where the base scenario came from.
+/// Reads and validates a sweep file into a plan (every error names the file), printing the base scenario's
+/// warnings. Also returns the file's bytes and where the base scenario came from.
 pub fn load_plan(path: &Path) -> Result<(SweepPlan, Vec<u8>, ScenarioSource), Failure> {
-    let name = path.display();
-    let bytes = std::fs::read(path).map_err(|e| input(format!("{name}: {e}")))?;
-    let text = std::str::from_utf8(&bytes).map_err(|_| input(format!("{name}: not UTF-8 text")))?;
-    let file = SweepFile::parse(text).map_err(|e| input(format!("{name}: {e}")))?;
-    let (scenario, base_source) =
-        scenarios::load_with_source(&base_spec(path, &file.base)).map_err(|e| input(format!("{name}: base: {e}")))?;
-    let overrides = file.settings.overrides().map_err(|e| input(format!("{name}: {e}")))?;
-    let key = |field: Override| format!("`{}`", field.key());
-    let scenario =
-        overrides.apply(&scenario).map_err(|e| input(format!("{name}: [settings]: {}", e.describe(&key))))?;
-    let (design, targets) = file.design().map_err(|e| input(format!("{name}: {e}")))?;
-    let plan = SweepPlan::new(scenario, design, targets).map_err(|e| input(format!("{name}: {e}")))?;
-    Ok((plan, bytes, base_source))
+    let loaded = resilient_experiments::sweep::load(path).map_err(input)?;
+    for warning in &loaded.warnings {
+        eprintln!("warning: {warning}");
+    }
+    Ok((loaded.plan, loaded.bytes, loaded.base))
 }
 
 /// The seed of a random sweep (none for a grid).

@@ -8,6 +8,7 @@
 //! count, and the [`Shard`]s of a sweep merge back into the unsharded table byte for byte.
 
 mod file;
+mod load;
 pub mod random;
 mod shard;
 mod table;
@@ -19,6 +20,7 @@ use crate::variation::{ScheduleChange, VariationError, channels_text};
 use resilient_anomaly::{ScheduleParameter, Target};
 
 pub use file::{SettingsOverrides, SweepFile};
+pub use load::{LoadedSweep, SweepLoadError, from_text, load};
 pub use shard::{Shard, ShardError};
 pub use table::{
     METADATA_JSON, MergeError, PARQUET_AVAILABLE, RESULTS_CSV, RESULTS_PARQUET, SweepMetadata, SweepTable, TableColumn,
