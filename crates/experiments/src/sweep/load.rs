@@ -48,7 +48,7 @@ pub enum SweepLoadError {
         /// The file.
         file: String,
         /// Why.
-        error: NameError,
+        error: Box<NameError>,
     },
     /// `[settings]` cannot be applied to the base.
     #[error("{file}: [settings]: {}", error.describe(&|field: Override| format!("`{}`", field.key())))]
@@ -94,7 +94,7 @@ pub fn from_text(text: &str, file: &str, directory: Option<&Path>) -> Result<Loa
     let plan_error = |error: SweepError| SweepLoadError::Plan { file: file.to_string(), error };
     let sweep = SweepFile::parse(text).map_err(|message| SweepLoadError::Syntax { file: file.to_string(), message })?;
     let named = resilient_scenario::named(&base_name(directory, &sweep.base))
-        .map_err(|error| SweepLoadError::Base { file: file.to_string(), error })?;
+        .map_err(|error| SweepLoadError::Base { file: file.to_string(), error: Box::new(error) })?;
     let overrides = sweep.settings.overrides().map_err(plan_error)?;
     let scenario =
         overrides.apply(&named.scenario).map_err(|error| SweepLoadError::Settings { file: file.to_string(), error })?;
