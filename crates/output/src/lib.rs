@@ -3,6 +3,7 @@
 
 mod atomic;
 mod manifest;
+mod run_directory;
 mod summary;
 mod table;
 
@@ -13,5 +14,6 @@ pub use atomic::{
 pub use manifest::{
     MANIFEST_JSON, Manifest, ScenarioSource, remove_previous_outputs, scenario_settings, schedule_seeds, sha256_hex,
 };
+pub use run_directory::{RunDirectory, SUMMARY_JSON, TRAJECTORY_CSV};
 pub use summary::{DivergenceSummary, IntegratorSummary, RunSummary, WindowSummary};
 pub use table::{trajectory_csv, write_trajectory_csv};

@@ -3,14 +3,11 @@
 use std::process::ExitCode;
 
 use resilient_cases::BUILTIN_SCENARIOS;
-use resilient_output::{
-    MANIFEST_JSON, RunSummary, check_directory, scenario_settings, schedule_seeds, write_atomic, write_atomic_with,
-    write_trajectory_csv,
-};
+use resilient_output::{RunDirectory, check_directory};
 use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate};
 
 use crate::cli::SimulateArgs;
-use crate::commands::{begin_outputs, command_line, write_manifest};
+use crate::commands::command_line;
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::overrides::{scenario_failure, simulation_failure};
 use crate::scenarios;
@@ -55,20 +52,10 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
     let result = simulate(&scenario).map_err(simulation_failure)?;
     print_table(&scenario, &result);
     if let Some(dir) = &args.output.out {
-        begin_outputs(dir, args.output.force)?;
-        let summary = RunSummary::new(&scenario, &result, command_line());
-        let trajectory = dir.join("trajectory.csv");
-        let summary_path = dir.join("summary.json");
-        write_atomic_with(&trajectory, |out| write_trajectory_csv(&result.trajectory, out)).map_err(run_failure)?;
-        write_atomic(&summary_path, summary.to_json().as_bytes()).map_err(run_failure)?;
-        write_manifest(
-            dir,
-            vec![source],
-            scenario_settings(&scenario),
-            schedule_seeds(&scenario),
-            &["trajectory.csv", "summary.json"],
-        )?;
-        println!("wrote {} (trajectory.csv, summary.json, {MANIFEST_JSON})", dir.display());
+        let command = command_line();
+        let run = RunDirectory { scenario: &scenario, result: &result, source: &source, command: &command };
+        let files = run.write(dir, args.output.force).map_err(output)?;
+        println!("wrote {} ({})", dir.display(), files.join(", "));
     }
     if args.fail_on_divergence && result.metrics.divergence.is_some() {
         return Err(run_failure("the run diverged (--fail-on-divergence)"));
