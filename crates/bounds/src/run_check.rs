@@ -2,6 +2,8 @@
 //! the Lipschitz constants, and the largest ‖θ̂_i‖ and |λ̂_i|. Read from every subsystem at every output sample
 //! through a [`SampleObserver`], so it does not depend on which subsystems the trajectory records.
 
+use std::ops::ControlFlow;
+
 use resilient_model::Network;
 use resilient_simulation::{Sample, SampleObserver, Scenario, SimulationError, SimulationResult, simulate_observed};
 
@@ -47,7 +49,7 @@ impl<'a> RunWatch<'a> {
 }
 
 impl SampleObserver for RunWatch<'_> {
-    fn observe(&mut self, sample: &Sample<'_>) {
+    fn observe(&mut self, sample: &Sample<'_>) -> ControlFlow<()> {
         let x = sample.state();
         for (c, &value) in x.iter().enumerate() {
             self.lower[c] = self.lower[c].min(value);
@@ -75,6 +77,7 @@ impl SampleObserver for RunWatch<'_> {
             self.max_weight_norm[i] = self.max_weight_norm[i].max(sample.weight_norm(i).abs());
             self.max_bounding_parameter[i] = self.max_bounding_parameter[i].max(sample.bounding_parameter(i).abs());
         }
+        ControlFlow::Continue(())
     }
 }
 

@@ -1,6 +1,8 @@
 //! What a run shows an observer at each output sample: every subsystem's state and estimates, whatever the
 //! trajectory records.
 
+use std::ops::ControlFlow;
+
 use crate::closed_loop::ClosedLoop;
 
 /// One output sample of a run (on the grid `k · sample_interval`), as [`SampleObserver`]s see it.
@@ -46,14 +48,17 @@ impl<'s> Sample<'s> {
     }
 }
 
-/// Watches a run sample by sample (the observer pattern of the simulator: trajectory writers, checks and progress
-/// live outside the engine). Every sample it sees is finite and lies before a divergence.
+/// Watches a run sample by sample (the observer pattern of the simulator: trajectory writers, checks, progress
+/// and cancellation live outside the engine). Every sample it sees is finite and lies before a divergence.
 pub trait SampleObserver {
-    /// Called once per output sample, in time order.
-    fn observe(&mut self, sample: &Sample<'_>);
+    /// Called once per output sample, in time order. [`ControlFlow::Break`] stops the run there: it ends with
+    /// [`SimulationError::Cancelled`](crate::SimulationError::Cancelled) (a user's interrupt, a deadline).
+    fn observe(&mut self, sample: &Sample<'_>) -> ControlFlow<()>;
 }
 
 /// Observes nothing.
 impl SampleObserver for () {
-    fn observe(&mut self, _sample: &Sample<'_>) {}
+    fn observe(&mut self, _sample: &Sample<'_>) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
 }

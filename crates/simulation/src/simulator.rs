@@ -25,6 +25,12 @@ pub enum SimulationError {
     /// The integrator failed.
     #[error(transparent)]
     Integration(#[from] IntegrationError),
+    /// An observer stopped the run (see [`SampleObserver::observe`]).
+    #[error("the run was cancelled at t = {time} s")]
+    Cancelled {
+        /// The last sample's time.
+        time: f64,
+    },
 }
 
 /// Everything a run produces.
@@ -143,6 +149,9 @@ fn run<I: Integrator>(
             }
         }
     }
+    if let Some(time) = observer.cancelled_at {
+        return Err(SimulationError::Cancelled { time });
+    }
     let end_time = observer.divergence.as_ref().map_or(horizon, |d| d.time);
     let statistics = integrator.statistics();
     let (trajectory, metrics) = observer.finish(closed_loop, integrator);
@@ -182,6 +191,8 @@ struct Observer<'s> {
     max_abs_state: f64,
     divergence: Option<Divergence>,
     evaluation_time: Option<f64>,
+    /// The sample at which an external observer stopped the run.
+    cancelled_at: Option<f64>,
 }
 
 impl<'s> Observer<'s> {
@@ -241,6 +252,7 @@ impl<'s> Observer<'s> {
             max_abs_state: 0.0,
             divergence: None,
             evaluation_time: None,
+            cancelled_at: None,
         }
     }
 
@@ -469,7 +481,10 @@ impl<'s> Observer<'s> {
             }
             self.trajectory.push_row(&self.row);
             let component = |c: usize| integrator.interpolate_component(s, c);
-            external.observe(&Sample::new(s, &self.x[..plant], closed_loop, &component));
+            if external.observe(&Sample::new(s, &self.x[..plant], closed_loop, &component)).is_break() {
+                self.cancelled_at = Some(s);
+                return false;
+            }
             self.next_sample += 1;
         }
         true

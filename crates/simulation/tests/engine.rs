@@ -323,3 +323,20 @@ fn samples_are_on_the_requested_grid_whatever_the_step() {
         assert_eq!(flags[14], 0.0);
     }
 }
+
+/// An observer that says stop ends the run at that sample, as a cancellation (not a result).
+#[test]
+fn an_observer_can_cancel_a_run_at_a_sample() {
+    struct StopAt(f64, usize);
+    impl resilient_simulation::SampleObserver for StopAt {
+        fn observe(&mut self, sample: &resilient_simulation::Sample<'_>) -> std::ops::ControlFlow<()> {
+            self.1 += 1;
+            if sample.time() >= self.0 { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) }
+        }
+    }
+    let scenario = scalar_scenario(no_uncertainty(), 1.0, vec![], rk4(1e-3, 2.0));
+    let mut stop = StopAt(0.5, 0);
+    let error = resilient_simulation::simulate_observed(&scenario, &mut stop).unwrap_err();
+    assert_eq!(error, resilient_simulation::SimulationError::Cancelled { time: 0.5 });
+    assert_eq!(stop.1, 51, "samples every 0.01 s from 0 to 0.5");
+}

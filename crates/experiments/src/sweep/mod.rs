@@ -61,6 +61,9 @@ pub enum SweepError {
         /// Why.
         message: String,
     },
+    /// The sweep was stopped before all its runs were done ([`Progress::cancelled`]).
+    #[error("the sweep was cancelled")]
+    Cancelled,
     /// A run could not be carried out.
     #[error("run {run} ({point}): {message}")]
     Run {
@@ -261,6 +264,12 @@ pub struct RunRecord {
 pub trait Progress: Sync {
     /// Run `record.run` has finished.
     fn finished(&self, record: &RunRecord);
+
+    /// True when the sweep should stop: no further run starts, and [`run_sweep`] ends with
+    /// [`SweepError::Cancelled`] (a user's interrupt). Asked before each run. Default: never.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 impl Progress for () {
@@ -640,6 +649,9 @@ fn check_distribution(
 pub fn run_sweep(plan: &SweepPlan, runs: &[usize], progress: &dyn Progress) -> Result<Vec<RunRecord>, SweepError> {
     runs.par_iter()
         .map(|&run| {
+            if progress.cancelled() {
+                return Err(SweepError::Cancelled);
+            }
             let record = run_one(plan, run)?;
             progress.finished(&record);
             Ok(record)
