@@ -15,5 +15,5 @@
 mod network;
 mod subsystem;
 
-pub use network::{Network, NetworkBuilder, NetworkError};
+pub use network::{Network, NetworkBuilder, NetworkError, state_label};
 pub use subsystem::{NeighbourStates, SubsystemDynamics};

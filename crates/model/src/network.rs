@@ -272,7 +272,7 @@ impl Network {
 
     /// The 1-based label of state `k` (0-based) of subsystem `i`, as in the trajectory files: `x{i+1}_{k+1}`.
     pub fn state_label(&self, i: usize, k: usize) -> String {
-        format!("x{}_{}", i + 1, k + 1)
+        state_label(i, k)
     }
 
     /// The subsystem and 0-based component of a flat plant-state index.
@@ -280,6 +280,11 @@ impl Network {
         let i = self.state_offsets.partition_point(|&o| o <= index) - 1;
         (i, index - self.state_offsets[i])
     }
+}
+
+/// The 1-based label of state `k` (0-based) of subsystem `i` (0-based): `x{i+1}_{k+1}`, as trajectories name it.
+pub fn state_label(i: usize, k: usize) -> String {
+    format!("x{}_{}", i + 1, k + 1)
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ use resilient_anomaly::{AnomalySchedule, ChannelLayer, PastValues, ReplayMode, S
 use resilient_controller::ControlOutput;
 
 use crate::history::History;
+use crate::layout::Column;
 use crate::scenario::ClosedLoopSystem;
 use crate::system::DelaySystem;
 
@@ -156,16 +157,16 @@ impl<'a> ClosedLoop<'a> {
 
     /// The name of component `index` of `y` (`x2_1`, `theta3_4`, `lambda1`), 1-based.
     pub fn component_label(&self, index: usize) -> String {
-        let network = self.system.network();
-        if index < self.plant_dimension {
-            let (i, k) = network.locate(index);
-            network.state_label(i, k)
+        let column = if index < self.plant_dimension {
+            let (subsystem, component) = self.system.network().locate(index);
+            Column::State { subsystem, component }
         } else if index < self.bound_start {
-            let i = self.weight_offsets.partition_point(|&o| o <= index) - 1;
-            format!("theta{}_{}", i + 1, index - self.weight_offsets[i] + 1)
+            let subsystem = self.weight_offsets.partition_point(|&o| o <= index) - 1;
+            Column::Weight { subsystem, index: index - self.weight_offsets[subsystem] }
         } else {
-            format!("lambda{}", index - self.bound_start + 1)
-        }
+            Column::BoundingParameter { subsystem: index - self.bound_start }
+        };
+        column.name()
     }
 }
 

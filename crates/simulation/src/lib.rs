@@ -9,13 +9,16 @@
 //! * [`ClosedLoop`] — the closed-loop right-hand side (eq. 1, 13, 17 under eq. 25, 27) as a [`DelaySystem`].
 
 mod closed_loop;
+mod divergence;
 mod dp5;
 mod history;
 mod integrator;
+mod layout;
 mod metrics;
 mod overrides;
 mod rk4;
 mod sample;
+mod sampling;
 mod scenario;
 mod settings;
 mod simulator;
@@ -23,10 +26,12 @@ mod system;
 mod trajectory;
 
 pub use closed_loop::{ClosedLoop, ClosedLoopScratch};
+pub use divergence::Divergence;
 pub use dp5::Dp5;
 pub use history::{History, MAX_COEFFICIENTS, hermite, hermite_coefficients};
 pub use integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
-pub use metrics::{Divergence, Metrics};
+pub use layout::{Column, TrajectoryLayout};
+pub use metrics::Metrics;
 pub use overrides::{IntegratorKind, Override, OverrideError, Overrides};
 pub use rk4::Rk4;
 pub use sample::{Sample, SampleObserver};

@@ -1,49 +1,9 @@
 //! Run metrics (docs/model.md §6): MSE of the first states, convergence, divergence.
 
-/// Where and why a run diverged (docs/model.md §5): the first time any |x| exceeded the threshold or any value became
-/// non-finite.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Divergence {
-    /// The time in seconds.
-    pub time: f64,
-    /// The offending signal: `x3_1`, `theta2_5`, `lambda1`, `u4`, … or `step size` when the adaptive integrator's
-    /// step collapsed (then `value` is the step size). When values became non-finite, the plant state that escaped:
-    /// of those non-finite, the one largest at the last finite state.
-    pub state: String,
-    /// Its value when finite (above the threshold), `None` when it became NaN or infinite.
-    pub value: Option<f64>,
-    /// When a value became non-finite: the plant state largest in magnitude at the last finite state, and its
-    /// value (usually the subsystem that blew up and took the others with it through an interconnection).
-    pub largest: Option<(String, f64)>,
-}
-
-impl std::fmt::Display for Divergence {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.value {
-            Some(step) if self.state == "step size" => {
-                write!(f, "diverged at t = {:.4} s (the adaptive step size collapsed to {step:.1e} s", self.time)?;
-                if let Some((state, value)) = &self.largest {
-                    write!(f, "; largest state: {state} = {value:.3e}")?;
-                }
-                write!(f, ")")
-            }
-            Some(v) => write!(f, "diverged at t = {:.4} s ({} = {:.3e})", self.time, self.state, v),
-            None => match &self.largest {
-                Some((state, value)) if *state == self.state => write!(
-                    f,
-                    "diverged at t = {:.4} s ({state} escaped: {value:.3e} at the last finite state, then non-finite)",
-                    self.time
-                ),
-                Some((state, value)) => write!(
-                    f,
-                    "diverged at t = {:.4} s ({} became non-finite; largest state just before: {state} = {value:.3e})",
-                    self.time, self.state
-                ),
-                None => write!(f, "diverged at t = {:.4} s ({} became non-finite)", self.time, self.state),
-            },
-        }
-    }
-}
+use crate::closed_loop::ClosedLoop;
+use crate::divergence::{Divergence, DivergenceWatch};
+use crate::integrator::Integrator;
+use crate::settings::SimulationSettings;
 
 /// The metrics of one run.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,4 +22,121 @@ pub struct Metrics {
     pub max_abs_state: f64,
     /// Number of points of the metric grid used.
     pub metric_points: usize,
+}
+
+/// The metric grid `t_k = k·δ` (docs/model.md §6), filled as the run goes: Σ x_i1(t_k)² for the MSE, and over the
+/// convergence window `[T − window, T]` the largest Σ_k |z_ik| per subsystem.
+#[derive(Debug)]
+pub(crate) struct MetricGrid {
+    interval: f64,
+    window_start: f64,
+    tolerance: f64,
+    next: u64,
+    points: usize,
+    squared_sum: Vec<f64>,
+    tail_error: Vec<f64>,
+    reached_tail: bool,
+    /// The plant state at a grid point (only the blocks in use are written).
+    x: Vec<f64>,
+}
+
+impl MetricGrid {
+    pub(crate) fn new(closed_loop: &ClosedLoop<'_>, settings: &SimulationSettings) -> Self {
+        let m = closed_loop.system().network().len();
+        Self {
+            interval: settings.metric_interval,
+            window_start: settings.horizon - settings.convergence_window,
+            tolerance: settings.convergence_tolerance,
+            next: 0,
+            points: 0,
+            squared_sum: vec![0.0; m],
+            tail_error: vec![0.0; m],
+            reached_tail: false,
+            x: vec![0.0; closed_loop.plant_dimension()],
+        }
+    }
+
+    /// Adds the grid points before `until` (and at it when `include_end`).
+    pub(crate) fn sample<I: Integrator>(
+        &mut self,
+        closed_loop: &ClosedLoop<'_>,
+        integrator: &I,
+        until: f64,
+        include_end: bool,
+        divergence: &mut DivergenceWatch,
+    ) {
+        let network = closed_loop.system().network();
+        let offsets = network.state_offsets();
+        while let Some(s) = due(self.next, self.interval, until, include_end) {
+            for i in 0..network.len() {
+                let first = integrator.interpolate_component(s, offsets[i]);
+                if !first.is_finite() {
+                    // Defensive: the divergence checks make this unreachable.
+                    let state = network.state_label(i, 0);
+                    divergence.found(Divergence { time: s, state, value: None, largest: None }, s);
+                    return;
+                }
+                self.x[offsets[i]] = first;
+            }
+            self.next += 1;
+            self.points += 1;
+            for i in 0..network.len() {
+                let first = self.x[offsets[i]];
+                self.squared_sum[i] += first * first;
+            }
+            if s >= self.window_start - 1e-9 * self.interval {
+                self.reached_tail = true;
+                for (i, controller) in closed_loop.system().controllers().iter().enumerate() {
+                    for c in offsets[i]..offsets[i + 1] {
+                        self.x[c] = integrator.interpolate_component(s, c);
+                    }
+                    let error = controller.design().error_norm1(&self.x[offsets[i]..offsets[i + 1]]);
+                    self.tail_error[i] = self.tail_error[i].max(error);
+                }
+            }
+        }
+    }
+
+    /// The metrics of the run, the final errors evaluated at the divergence's last finite state or the end.
+    pub(crate) fn finish<I: Integrator>(
+        self,
+        closed_loop: &ClosedLoop<'_>,
+        integrator: &I,
+        divergence: DivergenceWatch,
+    ) -> Metrics {
+        let offsets = closed_loop.system().network().state_offsets();
+        let evaluation_time = divergence.evaluation_time.unwrap_or(integrator.time());
+        let final_error = closed_loop
+            .system()
+            .controllers()
+            .iter()
+            .enumerate()
+            .map(|(i, controller)| {
+                let block = offsets[i]..offsets[i + 1];
+                let x: Vec<f64> = block.map(|c| integrator.interpolate_component(evaluation_time, c)).collect();
+                controller.design().error_norm1(&x)
+            })
+            .collect();
+        let count = self.points.max(1) as f64;
+        let mse = self.squared_sum.iter().map(|s| s / count).collect();
+        let diverged = divergence.divergence.is_some();
+        let converged = !diverged && self.reached_tail && self.tail_error.iter().all(|e| *e < self.tolerance);
+        Metrics {
+            mse,
+            final_error,
+            tail_error: (self.reached_tail && !diverged).then_some(self.tail_error),
+            converged,
+            divergence: divergence.divergence,
+            max_abs_state: divergence.max_abs_state,
+            metric_points: self.points,
+        }
+    }
+}
+
+/// The time of grid point `index` on a grid of `interval`, when it is due before `until` (at `until` too when
+/// `include_end`), clamped to `until` (within a billionth of the interval).
+pub(crate) fn due(index: u64, interval: f64, until: f64, include_end: bool) -> Option<f64> {
+    let s = index as f64 * interval;
+    let slack = 1e-9 * interval;
+    if s < until - slack || (include_end && s <= until + slack) { Some(s.min(until)) } else { None }
 }

@@ -9,6 +9,7 @@ use resilient_controller::{
 };
 use resilient_model::Network;
 
+use crate::layout::TrajectoryLayout;
 use crate::settings::{SettingError, SimulationSettings};
 
 /// Why a scenario or its settings are invalid.
@@ -302,25 +303,24 @@ impl Scenario {
         change(&mut parameters);
         parameters.check()
     }
+    /// The columns of this scenario's trajectory.
+    pub fn trajectory_layout(&self) -> TrajectoryLayout {
+        let network = self.system.network();
+        let m = network.len();
+        let recorded = self.settings.recorded_subsystems.clone().unwrap_or_else(|| (0..m).collect());
+        let orders: Vec<usize> = (0..m).map(|i| network.order(i)).collect();
+        let weights: Vec<usize> = self.system.controllers().iter().map(|c| c.weight_count()).collect();
+        TrajectoryLayout::new(recorded, &orders, &weights, self.settings.record_weights)
+    }
+
     /// The trajectory table a run writes: (samples, columns). Samples are `k · sample_interval` up to the horizon;
-    /// the columns are `t`, then per recorded subsystem its states, received states, `u`, λ̂, ‖θ̂‖ (and every θ̂_ik
-    /// with `record_weights`), and `J`.
+    /// the columns are those of [`trajectory_layout`](Self::trajectory_layout).
     pub fn trajectory_shape(&self) -> (u64, u64) {
         let settings = &self.settings;
         let samples = (settings.horizon / settings.sample_interval + 1e-9).floor();
         let samples =
             if samples.is_finite() && samples >= 0.0 { samples.min(u64::MAX as f64) as u64 + 1 } else { u64::MAX };
-        let network = self.system.network();
-        let controllers = self.system.controllers();
-        let column = |i: usize| -> u64 {
-            let weights = if settings.record_weights { controllers[i].weight_count() as u64 } else { 0 };
-            2 * network.order(i) as u64 + 3 + weights
-        };
-        let columns = 2 + match &settings.recorded_subsystems {
-            Some(recorded) => recorded.iter().filter(|&&i| i < network.len()).map(|&i| column(i)).sum::<u64>(),
-            None => (0..network.len()).map(column).sum::<u64>(),
-        };
-        (samples, columns)
+        (samples, self.trajectory_layout().width() as u64)
     }
 
     /// Bytes of the trajectory table of a run (samples × columns × 8).

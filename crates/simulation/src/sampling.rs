@@ -1,0 +1,153 @@
+//! The output samples of a run (docs/model.md §5): on the uniform grid `k · sample_interval`, independent of the
+//! step, interpolated on the integrator's continuous extension; a trajectory row per sample in the columns of the
+//! [`TrajectoryLayout`], and every sample shown to the external [`SampleObserver`].
+
+use resilient_anomaly::AnomalySchedule;
+
+use crate::closed_loop::{ClosedLoop, ClosedLoopScratch};
+use crate::divergence::{Divergence, DivergenceWatch};
+use crate::history::History;
+use crate::integrator::Integrator;
+use crate::layout::TrajectoryLayout;
+use crate::metrics::due;
+use crate::sample::{Sample, SampleObserver};
+use crate::settings::SimulationSettings;
+use crate::system::DelaySystem;
+use crate::trajectory::Trajectory;
+
+/// Writes the trajectory's rows as the run goes.
+pub(crate) struct Sampling<'s> {
+    schedule: &'s AnomalySchedule,
+    interval: f64,
+    layout: TrajectoryLayout,
+    record_weights: bool,
+    next: u64,
+    trajectory: Trajectory,
+    row: Vec<f64>,
+    /// The plant state at the sample time.
+    x: Vec<f64>,
+    /// θ̂_i then λ̂_i of each recorded subsystem, interpolated at the sample time.
+    estimates: Vec<f64>,
+    scratch: ClosedLoopScratch,
+    /// The sample at which the external observer stopped the run.
+    pub(crate) cancelled_at: Option<f64>,
+}
+
+impl<'s> Sampling<'s> {
+    pub(crate) fn new(
+        closed_loop: &ClosedLoop<'_>,
+        schedule: &'s AnomalySchedule,
+        settings: &SimulationSettings,
+        layout: TrajectoryLayout,
+    ) -> Self {
+        let estimate_count = layout.recorded().iter().map(|&i| closed_loop.weight_range(i).len() + 1).sum();
+        let samples = (settings.horizon / settings.sample_interval + 1e-9).floor() as usize + 1;
+        let width = layout.width();
+        Self {
+            schedule,
+            interval: settings.sample_interval,
+            trajectory: Trajectory::with_capacity(layout.names(), samples),
+            layout,
+            record_weights: settings.record_weights,
+            next: 0,
+            row: vec![0.0; width],
+            estimates: vec![0.0; estimate_count],
+            x: vec![0.0; closed_loop.plant_dimension()],
+            scratch: closed_loop.scratch(),
+            cancelled_at: None,
+        }
+    }
+
+    /// Writes the samples due before `until` (at `until` too when `include_end`); returns false when the run must
+    /// stop: a sample is non-finite (a divergence, reported to `divergence`) or the observer stopped it.
+    pub(crate) fn sample<I: Integrator>(
+        &mut self,
+        closed_loop: &ClosedLoop<'_>,
+        integrator: &I,
+        history: &History,
+        until: f64,
+        include_end: bool,
+        divergence: &mut DivergenceWatch,
+        external: &mut dyn SampleObserver,
+    ) -> bool {
+        let network = closed_loop.system().network();
+        let plant = closed_loop.plant_dimension();
+        let recorded = self.layout.recorded();
+        while let Some(s) = due(self.next, self.interval, until, include_end) {
+            for c in 0..plant {
+                self.x[c] = integrator.interpolate_component(s, c);
+            }
+            let mut at = 0;
+            for &i in recorded {
+                for c in closed_loop.weight_range(i) {
+                    self.estimates[at] = integrator.interpolate_component(s, c);
+                    at += 1;
+                }
+                self.estimates[at] = integrator.interpolate_component(s, closed_loop.bound_index(i));
+                at += 1;
+            }
+            closed_loop.observe(s, &self.x, recorded, &self.estimates, history, &mut self.scratch);
+            let row = &mut self.row;
+            let offsets = network.state_offsets();
+            row[0] = s;
+            let mut at = self.layout.states_start();
+            for source in [&self.x[..], &self.scratch.received[..]] {
+                for &i in recorded {
+                    let block = &source[offsets[i]..offsets[i + 1]];
+                    row[at..at + block.len()].copy_from_slice(block);
+                    at += block.len();
+                }
+            }
+            let at = self.layout.controls_start();
+            let count = recorded.len();
+            let mut estimate_at = 0;
+            for (k, &i) in recorded.iter().enumerate() {
+                let p = closed_loop.weight_range(i).len();
+                let weights = &self.estimates[estimate_at..estimate_at + p];
+                row[at + k] = self.scratch.controls[i];
+                row[at + count + k] = self.estimates[estimate_at + p];
+                row[at + 2 * count + k] = weights.iter().map(|w| w * w).sum::<f64>().sqrt();
+                estimate_at += p + 1;
+            }
+            let flag = self.layout.flag();
+            row[flag] = if self.schedule.flag(s) { 1.0 } else { 0.0 };
+            if self.record_weights {
+                let mut at = flag + 1;
+                let mut estimate_at = 0;
+                for &i in recorded {
+                    let p = closed_loop.weight_range(i).len();
+                    row[at..at + p].copy_from_slice(&self.estimates[estimate_at..estimate_at + p]);
+                    at += p;
+                    estimate_at += p + 1;
+                }
+            }
+            if let Some(bad) = row.iter().position(|v| !v.is_finite()) {
+                let state = self.trajectory.columns()[bad].clone();
+                if divergence.divergence.as_ref().is_none_or(|d| s <= d.time) {
+                    divergence.divergence = Some(Divergence { time: s, state, value: None, largest: None });
+                }
+                // The state at `s` is finite (only a derived signal is not): evaluate the end metrics there.
+                divergence.evaluation_time = Some(s);
+                return false;
+            }
+            self.trajectory.push_row(&self.row);
+            let component = |c: usize| integrator.interpolate_component(s, c);
+            if external.observe(&Sample::new(s, &self.x[..plant], closed_loop, &component)).is_break() {
+                self.cancelled_at = Some(s);
+                return false;
+            }
+            self.next += 1;
+        }
+        true
+    }
+
+    /// The trajectory, without the rows at or after a divergence (a sample-time divergence may precede the step's
+    /// metric points).
+    pub(crate) fn finish(mut self, divergence: &DivergenceWatch) -> Trajectory {
+        if let Some(d) = &divergence.divergence {
+            let keep = self.trajectory.rows().take_while(|row| row[0] < d.time).count();
+            self.trajectory.truncate(keep);
+        }
+        self.trajectory
+    }
+}
