@@ -1,11 +1,9 @@
 //! Lipschitz estimates against constants known in closed form.
 
-mod common;
-
-use common::sup_u_abs_sin_u;
 use resilient_bounds::lipschitz::{central_gradient, central_jacobian, lipschitz_euclidean, lipschitz_sum_norm};
 use resilient_bounds::{SamplingSettings, StateBox};
 use resilient_controller::{Basis, GaussianRbf};
+use resilient_test_support::suprema::sup_u_abs_sin_u;
 
 /// The estimate is within 1e-6 relative of the true constant and never above it. The estimate is the norm of an
 /// exactly computed gradient at a point of the box, so only the rounding of that evaluation (a few ulps) could

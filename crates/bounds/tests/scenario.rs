@@ -1,7 +1,5 @@
 //! `analyse` on the paper's case and on small made-up networks: every constant against its derivation.
 
-mod common;
-
 use std::sync::Arc;
 
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
@@ -13,7 +11,7 @@ use resilient_controller::{ControllerSettings, Projection};
 use resilient_model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
 use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
 
-use common::sup_u_abs_sin_u;
+use resilient_test_support::suprema::sup_u_abs_sin_u;
 
 /// sup |cos x| over [low, high].
 fn sup_abs_cos(low: f64, high: f64) -> f64 {

@@ -1,6 +1,6 @@
 //! Sweeps: determinism across thread counts, shards merging back byte for byte, bad ranges rejected before any run.
 
-mod common;
+use resilient_test_support::made_up as common;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -169,7 +169,12 @@ fn a_bad_range_is_rejected_before_any_run_starts() {
     let evaluations = Arc::new(AtomicUsize::new(0));
     let mut builder = NetworkBuilder::new();
     builder.add_subsystem("counting", Arc::new(Counting(evaluations.clone())), vec![]);
-    let system = ClosedLoopSystem::new(builder.build().unwrap(), vec![common::plain_controller()], vec![1.0]).unwrap();
+    let system = ClosedLoopSystem::new(
+        builder.build().unwrap(),
+        vec![resilient_test_support::controllers::plain_controller(common::GAIN)],
+        vec![1.0],
+    )
+    .unwrap();
     let schedule = AnomalySchedule::new(
         vec![AnomalyWindow::replay(0.5, 0.2, 0.1, vec![0]), AnomalyWindow::replay(1.5, 0.2, 0.1, vec![0])],
         ReplayMode::Measurements,

@@ -1,6 +1,6 @@
 //! Threshold searches on the made-up system of `common`, whose thresholds are known in closed form.
 
-mod common;
+use resilient_test_support::made_up as common;
 
 use resilient_experiments::{
     ScheduleParameter, SearchSettings, Target, Theorem, TheoremBound, ThresholdError, ThresholdOutcome,

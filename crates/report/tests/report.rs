@@ -1,7 +1,7 @@
 //! The report end to end on a shortened horizon: every file is there and well formed, no table holds NaN or inf,
 //! and the paper's numbers in the tables are those of docs/model.md §8.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use resilient_cases::PaperScenario;
 use resilient_experiments::SearchSettings;
@@ -13,21 +13,7 @@ const PAPER_TABLE_I_BOUNDED: [f64; 4] = [0.92, 1.77, 1.13, 0.54];
 const PAPER_TABLE_II_INSUFFICIENT: [f64; 4] = [0.76, 0.85, 0.67, 7.31e164];
 const PAPER_TABLE_II_SUFFICIENT: [f64; 4] = [0.52, 0.58, 0.46, 0.85];
 
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let path = std::env::temp_dir().join(format!("resilient-report-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&path);
-        TempDir(path)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+use resilient_test_support::temp::TempDir;
 
 fn shortened() -> ReportSettings {
     ReportSettings {
@@ -78,7 +64,7 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert_eq!(report.runs.len(), 20);
     assert_eq!(report.bounds.len(), 16);
     assert_eq!(report.thresholds.len(), 20);
-    let written = write_report(&report, &dir.0, false, &progress).unwrap();
+    let written = write_report(&report, &dir.path(), false, &progress).unwrap();
     let lines = lines.into_inner().unwrap();
     for stage in ["[1/4] simulating", "[2/4] resilience bounds", "[3/4] empirical thresholds", "[4/4] writing"] {
         assert!(lines.iter().any(|l| l.starts_with(stage)), "no progress line `{stage}` in {lines:?}");
@@ -112,9 +98,9 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
         }
     }
     for stem in &figures {
-        let svg = std::fs::read_to_string(dir.0.join(format!("{stem}.svg"))).unwrap();
+        let svg = std::fs::read_to_string(dir.path().join(format!("{stem}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && svg.len() > 2_000, "{stem}.svg is {} bytes", svg.len());
-        let png = std::fs::read(dir.0.join(format!("{stem}.png"))).unwrap();
+        let png = std::fs::read(dir.path().join(format!("{stem}.png"))).unwrap();
         assert!(png.len() > 10_000, "{stem}.png is {} bytes", png.len());
         let decoder = png::Decoder::new(std::io::Cursor::new(png));
         let info = decoder.read_info().unwrap().info().clone();
@@ -123,15 +109,15 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
         assert!(written.files.contains(&format!("{stem}.png")), "{stem} listed");
     }
     assert!(svg_holds(
-        &dir.0,
+        &dir.path(),
         "figures/fig07-bounded-duration-states",
         &["subsystem 4", "time t (s)", "replay window"]
     ));
-    assert!(svg_holds(&dir.0, "figures/fig06-bounded-duration-anomaly-flag", &["J(t)", "0.63 s"]));
+    assert!(svg_holds(&dir.path(), "figures/fig06-bounded-duration-anomaly-flag", &["J(t)", "0.63 s"]));
 
     // Tables: the paper's numbers equal docs/model.md §8, read through PaperScenario::paper_mse and as written there.
-    let table1 = read_csv(&dir.0.join("tables/table1.csv"));
-    let table2 = read_csv(&dir.0.join("tables/table2.csv"));
+    let table1 = read_csv(&dir.path().join("tables/table1.csv"));
+    let table2 = read_csv(&dir.path().join("tables/table2.csv"));
     assert_eq!(table1.len(), 4 * 2 * 4, "4 readings × 2 scenarios × 4 states");
     assert_eq!(table2.len(), 32);
     for (rows, paper, spec) in [
@@ -159,23 +145,23 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
             }
         }
     }
-    let md_tables = std::fs::read_to_string(dir.0.join("tables/tables.md")).unwrap();
+    let md_tables = std::fs::read_to_string(dir.path().join("tables/tables.md")).unwrap();
     assert!(md_tables.contains("| MSE x_41 | 7.31 × 10^164 |"), "Table II prints the paper's 7.31e164");
     assert!(md_tables.contains("| MSE x_31 | 207 |"));
     assert_no_non_finite("tables.md", &md_tables);
-    let bounds = read_csv(&dir.0.join("tables/bounds.csv"));
+    let bounds = read_csv(&dir.path().join("tables/bounds.csv"));
     assert_eq!(bounds.len(), 4 * (6 + 6 + 2 + 2), "one row per reading and window");
     for row in &bounds {
         let log10: f64 = row["t_d_bound_log10"].parse().unwrap();
         assert!((-8.0..-4.0).contains(&log10), "t_d* is microseconds: 10^{log10}");
         assert!(row["t_r_bound_log10"].parse::<f64>().unwrap() > 100.0);
     }
-    let thresholds = read_csv(&dir.0.join("tables/thresholds.csv"));
+    let thresholds = read_csv(&dir.path().join("tables/thresholds.csv"));
     assert!(!thresholds.is_empty());
 
     // The report: Markdown and self-contained HTML, claim by claim.
-    let md = std::fs::read_to_string(dir.0.join("report.md")).unwrap();
-    let html = std::fs::read_to_string(dir.0.join("report.html")).unwrap();
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
     assert_no_non_finite("report.md", &md);
     let without_images: String = html
         .split("base64,")
@@ -208,23 +194,23 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     // Every run's files, and a manifest listing every output.
     for run in &report.runs {
         for file in ["trajectory.csv", "summary.json", "manifest.json"] {
-            let path = dir.0.join(run.directory()).join(file);
+            let path = dir.path().join(run.directory()).join(file);
             assert!(std::fs::metadata(&path).unwrap().len() > 100, "{}", path.display());
         }
     }
     let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.0.join("manifest.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("manifest.json")).unwrap()).unwrap();
     let outputs: Vec<&str> = manifest["outputs"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
     for file in &written.files {
-        assert!(dir.0.join(file).is_file(), "{file} listed and written");
+        assert!(dir.path().join(file).is_file(), "{file} listed and written");
         assert!(outputs.contains(&file.as_str()), "{file} in the manifest");
     }
     let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.0.join("report.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap()).unwrap();
     assert_eq!(json["runs"].as_array().unwrap().len(), 20);
     assert_eq!(json["shortened"], true);
     // On disk: exactly the listed files and the manifest (no temporary, nothing unlisted).
-    let on_disk = files_below(&dir.0);
+    let on_disk = files_below(&dir.path());
     let mut expected: Vec<String> = written.files.clone();
     expected.push("manifest.json".into());
     expected.sort();
@@ -232,14 +218,14 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert_eq!(on_disk, expected);
 
     // Writing again replaces the previous report with the same files; a foreign non-empty directory is refused.
-    let again = write_report(&report, &dir.0, false, &|_| {}).unwrap();
+    let again = write_report(&report, &dir.path(), false, &|_| {}).unwrap();
     assert_eq!(again.files, written.files);
-    assert_eq!(files_below(&dir.0), expected);
+    assert_eq!(files_below(&dir.path()), expected);
     let foreign = TempDir::new("foreign");
-    std::fs::create_dir_all(&foreign.0).unwrap();
-    std::fs::write(foreign.0.join("notes.txt"), "mine").unwrap();
-    assert!(write_report(&report, &foreign.0, false, &|_| {}).is_err());
-    assert_eq!(std::fs::read_to_string(foreign.0.join("notes.txt")).unwrap(), "mine");
+    std::fs::create_dir_all(&foreign.path()).unwrap();
+    std::fs::write(foreign.path().join("notes.txt"), "mine").unwrap();
+    assert!(write_report(&report, &foreign.path(), false, &|_| {}).is_err());
+    assert_eq!(std::fs::read_to_string(foreign.path().join("notes.txt")).unwrap(), "mine");
 }
 
 /// Every file below `dir`, as sorted paths relative to it (`/`-separated).

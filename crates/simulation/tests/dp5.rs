@@ -1,10 +1,9 @@
 //! The adaptive Dormand–Prince integrator against closed-form delay solutions.
 
-mod common;
-
-use common::*;
 use resilient_anomaly::AnomalyWindow;
 use resilient_simulation::{IntegratorChoice, SimulationSettings, simulate};
+use resilient_test_support::closures::*;
+use resilient_test_support::delay::delay_solution_from_constant;
 
 fn dp5(rtol: f64, atol: f64, horizon: f64) -> SimulationSettings {
     SimulationSettings {

@@ -1,14 +1,13 @@
 //! The engine against independent truth: Lyapunov decrease, closed-form delay solutions, analytic blow-up.
 
-mod common;
-
 use std::sync::Arc;
 
-use common::*;
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow};
 use resilient_controller::{Basis, ControllerSettings, GaussianRbf};
 use resilient_model::NetworkBuilder;
 use resilient_simulation::{ClosedLoopSystem, IntegratorChoice, ScenarioParameters, SimulationSettings, simulate};
+use resilient_test_support::closures::*;
+use resilient_test_support::delay::delay_solution_from_constant;
 
 fn rk4(dt: f64, horizon: f64) -> SimulationSettings {
     SimulationSettings { integrator: IntegratorChoice::Rk4 { dt }, horizon, ..Default::default() }

@@ -1,11 +1,8 @@
 //! Every anomaly kind's received value against its definition, on a scalar loop x' = −r whose trajectory is known in
 //! closed form (the plain controller of gain 1 applies u = −r).
 
-mod common;
-
 use std::sync::Arc;
 
-use common::*;
 use resilient_anomaly::{
     AnomalyKind, AnomalySchedule, AnomalyWindow, Bias, ComponentValues, DeliveryContext, Hold, Noise, PacketDrop, Ramp,
     ReplayMode, Scale,
@@ -14,6 +11,8 @@ use resilient_model::NetworkBuilder;
 use resilient_simulation::{
     ClosedLoopSystem, IntegratorChoice, ScenarioParameters, SimulationResult, SimulationSettings, simulate,
 };
+use resilient_test_support::closures::*;
+use resilient_test_support::controllers::plain_controller;
 
 const START: f64 = 0.5;
 const DURATION: f64 = 1.0;

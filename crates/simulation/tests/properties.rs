@@ -1,10 +1,7 @@
 //! Property tests of the engine on random small systems and random valid schedules.
 
-mod common;
-
 use std::sync::Arc;
 
-use common::*;
 use proptest::prelude::*;
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
 use resilient_controller::{Basis, ControllerSettings, GaussianRbf};
@@ -12,6 +9,7 @@ use resilient_model::NetworkBuilder;
 use resilient_simulation::{
     ClosedLoopSystem, IntegratorChoice, Scenario, ScenarioParameters, SimulationSettings, simulate,
 };
+use resilient_test_support::closures::*;
 
 /// A random subsystem: order, gain, a nominal term a·sin(x1) + b·x_n, an uncertainty c·sin(x1)·x_n or an exactly
 /// representable θ*ᵀπ(x), and couplings e·sin(neighbour x1).

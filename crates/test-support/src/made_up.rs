@@ -8,14 +8,14 @@
 //! monotonically. The run diverges when `|x|` exceeds the divergence threshold `D` (here 10), which happens inside
 //! the window exactly when `(x* − x_h) e^{a t_d} > x* + D`; otherwise the state decays again after the window and
 //! the run converges.
-#![allow(dead_code)]
 
 use std::sync::Arc;
 
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
-use resilient_controller::{BasisChoice, BoundingChoice, ControllerSettings, GaussianRbfSettings, StandardBound};
 use resilient_model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
 use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
+
+use crate::controllers::plain_controller;
 
 /// `a` of `x' = a x + u`.
 pub const GROWTH: f64 = 1.0;
@@ -45,26 +45,12 @@ impl SubsystemDynamics for Unstable {
     }
 }
 
-/// The plain controller: `u = −γ x̂ − α(x̂)`.
-pub fn plain_controller() -> ControllerSettings {
-    ControllerSettings {
-        gain: GAIN,
-        basis: BasisChoice::Gaussian(GaussianRbfSettings { count: 0, ..Default::default() }),
-        bounding: BoundingChoice::Standard(StandardBound::One),
-        initial_weights: vec![0.0],
-        initial_bounding_parameter: 0.0,
-        weight_adaptation_gain: vec![0.0],
-        bounding_adaptation_gain: 0.0,
-        projection: None,
-    }
-}
-
 /// The scenario with replay windows `(start, duration)` of delay `delay`, over `horizon` seconds.
 pub fn scenario(windows: &[(f64, f64)], delay: f64, horizon: f64) -> Scenario {
     let mut builder = NetworkBuilder::new();
     builder.add_subsystem("unstable", Arc::new(Unstable), vec![]);
     let network = builder.build().unwrap();
-    let system = ClosedLoopSystem::new(network, vec![plain_controller()], vec![INITIAL]).unwrap();
+    let system = ClosedLoopSystem::new(network, vec![plain_controller(GAIN)], vec![INITIAL]).unwrap();
     let windows =
         windows.iter().map(|&(start, duration)| AnomalyWindow::replay(start, duration, delay, vec![0])).collect();
     let schedule = AnomalySchedule::new(windows, ReplayMode::Measurements, 1).unwrap();

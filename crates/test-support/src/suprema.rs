@@ -1,4 +1,4 @@
-//! Analytic suprema shared by the bounds tests.
+//! Analytic suprema, the independent truth for the Lipschitz estimates.
 
 /// sup of g(u) = u |sin u| over [low, high] (0 < low): at an end, or at a critical point. g' = 0 where
 /// h(u) = sin u + u cos u = 0 (sin u ≠ 0); h changes sign on every ((k − ½)π, kπ) (h = ±1 at the left end,

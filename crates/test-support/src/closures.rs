@@ -1,22 +1,29 @@
-//! Test subsystems defined by closures.
-#![allow(dead_code)]
+//! Subsystems defined by closures, and a scalar closed loop built from one.
 
 use std::sync::Arc;
 
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
-use resilient_controller::{BasisChoice, BoundingChoice, ControllerSettings, GaussianRbfSettings, StandardBound};
 use resilient_model::{NeighbourStates, NetworkBuilder, SubsystemDynamics};
 use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
 
+use crate::controllers::plain_controller;
+
+/// α(x) as a closure.
 pub type Function = Box<dyn Fn(&[f64]) -> f64 + Send + Sync>;
+/// η(x, t) as a closure.
 pub type TimeFunction = Box<dyn Fn(&[f64], f64) -> f64 + Send + Sync>;
+/// β(x̄) as a closure.
 pub type Coupling = Box<dyn Fn(&NeighbourStates<'_>) -> f64 + Send + Sync>;
 
 /// A subsystem whose α, η and β are closures.
 pub struct ClosureSubsystem {
+    /// n_i.
     pub order: usize,
+    /// α_i.
     pub nominal: Function,
+    /// η_i.
     pub uncertainty: TimeFunction,
+    /// β_i.
     pub coupling: Coupling,
 }
 
@@ -41,30 +48,19 @@ impl SubsystemDynamics for ClosureSubsystem {
     }
 }
 
+/// α = 0.
 pub fn zero() -> Function {
     Box::new(|_| 0.0)
 }
 
+/// η = 0.
 pub fn no_uncertainty() -> TimeFunction {
     Box::new(|_, _| 0.0)
 }
 
+/// β = 0.
 pub fn no_coupling() -> Coupling {
     Box::new(|_| 0.0)
-}
-
-/// A controller without approximator or bounding term: u = −γ z_n − z_{n−1} − α − β + d·x.
-pub fn plain_controller(gain: f64) -> ControllerSettings {
-    ControllerSettings {
-        gain,
-        basis: BasisChoice::Gaussian(GaussianRbfSettings { count: 0, ..Default::default() }),
-        bounding: BoundingChoice::Standard(StandardBound::One),
-        initial_weights: vec![0.0],
-        initial_bounding_parameter: 0.0,
-        weight_adaptation_gain: vec![0.0],
-        bounding_adaptation_gain: 0.0,
-        projection: None,
-    }
 }
 
 /// One first-order subsystem x' = u + η(x) with the plain controller of gain γ = 1, i.e. x' = −r + η(x).
@@ -94,21 +90,4 @@ pub fn scalar_parameters(
     let system = ClosedLoopSystem::new(network, vec![plain_controller(1.0)], vec![x0]).unwrap();
     let schedule = AnomalySchedule::new(windows, ReplayMode::Measurements, 1).unwrap();
     ScenarioParameters { name: "scalar".into(), description: String::new(), system, schedule, settings }
-}
-
-/// x(t) for x'(t) = −x(t − τ), x = x0 on t ≤ 0: x0 Σ_{k=0}^{⌊t/τ⌋+1} (−1)^k (t − (k − 1)τ)^k / k!.
-pub fn delay_solution_from_constant(x0: f64, tau: f64, t: f64) -> f64 {
-    let terms = (t / tau).floor() as i32 + 1;
-    let mut sum = 0.0;
-    let mut factorial = 1.0;
-    for k in 0..=terms {
-        if k > 0 {
-            factorial *= k as f64;
-        }
-        let base = t - (k - 1) as f64 * tau;
-        if base > 0.0 || k == 0 {
-            sum += (-1f64).powi(k) * base.powi(k) / factorial;
-        }
-    }
-    x0 * sum
 }
