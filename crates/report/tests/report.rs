@@ -64,7 +64,7 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert_eq!(report.runs.len(), 20);
     assert_eq!(report.bounds.len(), 16);
     assert_eq!(report.thresholds.len(), 20);
-    let written = write_report(&report, &dir.path(), false, &progress).unwrap();
+    let written = write_report(&report, dir.path(), false, &progress).unwrap();
     let lines = lines.into_inner().unwrap();
     for stage in ["[1/4] simulating", "[2/4] resilience bounds", "[3/4] empirical thresholds", "[4/4] writing"] {
         assert!(lines.iter().any(|l| l.starts_with(stage)), "no progress line `{stage}` in {lines:?}");
@@ -109,15 +109,15 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
         assert!(written.files.contains(&format!("{stem}.png")), "{stem} listed");
     }
     assert!(svg_holds(
-        &dir.path(),
+        dir.path(),
         "figures/fig07-bounded-duration-states",
         &["subsystem 4", "time t (s)", "replay window"]
     ));
-    assert!(svg_holds(&dir.path(), "figures/fig06-bounded-duration-anomaly-flag", &["J(t)", "0.63 s"]));
+    assert!(svg_holds(dir.path(), "figures/fig06-bounded-duration-anomaly-flag", &["J(t)", "0.63 s"]));
 
     // Tables: the paper's numbers equal docs/model.md §8, read through PaperScenario::paper_mse and as written there.
-    let table1 = read_csv(&dir.path().join("tables/table1.csv"));
-    let table2 = read_csv(&dir.path().join("tables/table2.csv"));
+    let table1 = read_csv(dir.path().join("tables/table1.csv"));
+    let table2 = read_csv(dir.path().join("tables/table2.csv"));
     assert_eq!(table1.len(), 4 * 2 * 4, "4 readings × 2 scenarios × 4 states");
     assert_eq!(table2.len(), 32);
     for (rows, paper, spec) in [
@@ -149,14 +149,14 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert!(md_tables.contains("| MSE x_41 | 7.31 × 10^164 |"), "Table II prints the paper's 7.31e164");
     assert!(md_tables.contains("| MSE x_31 | 207 |"));
     assert_no_non_finite("tables.md", &md_tables);
-    let bounds = read_csv(&dir.path().join("tables/bounds.csv"));
+    let bounds = read_csv(dir.path().join("tables/bounds.csv"));
     assert_eq!(bounds.len(), 4 * (6 + 6 + 2 + 2), "one row per reading and window");
     for row in &bounds {
         let log10: f64 = row["t_d_bound_log10"].parse().unwrap();
         assert!((-8.0..-4.0).contains(&log10), "t_d* is microseconds: 10^{log10}");
         assert!(row["t_r_bound_log10"].parse::<f64>().unwrap() > 100.0);
     }
-    let thresholds = read_csv(&dir.path().join("tables/thresholds.csv"));
+    let thresholds = read_csv(dir.path().join("tables/thresholds.csv"));
     assert!(!thresholds.is_empty());
 
     // The report: Markdown and self-contained HTML, claim by claim.
@@ -210,7 +210,7 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert_eq!(json["runs"].as_array().unwrap().len(), 20);
     assert_eq!(json["shortened"], true);
     // On disk: exactly the listed files and the manifest (no temporary, nothing unlisted).
-    let on_disk = files_below(&dir.path());
+    let on_disk = files_below(dir.path());
     let mut expected: Vec<String> = written.files.clone();
     expected.push("manifest.json".into());
     expected.sort();
@@ -218,13 +218,13 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert_eq!(on_disk, expected);
 
     // Writing again replaces the previous report with the same files; a foreign non-empty directory is refused.
-    let again = write_report(&report, &dir.path(), false, &|_| {}).unwrap();
+    let again = write_report(&report, dir.path(), false, &|_| {}).unwrap();
     assert_eq!(again.files, written.files);
-    assert_eq!(files_below(&dir.path()), expected);
+    assert_eq!(files_below(dir.path()), expected);
     let foreign = TempDir::new("foreign");
-    std::fs::create_dir_all(&foreign.path()).unwrap();
+    std::fs::create_dir_all(foreign.path()).unwrap();
     std::fs::write(foreign.path().join("notes.txt"), "mine").unwrap();
-    assert!(write_report(&report, &foreign.path(), false, &|_| {}).is_err());
+    assert!(write_report(&report, foreign.path(), false, &|_| {}).is_err());
     assert_eq!(std::fs::read_to_string(foreign.path().join("notes.txt")).unwrap(), "mine");
 }
 
