@@ -116,8 +116,8 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert!(svg_holds(dir.path(), "figures/fig06-bounded-duration-anomaly-flag", &["J(t)", "0.63 s"]));
 
     // Tables: the paper's numbers equal docs/model.md §8, read through PaperScenario::paper_mse and as written there.
-    let table1 = read_csv(dir.path().join("tables/table1.csv"));
-    let table2 = read_csv(dir.path().join("tables/table2.csv"));
+    let table1 = read_csv(&dir.path().join("tables/table1.csv"));
+    let table2 = read_csv(&dir.path().join("tables/table2.csv"));
     assert_eq!(table1.len(), 4 * 2 * 4, "4 readings × 2 scenarios × 4 states");
     assert_eq!(table2.len(), 32);
     for (rows, paper, spec) in [
@@ -149,14 +149,14 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert!(md_tables.contains("| MSE x_41 | 7.31 × 10^164 |"), "Table II prints the paper's 7.31e164");
     assert!(md_tables.contains("| MSE x_31 | 207 |"));
     assert_no_non_finite("tables.md", &md_tables);
-    let bounds = read_csv(dir.path().join("tables/bounds.csv"));
+    let bounds = read_csv(&dir.path().join("tables/bounds.csv"));
     assert_eq!(bounds.len(), 4 * (6 + 6 + 2 + 2), "one row per reading and window");
     for row in &bounds {
         let log10: f64 = row["t_d_bound_log10"].parse().unwrap();
         assert!((-8.0..-4.0).contains(&log10), "t_d* is microseconds: 10^{log10}");
         assert!(row["t_r_bound_log10"].parse::<f64>().unwrap() > 100.0);
     }
-    let thresholds = read_csv(dir.path().join("tables/thresholds.csv"));
+    let thresholds = read_csv(&dir.path().join("tables/thresholds.csv"));
     assert!(!thresholds.is_empty());
 
     // The report: Markdown and self-contained HTML, claim by claim.
