@@ -31,7 +31,10 @@ impl BoundsReport {
             ($($arg:tt)*) => {{ writeln!(text, $($arg)*).expect("writing to a String") }};
         }
         let inputs = &report.inputs;
-        out!("{} — {}", report.scenario, report.description);
+        match report.description.as_str() {
+            "" => out!("{}", report.scenario),
+            description => out!("{} — {description}", report.scenario),
+        }
         out!("Resilience bounds: Theorem 1 (eq. 20–24) and Theorem 2 (eq. 91–92), as printed in the paper.");
         out!();
         out!("Constants");

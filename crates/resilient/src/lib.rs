@@ -21,9 +21,10 @@
 //! `custom_subsystem` (your own dynamics, a mixed anomaly schedule, the bounds), `threshold` (how long the paper's
 //! system survives, beside Theorem 1), `scenario_file` (a TOML scenario from Rust).
 //!
+//! [`prelude`] brings what a program usually needs into scope:
+//!
 //! ```
-//! use resilient::cases::PaperScenario;
-//! use resilient::simulation::simulate;
+//! use resilient::prelude::*;
 //!
 //! let scenario = PaperScenario::Baseline.scenario().modified(|p| p.settings.horizon = 2.0).unwrap();
 //! let result = simulate(&scenario).unwrap();
@@ -41,3 +42,19 @@ pub use resilient_plot as plot;
 pub use resilient_report as report;
 pub use resilient_scenario as scenario;
 pub use resilient_simulation as simulation;
+
+/// The names most programs use: building and running a scenario, the paper's case, the anomaly kinds, the bounds.
+pub mod prelude {
+    pub use resilient_anomaly::{
+        AnomalyKind, Bias, ComponentValues, Hold, Noise, PacketDrop, Ramp, Replay, ReplayMode, Scale,
+        ScheduleParameter, Target,
+    };
+    pub use resilient_bounds::{AnalysisOptions, BoundsReport, TheoremBound, analyse};
+    pub use resilient_cases::PaperScenario;
+    pub use resilient_controller::ControllerSettings;
+    pub use resilient_model::{NeighbourStates, SubsystemDynamics};
+    pub use resilient_scenario::named;
+    pub use resilient_simulation::{
+        IntegratorChoice, Overrides, Scenario, ScenarioBuilder, SimulationResult, Subsystem, Window, simulate,
+    };
+}

@@ -8,6 +8,7 @@
 //!   docs/model.md §6 and stops with a [`Divergence`] when a state blows up;
 //! * [`ClosedLoop`] — the closed-loop right-hand side (eq. 1, 13, 17 under eq. 25, 27) as a [`DelaySystem`].
 
+mod builder;
 mod closed_loop;
 mod divergence;
 mod dp5;
@@ -25,6 +26,7 @@ mod simulator;
 mod system;
 mod trajectory;
 
+pub use builder::{BuildError, ScenarioBuilder, Subsystem, Window};
 pub use closed_loop::{ClosedLoop, ClosedLoopScratch};
 pub use divergence::Divergence;
 pub use dp5::Dp5;
