@@ -5,6 +5,8 @@ use std::sync::Arc;
 use crate::backstepping::BacksteppingDesign;
 use crate::basis::Basis;
 use crate::bounding::BoundingFunction;
+use crate::robust::RobustLaw;
+use crate::settings::RobustChoice;
 
 /// Optional projection of the estimates (Section III after eq. 13): keeps ‖θ̂_i‖ ≤ θ̄ and |λ̂_i| ≤ λ̄.
 ///
@@ -28,6 +30,8 @@ pub struct ControlOutput {
     pub last_error: f64,
     /// Ω_i at the received state.
     pub bounding_value: f64,
+    /// The robust law's switching function s(z_in, Ω_i) (1 for the literal law).
+    pub switching: f64,
 }
 
 /// The adaptive backstepping controller of one subsystem (eq. 13, 17), validated from
@@ -42,6 +46,7 @@ pub struct AdaptiveController {
     pub(crate) weight_adaptation_gain: Arc<[f64]>,
     pub(crate) bounding_adaptation_gain: f64,
     pub(crate) projection: Option<Projection>,
+    pub(crate) robust: RobustChoice,
 }
 
 impl AdaptiveController {
@@ -90,8 +95,26 @@ impl AdaptiveController {
         self.projection
     }
 
+    /// The robust law.
+    pub fn robust_law(&self) -> &dyn RobustLaw {
+        match &self.robust {
+            RobustChoice::Standard(law) => law,
+            RobustChoice::Custom(law) => law.as_ref(),
+        }
+    }
+
+    /// s(z_in, Ω_i) of the robust law.
+    #[inline]
+    fn switching(&self, last_error: f64, bounding_value: f64) -> f64 {
+        match &self.robust {
+            RobustChoice::Standard(law) => law.switching(last_error, bounding_value),
+            RobustChoice::Custom(law) => law.switching(last_error, bounding_value),
+        }
+    }
+
     /// The control input of eq. 13/17, `u = ū_1 + ū_2 + ū_3` with
-    /// `ū_1 = −γ z_n − z_n−1 − α(x) − β(x̄) + Σ_k (∂α_n−1/∂x_k) x_k+1`, `ū_2 = −θ̂ᵀπ(x)`, `ū_3 = −λ̂ Ω(x)`,
+    /// `ū_1 = −γ z_n − z_n−1 − α(x) − β(x̄) + Σ_k (∂α_n−1/∂x_k) x_k+1`, `ū_2 = −θ̂ᵀπ(x)`, `ū_3 = −λ̂ Ω(x) s` with
+    /// s the robust law's switching function (s = 1 as printed; [`RobustLaw`]),
     /// all evaluated at the state the controller received (`received`, with `nominal` = α(received) and
     /// `interconnection` = β of the received neighbour states). `basis_values` (length `p_i`) receives π(received)
     /// for [`update_laws`](Self::update_laws).
@@ -109,11 +132,13 @@ impl AdaptiveController {
         self.basis.evaluate(received, basis_values);
         let approximation: f64 = weights.iter().zip(basis_values.iter()).map(|(w, p)| w * p).sum();
         let bounding_value = self.bounding.evaluate(received);
-        let control = linear - nominal - interconnection - approximation - bounding_parameter * bounding_value;
-        ControlOutput { control, last_error, bounding_value }
+        let switching = self.switching(last_error, bounding_value);
+        let control =
+            linear - nominal - interconnection - approximation - bounding_parameter * bounding_value * switching;
+        ControlOutput { control, last_error, bounding_value, switching }
     }
 
-    /// The update laws of eq. 17: writes θ̂_i' = Γ_i z_n π_i into `weight_rate` and returns λ̂_i' = ζ_i z_n Ω_i,
+    /// The update laws of eq. 17: writes θ̂_i' = Γ_i z_n π_i into `weight_rate` and returns λ̂_i' = ζ_i z_n Ω_i s,
     /// projected when [`Projection`] is on (using the current estimates `weights`, `bounding_parameter`).
     #[inline]
     pub fn update_laws(
@@ -128,7 +153,7 @@ impl AdaptiveController {
         for ((rate, gain), value) in weight_rate.iter_mut().zip(self.weight_adaptation_gain.iter()).zip(basis_values) {
             *rate = gain * z * value;
         }
-        let mut bounding_rate = self.bounding_adaptation_gain * z * output.bounding_value;
+        let mut bounding_rate = self.bounding_adaptation_gain * z * output.bounding_value * output.switching;
         if let Some(projection) = self.projection {
             let norm_squared: f64 = weights.iter().map(|w| w * w).sum();
             if norm_squared >= projection.weight_bound * projection.weight_bound {
@@ -198,7 +223,7 @@ mod tests {
     fn projection_removes_the_outward_component() {
         let c = controller(Some(Projection { weight_bound: 1.0, bounding_parameter_bound: 1.0 }));
         let weights = [1.0, 0.0, 0.0]; // on the sphere ‖θ̂‖ = θ̄
-        let out = ControlOutput { control: 0.0, last_error: 1.0, bounding_value: 1.0 };
+        let out = ControlOutput { control: 0.0, last_error: 1.0, bounding_value: 1.0, switching: 1.0 };
         let pi = [0.5, 0.5, 0.0];
         let mut rate = [0.0; 3];
         let lambda_rate = c.update_laws(&out, &pi, &weights, 1.0, &mut rate);

@@ -7,6 +7,7 @@ use crate::adaptive::{AdaptiveController, Projection};
 use crate::backstepping::BacksteppingDesign;
 use crate::basis::{Basis, CentreLayout, GaussianRbf};
 use crate::bounding::{BoundingFunction, StandardBound};
+use crate::robust::{RobustLaw, StandardRobustLaw};
 
 /// The Gaussian radial basis of docs/model.md §3: `count` centres on `[low, high]`, width σ.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,6 +48,15 @@ pub enum BoundingChoice {
     Custom(Arc<dyn BoundingFunction>),
 }
 
+/// Which robust law a controller uses.
+#[derive(Debug, Clone)]
+pub enum RobustChoice {
+    /// A built-in one (the default: [`StandardRobustLaw::Literal`]).
+    Standard(StandardRobustLaw),
+    /// A user-supplied one.
+    Custom(Arc<dyn RobustLaw>),
+}
+
 /// One subsystem's controller as a scenario states it; [`build`](Self::build) validates it.
 #[derive(Debug, Clone)]
 pub struct ControllerSettings {
@@ -66,6 +76,8 @@ pub struct ControllerSettings {
     pub bounding_adaptation_gain: f64,
     /// Optional projection of the estimates.
     pub projection: Option<Projection>,
+    /// The robust law of ū_i,3 and λ̂_i' (docs/model.md §3).
+    pub robust: RobustChoice,
 }
 
 impl ControllerSettings {
@@ -81,6 +93,7 @@ impl ControllerSettings {
             weight_adaptation_gain: vec![1.0],
             bounding_adaptation_gain: 1.0,
             projection: None,
+            robust: RobustChoice::Standard(StandardRobustLaw::Literal),
         }
     }
 
@@ -96,9 +109,15 @@ impl ControllerSettings {
             (BoundingChoice::Custom(a), BoundingChoice::Custom(b)) => Arc::ptr_eq(a, b),
             _ => false,
         };
+        let robust = match (&self.robust, &other.robust) {
+            (RobustChoice::Standard(a), RobustChoice::Standard(b)) => a == b,
+            (RobustChoice::Custom(a), RobustChoice::Custom(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        };
         let bits = |values: &[f64]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
         basis
             && bounding
+            && robust
             && self.gain.to_bits() == other.gain.to_bits()
             && bits(&self.initial_weights) == bits(&other.initial_weights)
             && self.initial_bounding_parameter.to_bits() == other.initial_bounding_parameter.to_bits()
@@ -235,6 +254,7 @@ impl ControllerSettings {
             weight_adaptation_gain: cache.share(weight_adaptation_gain),
             bounding_adaptation_gain: self.bounding_adaptation_gain,
             projection: self.projection,
+            robust: self.robust.clone(),
         })
     }
 }

@@ -13,5 +13,6 @@ pub fn plain_controller(gain: f64) -> ControllerSettings {
         weight_adaptation_gain: vec![0.0],
         bounding_adaptation_gain: 0.0,
         projection: None,
+        ..ControllerSettings::paper(gain)
     }
 }
