@@ -5,7 +5,7 @@
 use clap::{Args, ValueEnum};
 
 use resilient_anomaly::ReplayMode;
-use resilient_controller::StandardBound;
+use resilient_controller::{StandardBound, StandardRobustLaw};
 use resilient_simulation::{
     IntegratorKind, Override, OverrideError, Overrides, Scenario, ScenarioError, Setting, SettingError,
 };
@@ -96,6 +96,10 @@ pub struct RunFlags {
     /// Replay mode: measurements (replayed states, current estimates) or controller (eq. 25 literally).
     #[arg(long, value_enum, value_name = "measurements|controller")]
     pub replay: Option<ReplayFlag>,
+    /// Robust law of every controller (eq. 13, 17): literal (as printed, default), sign (sgn z_in) or
+    /// smooth[:ε] (tanh(z_in Ω / ε), ε = 0.01 by default).
+    #[arg(long, value_name = "literal|sign|smooth[:EPS]", value_parser = StandardRobustLaw::from_keyword)]
+    pub robust: Option<StandardRobustLaw>,
     /// Largest trajectory table one run may hold in memory (samples × columns × 8 bytes), e.g. 512M, 16G
     /// (default 4GiB); a run above it is refused before it starts.
     #[arg(long, value_name = "SIZE")]
@@ -171,6 +175,7 @@ impl RunFlags {
             sample: self.sample,
             replay: self.replay.map(ReplayMode::from),
             max_memory,
+            robust: self.robust,
         })
     }
 

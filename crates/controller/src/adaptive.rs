@@ -187,7 +187,12 @@ mod tests {
     use approx::assert_abs_diff_eq;
 
     fn controller(projection: Option<Projection>) -> AdaptiveController {
+        controller_with(projection, crate::StandardRobustLaw::Literal)
+    }
+
+    fn controller_with(projection: Option<Projection>, robust: crate::StandardRobustLaw) -> AdaptiveController {
         ControllerSettings {
+            robust: crate::RobustChoice::Standard(robust),
             gain: 2.0,
             basis: BasisChoice::Gaussian(GaussianRbfSettings { count: 3, ..Default::default() }),
             bounding: BoundingChoice::Standard(StandardBound::EuclideanNorm),
@@ -217,6 +222,37 @@ mod tests {
         for k in 0..3 {
             assert_abs_diff_eq!(rate[k], 0.4 * pi[k], epsilon = 1e-15);
         }
+    }
+
+    /// The same point as [`control_law_is_eq_13`] with x = (0.3, −0.7): z1 = 0.3, z2 = −0.7 + 0.6 = −0.1 < 0,
+    /// where the literal law and the sign law part: ū_3 = −λ̂ Ω s and λ̂' = ζ z2 Ω s with s = 1 (literal),
+    /// s = sgn(−0.1) = −1 (sign, so λ̂' = ζ |z2| Ω > 0), s = tanh(−0.1 Ω / 0.05) (smooth:0.05).
+    #[test]
+    fn robust_laws_by_hand_where_the_last_error_is_negative() {
+        use crate::StandardRobustLaw::{Literal, Sign, Smooth};
+        let x = [0.3, -0.7];
+        let weights = [0.5, -1.0, 2.0];
+        let omega = (0.09f64 + 0.49).sqrt();
+        let z2 = -0.1;
+        let u1 = -2.0 * z2 - 0.3 - 0.7 + 0.4 + (-2.0) * (-0.7);
+        for (law, s) in [(Literal, 1.0), (Sign, -1.0), (Smooth { epsilon: 0.05 }, (z2 * omega / 0.05f64).tanh())] {
+            let c = controller_with(None, law);
+            let mut pi = [0.0; 3];
+            let out = c.control(&x, 0.7, -0.4, &weights, 1.5, &mut pi);
+            let approx: f64 = weights.iter().zip(&pi).map(|(w, p)| w * p).sum();
+            assert_abs_diff_eq!(out.last_error, z2, epsilon = 1e-15);
+            assert_abs_diff_eq!(out.switching, s, epsilon = 1e-15);
+            assert_abs_diff_eq!(out.control, u1 - approx - 1.5 * omega * s, epsilon = 1e-14);
+            let mut rate = [0.0; 3];
+            let lambda_rate = c.update_laws(&out, &pi, &weights, 1.5, &mut rate);
+            assert_abs_diff_eq!(lambda_rate, z2 * omega * s, epsilon = 1e-15);
+        }
+        // The sign law's λ̂' is ζ |z_n| Ω: it never decreases λ̂.
+        let c = controller_with(None, Sign);
+        let mut pi = [0.0; 3];
+        let out = c.control(&x, 0.7, -0.4, &weights, 1.5, &mut pi);
+        let lambda_rate = c.update_laws(&out, &pi, &weights, 1.5, &mut [0.0; 3]);
+        assert_abs_diff_eq!(lambda_rate, 0.1 * omega, epsilon = 1e-15);
     }
 
     #[test]

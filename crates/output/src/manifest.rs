@@ -163,6 +163,7 @@ pub fn scenario_settings(scenario: &Scenario) -> serde_json::Value {
         "replay": scenario.schedule().replay_mode().keyword(),
         "gains": controllers.iter().map(|c| c.design().gain()).collect::<Vec<_>>(),
         "omega": controllers.iter().map(|c| c.bounding_function().describe()).collect::<Vec<_>>(),
+        "robust": controllers.iter().map(|c| c.robust_law().describe()).collect::<Vec<_>>(),
         "basis": controllers.iter().map(|c| c.basis().describe()).collect::<Vec<_>>(),
         "schedule": windows,
         "resting_times": scenario.schedule().resting_times(),

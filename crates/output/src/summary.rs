@@ -98,6 +98,9 @@ pub struct RunSummary {
     pub replay: String,
     /// Ω per subsystem.
     pub omega: Vec<String>,
+    /// The robust law per subsystem (eq. 13, 17): `literal`, `sign`, `smooth:ε` (empty in summaries that predate it).
+    #[serde(default)]
+    pub robust: Vec<String>,
     /// Basis per subsystem.
     pub basis: Vec<String>,
     /// γ per subsystem.
@@ -172,6 +175,7 @@ impl RunSummary {
             wall_seconds: result.wall_seconds,
             replay: scenario.schedule().replay_mode().keyword().to_string(),
             omega: controllers.iter().map(|c| c.bounding_function().describe()).collect(),
+            robust: controllers.iter().map(|c| c.robust_law().describe()).collect(),
             basis: controllers.iter().map(|c| c.basis().describe()).collect(),
             gains: controllers.iter().map(|c| c.design().gain()).collect(),
             divergence_threshold: scenario.settings().divergence_threshold,

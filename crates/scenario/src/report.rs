@@ -107,19 +107,20 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
     let width = network.names().map(|n| n.chars().count()).max().unwrap_or(4).max(4);
     let _ = writeln!(
         out,
-        "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<32}  x_i(0)",
-        "#", "name", "order", "γ", "Ω", "basis π"
+        "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<11}  {:<32}  x_i(0)",
+        "#", "name", "order", "γ", "Ω", "robust law", "basis π"
     );
     for i in 0..m {
         let c = &controllers[i];
         let _ = writeln!(
             out,
-            "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<32}  {}",
+            "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<11}  {:<32}  {}",
             i + 1,
             network.name(i),
             network.order(i),
             number(c.design().gain()),
             c.bounding_function().describe(),
+            c.robust_law().describe(),
             c.basis().describe(),
             list(network.block(scenario.system().initial_state(), i))
         );

@@ -3,7 +3,7 @@
 //! fields its own way through [`Override`] (`--dt`, `[settings] dt`, `dt=`).
 
 use resilient_anomaly::ReplayMode;
-use resilient_controller::{BoundingChoice, StandardBound};
+use resilient_controller::{BoundingChoice, RobustChoice, StandardBound, StandardRobustLaw};
 
 use crate::scenario::{Scenario, ScenarioError, ScenarioParameters};
 use crate::settings::IntegratorChoice;
@@ -55,6 +55,8 @@ pub enum Override {
     Replay,
     /// [`Overrides::max_memory`].
     MaxMemory,
+    /// [`Overrides::robust`].
+    Robust,
 }
 
 impl Override {
@@ -71,6 +73,7 @@ impl Override {
             Override::Sample => "sample",
             Override::Replay => "replay",
             Override::MaxMemory => "max_memory",
+            Override::Robust => "robust",
         }
     }
 }
@@ -98,6 +101,8 @@ pub struct Overrides {
     pub replay: Option<ReplayMode>,
     /// The memory limit of one run, in bytes.
     pub max_memory: Option<u64>,
+    /// The robust law of every controller (eq. 13, 17; docs/model.md §3).
+    pub robust: Option<StandardRobustLaw>,
 }
 
 /// Why overrides cannot be applied.
@@ -182,7 +187,7 @@ impl Overrides {
         *self == Overrides::default()
     }
 
-    /// Applies the changes to plain parameters, in a fixed order: Ω, σ, the integrator, its step or tolerances,
+    /// Applies the changes to plain parameters, in a fixed order: Ω, σ, the robust law, the integrator, its step or tolerances,
     /// the horizon, the sample interval, the replay mode, the memory limit.
     pub fn apply_to(&self, parameters: &mut ScenarioParameters) -> Result<(), OverrideError> {
         if let Some(bound) = self.omega {
@@ -196,6 +201,12 @@ impl Overrides {
                 .system
                 .set_basis_width(sigma)
                 .map_err(|source| OverrideError::Controllers { field: Override::Sigma, source })?;
+        }
+        if let Some(law) = self.robust {
+            parameters
+                .system
+                .set_robust(RobustChoice::Standard(law))
+                .map_err(|source| OverrideError::Controllers { field: Override::Robust, source })?;
         }
         let settings = &mut parameters.settings;
         if let Some(kind) = self.integrator {

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use resilient_anomaly::AnomalySchedule;
 use resilient_controller::{
     AdaptiveController, BasisChoice, BoundingChoice, ControllerCache, ControllerError, ControllerSettings,
-    GaussianRbfSettings,
+    GaussianRbfSettings, RobustChoice,
 };
 use resilient_model::Network;
 
@@ -125,6 +125,11 @@ impl ClosedLoopSystem {
     /// Replaces every controller's bounding function Ω_i.
     pub fn set_bounding(&mut self, bounding: BoundingChoice) -> Result<(), ScenarioError> {
         self.modify_controllers(|s| s.bounding = bounding.clone())
+    }
+
+    /// Sets the robust law of every controller (eq. 13, 17; docs/model.md §3).
+    pub fn set_robust(&mut self, robust: RobustChoice) -> Result<(), ScenarioError> {
+        self.modify_controllers(|s| s.robust = robust.clone())
     }
 
     /// Sets the width σ of every Gaussian basis; an error when a controller has a custom basis.

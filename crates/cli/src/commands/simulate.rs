@@ -73,9 +73,10 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         IntegratorChoice::Dp5 { rtol, atol } => format!("DP5 rtol = {rtol}, atol = {atol}"),
     };
     println!(
-        "{integrator}, T = {} s, Ω = {}, {}, replay = {}",
+        "{integrator}, T = {} s, Ω = {}, robust law {}, {}, replay = {}",
         settings.horizon,
         controller.bounding_function().describe(),
+        controller.robust_law().describe(),
         controller.basis().describe(),
         scenario.schedule().replay_mode().keyword()
     );

@@ -12,5 +12,6 @@ mod matrix;
 mod messages;
 mod paper;
 mod readme;
+mod robust;
 mod scenario_files;
 mod simulate;

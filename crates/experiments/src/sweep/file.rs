@@ -19,7 +19,7 @@
 use serde::Deserialize;
 
 use resilient_anomaly::ReplayMode;
-use resilient_controller::StandardBound;
+use resilient_controller::{StandardBound, StandardRobustLaw};
 use resilient_simulation::{IntegratorKind, Overrides};
 
 use super::{Axis, AxisValues, Design, Distribution, SweepError, Targets, field};
@@ -47,6 +47,8 @@ pub struct SettingsOverrides {
     pub sample: Option<f64>,
     /// Replay mode: `measurements` or `controller`.
     pub replay: Option<String>,
+    /// Robust law: `literal`, `sign`, `smooth` or `smooth:ε` (eq. 13, 17).
+    pub robust: Option<String>,
 }
 
 impl SettingsOverrides {
@@ -76,6 +78,12 @@ impl SettingsOverrides {
             sample: self.sample,
             replay: choice("replay", &self.replay, ReplayMode::from_keyword, "measurements or controller")?,
             max_memory: None,
+            robust: match &self.robust {
+                None => None,
+                Some(text) => {
+                    Some(StandardRobustLaw::from_keyword(text).map_err(|message| field("[settings] robust", message))?)
+                }
+            },
         })
     }
 }

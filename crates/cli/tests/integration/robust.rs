@@ -1,0 +1,100 @@
+//! The robust law as a setting (eq. 13, 17; docs/model.md §3): `--robust literal|sign|smooth[:ε]`.
+
+use crate::util::*;
+
+fn run(args: &[&str]) -> (serde_json::Value, Vec<Vec<f64>>, Vec<String>) {
+    let dir = TempDir::new("robust");
+    let mut all = vec!["simulate"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--out", path(dir.path())]);
+    let out = resilient(&all);
+    assert!(out.status.success(), "{args:?}: {}", text(&out.stderr));
+    let summary = serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    let csv = std::fs::read_to_string(dir.path().join("trajectory.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    (summary, rows, header)
+}
+
+fn column(rows: &[Vec<f64>], header: &[String], name: &str) -> Vec<f64> {
+    let k = header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
+    rows.iter().map(|r| r[k]).collect()
+}
+
+/// An independent implementation of the sign law (RK4 dt = 1e-3, Ω = ‖x‖₂, the other defaults) gives these MSEs of
+/// x_11 … x_41 to four digits; all three scenarios converge and λ̂ ends near 7.
+#[test]
+fn the_sign_law_reproduces_an_independent_implementation_on_the_paper_scenarios() {
+    let expected = [
+        ("bounded-duration", [0.3028, 0.3745, 0.3808, 0.3370]),
+        ("long-duration", [0.3028, 0.3745, 0.3809, 0.3370]),
+        ("insufficient-resting", [0.2882, 0.3579, 0.3593, 0.3371]),
+    ];
+    for (name, mse) in expected {
+        let (summary, rows, header) = run(&[&format!("paper:{name}"), "--robust", "sign"]);
+        assert_eq!(summary["converged"], true, "{name}");
+        assert!(summary["diverged"].is_null(), "{name}");
+        assert_eq!(summary["robust"], serde_json::json!(["sign", "sign", "sign", "sign"]));
+        for (i, want) in mse.iter().enumerate() {
+            let got = summary["mse"][i].as_f64().unwrap();
+            assert!((got - want).abs() <= 0.5e-4 + 1e-12, "{name} x{}_1: MSE {got}, independent {want}", i + 1);
+        }
+        for i in 1..=4 {
+            let lambda = column(&rows, &header, &format!("lambda{i}"));
+            // λ̂' = ζ |z_n| Ω ≥ 0: the estimate never decreases from λ̂(0) = 1.
+            assert!(lambda.windows(2).all(|w| w[1] >= w[0]), "{name}: λ̂_{i} decreased");
+            let last = *lambda.last().unwrap();
+            assert!((4.5..9.0).contains(&last), "{name}: λ̂_{i}(T) = {last}");
+        }
+    }
+}
+
+/// As printed (s = 1), λ̂' = ζ z_n Ω changes sign with z_n: λ̂ goes negative in the baseline, which the paper's own
+/// assumption |λ̂_i| < λ̄ with λ* > 0 rules out (docs/model.md §3).
+#[test]
+fn the_literal_law_drives_the_bounding_estimate_negative_in_the_baseline() {
+    let (summary, rows, header) = run(&["paper:baseline"]);
+    assert_eq!(summary["robust"][0], "literal");
+    let lowest = (1..=4).flat_map(|i| column(&rows, &header, &format!("lambda{i}"))).fold(f64::INFINITY, f64::min);
+    assert!(lowest < -1.0, "lowest λ̂ {lowest}");
+}
+
+#[test]
+fn the_smooth_law_takes_its_epsilon_and_bad_values_name_the_flag() {
+    let (summary, ..) = run(&["paper:baseline", "--robust", "smooth:0.05", "--horizon", "1"]);
+    assert_eq!(summary["robust"][3], "smooth:0.05");
+    let (summary, ..) = run(&["paper:baseline", "--robust", "smooth", "--horizon", "1"]);
+    assert_eq!(summary["robust"][0], "smooth:0.01");
+    for bad in ["smooth:0", "smooth:-1", "signum"] {
+        let out = resilient(&["simulate", "paper:baseline", "--robust", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        let stderr = text(&out.stderr);
+        assert!(stderr.contains("--robust") && stderr.starts_with("error:"), "{bad}: {stderr}");
+    }
+}
+
+#[test]
+fn a_sweep_sets_the_law_in_its_settings_and_names_a_bad_one() {
+    let dir = TempDir::new("robust-sweep");
+    std::fs::create_dir_all(dir.path()).unwrap();
+    let good = dir.path().join("good.toml");
+    std::fs::write(
+        &good,
+        "base = \"paper:bounded-duration\"\n[settings]\nrobust = \"sign\"\nhorizon = 2\n[grid]\ndelay = [0.1, 0.2]\n",
+    )
+    .unwrap();
+    let out_dir = dir.path().join("out");
+    let out = resilient(&["sweep", path(&good), "--out", path(&out_dir)]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "base = \"paper:bounded-duration\"\n[settings]\nrobust = \"sgn\"\n[grid]\ndelay = [0.1, 0.2]\n",
+    )
+    .unwrap();
+    let out = resilient(&["sweep", path(&bad), "--out", path(&dir.path().join("bad-out"))]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("[settings] robust") && stderr.contains("sgn"), "{stderr}");
+}
