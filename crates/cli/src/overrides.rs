@@ -97,7 +97,7 @@ pub struct RunFlags {
     #[arg(long, value_enum, value_name = "measurements|controller")]
     pub replay: Option<ReplayFlag>,
     /// Robust law of every controller (eq. 13, 17): literal (as printed, default), sign (sgn z_in) or
-    /// smooth[:ε] (tanh(z_in Ω / ε), ε = 0.01 by default).
+    /// smooth[:ε] (tanh(z_in Ω / ε), ε = 0.05 by default).
     #[arg(long, value_name = "literal|sign|smooth[:EPS]", value_parser = StandardRobustLaw::from_keyword)]
     pub robust: Option<StandardRobustLaw>,
     /// Largest trajectory table one run may hold in memory (samples × columns × 8 bytes), e.g. 512M, 16G

@@ -10,11 +10,16 @@
 //! * `sign` — s = sgn(z_in): ū_i,3 = −λ̂_i Ω_i sgn(z_in), λ̂_i' = ζ_i |z_in| Ω_i;
 //! * `smooth:ε` — s = tanh(z_in Ω_i / ε): ū_i,3 = −λ̂_i Ω_i tanh(z_in Ω_i / ε), λ̂_i' = ζ_i z_in Ω_i tanh(z_in Ω_i / ε).
 //!
-//! The default ε = 0.01 of `smooth` balances two things. Since |a| − a tanh(a/ε) ≤ 0.2785 ε for every a
-//! (Polycarpou & Ioannou), the smooth law leaves V̇_i ≤ −γ Σ z_ik² + 0.2785 ε λ*_i, an ultimate bound on |z_in| of about
-//! √(0.2785 ε λ*/γ): 0.043 for ε = 0.01, λ* = 1, γ = 1.5, below the convergence tolerance 0.05 of docs/model.md §6.
-//! And its slope λ̂_i Ω_i² / ε at z_in = 0 is the stiffness RK4 must resolve: about 700 s⁻¹ for λ̂ ≈ 7, Ω ≈ 1, inside
-//! RK4's stability region at dt = 1e-3 (|h λ| ≤ 2.78); ε = 1e-3 would not be.
+//! The default ε = 0.05 of `smooth` is chosen so that RK4 at the paper's step dt = 1e-3 resolves the law. Its slope
+//! λ̂_i Ω_i² / ε at z_in = 0 is a stiffness the step must resolve: with λ̂ ≈ 7 and Ω = ‖x‖ up to about 3 in the
+//! transients, about 1 300 s⁻¹ at ε = 0.05 (h·λ ≈ 1.3, inside RK4's stability interval |hλ| ≤ 2.78) but about
+//! 6 300 s⁻¹ at ε = 0.01 (outside it). Measured on `paper:bounded-duration` (Ω = ‖x‖₂): RK4 at dt = 1e-3 and DP5 at
+//! rtol 1e-8 agree on every MSE to 1e-6 at ε = 0.05 and to 3e-6 at ε = 0.03, but differ by 1.6e-2 at ε = 0.01, where
+//! RK4 chatters (at dt = 3e-4 it agrees with DP5 again). 0.05 keeps a margin over 0.03 for states larger than the
+//! paper's. The price is a boundary layer: |a| − a tanh(a/ε) ≤ 0.2785 ε for every a (Polycarpou & Ioannou), so the
+//! smooth law leaves V̇_i ≤ −γ Σ_k z_ik² + 0.2785 ε λ*_i, an ultimate bound of order √(0.2785 ε λ*_i / γ) on z_in
+//! instead of the sign law's asymptotic convergence; on the paper's scenarios its MSEs lie within 0.025 of the sign
+//! law's (docs/model.md §3).
 
 use std::fmt::Debug;
 
@@ -50,7 +55,7 @@ pub enum StandardRobustLaw {
 
 impl StandardRobustLaw {
     /// The default ε of [`StandardRobustLaw::Smooth`] (see the module's documentation for why).
-    pub const DEFAULT_EPSILON: f64 = 0.01;
+    pub const DEFAULT_EPSILON: f64 = 0.05;
 
     /// Parses `literal`, `sign`, `smooth` (ε = [`DEFAULT_EPSILON`](Self::DEFAULT_EPSILON)) or `smooth:ε`.
     pub fn from_keyword(keyword: &str) -> Result<Self, String> {

@@ -65,7 +65,7 @@ fn the_smooth_law_takes_its_epsilon_and_bad_values_name_the_flag() {
     let (summary, ..) = run(&["paper:baseline", "--robust", "smooth:0.05", "--horizon", "1"]);
     assert_eq!(summary["robust"][3], "smooth:0.05");
     let (summary, ..) = run(&["paper:baseline", "--robust", "smooth", "--horizon", "1"]);
-    assert_eq!(summary["robust"][0], "smooth:0.01");
+    assert_eq!(summary["robust"][0], "smooth:0.05");
     for bad in ["smooth:0", "smooth:-1", "signum"] {
         let out = resilient(&["simulate", "paper:baseline", "--robust", bad]);
         assert_eq!(out.status.code(), Some(2), "{bad}");
@@ -97,4 +97,21 @@ fn a_sweep_sets_the_law_in_its_settings_and_names_a_bad_one() {
     assert_eq!(out.status.code(), Some(2));
     let stderr = text(&out.stderr);
     assert!(stderr.contains("[settings] robust") && stderr.contains("sgn"), "{stderr}");
+}
+
+/// Two integrators on one smooth law: DP5 (rtol 1e-8) and RK4 at the paper's dt = 1e-3 agree on the MSEs of the
+/// default ε = 0.05 (the reason for that default, crates/controller/src/robust.rs); the sign law is refused by DP5
+/// with a message that says why and what to use.
+#[test]
+fn the_default_smooth_law_is_resolved_by_both_integrators_and_dp5_refuses_the_sign_law() {
+    let (rk4, ..) = run(&["paper:bounded-duration", "--robust", "smooth"]);
+    let (dp5, ..) = run(&["paper:bounded-duration", "--robust", "smooth", "--integrator", "dp5"]);
+    for i in 0..4 {
+        let (a, b) = (rk4["mse"][i].as_f64().unwrap(), dp5["mse"][i].as_f64().unwrap());
+        assert!((a - b).abs() < 1e-5, "x{}_1: RK4 {a}, DP5 {b}", i + 1);
+    }
+    let out = resilient(&["simulate", "paper:baseline", "--robust", "sign", "--integrator", "dp5"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("switches on z_in = 0") && stderr.contains("rk4") && stderr.contains("smooth"), "{stderr}");
 }
