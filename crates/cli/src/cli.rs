@@ -45,6 +45,23 @@ pub enum Command {
     Paper(PaperArgs),
     /// Draw the paper's figures (anomaly flag J(t), state trajectories) of a `resilient simulate --out` directory.
     Plot(PlotArgs),
+    /// Search the readings of Section V: every combination of Ω, replay mode, robust law, σ, centre layout and
+    /// projection (288) on the five paper scenarios, judged against the paper's claims (a)–(i).
+    Readings(ReadingsArgs),
+}
+
+/// `resilient readings`.
+#[derive(Debug, Args)]
+pub struct ReadingsArgs {
+    /// Where to write readings.csv, readings.json, readings.svg and readings.png.
+    #[command(flatten)]
+    pub output: OutputDirectory,
+    /// Horizon T in seconds (default: the scenarios' 15 s; the claims then judge the shortened runs).
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub horizon: Option<f64>,
+    /// Worker threads.
+    #[command(flatten)]
+    pub threads: Threads,
 }
 
 /// `--out DIR` (required) and `--force`: where a command writes, and whether it may write over an earlier run.

@@ -49,7 +49,13 @@ pub struct GaussianRbf {
     /// For evenly spaced diagonal centres `c_k = c_0 + kΔ`, the constants of the recurrence of
     /// [`GaussianRbf::evaluate`].
     ladder: Option<Ladder>,
+    /// For a full grid, the levels of one axis (the same on every axis), for the separable evaluation of
+    /// [`GaussianRbf::evaluate`].
+    grid_levels: Option<Vec<f64>>,
 }
+
+/// The largest `dimension × per_axis` whose one-axis factors [`GaussianRbf::evaluate`] keeps on the stack.
+const GRID_FACTORS: usize = 64;
 
 /// Precomputed constants of the diagonal-centre recurrence (divisions hoisted out of the inner loop).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,13 +110,24 @@ impl GaussianRbf {
                 rest /= per_axis;
             }
         }
-        Self::from_centres(dimension, centres, width)
+        let mut basis = Self::from_centres(dimension, centres, width);
+        if per_axis >= 1 && dimension * per_axis <= GRID_FACTORS {
+            basis.grid_levels = Some(levels);
+        }
+        basis
     }
 
     /// Explicit centres, row-major `p × dimension`.
     pub fn from_centres(dimension: usize, centres: Vec<f64>, width: f64) -> Self {
         assert!(dimension > 0 && centres.len().is_multiple_of(dimension), "centres must be p × dimension");
-        Self { dimension, centres, width, inverse_two_width_squared: 1.0 / (2.0 * width * width), ladder: None }
+        Self {
+            dimension,
+            centres,
+            width,
+            inverse_two_width_squared: 1.0 / (2.0 * width * width),
+            ladder: None,
+            grid_levels: None,
+        }
     }
 
     /// The width σ.
@@ -179,6 +196,31 @@ impl Basis for GaussianRbf {
             }
             return;
         }
+        if let Some(levels) = &self.grid_levels {
+            // A grid Gaussian is a product over the axes, exp(−‖x − c‖²/2σ²) = Π_j exp(−(x_j − c_j)²/2σ²): n·q
+            // exponentials instead of q^n. Centre `index` has level (index / q^j) mod q on axis j, so the products
+            // are built axis by axis, each block of the next axis from the first block.
+            let q = levels.len();
+            let mut factors = [0.0; GRID_FACTORS];
+            for j in 0..n {
+                for (a, level) in levels.iter().enumerate() {
+                    let d = x[j] - level;
+                    factors[j * q + a] = (-d * d * self.inverse_two_width_squared).exp();
+                }
+            }
+            out[..q].copy_from_slice(&factors[..q]);
+            let mut block = q;
+            for j in 1..n {
+                for b in (0..q).rev() {
+                    let factor = factors[j * q + b];
+                    for a in 0..block {
+                        out[b * block + a] = out[a] * factor;
+                    }
+                }
+                block *= q;
+            }
+            return;
+        }
         for (value, centre) in out.iter_mut().zip(self.centres.chunks_exact(n)) {
             let mut squared = 0.0;
             for j in 0..n {
@@ -244,6 +286,29 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The separable grid evaluation against the direct formula on the same centres, for grids of 1–3 axes.
+    #[test]
+    fn separable_grid_matches_the_direct_formula() {
+        for (n, q, sigma) in [(1, 10, 0.5), (2, 10, 0.25), (2, 10, 2.0), (3, 4, 0.7), (2, 1, 1.0)] {
+            let grid = GaussianRbf::grid(n, q, -1.0, 1.0, sigma);
+            let direct = GaussianRbf::from_centres(n, grid.centres().to_vec(), sigma);
+            assert!(grid.grid_levels.is_some() && direct.grid_levels.is_none());
+            let p = grid.len();
+            let (mut a, mut b) = (vec![0.0; p], vec![0.0; p]);
+            for k in 0..2000 {
+                let x: Vec<f64> = (0..n).map(|j| 4.0 * ((k * 7 + j * 13) as f64 * 0.618).sin()).collect();
+                grid.evaluate(&x, &mut a);
+                direct.evaluate(&x, &mut b);
+                for m in 0..p {
+                    let tolerance = 1e-14 * b[m] * (1.0 - b[m].max(1e-300).ln());
+                    assert!((a[m] - b[m]).abs() <= tolerance.max(1e-300), "{x:?} {m}: {} vs {}", a[m], b[m]);
+                }
+            }
+        }
+        // Too many factors for the stack: the direct formula.
+        assert!(GaussianRbf::grid(5, 13, -1.0, 1.0, 1.0).grid_levels.is_none());
     }
 
     #[test]

@@ -9,6 +9,7 @@
 //! * [`map`] — resilience maps over two parameters, as a table and an SVG/PNG heat map with the theorem bounds.
 
 pub mod map;
+pub mod readings;
 pub mod sweep;
 pub mod threshold;
 pub mod variation;

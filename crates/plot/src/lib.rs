@@ -6,10 +6,12 @@
 //! * [`Figure`] — anything drawable on a plotters area; [`render_svg`], [`render_png`] and [`write_figure`] (both
 //!   files rendered first, then written atomically, so a failure leaves no half-written figure);
 //! * [`LogLogChart`] — point series on log–log axes (a work–precision diagram);
-//! * [`HeatMap`] — a cell grid with categorical colours, a colour bar, legend swatches, marker lines and notes.
+//! * [`HeatMap`] — a cell grid with categorical colours, a colour bar, legend swatches, marker lines and notes;
+//! * [`YesNoMatrix`] — yes/no cells, rows × questions (readings × claims), with categorical strips and a key.
 
 mod heatmap;
 mod loglog;
+mod matrix;
 
 use std::path::Path;
 use std::sync::Once;
@@ -19,6 +21,7 @@ use plotters::prelude::*;
 
 pub use heatmap::{ColourBar, HeatMap, Marker};
 pub use loglog::{LogLogChart, Series};
+pub use matrix::{Strip, YesNoMatrix};
 pub use plotters::style::RGBColor;
 
 /// The embedded font (DejaVu Sans; see `assets/fonts/LICENSE-DejaVu.txt`).

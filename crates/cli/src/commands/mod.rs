@@ -9,6 +9,7 @@ mod merge;
 mod paper;
 mod parallel;
 mod plot;
+mod readings;
 mod simulate;
 mod sweep;
 mod threshold;
@@ -35,6 +36,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
         Command::BenchSweep(args) => bench_sweep::run(args),
         Command::Paper(args) => paper::run(args),
         Command::Plot(args) => plot::run(args),
+        Command::Readings(args) => readings::run(args),
     }
 }
 
