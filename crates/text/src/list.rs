@@ -1,9 +1,25 @@
 //! Counts and numbered items in words, in the singular when there is one: `1 shard`, `2 shards`, `window 1`,
-//! `windows 1–3`, and numbers as a reader writes them: `1–3`, `1, 3`.
+//! `windows 1–3`, small counts as words (`six`, `both windows`), and numbers as a reader writes them: `1–3`, `1, 3`.
 
 /// `n` and the noun, singular for 1: `count(1, "run", "runs")` is `1 run`.
 pub fn count(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// A count in words, as prose writes small numbers: `one` … `twelve`, digits from 13 on (`six`, `20`).
+pub fn cardinal(n: usize) -> String {
+    const WORDS: [&str; 13] =
+        ["zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve"];
+    WORDS.get(n).map_or_else(|| n.to_string(), |w| w.to_string())
+}
+
+/// All `n` of a plural noun in words: `both windows` for two, `all six windows`, `the window` for one.
+pub fn all_of(n: usize, one: &str, many: &str) -> String {
+    match n {
+        1 => format!("the {one}"),
+        2 => format!("both {many}"),
+        _ => format!("all {} {many}", cardinal(n)),
+    }
 }
 
 /// Numbered items `1..=last`: `window 1` for one, `windows 1–3` for more (`last` ≥ 1).
@@ -45,5 +61,10 @@ mod tests {
         assert_eq!(items(&[3], "window", "windows"), "window 3");
         assert_eq!(items(&[2, 3, 4, 5, 6], "window", "windows"), "windows 2–6");
         assert_eq!(items(&[2, 5], "window", "windows"), "windows 2, 5");
+        assert_eq!(cardinal(6), "six");
+        assert_eq!(cardinal(13), "13");
+        assert_eq!(all_of(6, "window", "windows"), "all six windows");
+        assert_eq!(all_of(2, "window", "windows"), "both windows");
+        assert_eq!(all_of(1, "window", "windows"), "the window");
     }
 }
