@@ -109,6 +109,73 @@ impl PaperScenario {
         !matches!(self, PaperScenario::LongDuration | PaperScenario::InsufficientResting)
     }
 
+    /// What the paper reports of the run, in its words: `not stable`, `converges asymptotically`, `leaves the safety
+    /// set`, `bounded`; none for the baseline (the paper shows no run without anomalies).
+    pub fn paper_outcome(self) -> Option<&'static str> {
+        match self {
+            PaperScenario::Baseline => None,
+            PaperScenario::LongDuration => Some("not stable"),
+            PaperScenario::BoundedDuration => Some("converges asymptotically"),
+            PaperScenario::InsufficientResting => Some("leaves the safety set"),
+            PaperScenario::SufficientResting => Some("bounded"),
+        }
+    }
+
+    /// The paper's table that reports the scenario's MSE; none for the baseline.
+    pub fn table(self) -> Option<PaperTable> {
+        PaperTable::ALL.into_iter().find(|t| t.scenarios().contains(&self))
+    }
+
+    /// The paper's figures of the scenario (its anomaly flag and its states); none for the baseline.
+    pub fn figures(self) -> Option<PaperFigures> {
+        let figure = |number, caption| PaperFigure { number, caption };
+        match self {
+            PaperScenario::Baseline => None,
+            PaperScenario::LongDuration => Some(PaperFigures {
+                anomaly_flag: figure(4, "Anomaly time intervals"),
+                states: figure(5, "Trajectory of system states x_ij with long anomaly time"),
+            }),
+            PaperScenario::BoundedDuration => Some(PaperFigures {
+                anomaly_flag: figure(6, "Bounded anomaly time intervals"),
+                states: figure(7, "Trajectory of system states x_ij with bounded anomaly duration"),
+            }),
+            PaperScenario::InsufficientResting => Some(PaperFigures {
+                anomaly_flag: figure(8, "Two anomalies with insufficient anomaly resting time"),
+                states: figure(9, "Trajectory of system states x_ij with insufficient anomaly resting time"),
+            }),
+            PaperScenario::SufficientResting => Some(PaperFigures {
+                anomaly_flag: figure(10, "Two anomalies with sufficient anomaly resting time"),
+                states: figure(11, "Trajectory of system states x_ij with sufficient anomaly resting time"),
+            }),
+        }
+    }
+
+    /// The distinct durations t_d,h of the anomaly windows in seconds, in window order (`[0.63]`, `[1.2, 1.85]`).
+    pub fn window_durations(self) -> Vec<f64> {
+        let mut durations: Vec<f64> = Vec::new();
+        for window in self.windows() {
+            if !durations.contains(&window.duration) {
+                durations.push(window.duration);
+            }
+        }
+        durations
+    }
+
+    /// The channels some window attacks, 1-based and increasing (`[1, 2, 3]`).
+    pub fn attacked_channels(self) -> Vec<usize> {
+        let mut channels: Vec<usize> = self.windows().iter().flat_map(|w| w.channels.iter().map(|c| c + 1)).collect();
+        channels.sort_unstable();
+        channels.dedup();
+        channels
+    }
+
+    /// The resting times t_r,h between consecutive windows in seconds (`[5.5]` for the insufficient resting time).
+    pub fn resting_times(self) -> Vec<f64> {
+        let schedule =
+            AnomalySchedule::new(self.windows(), ReplayMode::Measurements, 4).expect("the paper's schedules are valid");
+        schedule.resting_times()
+    }
+
     /// The anomaly windows: `(starts, duration)` per group, with the attacked channels (0-based).
     pub fn windows(self) -> Vec<AnomalyWindow> {
         let three = vec![0, 1, 2];
@@ -145,6 +212,75 @@ impl PaperScenario {
     }
 }
 
+/// The paper's two tables of MSE values (Section V).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PaperTable {
+    /// Table I, anomaly duration: the long and the bounded duration (Section V.A).
+    Duration,
+    /// Table II, resting time: the insufficient and the sufficient resting time (Section V.B).
+    Resting,
+}
+
+impl PaperTable {
+    /// Both, in the paper's order.
+    pub const ALL: [PaperTable; 2] = [PaperTable::Duration, PaperTable::Resting];
+
+    /// The table's number as the paper writes it: `I`, `II`.
+    pub fn numeral(self) -> &'static str {
+        match self {
+            PaperTable::Duration => "I",
+            PaperTable::Resting => "II",
+        }
+    }
+
+    /// The scenarios of its two columns, in the paper's order: the failing one, then the one that holds.
+    pub fn scenarios(self) -> [PaperScenario; 2] {
+        match self {
+            PaperTable::Duration => [PaperScenario::LongDuration, PaperScenario::BoundedDuration],
+            PaperTable::Resting => [PaperScenario::InsufficientResting, PaperScenario::SufficientResting],
+        }
+    }
+
+    /// What it varies: `anomaly duration`, `resting time`.
+    pub fn subject(self) -> &'static str {
+        match self {
+            PaperTable::Duration => "anomaly duration",
+            PaperTable::Resting => "resting time",
+        }
+    }
+
+    /// The part of Section V that reports it: `Section V.A`, `Section V.B`.
+    pub fn section(self) -> &'static str {
+        match self {
+            PaperTable::Duration => "Section V.A",
+            PaperTable::Resting => "Section V.B",
+        }
+    }
+}
+
+/// One figure of the paper: its number and its caption.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PaperFigure {
+    /// The figure's number (`7` for Fig. 7).
+    pub number: u8,
+    /// The caption as the paper prints it (without its trailing period).
+    pub caption: &'static str,
+}
+
+/// The paper's two figures of an anomaly scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PaperFigures {
+    /// The anomaly flag J(t) of its schedule (Figs. 4, 6, 8, 10).
+    pub anomaly_flag: PaperFigure,
+    /// The state trajectories (Figs. 5, 7, 9, 11).
+    pub states: PaperFigure,
+}
+
+/// The uncertainty η_i of subsystem `i` (1-based) of the paper's network; none beyond the fourth.
+pub fn uncertainty(subsystem: usize) -> Option<PendulumUncertainty> {
+    subsystem.checked_sub(1).and_then(|k| UNCERTAINTIES.get(k)).copied()
+}
+
 /// The paper's couplings: neighbour lists (0-based) and the χ_ij for each neighbour.
 pub fn paper_graph() -> [(Vec<usize>, Vec<Coupling>); 4] {
     [
@@ -174,4 +310,61 @@ pub fn paper_system() -> ClosedLoopSystem {
     let controllers = GAINS.iter().map(|&gain| ControllerSettings::paper(gain)).collect();
     let initial = INITIAL_STATE.iter().copied().cycle().take(8).collect();
     ClosedLoopSystem::new(network, controllers, initial).expect("the paper's controllers are valid")
+}
+
+#[cfg(test)]
+mod tests {
+    use approx::assert_abs_diff_eq;
+
+    use super::*;
+
+    #[test]
+    fn every_anomaly_scenario_has_its_table_and_figures() {
+        for paper in PaperScenario::ALL {
+            let table = paper.table();
+            assert_eq!(table.is_some(), paper.paper_mse().is_some(), "{paper}: a table exactly when MSE values");
+            assert_eq!(paper.figures().is_some(), paper != PaperScenario::Baseline, "{paper}");
+            assert_eq!(paper.paper_outcome().is_some(), paper != PaperScenario::Baseline, "{paper}");
+            if let Some(figures) = paper.figures() {
+                assert_eq!(figures.states.number, figures.anomaly_flag.number + 1, "{paper}: flag, then states");
+            }
+        }
+        let numbers: Vec<u8> = PaperScenario::ALL.iter().filter_map(|p| p.figures()).map(|f| f.states.number).collect();
+        assert_eq!(numbers, [5, 7, 9, 11]);
+        assert_eq!(PaperTable::Duration.numeral(), "I");
+        assert_eq!(PaperScenario::SufficientResting.table(), Some(PaperTable::Resting));
+        // The paper's stable scenario of each table is its second column.
+        for table in PaperTable::ALL {
+            let [failing, holding] = table.scenarios();
+            assert!(!failing.paper_says_stable() && holding.paper_says_stable(), "{table:?}");
+        }
+    }
+
+    #[test]
+    fn the_schedules_read_as_section_v_states_them() {
+        assert_eq!(PaperScenario::BoundedDuration.window_durations(), [0.63]);
+        assert_eq!(PaperScenario::LongDuration.window_durations(), [0.64]);
+        assert_eq!(PaperScenario::SufficientResting.window_durations(), [1.2, 1.85]);
+        assert_eq!(PaperScenario::BoundedDuration.attacked_channels(), [1, 2, 3]);
+        assert_eq!(PaperScenario::InsufficientResting.attacked_channels(), [1, 2, 3, 4]);
+        assert!(PaperScenario::Baseline.attacked_channels().is_empty());
+        // 9.0 s − (2.3 s + 1.2 s) and 9.3 s − (2.3 s + 1.2 s).
+        let [insufficient] = PaperScenario::InsufficientResting.resting_times()[..] else { panic!("one rest") };
+        let [sufficient] = PaperScenario::SufficientResting.resting_times()[..] else { panic!("one rest") };
+        assert_abs_diff_eq!(insufficient, 5.5, epsilon = 1e-12);
+        assert_abs_diff_eq!(sufficient, 5.8, epsilon = 1e-12);
+        assert_eq!(PaperScenario::BoundedDuration.resting_times().len(), 5);
+    }
+
+    #[test]
+    fn uncertainties_are_written_as_the_paper_writes_them() {
+        let eta3 = uncertainty(3).unwrap();
+        assert_eq!(eta3, PendulumUncertainty::Product);
+        assert_eq!((eta3.formula(3), eta3.polynomial_degree()), ("x_31 x_32".to_string(), Some(2)));
+        assert_eq!(uncertainty(4).unwrap().formula(4), "x_41 x_42²");
+        assert_eq!(uncertainty(4).unwrap().polynomial_degree(), Some(3));
+        assert_eq!(uncertainty(1).unwrap().polynomial_degree(), None);
+        assert_eq!(uncertainty(0), None);
+        assert_eq!(uncertainty(5), None);
+    }
 }

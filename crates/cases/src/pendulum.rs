@@ -80,6 +80,27 @@ impl PendulumUncertainty {
         }
     }
 
+    /// The uncertainty of subsystem `i` as the paper writes it: `x_31 x_32` for η_3 = x_1 x_2, `x_11 cos(x_12²)`.
+    pub fn formula(self, i: usize) -> String {
+        match self {
+            PendulumUncertainty::None => "0".into(),
+            PendulumUncertainty::FirstTimesCosineOfSecondSquared => format!("x_{i}1 cos(x_{i}2²)"),
+            PendulumUncertainty::HalfProduct => format!("0.5 x_{i}1 x_{i}2"),
+            PendulumUncertainty::Product => format!("x_{i}1 x_{i}2"),
+            PendulumUncertainty::FirstTimesSecondSquared => format!("x_{i}1 x_{i}2²"),
+        }
+    }
+
+    /// The degree of the uncertainty as a polynomial in the subsystem's states (2 for x_1 x_2); none when it is
+    /// not a polynomial or is zero.
+    pub fn polynomial_degree(self) -> Option<u32> {
+        match self {
+            PendulumUncertainty::None | PendulumUncertainty::FirstTimesCosineOfSecondSquared => None,
+            PendulumUncertainty::HalfProduct | PendulumUncertainty::Product => Some(2),
+            PendulumUncertainty::FirstTimesSecondSquared => Some(3),
+        }
+    }
+
     /// The uncertainty as an expression in `x1`, `x2`.
     pub fn expression(self) -> &'static str {
         match self {
