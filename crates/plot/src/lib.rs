@@ -1,4 +1,4 @@
-//! Plotting helpers shared by the commands that draw figures (resilience maps, the paper report).
+//! Plotting helpers shared by the commands that draw figures (resilience maps, the paper report, a run's figures).
 //!
 //! * [`register_font`] — the embedded DejaVu Sans (`assets/fonts`), registered with plotters' `ab_glyph` text
 //!   support as the `sans-serif` family: figures never depend on the system's fonts;
@@ -6,10 +6,18 @@
 //! * [`Figure`] — anything drawable on a plotters area; [`render_svg`], [`render_png`] and [`write_figure`] (both
 //!   files rendered first, then written atomically, so a failure leaves no half-written figure);
 //! * [`LogLogChart`] — point series on log–log axes (a work–precision diagram);
-//! * [`HeatMap`] — a cell grid with categorical colours, a colour bar, legend swatches, marker lines and notes.
+//! * [`HeatMap`] — a cell grid with categorical colours, a colour bar, legend swatches, marker lines and notes;
+//! * the toolkit for figures laid out for a paper's column: [`layout`] (sizes, the header of title and subtitle,
+//!   notes), [`legend`] (items laid out in rows above the plots), [`text`] (text widths in the embedded font,
+//!   wrapping), [`clip`] (a curve clipped to a plot's y range), [`tick_label`], [`axis_label`], [`subscript`] and
+//!   [`superscript_power`] for labels.
 
+pub mod clip;
 mod heatmap;
+pub mod layout;
+pub mod legend;
 mod loglog;
+pub mod text;
 
 use std::path::Path;
 use std::sync::Once;
@@ -163,6 +171,18 @@ pub fn superscript_power(exponent: i32) -> String {
     out
 }
 
+/// `₁₂` for 12: the digits of `n` as subscripts.
+pub fn subscript(n: usize) -> String {
+    const DIGITS: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
+    n.to_string().chars().map(|c| DIGITS[c.to_digit(10).expect("a digit") as usize]).collect()
+}
+
+/// A tick label of an axis spanning `span`: [`tick_label`], and `0` for a tick within a millionth of the span of
+/// zero (plotters' ticks carry rounding residues such as `-1.1e-16`).
+pub fn axis_label(value: f64, span: f64) -> String {
+    if value.abs() <= 1e-6 * span.abs() { "0".into() } else { tick_label(value) }
+}
+
 /// A tick label: the shortest decimal text of `value` rounded to 6 significant digits (`0.5`, `12`, `0.001`).
 pub fn tick_label(value: f64) -> String {
     if value == 0.0 {
@@ -191,5 +211,10 @@ mod tests {
         assert_eq!(tick_label(0.30000000000000004), "0.3");
         assert_eq!(tick_label(12.0), "12");
         assert_eq!(tick_label(0.001), "0.001");
+        assert_eq!(axis_label(-1.11e-16, 1.0), "0");
+        assert_eq!(axis_label(0.2, 1.0), "0.2");
+        assert_eq!(axis_label(-2.0, 100.0), "-2");
+        assert_eq!(subscript(12), "₁₂");
+        assert_eq!(subscript(0), "₀");
     }
 }
