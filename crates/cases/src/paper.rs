@@ -18,12 +18,14 @@ use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, Simul
 
 use crate::pendulum::{Coupling, Pendulum, PendulumUncertainty};
 
+/// The number M of subsystems of the paper's network.
+pub const SUBSYSTEMS: usize = 4;
 /// The paper's masses m_i.
-pub const MASSES: [f64; 4] = [15.0, 10.0, 15.0, 10.0];
+pub const MASSES: [f64; SUBSYSTEMS] = [15.0, 10.0, 15.0, 10.0];
 /// The paper's lengths l_i.
-pub const LENGTHS: [f64; 4] = [0.5, 0.5, 0.8, 0.5];
+pub const LENGTHS: [f64; SUBSYSTEMS] = [0.5, 0.5, 0.8, 0.5];
 /// The paper's gains γ_i.
-pub const GAINS: [f64; 4] = [2.0, 1.5, 1.5, 2.0];
+pub const GAINS: [f64; SUBSYSTEMS] = [2.0, 1.5, 1.5, 2.0];
 /// The paper's replay delay τ in seconds.
 pub const DELAY: f64 = 0.18;
 /// The paper's initial state of every subsystem.
@@ -94,7 +96,7 @@ impl PaperScenario {
     }
 
     /// The MSE of x_11 … x_41 the paper reports (Tables I–II); none for the baseline.
-    pub fn paper_mse(self) -> Option<[f64; 4]> {
+    pub fn paper_mse(self) -> Option<[f64; SUBSYSTEMS]> {
         match self {
             PaperScenario::Baseline => None,
             PaperScenario::LongDuration => Some([1.61, 4.36, 2.07e2, 0.93]),
@@ -171,8 +173,8 @@ impl PaperScenario {
 
     /// The resting times t_r,h between consecutive windows in seconds (`[5.5]` for the insufficient resting time).
     pub fn resting_times(self) -> Vec<f64> {
-        let schedule =
-            AnomalySchedule::new(self.windows(), ReplayMode::Measurements, 4).expect("the paper's schedules are valid");
+        let schedule = AnomalySchedule::new(self.windows(), ReplayMode::Measurements, SUBSYSTEMS)
+            .expect("the paper's schedules are valid");
         schedule.resting_times()
     }
 
@@ -198,8 +200,8 @@ impl PaperScenario {
 
     /// The scenario with the defaults of docs/model.md §3–6.
     pub fn scenario(self) -> Scenario {
-        let schedule =
-            AnomalySchedule::new(self.windows(), ReplayMode::Measurements, 4).expect("the paper's schedules are valid");
+        let schedule = AnomalySchedule::new(self.windows(), ReplayMode::Measurements, SUBSYSTEMS)
+            .expect("the paper's schedules are valid");
         ScenarioParameters {
             name: self.name().to_string(),
             description: self.description().to_string(),
@@ -282,7 +284,7 @@ pub fn uncertainty(subsystem: usize) -> Option<PendulumUncertainty> {
 }
 
 /// The paper's couplings: neighbour lists (0-based) and the χ_ij for each neighbour.
-pub fn paper_graph() -> [(Vec<usize>, Vec<Coupling>); 4] {
+pub fn paper_graph() -> [(Vec<usize>, Vec<Coupling>); SUBSYSTEMS] {
     [
         (vec![1], vec![Coupling::Sine]),
         (vec![0, 2], vec![Coupling::Product, Coupling::CosineOfExponential]),
@@ -292,7 +294,7 @@ pub fn paper_graph() -> [(Vec<usize>, Vec<Coupling>); 4] {
 }
 
 /// The paper's uncertainties η_i.
-pub const UNCERTAINTIES: [PendulumUncertainty; 4] = [
+pub const UNCERTAINTIES: [PendulumUncertainty; SUBSYSTEMS] = [
     PendulumUncertainty::FirstTimesCosineOfSecondSquared,
     PendulumUncertainty::HalfProduct,
     PendulumUncertainty::Product,
@@ -308,7 +310,7 @@ pub fn paper_system() -> ClosedLoopSystem {
     }
     let network = builder.build().expect("the paper's graph is valid");
     let controllers = GAINS.iter().map(|&gain| ControllerSettings::paper(gain)).collect();
-    let initial = INITIAL_STATE.iter().copied().cycle().take(8).collect();
+    let initial = INITIAL_STATE.iter().copied().cycle().take(INITIAL_STATE.len() * SUBSYSTEMS).collect();
     ClosedLoopSystem::new(network, controllers, initial).expect("the paper's controllers are valid")
 }
 

@@ -5,6 +5,7 @@
 //! | [`exact`] | tables and files: reads back as the same `f64` | `0.00032` | `0.61234` | `12.5` | `15000000` |
 //! | [`display`] | an expression printed back (Rust's `Display`, never exponent notation) | `0.00032` | `0.61234` | `12.5` | `15000000` |
 //! | [`short`] | prose and messages: 4 significant digits, zeros trimmed | `3.2e-4` | `0.6123` | `12.5` | `1.5e7` |
+//! | [`decimal`] | times as the paper writes them: [`short`] with at least one decimal | `3.2e-4` | `0.6123` | `12.5` | `1.5e7` |
 //! | [`significant`] | aligned columns: 4 significant digits, zeros kept | `3.200e-4` | `0.6123` | `12.50` | `1.500e7` |
 //! | [`paper`] | beside the paper's numbers, as it prints them | `3.2 × 10^-4` | `0.6123` | `12.5` | `1.5 × 10^7` |
 //! | [`magnitude`] | values that may leave `f64` (the bounds) | `≈ 3.20 × 10^-4` | `0.6123` | `12.50` | `≈ 1.50 × 10^7` |
@@ -58,6 +59,13 @@ pub fn short(value: f64) -> String {
         let text = format!("{value:.digits$}");
         if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
     }
+}
+
+/// [`short`] with at least one decimal, as the paper writes its times: `9.0`, `1.85`, `0.63`, `1.5e7` (a number in
+/// exponent form stays as [`short`] writes it).
+pub fn decimal(value: f64) -> String {
+    let text = short(value);
+    if text.contains(['.', 'e']) || !value.is_finite() { text } else { format!("{text}.0") }
 }
 
 /// 4 significant digits with their trailing zeros, scientific outside [1e-3, 1e5): `0.6123`, `12.50`, `3.200e-4`.
@@ -164,6 +172,10 @@ mod tests {
         assert_eq!(magnitude(3.2e-4f64.log10(), Some(3.2e-4)).to_string(), "≈ 3.20 × 10^-4");
         assert_eq!(magnitude(12.5f64.log10(), Some(12.5)).to_string(), "12.50");
         assert_eq!(display(1.5e7), "15000000");
+        assert_eq!(
+            (decimal(9.0), decimal(1.85), decimal(0.63), decimal(1.5e7)),
+            ("9.0".into(), "1.85".into(), "0.63".into(), "1.5e7".into())
+        );
         assert_eq!(exact_or_empty(f64::NAN), "");
     }
 
