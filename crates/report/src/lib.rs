@@ -23,17 +23,27 @@
 //! ```
 
 pub mod claims;
+pub mod discussion;
 pub mod document;
+pub mod evidence;
 pub mod figures;
 pub mod paper;
 pub mod reading;
+pub mod run;
 pub mod run_figures;
+pub mod section_v;
+pub mod settings;
+pub mod thresholds;
 pub mod write;
 
 pub use claims::{Claim, ClaimCheck, Verdict};
-pub use paper::{PaperReport, PaperRun, ReportSettings, THRESHOLD_SPECS};
+pub use evidence::Evidence;
+pub use paper::PaperReport;
 pub use reading::Reading;
+pub use run::PaperRun;
 pub use run_figures::plot_run_directory;
+pub use settings::ReportSettings;
+pub use thresholds::THRESHOLD_SPECS;
 pub use write::{Written, write_report};
 
 /// Why the report (or a run's figures) cannot be produced.

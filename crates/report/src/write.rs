@@ -14,12 +14,15 @@ use resilient_plot::{render_png, render_svg};
 use serde_json::{Value, json};
 
 use crate::ReportError;
-use crate::claims::{Verdict, figure_numbers};
+use crate::claims::Verdict;
 use crate::document::{Block, Document, Table};
+use crate::evidence::{Evidence, Timing};
 use crate::figures::{AnomalyFlagFigure, RunPlot, StatesFigure, pendulum_units, schedule_text};
-use crate::paper::{Outcome, PaperReport, PaperRun, THRESHOLD_SPECS, Timing};
+use crate::paper::PaperReport;
 use crate::reading::Reading;
+use crate::run::{Outcome, PaperRun};
 use crate::run_figures::{RunFigure, settings_text};
+use crate::thresholds::THRESHOLD_SPECS;
 use resilient_text::duration;
 use resilient_text::number;
 
@@ -30,6 +33,10 @@ pub struct Written {
     pub files: Vec<String>,
     /// Wall-clock seconds from the start of the build to the report's text (the time the report states).
     pub total_seconds: f64,
+}
+
+fn figure_numbers(paper: PaperScenario) -> Option<(u8, u8)> {
+    paper.figures().map(|f| (f.anomaly_flag.number, f.states.number))
 }
 
 /// What the paper says of a scenario's run, in a few words.
@@ -99,7 +106,7 @@ pub fn flag_stem(paper: PaperScenario) -> Option<String> {
 
 fn figure_jobs<'a>(report: &PaperReport, plots: &'a [RunPlot]) -> Vec<FigureJob<'a>> {
     let mut jobs = Vec::new();
-    for (run, plot) in report.runs.iter().zip(plots) {
+    for (run, plot) in report.evidence.runs.iter().zip(plots) {
         let numbers = figure_numbers(run.paper);
         if run.reading == Reading::Defaults
             && let (Some((flag, _)), Some(stem)) = (numbers, flag_stem(run.paper))
@@ -215,7 +222,7 @@ fn mse_table(report: &PaperReport, reading: Reading, scenarios: [PaperScenario; 
         header.push(format!("{}: ours", capitalised(&words(p))));
     }
     let mut table = Table { header, rows: Vec::new() };
-    let runs: Vec<&PaperRun> = scenarios.iter().filter_map(|p| report.run(*p, reading)).collect();
+    let runs: Vec<&PaperRun> = scenarios.iter().filter_map(|p| report.evidence.run(*p, reading)).collect();
     if runs.len() != 2 {
         return table;
     }
@@ -249,9 +256,9 @@ fn mse_csv(report: &PaperReport, table: &str, scenarios: [PaperScenario; 2]) -> 
     let mut out = String::from(
         "table,reading,scenario,state,paper_mse,our_mse,our_outcome,diverged_at,converged,reproduces_within_10_percent\n",
     );
-    for &reading in &report.settings.readings {
+    for &reading in &report.evidence.settings.readings {
         for p in scenarios {
-            let Some(run) = report.run(p, reading) else { continue };
+            let Some(run) = report.evidence.run(p, reading) else { continue };
             let outcome = run.outcome();
             for (i, (ours, paper)) in run.mse().iter().zip(p.paper_mse().expect("a paper table")).enumerate() {
                 let diverged_at = match outcome {
@@ -292,7 +299,7 @@ fn bounds_csv(report: &PaperReport) -> String {
         "reading,scenario,h,t_h,t_d,t_r,gamma,c_m,b_m,L_alpha,L_beta,L_pi,L_Omega,theta_bar,lambda_bar,w1,w2,w3,\
          t_d_bound,t_d_bound_log10,t_d_holds,rho1,rho2,kappa,t_r_bound,t_r_bound_log10,t_r_holds\n",
     );
-    for entry in &report.bounds {
+    for entry in &report.evidence.bounds {
         let Ok(b) = &entry.report else { continue };
         let l = &b.inputs.lipschitz;
         for (h, w) in b.windows.iter().enumerate() {
@@ -337,7 +344,7 @@ fn thresholds_csv(report: &PaperReport) -> String {
         "reading,scenario,parameter,target,low,high,outcome,converges,fails,runs,tolerance,bound,bound_seconds,\
          bound_log10,relation,ratio_log10,wall_seconds\n",
     );
-    for entry in &report.thresholds {
+    for entry in &report.evidence.thresholds {
         let Ok(r) = &entry.report else { continue };
         let (outcome, converges, fails) = match r.search.outcome {
             resilient_experiments::ThresholdOutcome::Found { converges, fails } => {
@@ -419,8 +426,8 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
     }
     let mut table = Table { header, rows: Vec::new() };
     let mut failing = Vec::new();
-    for &reading in &report.settings.readings {
-        let Some(b) = report.bounds_of(PaperScenario::BoundedDuration, reading) else { continue };
+    for &reading in &report.evidence.settings.readings {
+        let Some(b) = report.evidence.bounds_of(PaperScenario::BoundedDuration, reading) else { continue };
         let l = &b.inputs.lipschitz;
         let mut row = vec![
             format!("`{}`", reading.keyword()),
@@ -438,6 +445,7 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
         ];
         for (p, d) in &durations {
             let text = report
+                .evidence
                 .bounds_of(*p, reading)
                 .and_then(|b| b.windows.iter().find(|w| (w.duration - d).abs() < 1e-9))
                 .map_or("–".to_string(), |w| w.required_resting_time.cell());
@@ -448,9 +456,9 @@ fn bounds_rows(report: &PaperReport) -> (Table, Vec<String>) {
     // Failing assumptions, grouped: which runs, and the first run's details.
     let mut groups: Vec<(String, Vec<String>, String)> = Vec::new();
     let mut analysed = 0;
-    for &reading in &report.settings.readings {
+    for &reading in &report.evidence.settings.readings {
         for p in PaperScenario::ALL.iter().skip(1) {
-            let Some(b) = report.bounds_of(*p, reading) else { continue };
+            let Some(b) = report.evidence.bounds_of(*p, reading) else { continue };
             analysed += 1;
             for c in b.checks.iter().filter(|c| c.status == resilient_bounds::CheckStatus::Fails) {
                 let run = format!("`{}` {}", reading.keyword(), p.short_name());
@@ -501,7 +509,7 @@ fn thresholds_table(report: &PaperReport, readings: &[Reading]) -> Table {
         Table::new(&["reading", "search", "empirical threshold", "theorem bound", "conservativeness", "runs", "time"]);
     for &reading in readings {
         for spec in THRESHOLD_SPECS {
-            let Some(entry) = report.threshold_of(spec.paper, spec.parameter, reading) else { continue };
+            let Some(entry) = report.evidence.threshold_of(spec.paper, spec.parameter, reading) else { continue };
             let bound = match (&entry.bound, &entry.bound_note) {
                 (Some(b), _) => b.to_string(),
                 (None, Some(note)) => format!("– ({note})"),
@@ -538,7 +546,7 @@ fn discussion(report: &PaperReport) -> Vec<String> {
     let mut out = Vec::new();
     let d = Reading::Defaults;
     if let (Some(long), Some(bounded)) =
-        (report.run(PaperScenario::LongDuration, d), report.run(PaperScenario::BoundedDuration, d))
+        (report.evidence.run(PaperScenario::LongDuration, d), report.evidence.run(PaperScenario::BoundedDuration, d))
     {
         let (ol, ob) = (long.outcome(), bounded.outcome());
         if !ol.is_bounded() && !ob.is_bounded() {
@@ -556,15 +564,16 @@ fn discussion(report: &PaperReport) -> Vec<String> {
                 }
             }
             text.push('.');
-            if let Some(t) = report.threshold_of(PaperScenario::BoundedDuration, ScheduleParameter::Duration, d)
+            if let Some(t) =
+                report.evidence.threshold_of(PaperScenario::BoundedDuration, ScheduleParameter::Duration, d)
                 && let Ok(search) = &t.report
             {
                 // Every run of the search and of the finer scan around its threshold: a band when they overlap.
                 let probe = t.boundary_probe.as_ref().and_then(|p| p.as_ref().ok());
                 let mut searches = vec![search];
                 searches.extend(probe);
-                let band = crate::claims::band_over_runs(&searches);
-                if let Some(sentence) = crate::claims::survival_sentence_with_band(search, band) {
+                let band = crate::thresholds::band_over_runs(&searches);
+                if let Some(sentence) = crate::discussion::survival_sentence(search, band) {
                     text.push_str(&sentence);
                 }
                 if let Some(p) = probe.filter(|_| band.is_some()) {
@@ -600,9 +609,10 @@ fn discussion(report: &PaperReport) -> Vec<String> {
             }
         }
     }
-    if let (Some(ins), Some(suf)) =
-        (report.run(PaperScenario::InsufficientResting, d), report.run(PaperScenario::SufficientResting, d))
-        && ins.outcome().is_bounded()
+    if let (Some(ins), Some(suf)) = (
+        report.evidence.run(PaperScenario::InsufficientResting, d),
+        report.evidence.run(PaperScenario::SufficientResting, d),
+    ) && ins.outcome().is_bounded()
         && suf.outcome().is_bounded()
     {
         let mut text = format!(
@@ -612,11 +622,11 @@ fn discussion(report: &PaperReport) -> Vec<String> {
             number::paper_list(ins.mse()),
             number::paper_list(suf.mse())
         );
-        if let Some(b) = report.run(PaperScenario::Baseline, d) {
+        if let Some(b) = report.evidence.run(PaperScenario::Baseline, d) {
             text.push_str(&format!(" against the baseline's {}", number::paper_list(b.mse())));
         }
         text.push('.');
-        if let Some(t) = report.threshold_of(PaperScenario::SufficientResting, ScheduleParameter::Resting, d)
+        if let Some(t) = report.evidence.threshold_of(PaperScenario::SufficientResting, ScheduleParameter::Resting, d)
             && t.empirical().is_none()
             && t.report.is_ok()
         {
@@ -631,9 +641,11 @@ fn discussion(report: &PaperReport) -> Vec<String> {
         out.push(text);
     }
     // Readings that change the picture.
-    for &reading in report.settings.readings.iter().skip(1) {
-        let outcomes: Vec<(PaperScenario, Outcome)> =
-            PaperScenario::ALL.iter().filter_map(|&p| report.run(p, reading).map(|r| (p, r.outcome()))).collect();
+    for &reading in report.evidence.settings.readings.iter().skip(1) {
+        let outcomes: Vec<(PaperScenario, Outcome)> = PaperScenario::ALL
+            .iter()
+            .filter_map(|&p| report.evidence.run(p, reading).map(|r| (p, r.outcome())))
+            .collect();
         let all_converge = outcomes.iter().all(|(_, o)| *o == Outcome::Converged);
         let diverging: Vec<String> = outcomes
             .iter()
@@ -705,7 +717,7 @@ fn glance_table(report: &PaperReport) -> Table {
 
 fn runs_table(report: &PaperReport) -> Table {
     let mut table = Table::new(&["reading", "scenario", "outcome", "MSE x_11 … x_41", "files", "repeat with"]);
-    for run in &report.runs {
+    for run in &report.evidence.runs {
         let dir = run.directory();
         table.push(vec![
             format!("`{}`", run.reading.keyword()),
@@ -748,16 +760,19 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
             .into(),
         blocks: Vec::new(),
     };
-    let settings = &report.settings;
-    let defaults =
-        report.run(PaperScenario::Baseline, Reading::Defaults).map(|r| integrator_text(&r.summary)).unwrap_or_default();
+    let settings = &report.evidence.settings;
+    let defaults = report
+        .evidence
+        .run(PaperScenario::Baseline, Reading::Defaults)
+        .map(|r| integrator_text(&r.summary))
+        .unwrap_or_default();
     doc.push(Block::Paragraph(format!(
         "Written by `{}` (resilient {}, commit `{}`). {} Every number below comes from the runs in this directory \
          ([files](#files)); the paper's numbers are those of its Tables I–II (docs/model.md §8).",
         settings.command,
         env!("CARGO_PKG_VERSION"),
         git_commit(),
-        timings_text(&report.timings, total, report.threads)
+        timings_text(&report.evidence.timings, total, report.evidence.threads)
     )));
     doc.push(Block::Paragraph(format!(
         "Setting: the four coupled pendulums of Section V (docs/model.md §8), x_i(0) = (3, 2), γ = (2, 1.5, 1.5, 2), τ = 0.18 s; \
@@ -873,7 +888,7 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
     }
 
     doc.push(Block::Heading(2, "Resilience bounds (Theorems 1–2)".into()));
-    if let Some(b) = report.bounds_of(PaperScenario::BoundedDuration, Reading::Defaults) {
+    if let Some(b) = report.evidence.bounds_of(PaperScenario::BoundedDuration, Reading::Defaults) {
         doc.push(Block::Paragraph(constants_paragraph(b)));
     }
     let (table, failing) = bounds_rows(report);
@@ -906,13 +921,17 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
             )));
             let purposes: Vec<String> = THRESHOLD_SPECS
                 .iter()
-                .map(|s| format!("{} — {}: {}", s.paper.short_name(), s.parameter.keyword(), s.purpose))
+                .map(|s| format!("{} — {}: {}", s.paper.short_name(), s.parameter.keyword(), s.purpose()))
                 .collect();
             doc.push(Block::Bullets(purposes));
             doc.push(Block::Table(thresholds_table(report, &settings.readings)));
             if let (Some(t), Some(b)) = (
-                report.threshold_of(PaperScenario::BoundedDuration, ScheduleParameter::Duration, Reading::Defaults),
-                report.bounds_of(PaperScenario::BoundedDuration, Reading::Defaults),
+                report.evidence.threshold_of(
+                    PaperScenario::BoundedDuration,
+                    ScheduleParameter::Duration,
+                    Reading::Defaults,
+                ),
+                report.evidence.bounds_of(PaperScenario::BoundedDuration, Reading::Defaults),
             ) && let (Some(th), Some(log)) = (t.empirical(), b.duration.t_d_bound.log10())
             {
                 doc.push(Block::Paragraph(format!(
@@ -923,10 +942,12 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
                     number::short(th),
                     number::paper(10f64.powf(th.log10() - log)),
                     report
+                        .evidence
                         .bounds_of(PaperScenario::SufficientResting, Reading::Defaults)
                         .and_then(|b| b.windows.first().map(|w| w.required_resting_time.equation("t_r*")))
                         .unwrap_or_else(|| "–".into()),
                     report
+                        .evidence
                         .threshold_of(PaperScenario::SufficientResting, ScheduleParameter::Resting, Reading::Defaults)
                         .map_or("the resting-time search did not run".into(), |t| format!(
                             "the resting-time search finds {}",
@@ -961,7 +982,7 @@ fn document(report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>, to
 
 fn report_json(report: &PaperReport, total: f64, files: &[String]) -> Value {
     let runs: Vec<Value> = report
-        .runs
+        .evidence.runs
         .iter()
         .map(|run| {
             let outcome = run.outcome();
@@ -981,7 +1002,7 @@ fn report_json(report: &PaperReport, total: f64, files: &[String]) -> Value {
         })
         .collect();
     let bounds: Vec<Value> = report
-        .bounds
+        .evidence.bounds
         .iter()
         .map(|b| {
             json!({
@@ -995,7 +1016,7 @@ fn report_json(report: &PaperReport, total: f64, files: &[String]) -> Value {
         })
         .collect();
     let thresholds: Vec<Value> = report
-        .thresholds
+        .evidence.thresholds
         .iter()
         .map(|t| {
             json!({
@@ -1014,14 +1035,14 @@ fn report_json(report: &PaperReport, total: f64, files: &[String]) -> Value {
     json!({
         "version": env!("CARGO_PKG_VERSION"),
         "git_commit": git_commit(),
-        "command": report.settings.command,
-        "readings": report.settings.readings.iter().map(|r| r.keyword()).collect::<Vec<_>>(),
-        "horizon": report.settings.horizon,
-        "dt": report.settings.dt,
-        "shortened": report.settings.is_shortened(),
-        "threads": report.threads,
+        "command": report.evidence.settings.command,
+        "readings": report.evidence.settings.readings.iter().map(|r| r.keyword()).collect::<Vec<_>>(),
+        "horizon": report.evidence.settings.horizon,
+        "dt": report.evidence.settings.dt,
+        "shortened": report.evidence.settings.is_shortened(),
+        "threads": report.evidence.threads,
         "wall_seconds": total,
-        "timings": report.timings.iter().map(|t| json!({"stage": t.stage, "seconds": t.seconds})).collect::<Vec<_>>(),
+        "timings": report.evidence.timings.iter().map(|t| json!({"stage": t.stage, "seconds": t.seconds})).collect::<Vec<_>>(),
         "claims": report.claims,
         "runs": runs,
         "bounds": bounds,
@@ -1064,17 +1085,17 @@ pub fn write_report(
     progress: &(dyn Fn(&str) + Sync),
 ) -> Result<Written, ReportError> {
     prepare_report_directory(dir, force)?;
-    let stage = if report.settings.thresholds.is_some() { 4 } else { 3 };
+    let stage = if report.evidence.settings.thresholds.is_some() { 4 } else { 3 };
     let clock = Instant::now();
     let mut files: Vec<String> = Vec::new();
     let mut subdirectories = vec!["figures".to_string(), "tables".into(), "bounds".into()];
-    if report.settings.thresholds.is_some() {
+    if report.evidence.settings.thresholds.is_some() {
         subdirectories.push("thresholds".into());
     }
-    for r in report.settings.readings.iter().skip(1) {
+    for r in report.evidence.settings.readings.iter().skip(1) {
         subdirectories.push(format!("figures/{}", r.keyword()));
     }
-    for run in &report.runs {
+    for run in &report.evidence.runs {
         subdirectories.push(run.directory());
     }
     for sub in &subdirectories {
@@ -1082,24 +1103,26 @@ pub fn write_report(
         std::fs::create_dir_all(&path).map_err(io_error(&path))?;
     }
     let plots: Vec<RunPlot> = report
+        .evidence
         .runs
         .par_iter()
-        .map(|run| RunPlot::new(&run.summary, &run.trajectory).map_err(|e| ReportError::Input(e.to_string())))
+        .map(|run| RunPlot::new(&run.summary, run.trajectory()).map_err(|e| ReportError::Input(e.to_string())))
         .collect::<Result<_, _>>()?;
     let jobs = figure_jobs(report, &plots);
     progress(&format!(
         "[{stage}/{stage}] writing {} run directories, {} figures (SVG + PNG), tables and the report",
-        report.runs.len(),
+        report.evidence.runs.len(),
         jobs.len()
     ));
     // Run files.
     let run_files: Vec<Vec<String>> = report
+        .evidence
         .runs
         .par_iter()
         .map(|run| {
             let sub = run.directory();
             let base = dir.join(&sub);
-            write_atomic(&base.join("trajectory.csv"), &trajectory_csv(&run.trajectory))?;
+            write_atomic(&base.join("trajectory.csv"), &trajectory_csv(run.trajectory()))?;
             write_atomic(&base.join("summary.json"), run.summary.to_json().as_bytes())?;
             let mut manifest = Manifest::new(
                 run.command.clone(),
@@ -1145,7 +1168,7 @@ pub fn write_report(
     )?;
     let mut tables_md =
         Document { title: "Tables I and II, the bounds and the thresholds, as produced".into(), blocks: vec![] };
-    for &r in &report.settings.readings {
+    for &r in &report.evidence.settings.readings {
         tables_md.push(Block::Heading(2, format!("Table I, reading `{}` ({})", r.keyword(), r.label())));
         tables_md.push(Block::Table(mse_table(
             report,
@@ -1161,16 +1184,16 @@ pub fn write_report(
     }
     tables_md.push(Block::Heading(2, "Bounds".into()));
     tables_md.push(Block::Table(bounds_rows(report).0));
-    if report.settings.thresholds.is_some() {
+    if report.evidence.settings.thresholds.is_some() {
         tables_md.push(Block::Heading(2, "Thresholds".into()));
-        tables_md.push(Block::Table(thresholds_table(report, &report.settings.readings)));
+        tables_md.push(Block::Table(thresholds_table(report, &report.evidence.settings.readings)));
     }
     write("tables/tables.md".into(), tables_md.to_markdown().as_bytes())?;
     write("tables/bounds.csv".into(), bounds_csv(report).as_bytes())?;
-    if report.settings.thresholds.is_some() {
+    if report.evidence.settings.thresholds.is_some() {
         write("tables/thresholds.csv".into(), thresholds_csv(report).as_bytes())?;
     }
-    for b in &report.bounds {
+    for b in &report.evidence.bounds {
         let value = match &b.report {
             Ok(r) => r.to_json(),
             Err(e) => json!({ "scenario": b.paper.name(), "error": e }),
@@ -1178,7 +1201,7 @@ pub fn write_report(
         let text = serde_json::to_string_pretty(&value).expect("JSON serializes") + "\n";
         write(format!("bounds/{}-{}.json", b.reading.keyword(), b.paper.short_name()), text.as_bytes())?;
     }
-    for t in &report.thresholds {
+    for t in &report.evidence.thresholds {
         let text = match &t.report {
             Ok(r) => r.to_json(),
             Err(e) => {
@@ -1194,10 +1217,11 @@ pub fn write_report(
             )?;
         }
     }
-    let mut timings = report.timings.clone();
+    let mut timings = report.evidence.timings.clone();
     timings.push(Timing { stage: "figures and files".into(), seconds: clock.elapsed().as_secs_f64() });
-    let total = report.started.elapsed().as_secs_f64();
-    let with_files = PaperReport { timings, ..report.clone() };
+    let total = report.evidence.started.elapsed().as_secs_f64();
+    let with_files =
+        PaperReport { evidence: Evidence { timings, ..report.evidence.clone() }, claims: report.claims.clone() };
     let doc = document(&with_files, &figures, total);
     write("report.md".into(), doc.to_markdown().as_bytes())?;
     write("report.html".into(), doc.to_html().as_bytes())?;
@@ -1207,15 +1231,15 @@ pub fn write_report(
     let json_text = serde_json::to_string_pretty(&report_json(&with_files, total, &listed)).expect("JSON") + "\n";
     write_atomic(&dir.join("report.json"), json_text.as_bytes())?;
     let mut manifest = Manifest::new(
-        report.settings.command.clone(),
+        report.evidence.settings.command.clone(),
         PaperScenario::ALL.iter().map(|p| ScenarioSource::builtin(p.name())).collect(),
         json!({
-            "readings": report.settings.readings.iter().map(|r| r.keyword()).collect::<Vec<_>>(),
-            "horizon": report.settings.horizon,
-            "dt": report.settings.dt,
-            "threshold_tolerance": report.settings.thresholds.map(|s| s.tolerance),
-            "threshold_points": report.settings.thresholds.map(|s| s.points),
-            "threads": report.threads,
+            "readings": report.evidence.settings.readings.iter().map(|r| r.keyword()).collect::<Vec<_>>(),
+            "horizon": report.evidence.settings.horizon,
+            "dt": report.evidence.settings.dt,
+            "threshold_tolerance": report.evidence.settings.thresholds.map(|s| s.tolerance),
+            "threshold_points": report.evidence.settings.thresholds.map(|s| s.points),
+            "threads": report.evidence.threads,
         }),
     );
     manifest.outputs = listed.clone();

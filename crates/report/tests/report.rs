@@ -75,9 +75,9 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     let lines = std::sync::Mutex::new(Vec::<String>::new());
     let progress = |line: &str| lines.lock().unwrap().push(line.to_string());
     let report = PaperReport::build(&settings, &progress).unwrap();
-    assert_eq!(report.runs.len(), 20);
-    assert_eq!(report.bounds.len(), 16);
-    assert_eq!(report.thresholds.len(), 20);
+    assert_eq!(report.evidence.runs.len(), 20);
+    assert_eq!(report.evidence.bounds.len(), 16);
+    assert_eq!(report.evidence.thresholds.len(), 20);
     let written = write_report(&report, &dir.0, false, &progress).unwrap();
     let lines = lines.into_inner().unwrap();
     for stage in ["[1/4] simulating", "[2/4] resilience bounds", "[3/4] empirical thresholds", "[4/4] writing"] {
@@ -153,7 +153,7 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
                     .unwrap_or_else(|| panic!("no row for {reading} {} x{}_1", paper.name(), i + 1));
                 assert_eq!(row["paper_mse"].parse::<f64>().unwrap(), *expected);
                 let ours: f64 = row["our_mse"].parse().unwrap();
-                let run = report.run(paper, reading).unwrap();
+                let run = report.evidence.run(paper, reading).unwrap();
                 assert_eq!(ours, run.mse()[i]);
                 assert_eq!(row["diverged_at"].is_empty(), run.summary.diverged.is_none());
             }
@@ -206,7 +206,7 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert!(theorem1.checks.iter().all(|c| c.verdict == Verdict::DoesNotReproduce), "{theorem1:?}");
 
     // Every run's files, and a manifest listing every output.
-    for run in &report.runs {
+    for run in &report.evidence.runs {
         for file in ["trajectory.csv", "summary.json", "manifest.json"] {
             let path = dir.0.join(run.directory()).join(file);
             assert!(std::fs::metadata(&path).unwrap().len() > 100, "{}", path.display());
@@ -284,7 +284,7 @@ fn settings_are_checked() {
 fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
     use resilient_experiments::{ScheduleParameter, Target, Theorem, TheoremBound, ThresholdOutcome, ThresholdProblem};
     use resilient_report::THRESHOLD_SPECS;
-    use resilient_report::paper::ThresholdEntry;
+    use resilient_report::thresholds::ThresholdEntry;
 
     // Window 3 alone almost gone, the other five windows still make the run diverge (as under `norm1`).
     let scenario = PaperScenario::BoundedDuration.scenario();
