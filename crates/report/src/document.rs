@@ -4,30 +4,7 @@
 //! Inline markup inside text: `` `code` ``, `**bold**` and `[text](link)`; everything else is literal (escaped in
 //! HTML).
 
-/// A table: a header row and rows of cells (text with inline markup).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Table {
-    /// The column headings.
-    pub header: Vec<String>,
-    /// The rows; each as long as the header.
-    pub rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    /// A table with these headings and no row.
-    pub fn new(header: &[&str]) -> Self {
-        Self { header: header.iter().map(|h| h.to_string()).collect(), rows: Vec::new() }
-    }
-
-    /// Appends a row.
-    ///
-    /// # Panics
-    /// If the row is not as long as the header (a programming error).
-    pub fn push(&mut self, row: Vec<String>) {
-        assert_eq!(row.len(), self.header.len(), "a row of {} cells for {} columns", row.len(), self.header.len());
-        self.rows.push(row);
-    }
-}
+pub use resilient_text::table::Table;
 
 /// One block of a document.
 #[derive(Debug, Clone, PartialEq)]
@@ -115,11 +92,6 @@ summary { cursor: pointer; font-weight: bold; }
 </style>
 ";
 
-/// Escapes `|` for a Markdown table cell.
-fn cell(text: &str) -> String {
-    text.replace('|', "\\|")
-}
-
 fn markdown_block(block: &Block, out: &mut String) {
     match block {
         Block::Heading(level, text) => {
@@ -133,11 +105,7 @@ fn markdown_block(block: &Block, out: &mut String) {
             out.push('\n');
         }
         Block::Table(table) => {
-            out.push_str(&format!("| {} |\n", table.header.iter().map(|h| cell(h)).collect::<Vec<_>>().join(" | ")));
-            out.push_str(&format!("|{}\n", "---|".repeat(table.header.len())));
-            for row in &table.rows {
-                out.push_str(&format!("| {} |\n", row.iter().map(|c| cell(c)).collect::<Vec<_>>().join(" | ")));
-            }
+            out.push_str(&table.to_markdown());
             out.push('\n');
         }
         Block::Figure { alt, path, svg, caption, .. } => {

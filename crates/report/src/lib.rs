@@ -3,15 +3,21 @@
 //!
 //! * [`reading`] — the readings of the paper's open choices (Ω = ‖x‖₂, 1, ‖x‖₁; replayed measurements or the whole
 //!   controller);
-//! * [`paper`] — [`PaperReport::build`]: the five scenarios under every reading, the bounds of Theorems 1–2
+//! * [`evidence`] — [`Evidence::gather`]: the five scenarios under every reading, the bounds of Theorems 1–2
 //!   ([`resilient_bounds::analyse`]) and the threshold searches ([`resilient_experiments::ThresholdProblem`]),
-//!   each stage in parallel (rayon);
-//! * [`claims`] — the paper's claims and our verdicts with their evidence;
+//!   each stage in parallel (rayon); it knows nothing of the claims;
+//! * [`claims`] — `claims(&evidence)`: the paper's claims and our verdicts with their evidence;
+//! * [`paper`] — [`PaperReport::build`]: the evidence, then the claims checked against it;
 //! * [`figures`] — the anomaly flag J(t) (Figs. 4, 6, 8, 10) and the state trajectories (Figs. 5, 7, 9, 11) of any
 //!   run, windows shaded by kind, divergences marked;
 //! * [`run_figures`] — the figures of any `resilient simulate --out` directory (`resilient plot`);
+//! * [`layout`] — where each file goes and which figures are drawn;
+//! * [`tables`] — each table described once and rendered to CSV and Markdown;
+//! * [`prose`], [`discussion`] — the report's sentences, computed from the evidence;
+//! * [`contents`] — what `report.md` and `report.html` say, as one [`document::Document`];
 //! * [`document`] — one document model rendered as Markdown and as a self-contained HTML page;
-//! * [`write`](mod@write) — [`write_report`]: every file of the report, atomically.
+//! * [`report_json`], [`provenance`] — `report.json`, the commit and the stages' wall times;
+//! * [`files`] — [`write_report`]: every file of the report, atomically.
 //!
 //! ```no_run
 //! use resilient_report::{PaperReport, ReportSettings, write_report};
@@ -23,28 +29,34 @@
 //! ```
 
 pub mod claims;
+pub mod contents;
 pub mod discussion;
 pub mod document;
 pub mod evidence;
 pub mod figures;
+pub mod files;
+pub mod layout;
 pub mod paper;
+pub mod prose;
+pub mod provenance;
 pub mod reading;
+pub mod report_json;
 pub mod run;
 pub mod run_figures;
 pub mod section_v;
 pub mod settings;
+pub mod tables;
 pub mod thresholds;
-pub mod write;
 
 pub use claims::{Claim, ClaimCheck, Verdict};
 pub use evidence::Evidence;
+pub use files::{Written, prepare_report_directory, write_report};
 pub use paper::PaperReport;
 pub use reading::Reading;
 pub use run::PaperRun;
 pub use run_figures::plot_run_directory;
 pub use settings::ReportSettings;
 pub use thresholds::THRESHOLD_SPECS;
-pub use write::{Written, write_report};
 
 /// Why the report (or a run's figures) cannot be produced.
 #[derive(Debug, thiserror::Error)]

@@ -4,9 +4,7 @@
 use std::process::ExitCode;
 
 use resilient_experiments::SearchSettings;
-use resilient_report::{
-    PaperReport, Reading, ReportError, ReportSettings, write::prepare_report_directory, write_report,
-};
+use resilient_report::{PaperReport, Reading, ReportError, ReportSettings, prepare_report_directory, write_report};
 
 use crate::cli::PaperArgs;
 use crate::commands::parallel::pool;
