@@ -1,5 +1,5 @@
 //! The claims of Section V, one by one, checked against the evidence under every reading: the claims are built
-//! from the paper's facts ([`crate::section_v`]) and checked by [`checks`].
+//! from the paper's facts ([`crate::section_v`]) and checked by `checks`.
 
 mod checks;
 

@@ -209,7 +209,7 @@ fn what_a_reading_changes(evidence: &Evidence, reading: Reading) -> String {
 
 /// How long windows of the bounded-duration schedule may last, for the discussion: ` The schedule survives windows
 /// up to t_d = 0.2345 s only: …` beside the paper's durations, or, when `band` is given (the band where outcomes
-/// alternate, e.g. [`band_over_runs`](crate::thresholds::band_over_runs) of the search and its finer scan), that
+/// alternate, e.g. [`crate::thresholds::band_over_runs`] of the search and its finer scan), that
 /// band. `None` without an empirical threshold.
 pub fn survival_sentence(report: &ThresholdReport, band: Option<(f64, f64)>) -> Option<String> {
     let ThresholdOutcome::Found { converges, .. } = report.search.outcome else { return None };

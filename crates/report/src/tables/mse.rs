@@ -1,6 +1,6 @@
 //! Tables I and II: the paper's MSE of x_11 … x_41 beside ours, as CSV (one row per reading, scenario and state)
 //! and in the paper's layout (per reading: an outcome row and a row per state, a paper and an ours column per
-//! scenario). Both layouts show the same typed cells ([`paper_mse_cell`], [`our_mse_cell`]).
+//! scenario). Both layouts show the same typed cells (`paper_mse_cell`, `our_mse_cell`).
 
 use resilient_cases::{PaperScenario, PaperTable};
 use resilient_text::number;
