@@ -2,7 +2,7 @@
 
 use resilient_cases::PaperScenario;
 use resilient_output::RunSummary;
-use resilient_simulation::{Overrides, Scenario, SimulationResult, Trajectory};
+use resilient_simulation::{Column, Overrides, Scenario, SimulationResult, Trajectory};
 use resilient_text::number;
 
 use crate::ReportError;
@@ -65,7 +65,10 @@ impl Outcome {
     pub fn escaped_subsystem(&self) -> Option<usize> {
         let Outcome::Diverged { state, largest, .. } = self else { return None };
         let name = largest.as_ref().map_or(state.as_str(), |(s, _)| s.as_str());
-        name.strip_prefix('x')?.split_once('_')?.0.parse().ok()
+        match Column::parse(name)? {
+            Column::State { subsystem, .. } => Some(subsystem + 1),
+            _ => None,
+        }
     }
 }
 
@@ -116,5 +119,26 @@ impl PaperRun {
     /// Where the run's files go, relative to the report: `runs/default/bounded-duration`.
     pub fn directory(&self) -> String {
         format!("runs/{}/{}", self.reading.keyword(), self.paper.short_name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn diverged(state: &str, largest: Option<&str>) -> Outcome {
+        Outcome::Diverged { time: 2.9, state: state.into(), largest: largest.map(|s| (s.to_string(), 1e6)) }
+    }
+
+    #[test]
+    fn the_escaped_subsystem_is_read_from_the_state_columns_name() {
+        assert_eq!(diverged("x4_1", None).escaped_subsystem(), Some(4));
+        assert_eq!(diverged("x10_2", None).escaped_subsystem(), Some(10));
+        // The largest plant state wins over the signal that crossed the threshold.
+        assert_eq!(diverged("u2", Some("x3_2")).escaped_subsystem(), Some(3));
+        // Signals that are not plant states name no subsystem.
+        assert_eq!(diverged("lambda3", None).escaped_subsystem(), None);
+        assert_eq!(diverged("step size", None).escaped_subsystem(), None);
+        assert_eq!(Outcome::Converged.escaped_subsystem(), None);
     }
 }

@@ -3,7 +3,7 @@
 
 use resilient_output::{DivergenceSummary, RunSummary, WindowSummary};
 use resilient_plot::PlotError;
-use resilient_simulation::Trajectory;
+use resilient_simulation::{Column, Trajectory};
 
 /// Why a run's figures cannot be drawn.
 #[derive(Debug, thiserror::Error)]
@@ -53,10 +53,12 @@ pub struct RunPlot {
     pub subsystems: Vec<SubsystemStates>,
 }
 
-/// `x{i}_{k}` → `(i, k)`.
+/// The 1-based `(i, k)` of a state column `x{i}_{k}` ([`Column::parse`]); `None` for any other column.
 pub(crate) fn state_column(name: &str) -> Option<(usize, usize)> {
-    let (i, k) = name.strip_prefix('x')?.split_once('_')?;
-    Some((i.parse().ok()?, k.parse().ok()?))
+    match Column::parse(name)? {
+        Column::State { subsystem, component } => Some((subsystem + 1, component + 1)),
+        _ => None,
+    }
 }
 
 impl RunPlot {
