@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 use resilient_cases::{PaperScenario, PaperTable};
-use resilient_output::{Manifest, ScenarioSource, prepare_directory, trajectory_csv, write_atomic};
+use resilient_output::{Manifest, RunDirectory, ScenarioSource, prepare_directory, write_atomic};
 use resilient_plot::{render_png, render_svg};
 use serde_json::json;
 
@@ -81,25 +81,19 @@ fn manifest(evidence: &Evidence, outputs: Vec<String>) -> Manifest {
     manifest
 }
 
-/// Writes every run's directory (`runs/<reading>/<scenario>/`); returns the files written, relative to `dir`.
-fn write_runs(evidence: &Evidence, dir: &Path) -> Result<Vec<String>, ReportError> {
+/// Writes every run's directory (`runs/<reading>/<scenario>/`) as `resilient simulate --out` does
+/// ([`RunDirectory`]); returns the files written, relative to `dir`.
+fn write_runs(evidence: &Evidence, dir: &Path, force: bool) -> Result<Vec<String>, ReportError> {
     let run_files: Vec<Vec<String>> = evidence
         .runs
         .par_iter()
         .map(|run| {
             let sub = run.directory();
-            let base = dir.join(&sub);
-            std::fs::create_dir_all(&base).map_err(io_error(&base))?;
-            write_atomic(&base.join("trajectory.csv"), &trajectory_csv(run.trajectory()))?;
-            write_atomic(&base.join("summary.json"), run.summary.to_json().as_bytes())?;
-            let mut manifest = Manifest::new(
-                run.command.clone(),
-                vec![ScenarioSource::builtin(run.paper.name())],
-                serde_json::to_value(&run.summary).expect("a summary serializes"),
-            );
-            manifest.outputs = vec!["trajectory.csv".into(), "summary.json".into()];
-            write_atomic(&base.join("manifest.json"), manifest.to_json().as_bytes())?;
-            Ok(["trajectory.csv", "summary.json", "manifest.json"].iter().map(|f| format!("{sub}/{f}")).collect())
+            let source = ScenarioSource::builtin(run.paper.name());
+            let directory =
+                RunDirectory { scenario: &run.scenario, result: &run.result, source: &source, command: &run.command };
+            let written = directory.write(&dir.join(&sub), force)?;
+            Ok(written.iter().map(|f| format!("{sub}/{f}")).collect())
         })
         .collect::<Result<_, ReportError>>()?;
     Ok(run_files.into_iter().flatten().collect())
@@ -131,7 +125,7 @@ pub fn write_report(
         evidence.runs.len(),
         jobs.len()
     ));
-    let mut files = write_runs(evidence, dir)?;
+    let mut files = write_runs(evidence, dir, force)?;
     // Figures, rendered in parallel.
     let rendered: Vec<(String, RenderedFigure)> = jobs
         .par_iter()

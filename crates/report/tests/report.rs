@@ -5,6 +5,7 @@ use std::path::Path;
 
 use resilient_cases::PaperScenario;
 use resilient_experiments::SearchSettings;
+use resilient_output::{RunDirectory, ScenarioSource};
 use resilient_report::{PaperReport, Reading, ReportSettings, Verdict, write_report};
 
 /// docs/model.md §8, as written there: Table I long, bounded; Table II insufficient, sufficient.
@@ -197,6 +198,17 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
             let path = dir.path().join(run.directory()).join(file);
             assert!(std::fs::metadata(&path).unwrap().len() > 100, "{}", path.display());
         }
+    }
+    // A run's directory is the one `resilient simulate --out` writes for the same run, byte for byte.
+    let run = &report.evidence.runs[0];
+    let alone = TempDir::new("report-run-alone");
+    let source = ScenarioSource::builtin(run.paper.name());
+    RunDirectory { scenario: &run.scenario, result: &run.result, source: &source, command: &run.command }
+        .write(alone.path(), false)
+        .unwrap();
+    for file in ["trajectory.csv", "summary.json", "manifest.json"] {
+        let read = |base: &Path| std::fs::read(base.join(file)).unwrap();
+        assert!(read(&dir.path().join(run.directory())) == read(alone.path()), "{file} of {}", run.directory());
     }
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("manifest.json")).unwrap()).unwrap();
