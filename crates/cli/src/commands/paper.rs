@@ -4,6 +4,7 @@
 use std::process::ExitCode;
 
 use resilient_experiments::SearchSettings;
+use resilient_report::layout::{REPORT_HTML, REPORT_MD};
 use resilient_report::{PaperReport, Reading, ReportError, ReportSettings, prepare_report_directory, write_report};
 
 use crate::cli::PaperArgs;
@@ -57,8 +58,8 @@ pub fn run(args: PaperArgs) -> Result<ExitCode, Failure> {
     });
     let written = written.map_err(failure)?;
     println!(
-        "wrote {} and report.html ({} files) in {:.1} s",
-        args.out.join("report.md").display(),
+        "wrote {} and {REPORT_HTML} ({} files) in {:.1} s",
+        args.out.join(REPORT_MD).display(),
         written.files.len(),
         written.total_seconds
     );
