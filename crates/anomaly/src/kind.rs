@@ -1,6 +1,8 @@
-//! What an attacked channel delivers: the anomaly kinds.
+//! What an attacked channel delivers: the trait every anomaly kind implements.
 
 use std::fmt::Debug;
+
+use crate::descriptor::KindDescriptor;
 
 /// Where the value an attacked channel delivers comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,8 +52,13 @@ pub struct DeliveryContext {
 /// The delivered value of an attacked channel during a window is
 /// `corrupt(context, source value)`, where the source is given by [`source`](Self::source).
 pub trait AnomalyKind: Send + Sync + Debug {
-    /// A short name (`replay`, …).
-    fn name(&self) -> &'static str;
+    /// The kind's descriptor: its name, parameter keys, magnitude and colour (the one the registry lists).
+    fn descriptor(&self) -> &'static KindDescriptor;
+
+    /// The kind's name (`replay`, …), from its descriptor.
+    fn name(&self) -> &'static str {
+        self.descriptor().name
+    }
 
     /// Where the delivered value comes from.
     fn source(&self) -> ChannelSource;
@@ -86,6 +93,13 @@ pub trait AnomalyKind: Send + Sync + Debug {
         None
     }
 
+    /// Words that complete the descriptor's
+    /// [`harmless_effect`](crate::descriptor::MagnitudeDescriptor::harmless_effect) for this window, when its
+    /// parameters say more (packet drop: `every 0.02 s`, the sampling that goes on). Default: none.
+    fn harmless_detail(&self) -> Option<String> {
+        None
+    }
+
     /// Checks the kind against the order of an attacked channel (e.g. one offset per state). Default: fine.
     fn check_order(&self, _order: usize) -> Result<(), String> {
         Ok(())
@@ -94,31 +108,5 @@ pub trait AnomalyKind: Send + Sync + Debug {
     /// True for the replay of the paper, to which Theorems 1–2 apply.
     fn is_replay(&self) -> bool {
         false
-    }
-}
-
-/// The replay anomaly of the paper: during the window every reader of an attacked channel receives `x_j(t − τ_h)`
-/// (Section II.B, eq. 25, 27).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Replay {
-    /// The delay τ_h > 0.
-    pub delay: f64,
-}
-
-impl AnomalyKind for Replay {
-    fn name(&self) -> &'static str {
-        "replay"
-    }
-
-    fn source(&self) -> ChannelSource {
-        ChannelSource::Delayed(self.delay)
-    }
-
-    fn parameters(&self) -> Vec<(String, f64)> {
-        vec![("delay".to_string(), self.delay)]
-    }
-
-    fn is_replay(&self) -> bool {
-        true
     }
 }

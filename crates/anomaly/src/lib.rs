@@ -9,19 +9,35 @@
 //!   overlap on a channel), answers the flag `J(t)` and the resting times `t_r,h`, and plans the
 //!   [`SegmentPlan`]: the breakpoints an integrator must step onto.
 //! * [`ChannelLayer`] turns true states into received states for the current segment.
+//! * [`kinds`] holds the built-in kinds, one file each, and [`registry`] the one list of kinds every user
+//!   iterates (built-in and registered at run time), each described by a [`KindDescriptor`]: its parameter keys,
+//!   magnitude, colour and constructor.
 //! * [`ScheduleParameter`] and [`Target`] name what experiments vary and theorems bound (durations, resting times,
 //!   delays, …) and which windows a change targets.
 
 mod channel;
+pub mod descriptor;
 mod kind;
-mod kinds;
+pub mod kinds;
 mod parameter;
+pub mod registry;
 mod schedule;
 mod segments;
 
 pub use channel::{ChannelLayer, PastValues};
-pub use kind::{AnomalyKind, ChannelSource, CorruptionContext, DeliveryContext, Replay};
-pub use kinds::{Bias, ComponentValues, Hold, Noise, PacketDrop, Ramp, Scale, splitmix64};
+pub use descriptor::{
+    Colour, KindDescriptor, KindParameters, MagnitudeDescriptor, ParameterDescriptor, ParameterShape, ParameterValue,
+};
+pub use kind::{AnomalyKind, ChannelSource, CorruptionContext, DeliveryContext};
+pub use kinds::bias::Bias;
+pub use kinds::drop::PacketDrop;
+pub use kinds::hold::Hold;
+pub use kinds::noise::Noise;
+pub use kinds::ramp::Ramp;
+pub use kinds::replay::Replay;
+pub use kinds::scale::Scale;
+pub use kinds::{ComponentValues, splitmix64};
 pub use parameter::{ScheduleParameter, Target};
+pub use registry::RegistryError;
 pub use schedule::{AnomalySchedule, AnomalyWindow, ReplayMode, ScheduleError};
 pub use segments::{MAX_KINK_PROPAGATIONS, SegmentPlan};

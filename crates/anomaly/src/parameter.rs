@@ -2,7 +2,10 @@
 //! the durations t_d,h, the resting times t_r,h, the delays τ_h, the attacked channels B_h and the magnitudes of the
 //! non-replay kinds (Section II.B), and which windows a change of one of them targets.
 
+use resilient_text::list::words;
 use serde::Serialize;
+
+use crate::registry;
 
 /// Which windows a change applies to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -39,8 +42,9 @@ pub enum ScheduleParameter {
     Delay,
     /// The attacked channel sets `B_h`.
     Channels,
-    /// The magnitude of non-replay windows: the kind's strength parameter (bias offset, ramp rate, scale gain,
-    /// noise deviation, loss probability; see [`AnomalyKind::magnitude`](crate::AnomalyKind::magnitude)).
+    /// The magnitude of the windows whose kind has one: the kind's strength parameter (a bias offset, a loss
+    /// probability, …; see [`MagnitudeDescriptor`](crate::MagnitudeDescriptor) and
+    /// [`AnomalyKind::magnitude`](crate::AnomalyKind::magnitude)).
     Magnitude,
 }
 
@@ -99,15 +103,18 @@ impl ScheduleParameter {
     }
 
     /// A label for a plot axis or a report.
-    pub fn label(self) -> &'static str {
+    pub fn label(self) -> String {
         match self {
-            ScheduleParameter::Windows => "number of anomaly windows N",
-            ScheduleParameter::Start => "start of the first window t_1 (s)",
-            ScheduleParameter::Duration => "anomaly duration t_d (s)",
-            ScheduleParameter::Resting => "resting time t_r (s)",
-            ScheduleParameter::Delay => "replay delay τ (s)",
-            ScheduleParameter::Channels => "attacked channels B",
-            ScheduleParameter::Magnitude => "anomaly magnitude m (offset, rate, gain, deviation or loss probability)",
+            ScheduleParameter::Windows => "number of anomaly windows N".into(),
+            ScheduleParameter::Start => "start of the first window t_1 (s)".into(),
+            ScheduleParameter::Duration => "anomaly duration t_d (s)".into(),
+            ScheduleParameter::Resting => "resting time t_r (s)".into(),
+            ScheduleParameter::Delay => "replay delay τ (s)".into(),
+            ScheduleParameter::Channels => "attacked channels B".into(),
+            ScheduleParameter::Magnitude => {
+                let nouns: Vec<&str> = registry::kinds().iter().filter_map(|k| k.magnitude).map(|m| m.noun).collect();
+                format!("anomaly magnitude m ({})", words(&nouns, "or"))
+            }
         }
     }
 
@@ -150,7 +157,7 @@ impl ScheduleParameter {
             (ScheduleParameter::Channels, Target::All) => "the attacked channels of every window".into(),
             (ScheduleParameter::Channels, Target::Window(k)) => format!("the attacked channels of window {k}"),
             (ScheduleParameter::Magnitude, Target::All) => {
-                "the magnitude of every window that has one (bias, ramp, scale, noise, drop)".into()
+                format!("the magnitude of every window that has one ({})", registry::names_with_magnitude().join(", "))
             }
             (ScheduleParameter::Magnitude, Target::Window(k)) => format!("the magnitude of window {k}"),
         }

@@ -2,7 +2,8 @@
 
 use std::sync::Arc;
 
-use crate::kind::{AnomalyKind, ChannelSource, Replay};
+use crate::kind::{AnomalyKind, ChannelSource};
+use crate::kinds::replay::Replay;
 
 /// One anomaly window `h`: during `[start, start + duration)` the `channels` (`B_h`) deliver what `kind` makes of
 /// the truth (Section II.B).

@@ -2,6 +2,7 @@
 
 use std::fmt::Write as _;
 
+use resilient_anomaly::kinds::replay;
 use resilient_text::number;
 
 use crate::magnitude::Bound;
@@ -165,7 +166,7 @@ impl BoundsReport {
             let mut notes: Vec<String> = Vec::new();
             for (h, w) in report.windows.iter().enumerate() {
                 let required = match (&report.not_applicable, &w.required_resting_time) {
-                    (Some(_), _) if w.kind != "replay" => format!("not applicable ({})", w.kind),
+                    (Some(_), _) if w.kind != replay::DESCRIPTOR.name => format!("not applicable ({})", w.kind),
                     (Some(_), _) => "not applicable".to_string(),
                     (None, bound) => {
                         let text = bound.cell();

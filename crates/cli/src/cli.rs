@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use resilient_anomaly::registry;
 
 use crate::overrides::RunFlags;
 
@@ -216,15 +217,29 @@ pub struct BoundsArgs {
     pub overrides: RunFlags,
 }
 
+/// The help of `--vary`, with the registered kinds that have a magnitude.
+fn vary_help() -> String {
+    let kinds = registry::kinds();
+    let magnitudes: Vec<String> =
+        kinds.iter().filter_map(|k| k.magnitude.map(|m| format!("{} {}", k.name, m.noun))).collect();
+    let names: Vec<&str> = kinds.iter().filter(|k| k.magnitude.is_some()).map(|k| k.name).collect();
+    format!(
+        "What to search: duration (largest, starts kept), resting (smallest, later windows shifted), delay (largest), \
+         or magnitude (largest; {}) — also named by kind: {}",
+        magnitudes.join(", "),
+        names.join(", ")
+    )
+}
+
 /// `resilient threshold`.
 #[derive(Debug, Args)]
 pub struct ThresholdArgs {
     /// A scenario (`paper:bounded-duration`, see `resilient simulate --list`).
     pub scenario: String,
     /// What to search: duration (largest, starts kept), resting (smallest, later windows shifted), delay (largest),
-    /// or magnitude (largest; bias offset, ramp rate, scale gain, noise deviation, loss probability) — also named by
-    /// kind: bias, ramp, scale, noise, drop.
-    #[arg(long, value_name = "duration|resting|delay|magnitude|bias|ramp|scale|noise|drop")]
+    /// or magnitude (largest; each kind's strength) — also the magnitude of the windows of one kind, named by the
+    /// kind (the help lists the kinds with a magnitude).
+    #[arg(long, value_name = "duration|resting|delay|magnitude|KIND", help = vary_help())]
     pub vary: String,
     /// Vary only window K (1-based, in start order); for resting, the resting time after window K (default 1).
     #[arg(long, value_name = "K")]

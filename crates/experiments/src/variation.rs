@@ -1,5 +1,5 @@
-//! Changing a scenario's anomaly schedule: durations, resting times, delays, attacked channels, the number of
-//! windows and the start time.
+//! Changing a scenario's anomaly schedule: durations, resting times, delays, attacked channels, magnitudes, the
+//! number of windows and the start time.
 //!
 //! A [`ScheduleChange`] rebuilds the schedule from modified [`AnomalyWindow`]s through [`AnomalySchedule::new`], so
 //! every changed schedule is validated like a hand-written one (no overlap on a channel, positive durations and
@@ -8,7 +8,8 @@
 
 use std::sync::Arc;
 
-use resilient_anomaly::{AnomalySchedule, AnomalyWindow, Replay, ScheduleError, Target};
+use resilient_anomaly::{AnomalySchedule, AnomalyWindow, Replay, ScheduleError, Target, registry};
+use resilient_text::list::words;
 
 /// `1 window` or `3 windows, numbered 1–3`.
 fn schedule_windows(count: usize) -> String {
@@ -55,7 +56,8 @@ pub enum VariationError {
     NoReplayWindow,
     /// A magnitude was asked of a window whose kind has none.
     #[error(
-        "magnitude: window {window} is a `{kind}` window, which has no magnitude (bias, ramp, scale, noise and drop do)"
+        "magnitude: window {window} is a `{kind}` window, which has no magnitude ({} do)",
+        words(&registry::names_with_magnitude(), "and")
     )]
     NoMagnitude {
         /// The 1-based window.
@@ -65,7 +67,8 @@ pub enum VariationError {
     },
     /// No window has a magnitude.
     #[error(
-        "magnitude: no window of the scenario is a bias, ramp, scale, noise or drop window, so there is no magnitude to change"
+        "magnitude: no window of the scenario is a {} window, so there is no magnitude to change",
+        words(&registry::names_with_magnitude(), "or")
     )]
     NoMagnitudeWindow,
     /// The number of windows is zero.

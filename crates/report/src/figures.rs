@@ -6,8 +6,8 @@
 //! same figures. They are laid out for the paper's column width: 1000 px wide, meant to be shown 3.3 in wide, with
 //! text of 6–8 pt at that size.
 //!
-//! * Anomaly windows are shaded by kind ([`kind_colour`]: replay, hold, drop, bias, ramp, scale, noise), with a
-//!   legend above the plots, never over the data.
+//! * Anomaly windows are shaded by kind ([`kind_colour`]: the colour of the kind's descriptor), with a legend above
+//!   the plots, never over the data.
 //! * A run that diverged ends at the divergence time: a red line marks it, the rest of the horizon is grey and
 //!   says so, and each panel's y range is the range of its curves before `0.8 · t_div` (plus a quarter on each
 //!   side), so the final escape does not flatten everything else; a triangle marks where a curve leaves the plot.
@@ -21,21 +21,17 @@ use resilient_plot::{FONT, Figure, PlotError, draw_error, tick_label};
 use resilient_simulation::Trajectory;
 use resilient_text::number;
 
-/// The anomaly kinds, in the order of the legend.
-pub const ANOMALY_KINDS: [&str; 7] = ["replay", "hold", "drop", "bias", "ramp", "scale", "noise"];
+/// The anomaly kinds, in the order of the legend: the registry's.
+pub fn anomaly_kinds() -> Vec<&'static str> {
+    resilient_anomaly::registry::names()
+}
 
-/// The shading colour of an anomaly kind (the Okabe–Ito palette, distinguishable by most colour-blind readers);
-/// grey for a kind not in [`ANOMALY_KINDS`].
+/// The shading colour of an anomaly kind, from its descriptor (the built-in kinds take the Okabe–Ito palette,
+/// distinguishable by most colour-blind readers); grey for a kind not in the registry.
 pub fn kind_colour(kind: &str) -> RGBColor {
-    match kind {
-        "replay" => RGBColor(230, 159, 0),
-        "hold" => RGBColor(86, 180, 233),
-        "drop" => RGBColor(204, 121, 167),
-        "bias" => RGBColor(0, 158, 115),
-        "ramp" => RGBColor(240, 228, 66),
-        "scale" => RGBColor(0, 114, 178),
-        "noise" => RGBColor(213, 94, 0),
-        _ => RGBColor(150, 150, 150),
+    match resilient_anomaly::registry::find(kind) {
+        Some(descriptor) => RGBColor(descriptor.colour.red, descriptor.colour.green, descriptor.colour.blue),
+        None => RGBColor(150, 150, 150),
     }
 }
 
@@ -553,10 +549,10 @@ impl<'a> StatesFigure<'a> {
     }
 }
 
-/// The kinds of the windows, in the order of [`ANOMALY_KINDS`] (unknown kinds last).
+/// The kinds of the windows, in the order of [`anomaly_kinds`] (unknown kinds last).
 fn kinds_present(windows: &[WindowSummary]) -> Vec<String> {
     let mut kinds: Vec<String> = Vec::new();
-    for kind in ANOMALY_KINDS {
+    for kind in anomaly_kinds() {
         if windows.iter().any(|w| w.kind == kind) {
             kinds.push(kind.to_string());
         }
@@ -993,8 +989,8 @@ mod tests {
         assert_eq!(active_intervals(&windows, 15.0), vec![(0.72, 0.72 + 0.63), (2.55, 2.55 + 0.63)]);
         let overlapping = vec![window(1.0, 2.0, vec![1]), window(2.0, 2.0, vec![2]), window(14.0, 3.0, vec![1])];
         assert_eq!(active_intervals(&overlapping, 15.0), vec![(1.0, 4.0), (14.0, 15.0)]);
-        for kind in ANOMALY_KINDS {
-            let others = ANOMALY_KINDS.iter().filter(|k| **k != kind).map(|k| kind_colour(k));
+        for kind in anomaly_kinds() {
+            let others = anomaly_kinds().into_iter().filter(|k| *k != kind).map(kind_colour);
             assert!(others.into_iter().all(|c| c != kind_colour(kind)), "{kind} has a distinct colour");
         }
     }

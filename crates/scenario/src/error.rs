@@ -3,6 +3,9 @@
 use std::fmt;
 use std::ops::Range;
 
+use resilient_anomaly::registry::{self, WINDOW_KEYS};
+
+use crate::raw::UNKNOWN_ANOMALY_KEY;
 use crate::suggest::closest;
 
 /// A 1-based line and column (in characters) of a file.
@@ -189,6 +192,10 @@ impl Source<'_> {
         let message = error.message().trim().to_string();
         let span = error.span().unwrap_or(0..0);
         let context = self.enclosing_table(span.start);
+        if let Some(rest) = message.strip_prefix(UNKNOWN_ANOMALY_KEY) {
+            let word = rest.split('`').next().unwrap_or_default();
+            return self.error(span, context, format!("unknown key `{word}`")).with_help(anomaly_keys_help(word));
+        }
         for (prefix, what) in [("unknown field `", "key"), ("unknown variant `", "value")] {
             if let Some(rest) = message.strip_prefix(prefix) {
                 let word = rest.split('`').next().unwrap_or_default().to_string();
@@ -222,6 +229,24 @@ impl Source<'_> {
         }
         error
     }
+}
+
+/// The keys an `[[anomaly]]` block may have, for an unknown one: the window's own keys, then each registered kind's
+/// parameters with the kind they belong to, and the closest key to `word`.
+fn anomaly_keys_help(word: &str) -> String {
+    let mut candidates: Vec<&str> = WINDOW_KEYS.to_vec();
+    candidates.extend(registry::parameter_keys());
+    let kinds: Vec<String> = registry::kinds()
+        .iter()
+        .filter(|kind| !kind.parameters.is_empty())
+        .map(|kind| format!("{} ({})", kind.keys().collect::<Vec<_>>().join(", "), kind.name))
+        .collect();
+    let suggestion = closest(word, &candidates).map(|s| format!("did you mean `{s}`? ")).unwrap_or_default();
+    format!(
+        "{suggestion}the keys allowed here are {} and the kinds' parameters: {}",
+        WINDOW_KEYS.join(", "),
+        kinds.join("; ")
+    )
 }
 
 #[cfg(test)]

@@ -1,9 +1,10 @@
-//! The file as TOML gives it: every table with `deny_unknown_fields`, every value with its span. Validation into
+//! The file as TOML gives it: every table refuses unknown keys, every value keeps its span. Validation into
 //! the engine's types happens in [`crate::build`]; nothing past that point sees these types.
 
 use std::collections::BTreeMap;
 use std::fmt;
 
+use resilient_anomaly::registry::{self, WINDOW_KEYS};
 use serde::Deserialize;
 use serde::de::{self, MapAccess, SeqAccess, Visitor};
 use toml::Spanned;
@@ -70,9 +71,13 @@ pub struct RawProjection {
     pub bounding_parameter_bound: Option<Number>,
 }
 
-/// An `[[anomaly]]` block: one window, a list of starts, or a periodic generator.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// An `[[anomaly]]` block: one window, a list of starts, or a periodic generator, and its kind's parameters.
+///
+/// The window's own keys ([`WINDOW_KEYS`](resilient_anomaly::registry::WINDOW_KEYS)) have a field each; every
+/// other key must be a parameter of some registered kind, and is kept with its value as the file gives it, to be
+/// validated against the window's kind (see [`RawAnomaly::parameters`]). Any other key is refused while the file is
+/// read, as an unknown key of a table is.
+#[derive(Debug, Default)]
 pub struct RawAnomaly {
     pub kind: Option<Spanned<String>>,
     pub start: Option<Number>,
@@ -81,15 +86,126 @@ pub struct RawAnomaly {
     pub count: Option<Spanned<i64>>,
     pub resting_time: Option<Number>,
     pub duration: Option<Number>,
-    pub delay: Option<Number>,
     pub channels: Option<Spanned<RawChannels>>,
-    pub probability: Option<Number>,
-    pub period: Option<Number>,
-    pub seed: Option<Spanned<i64>>,
-    pub offset: Option<Spanned<Numbers>>,
-    pub rate: Option<Spanned<Numbers>>,
-    pub gain: Option<Spanned<Numbers>>,
-    pub deviation: Option<Spanned<Numbers>>,
+    /// The kinds' parameter keys the block gives, in the file's order, with their values.
+    pub parameters: Vec<(Spanned<String>, Spanned<RawValue>)>,
+}
+
+impl RawAnomaly {
+    /// The value of parameter `key`, if the block gives it.
+    pub fn parameter(&self, key: &str) -> Option<&Spanned<RawValue>> {
+        self.parameters.iter().find(|(k, _)| k.get_ref() == key).map(|(_, v)| v)
+    }
+}
+
+/// What an unknown key of an `[[anomaly]]` block is reported as while the file is read;
+/// [`crate::error::Source::toml_error`] recognises it and lists the keys allowed.
+pub const UNKNOWN_ANOMALY_KEY: &str = "unknown anomaly key `";
+
+/// The key of an `[[anomaly]]` block, refused unless it is a window's key or a registered kind's parameter (so the
+/// error carries the key's position).
+struct AnomalyKey<'k> {
+    parameter_keys: &'k [&'static str],
+}
+
+impl<'de> de::DeserializeSeed<'de> for AnomalyKey<'_> {
+    type Value = Spanned<String>;
+    fn deserialize<D: de::Deserializer<'de>>(self, deserializer: D) -> Result<Self::Value, D::Error> {
+        let key = Spanned::<String>::deserialize(deserializer)?;
+        let word = key.get_ref().as_str();
+        if WINDOW_KEYS.contains(&word) || self.parameter_keys.contains(&word) {
+            Ok(key)
+        } else {
+            Err(de::Error::custom(format!("{UNKNOWN_ANOMALY_KEY}{word}`")))
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for RawAnomaly {
+    fn deserialize<D: de::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct AnomalyVisitor;
+        impl<'de> Visitor<'de> for AnomalyVisitor {
+            type Value = RawAnomaly;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an [[anomaly]] table")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawAnomaly, A::Error> {
+                let parameter_keys = registry::parameter_keys();
+                let mut raw = RawAnomaly::default();
+                while let Some(key) = map.next_key_seed(AnomalyKey { parameter_keys: &parameter_keys })? {
+                    match key.get_ref().as_str() {
+                        "kind" => raw.kind = Some(map.next_value()?),
+                        "start" => raw.start = Some(map.next_value()?),
+                        "starts" => raw.starts = Some(map.next_value()?),
+                        "first_start" => raw.first_start = Some(map.next_value()?),
+                        "count" => raw.count = Some(map.next_value()?),
+                        "resting_time" => raw.resting_time = Some(map.next_value()?),
+                        "duration" => raw.duration = Some(map.next_value()?),
+                        "channels" => raw.channels = Some(map.next_value()?),
+                        _ => {
+                            let value = map.next_value()?;
+                            raw.parameters.push((key, value));
+                        }
+                    }
+                }
+                Ok(raw)
+            }
+        }
+        deserializer.deserialize_map(AnomalyVisitor)
+    }
+}
+
+/// A kind parameter's value as the file gives it, checked against the parameter's shape only once the window's kind
+/// is known.
+#[derive(Debug, Clone)]
+pub enum RawValue {
+    /// An integer.
+    Integer(i64),
+    /// A floating-point number.
+    Float(f64),
+    /// An array, with each element's position.
+    Array(Vec<Spanned<RawValue>>),
+    /// Any other value, as a type error names it (`string "a"`, `boolean `true``, `map`).
+    Other(String),
+}
+
+impl<'de> Deserialize<'de> for RawValue {
+    fn deserialize<D: de::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct ValueVisitor;
+        impl<'de> Visitor<'de> for ValueVisitor {
+            type Value = RawValue;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a value")
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawValue, E> {
+                Ok(RawValue::Integer(v))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawValue, E> {
+                Ok(i64::try_from(v).map_or(RawValue::Float(v as f64), RawValue::Integer))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawValue, E> {
+                Ok(RawValue::Float(v))
+            }
+            fn visit_bool<E: de::Error>(self, v: bool) -> Result<RawValue, E> {
+                Ok(RawValue::Other(de::Unexpected::Bool(v).to_string()))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<RawValue, E> {
+                Ok(RawValue::Other(de::Unexpected::Str(v).to_string()))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<RawValue, A::Error> {
+                let mut values = Vec::new();
+                while let Some(value) = seq.next_element::<Spanned<RawValue>>()? {
+                    values.push(value);
+                }
+                Ok(RawValue::Array(values))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawValue, A::Error> {
+                while map.next_entry::<de::IgnoredAny, de::IgnoredAny>()?.is_some() {}
+                Ok(RawValue::Other(de::Unexpected::Map.to_string()))
+            }
+        }
+        deserializer.deserialize_any(ValueVisitor)
+    }
 }
 
 /// `[simulation]`.

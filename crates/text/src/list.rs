@@ -1,5 +1,5 @@
 //! Counts and numbered items in words, in the singular when there is one: `1 shard`, `2 shards`, `window 1`,
-//! `windows 1–3`, and numbers as a reader writes them: `1–3`, `1, 3`.
+//! `windows 1–3`, numbers as a reader writes them: `1–3`, `1, 3`, and words in a sentence: `a, b and c`.
 
 /// `n` and the noun, singular for 1: `count(1, "run", "runs")` is `1 run`.
 pub fn count(n: usize, one: &str, many: &str) -> String {
@@ -27,6 +27,15 @@ pub fn items(numbers: &[usize], one: &str, many: &str) -> String {
     format!("{} {}", if numbers.len() == 1 { one } else { many }, list(numbers))
 }
 
+/// Words as a sentence lists them: `a`, `a or b`, `a, b or c` with `conjunction` `or`; empty for none.
+pub fn words(words: &[&str], conjunction: &str) -> String {
+    match words {
+        [] => String::new(),
+        [one] => one.to_string(),
+        [first @ .., last] => format!("{} {conjunction} {last}", first.join(", ")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -45,5 +54,9 @@ mod tests {
         assert_eq!(items(&[3], "window", "windows"), "window 3");
         assert_eq!(items(&[2, 3, 4, 5, 6], "window", "windows"), "windows 2–6");
         assert_eq!(items(&[2, 5], "window", "windows"), "windows 2, 5");
+        assert_eq!(words(&[], "or"), "");
+        assert_eq!(words(&["gain"], "or"), "gain");
+        assert_eq!(words(&["rate", "gain"], "and"), "rate and gain");
+        assert_eq!(words(&["offset", "rate", "gain"], "or"), "offset, rate or gain");
     }
 }

@@ -2,6 +2,7 @@
 
 use std::process::ExitCode;
 
+use resilient_anomaly::registry;
 use resilient_bounds::Theorem;
 use resilient_experiments::{ScheduleParameter, SearchSettings, Target, ThresholdError, ThresholdProblem};
 
@@ -29,8 +30,9 @@ pub fn window(window: Option<usize>) -> Result<Option<Target>, Failure> {
 }
 
 pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
-    // `--vary bias|ramp|scale|noise|drop` is the magnitude of the windows of that kind.
-    let kind = ["bias", "ramp", "scale", "noise", "drop"].into_iter().find(|k| *k == args.vary);
+    // `--vary KIND` is the magnitude of the windows of that kind, for every registered kind with a magnitude.
+    let kinds = registry::names_with_magnitude();
+    let kind = kinds.iter().copied().find(|k| *k == args.vary);
     let searchable = [
         ScheduleParameter::Duration,
         ScheduleParameter::Resting,
@@ -40,13 +42,15 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
     let parameter = match kind {
         Some(_) => ScheduleParameter::Magnitude,
         None => parameter(&args.vary, "--vary", &searchable).map_err(|_| {
-            let words = ["duration", "resting", "delay", "magnitude", "bias", "ramp", "scale", "noise", "drop"];
+            let mut words: Vec<&str> = searchable.iter().map(|p| p.keyword()).collect();
+            words.extend(&kinds);
             let suggestion = resilient_text::suggest::closest(&args.vary, &words)
                 .map(|s| format!(" (did you mean `{s}`?)"))
                 .unwrap_or_default();
             input(format!(
-                "--vary must be duration, resting, delay, magnitude or a kind's magnitude (bias, ramp, scale, noise, \
-                 drop), got `{}`{suggestion}",
+                "--vary must be {} or a kind's magnitude ({}), got `{}`{suggestion}",
+                words[..searchable.len()].join(", "),
+                kinds.join(", "),
                 args.vary
             ))
         })?,

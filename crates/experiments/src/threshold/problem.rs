@@ -1,0 +1,256 @@
+//! A threshold search on a scenario: the parameter, the windows it changes, the scenario at each value and the runs.
+
+use rayon::prelude::*;
+use resilient_simulation::{Scenario, simulate};
+
+use super::{
+    BenignFailure, Comparison, Probe, SearchSettings, ThresholdError, ThresholdOutcome, ThresholdReport,
+    bracket_and_bisect,
+};
+use crate::variation::{ScheduleChange, VariationError};
+use resilient_anomaly::{ScheduleParameter, Target};
+use resilient_bounds::TheoremBound;
+use resilient_text::number;
+
+/// A threshold search on a scenario: which parameter, for which windows.
+#[derive(Debug, Clone)]
+pub struct ThresholdProblem<'a> {
+    pub(super) base: &'a Scenario,
+    pub(super) parameter: ScheduleParameter,
+    pub(super) target: Target,
+}
+
+impl<'a> ThresholdProblem<'a> {
+    /// Checks that `parameter` (duration, resting or delay) can be searched on `base` for `target` (default: every
+    /// window for durations and delays, the resting time after window 1).
+    pub fn new(
+        base: &'a Scenario,
+        parameter: ScheduleParameter,
+        target: Option<Target>,
+    ) -> Result<Self, ThresholdError> {
+        if !matches!(
+            parameter,
+            ScheduleParameter::Duration
+                | ScheduleParameter::Resting
+                | ScheduleParameter::Delay
+                | ScheduleParameter::Magnitude
+        ) {
+            return Err(ThresholdError::Parameter(parameter.keyword()));
+        }
+        let problem = Self { base, parameter, target: target.unwrap_or(parameter.default_target()) };
+        // The base values themselves must be a valid change (window numbers, replay windows, enough windows).
+        let current = problem.current_value()?;
+        problem.scenario_at(current)?;
+        Ok(problem)
+    }
+
+    /// The parameter.
+    pub fn parameter(&self) -> ScheduleParameter {
+        self.parameter
+    }
+
+    /// The windows it changes.
+    pub fn target(&self) -> Target {
+        self.target
+    }
+
+    /// True when larger values are more severe (durations, delays, magnitudes), false for resting times and for a
+    /// magnitude below a harmless magnitude other than 0 (a scale's gain below 1: the benign gain 1 is then the upper
+    /// end, smaller gains corrupt more).
+    pub fn larger_is_worse(&self) -> bool {
+        match self.parameter {
+            ScheduleParameter::Resting => false,
+            ScheduleParameter::Magnitude => {
+                !self.shared_harmless().is_some_and(|harmless| self.current_value().is_ok_and(|m| m < harmless))
+            }
+            _ => true,
+        }
+    }
+    fn change(&self, value: f64) -> ScheduleChange {
+        let pair = Some((value, self.target));
+        match self.parameter {
+            ScheduleParameter::Duration => ScheduleChange { duration: pair, ..Default::default() },
+            ScheduleParameter::Resting => ScheduleChange { resting: pair, ..Default::default() },
+            ScheduleParameter::Magnitude => ScheduleChange { magnitude: pair, ..Default::default() },
+            _ => ScheduleChange { delay: pair, ..Default::default() },
+        }
+    }
+
+    /// The base scenario with the parameter set to `value`.
+    pub fn scenario_at(&self, value: f64) -> Result<Scenario, VariationError> {
+        let schedule = self.change(value).apply(self.base.schedule(), self.base.system().network().len())?;
+        Ok(self.base.with_schedule(schedule)?)
+    }
+
+    /// The parameter's value in the base scenario (the largest over the targeted windows or resting times).
+    pub fn current_value(&self) -> Result<f64, VariationError> {
+        let windows = self.base.schedule().windows();
+        if windows.is_empty() {
+            return Err(VariationError::NoWindows(match self.parameter {
+                ScheduleParameter::Duration => "duration",
+                ScheduleParameter::Resting => "resting time",
+                ScheduleParameter::Magnitude => "magnitude",
+                _ => "delay",
+            }));
+        }
+        let pick = |values: Vec<f64>| values.into_iter().fold(f64::NEG_INFINITY, f64::max);
+        Ok(match (self.parameter, self.target) {
+            (ScheduleParameter::Duration, Target::All) => pick(windows.iter().map(|w| w.duration).collect()),
+            (ScheduleParameter::Duration, Target::Window(k)) => {
+                windows.get(k.wrapping_sub(1)).map_or(0.0, |w| w.duration)
+            }
+            (ScheduleParameter::Resting, Target::All) => pick(self.base.schedule().resting_times()).max(0.0),
+            (ScheduleParameter::Resting, Target::Window(k)) => {
+                self.base.schedule().resting_times().get(k.wrapping_sub(1)).copied().unwrap_or(0.0).max(0.0)
+            }
+            (ScheduleParameter::Magnitude, Target::All) => {
+                pick(windows.iter().filter_map(|w| w.kind.magnitude().map(|m| m.1.abs())).collect()).max(0.0)
+            }
+            (ScheduleParameter::Magnitude, Target::Window(k)) => {
+                windows.get(k.wrapping_sub(1)).and_then(|w| w.kind.magnitude()).map_or(0.0, |m| m.1.abs())
+            }
+            (_, Target::All) => self.base.schedule().max_delay(),
+            (_, Target::Window(k)) => windows.get(k.wrapping_sub(1)).and_then(|w| w.delay()).unwrap_or(0.0),
+        })
+    }
+
+    pub(super) fn selected(&self, h: usize) -> bool {
+        match self.target {
+            Target::All => true,
+            Target::Window(k) => h + 1 == k,
+        }
+    }
+
+    /// Runs the base scenario at each value, in parallel (on the current rayon pool).
+    pub fn evaluate(&self, values: &[f64]) -> Result<Vec<Probe>, ThresholdError> {
+        let symbol = self.parameter.symbol();
+        values
+            .par_iter()
+            .map(|&value| {
+                let scenario = self.scenario_at(value)?;
+                let result =
+                    simulate(&scenario).map_err(|source| ThresholdError::Simulation { symbol, value, source })?;
+                let metrics = &result.metrics;
+                Ok(Probe {
+                    value,
+                    converged: metrics.converged,
+                    diverged_at: metrics.divergence.as_ref().map(|d| d.time),
+                    tail_error: metrics.tail_error.as_ref().map(|e| e.iter().copied().fold(0.0, f64::max)),
+                })
+            })
+            .collect()
+    }
+
+    /// Searches the threshold and compares it with `bound` when given.
+    pub fn run(
+        &self,
+        settings: &SearchSettings,
+        bound: Option<TheoremBound>,
+    ) -> Result<ThresholdReport, ThresholdError> {
+        let start = std::time::Instant::now();
+        let range = self.range(settings)?;
+        let search =
+            bracket_and_bisect(&range, self.larger_is_worse(), settings.tolerance, settings.points, |values| {
+                self.evaluate(values)
+            })?;
+        let empirical = match search.outcome {
+            ThresholdOutcome::Found { converges, .. } => Some(converges),
+            _ => None,
+        };
+        let comparison = bound.map(|bound| self.compare(bound, search.outcome));
+        let benign_failure = match search.outcome {
+            ThresholdOutcome::FailsEverywhere { .. } => search.scan.first().map(|probe| self.benign_failure(probe)),
+            _ => None,
+        };
+        Ok(ThresholdReport {
+            scenario: self.base.name().to_string(),
+            parameter: self.parameter,
+            target: self.target,
+            larger_is_worse: self.larger_is_worse(),
+            description: self.parameter.describe(self.target),
+            runs: search.scan.len() + search.bisection.len(),
+            range,
+            tolerance: settings.tolerance,
+            search,
+            empirical,
+            comparison,
+            bound_note: None,
+            benign_failure,
+            wall_seconds: start.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+impl ThresholdProblem<'_> {
+    /// The empirical outcome of a search beside the theorem's `bound`.
+    fn compare(&self, bound: TheoremBound, outcome: ThresholdOutcome) -> Comparison {
+        let symbol = self.parameter.symbol();
+        let unit = self.parameter.unit();
+        let no_ratio = |note: String| Comparison { bound, ratio_log10: None, relation: "none", note: Some(note) };
+        let (value, relation) = match outcome {
+            ThresholdOutcome::Found { converges, .. } => (converges, "="),
+            ThresholdOutcome::NeverFails { up_to } => (up_to, ">"),
+            ThresholdOutcome::FailsEverywhere { at } => {
+                return no_ratio(format!(
+                    "no comparison: the run fails already at the benign end ({symbol} = {}{unit})",
+                    number::short(at)
+                ));
+            }
+        };
+        let bound_log = bound.log10();
+        let ratio_log10 = if self.larger_is_worse() { value.log10() - bound_log } else { bound_log - value.log10() };
+        if ratio_log10.is_finite() {
+            return Comparison { bound, ratio_log10: Some(ratio_log10), relation, note: None };
+        }
+        match outcome {
+            ThresholdOutcome::NeverFails { up_to } if !self.larger_is_worse() && up_to == 0.0 => {
+                no_ratio(format!("unbounded: the run converges at every resting time down to 0{unit}"))
+            }
+            _ => no_ratio(format!(
+                "undefined: the ratio of {symbol} = {}{unit} and {} is not a finite number",
+                number::short(value),
+                bound
+            )),
+        }
+    }
+
+    /// How the run at the benign end (`probe`, which failed) ended, and what to try.
+    fn benign_failure(&self, probe: &Probe) -> BenignFailure {
+        let settings = &self.base.settings();
+        let symbol = self.parameter.symbol();
+        let unit = self.parameter.unit();
+        let at = format!("{symbol} = {}{unit}", number::short(probe.value));
+        let horizon = number::short(settings.horizon);
+        let (outcome, explanation, hint) = match probe.diverged_at {
+            Some(time) => (
+                "diverged",
+                format!("at the benign end ({at}) the run diverges at t = {} s", number::short(time)),
+                "something other than the varied parameter makes the run fail (the windows not varied, or the \
+                 plant itself): `resilient simulate` shows the run at the benign end"
+                    .to_string(),
+            ),
+            None => (
+                "not_converged",
+                format!(
+                    "at the benign end ({at}) the run is bounded but not converged by T = {horizon} s: tail Σ|z| = {} \
+                     over [{}, {horizon}] s, above the tolerance {}",
+                    probe.tail_error.map_or("?".to_string(), number::short),
+                    number::short(settings.horizon - settings.convergence_window),
+                    number::short(settings.convergence_tolerance)
+                ),
+                format!("a longer --horizon (now {horizon} s) gives the runs time to settle"),
+            ),
+        };
+        BenignFailure {
+            value: probe.value,
+            outcome,
+            diverged_at: probe.diverged_at,
+            tail_error: probe.tail_error,
+            tolerance: settings.convergence_tolerance,
+            horizon: settings.horizon,
+            convergence_window: settings.convergence_window,
+            explanation,
+            hint,
+        }
+    }
+}
