@@ -93,7 +93,7 @@ impl Colour {
 /// vary, how figures draw it, and how to build it.
 #[derive(Debug, Clone, Copy)]
 pub struct KindDescriptor {
-    /// The kind's name (`kind = "bias"` in a scenario file, `--vary bias`, legends).
+    /// The kind's name (the `kind` of a scenario file's window, `--vary NAME`, legends).
     pub name: &'static str,
     /// One line: what an attacked channel delivers during a window.
     pub summary: &'static str,

@@ -169,7 +169,7 @@ mod tests {
         for (index, descriptor) in BUILT_IN.iter().enumerate() {
             assert!(BUILT_IN[..index].iter().all(|d| d.colour != descriptor.colour), "{}", descriptor.name);
         }
-        assert_eq!(default_kind().name, "replay");
+        assert!(std::ptr::eq(default_kind(), &replay::DESCRIPTOR), "a window that names no kind replays");
     }
 
     #[test]

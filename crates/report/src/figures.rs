@@ -980,7 +980,7 @@ mod tests {
             start,
             duration,
             end: start + duration,
-            kind: "replay".into(),
+            kind: resilient_anomaly::kinds::replay::DESCRIPTOR.name.into(),
             parameters: [("delay".to_string(), 0.18)].into_iter().collect(),
             channels,
         };
