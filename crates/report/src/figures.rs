@@ -5,8 +5,8 @@
 //! [`Trajectory`] — so `resilient paper` (from runs in memory) and `resilient plot` (from a run directory) draw the
 //! same figures. They are laid out for the paper's column width with the toolkit of [`resilient_plot::layout`].
 //!
-//! * Anomaly windows are shaded by kind ([`kind_colour`]: replay, hold, drop, bias, ramp, scale, noise), with a
-//!   legend above the plots, never over the data.
+//! * Anomaly windows are shaded by kind ([`kind_colour`]: the colour of the kind's descriptor), with a legend above
+//!   the plots, never over the data.
 //! * A run that diverged ends at the divergence time: a red line marks it, the rest of the horizon is grey and
 //!   says so, and each panel's y range is the range of its curves before `0.8 · t_div` (plus a quarter on each
 //!   side), so the final escape does not flatten everything else; a triangle marks where a curve leaves the plot.
@@ -29,21 +29,17 @@ pub use states::{MAX_STATES_DRAWN, StatesFigure, state_symbol};
 use resilient_output::WindowSummary;
 use resilient_plot::RGBColor;
 
-/// The anomaly kinds, in the order of the legend.
-pub const ANOMALY_KINDS: [&str; 7] = ["replay", "hold", "drop", "bias", "ramp", "scale", "noise"];
+/// The anomaly kinds, in the order of the legend: the registry's.
+pub fn anomaly_kinds() -> Vec<&'static str> {
+    resilient_anomaly::registry::names()
+}
 
-/// The shading colour of an anomaly kind (the Okabe–Ito palette, distinguishable by most colour-blind readers);
-/// grey for a kind not in [`ANOMALY_KINDS`].
+/// The shading colour of an anomaly kind, from its descriptor (the built-in kinds take the Okabe–Ito palette,
+/// distinguishable by most colour-blind readers); grey for a kind not in the registry.
 pub fn kind_colour(kind: &str) -> RGBColor {
-    match kind {
-        "replay" => RGBColor(230, 159, 0),
-        "hold" => RGBColor(86, 180, 233),
-        "drop" => RGBColor(204, 121, 167),
-        "bias" => RGBColor(0, 158, 115),
-        "ramp" => RGBColor(240, 228, 66),
-        "scale" => RGBColor(0, 114, 178),
-        "noise" => RGBColor(213, 94, 0),
-        _ => RGBColor(150, 150, 150),
+    match resilient_anomaly::registry::find(kind) {
+        Some(descriptor) => RGBColor(descriptor.colour.red, descriptor.colour.green, descriptor.colour.blue),
+        None => RGBColor(150, 150, 150),
     }
 }
 
@@ -63,10 +59,10 @@ pub fn units_for_scenario(name: &str) -> Vec<String> {
     if name.starts_with("paper:") || name.starts_with("network:") { pendulum_units() } else { vec![] }
 }
 
-/// The kinds of the windows, in the order of [`ANOMALY_KINDS`] (unknown kinds last).
+/// The kinds of the windows, in the order of [`anomaly_kinds`] (unknown kinds last).
 fn kinds_present(windows: &[WindowSummary]) -> Vec<String> {
     let mut kinds: Vec<String> = Vec::new();
-    for kind in ANOMALY_KINDS {
+    for kind in anomaly_kinds() {
         if windows.iter().any(|w| w.kind == kind) {
             kinds.push(kind.to_string());
         }
@@ -85,8 +81,8 @@ mod tests {
 
     #[test]
     fn every_kind_has_its_own_colour_and_the_legend_order() {
-        for kind in ANOMALY_KINDS {
-            let others = ANOMALY_KINDS.iter().filter(|k| **k != kind).map(|k| kind_colour(k));
+        for kind in anomaly_kinds() {
+            let others = anomaly_kinds().into_iter().filter(|k| *k != kind).map(kind_colour);
             assert!(others.into_iter().all(|c| c != kind_colour(kind)), "{kind} has a distinct colour");
         }
         let window = |kind: &str| WindowSummary {
