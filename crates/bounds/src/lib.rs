@@ -34,7 +34,9 @@
 //! ```
 
 mod analysis;
+mod checks;
 mod error;
+mod estimates;
 pub mod lipschitz;
 mod magnitude;
 mod report;
