@@ -12,6 +12,7 @@ use crate::magnitude::Bound;
 use crate::report::{BoundsReport, BoxReport, BoxSource, RunCheck, WindowReport};
 use crate::run_check::{divergence_exit, run_and_check};
 use crate::theorems::{BoundInputs, LipschitzConstants};
+use crate::variants::{Interconnection, Variant, VariantBounds, VariantWindowInput, variant_bounds};
 
 /// Lipschitz constants the user gives instead of estimates (`None`: estimate it).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -49,6 +50,31 @@ impl Default for BoxChoice {
     }
 }
 
+/// Where θ̄ and λ̄ come from (‖θ*_i‖, ‖θ̂_i‖ < θ̄ and |λ*_i|, |λ̂_i| < λ̄, after eq. 13).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub enum ParameterBounds {
+    /// [`AnalysisOptions::theta_bar`] and [`AnalysisOptions::lambda_bar`] as given.
+    #[default]
+    Given,
+    /// The projection's bounds, the largest over the subsystems (`max_i` of its ‖θ̂_i‖ and |λ̂_i| bounds); an error
+    /// when a subsystem's projection is off.
+    Projection,
+    /// The supremum of ‖θ̂_i‖ and of |λ̂_i| over the subsystems and the baseline run (no anomaly), times
+    /// `1 + relative_margin`, plus `absolute_margin`.
+    BaselineRun {
+        /// Relative margin (default 0.1).
+        relative_margin: f64,
+        /// Absolute margin, so that an estimate that stays at 0 still has a bound above it (default 0.01).
+        absolute_margin: f64,
+    },
+}
+
+impl ParameterBounds {
+    /// The baseline run's suprema with margins 10% + 0.01.
+    pub const FROM_BASELINE_RUN: ParameterBounds =
+        ParameterBounds::BaselineRun { relative_margin: 0.1, absolute_margin: 0.01 };
+}
+
 /// How [`analyse`] computes the bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnalysisOptions {
@@ -66,6 +92,11 @@ pub struct AnalysisOptions {
     pub sampling: SamplingSettings,
     /// Run the scenario (anomaly windows included) to check the box and ‖θ̂‖ < θ̄ against what it does.
     pub check_run: bool,
+    /// Where θ̄ and λ̄ come from (default: as given).
+    pub parameter_bounds: ParameterBounds,
+    /// The variants of the bounds to compute besides the printed ones (default: all three; `paper` repeats the
+    /// printed constants of [`BoundsReport::duration`] and [`BoundsReport::resting`]).
+    pub variants: Vec<Variant>,
 }
 
 impl Default for AnalysisOptions {
@@ -78,6 +109,8 @@ impl Default for AnalysisOptions {
             state_box: BoxChoice::default(),
             sampling: SamplingSettings::default(),
             check_run: true,
+            parameter_bounds: ParameterBounds::Given,
+            variants: Variant::ALL.to_vec(),
         }
     }
 }
@@ -180,14 +213,7 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
                     return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
                 }
             }
-            let simulation = |source| BoundsError::Simulation { run: "baseline", source };
-            let baseline = scenario
-                .modified(|p| {
-                    p.schedule = AnomalySchedule::none();
-                    p.settings.sample_interval = dense_sampling(scenario.settings());
-                })
-                .map_err(|e| simulation(e.into()))?;
-            let (result, check) = run_and_check(&baseline, None).map_err(simulation)?;
+            let (result, check) = baseline_run(scenario)?;
             let boxes = check.visited.iter().map(|b| b.enlarged(relative_margin, absolute_margin)).collect();
             let divergence = result.metrics.divergence.clone();
             baseline_result = Some((result, check));
@@ -209,8 +235,32 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
         pi: lipschitz.pi.value,
         omega: lipschitz.omega.value,
     };
-    let inputs =
-        BoundInputs::from_scenario(scenario, constants, options.theta_bar, options.lambda_bar, &options.vartheta)?;
+    let (theta_bar, lambda_bar) = match options.parameter_bounds {
+        ParameterBounds::Given => (options.theta_bar, options.lambda_bar),
+        ParameterBounds::Projection => projection_bounds(scenario)?,
+        ParameterBounds::BaselineRun { relative_margin, absolute_margin } => {
+            for (field, value) in [("relative_margin", relative_margin), ("absolute_margin", absolute_margin)] {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
+                }
+            }
+            if baseline_result.is_none() {
+                baseline_result = Some(baseline_run(scenario)?);
+            }
+            let check = &baseline_result.as_ref().expect("just run").1;
+            let sup = |values: &[f64]| values.iter().copied().fold(0.0, f64::max);
+            let widen = |field: &str, value: f64| {
+                let bound = value * (1.0 + relative_margin) + absolute_margin;
+                if bound.is_finite() {
+                    Ok(bound)
+                } else {
+                    Err(input(field, format!("the baseline run's supremum {value} gives no finite bound")))
+                }
+            };
+            (widen("theta_bar", sup(&check.max_weight_norm))?, widen("lambda_bar", sup(&check.max_bounding_parameter))?)
+        }
+    };
+    let inputs = BoundInputs::from_scenario(scenario, constants, theta_bar, lambda_bar, &options.vartheta)?;
     let mut duration = inputs.duration_bound()?;
     let mut resting = inputs.resting_bound()?;
     let schedule = &scenario.schedule();
@@ -228,7 +278,7 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
         resting.required = resting.required.iter().map(|_| Bound::Undefined { reason: reason.clone() }).collect();
     }
     let resting_times = schedule.resting_times();
-    let windows = schedule
+    let windows: Vec<WindowReport> = schedule
         .windows()
         .iter()
         .enumerate()
@@ -269,12 +319,38 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
     } else {
         None
     };
-    let checks = assumption_checks(scenario, options, &inputs, &state_box, run.as_ref(), not_applicable.as_deref());
+    let checks = assumption_checks(scenario, &inputs, &state_box, run.as_ref(), not_applicable.as_deref());
     let controllers = scenario.system().controllers();
+    let gains: Vec<f64> = controllers.iter().map(|c| c.design().gain()).collect();
+    let neighbours: Vec<Vec<usize>> =
+        (0..m).map(|i| network.neighbours(i).iter().map(|&j| j as usize).collect()).collect();
+    let reader_constants = (!lipschitz.beta.given).then(|| lipschitz.beta.subsystems.iter().map(|s| s.value).collect());
+    let interconnection = Interconnection::new(&neighbours, reader_constants, lipschitz.beta.value)?;
+    let window_inputs: Vec<VariantWindowInput> = windows
+        .iter()
+        .map(|w| VariantWindowInput {
+            channels: w.channels.clone(),
+            duration: w.duration,
+            resting_time: w.resting_time,
+        })
+        .collect();
+    let mut variants = Vec::new();
+    for &variant in &options.variants {
+        if !variants.iter().any(|v: &VariantBounds| v.variant == variant) {
+            variants.push(variant_bounds(
+                variant,
+                &inputs,
+                &gains,
+                &interconnection,
+                &window_inputs,
+                not_applicable.as_deref(),
+            )?);
+        }
+    }
     Ok(BoundsReport {
         scenario: scenario.name().to_string(),
         description: scenario.description().to_string(),
-        gains: controllers.iter().map(|c| c.design().gain()).collect(),
+        gains,
         c_max_per_subsystem: controllers.iter().map(|c| c.design().c_max()).collect(),
         b_max_per_subsystem: controllers.iter().map(|c| c.design().b_max()).collect(),
         inputs,
@@ -286,7 +362,36 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
         windows,
         checks,
         not_applicable,
+        parameter_bounds: options.parameter_bounds,
+        variants,
     })
+}
+
+/// The scenario without anomaly, densely sampled, and what it does.
+fn baseline_run(scenario: &Scenario) -> Result<(resilient_simulation::SimulationResult, RunCheck), BoundsError> {
+    let simulation = |source| BoundsError::Simulation { run: "baseline", source };
+    let baseline = scenario
+        .modified(|p| {
+            p.schedule = AnomalySchedule::none();
+            p.settings.sample_interval = dense_sampling(scenario.settings());
+        })
+        .map_err(|e| simulation(e.into()))?;
+    run_and_check(&baseline, None).map_err(simulation)
+}
+
+/// θ̄ and λ̄ from the projection's bounds: the largest over the subsystems.
+fn projection_bounds(scenario: &Scenario) -> Result<(f64, f64), BoundsError> {
+    let mut bounds = (0.0f64, 0.0f64);
+    for (i, controller) in scenario.system().controllers().iter().enumerate() {
+        let Some(p) = controller.projection() else {
+            return Err(input(
+                "theta_bar",
+                format!("subsystem {} has no projection, so θ̄ and λ̄ cannot come from its bounds", i + 1),
+            ));
+        };
+        bounds = (bounds.0.max(p.weight_bound), bounds.1.max(p.bounding_parameter_bound));
+    }
+    Ok(bounds)
 }
 
 /// The output sample interval of the runs behind the box and the checks: the scenario's, but at least 10⁴

@@ -2,7 +2,6 @@
 
 use resilient_simulation::Scenario;
 
-use crate::analysis::AnalysisOptions;
 use crate::report::{AssumptionCheck, BoxReport, BoxSource, CheckStatus, RunCheck};
 use crate::theorems::BoundInputs;
 
@@ -15,7 +14,6 @@ fn divergence_clause(divergence: &resilient_simulation::Divergence) -> String {
 
 pub(crate) fn assumption_checks(
     scenario: &Scenario,
-    options: &AnalysisOptions,
     inputs: &BoundInputs,
     state_box: &BoxReport,
     run: Option<&RunCheck>,
@@ -63,7 +61,7 @@ pub(crate) fn assumption_checks(
     }
     // ‖θ̂_i‖ < θ̄ and |λ̂_i| < λ̄ (after eq. 13): by projection, or else only as far as the run shows.
     let controllers = scenario.system().controllers();
-    let (theta_bar, lambda_bar) = (options.theta_bar, options.lambda_bar);
+    let (theta_bar, lambda_bar) = (inputs.theta_bar, inputs.lambda_bar);
     let mut failures = Vec::new();
     let mut unchecked = Vec::new();
     for (i, controller) in controllers.iter().enumerate() {

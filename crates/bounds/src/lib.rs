@@ -44,8 +44,9 @@ mod run_check;
 mod text;
 mod theorem_bound;
 mod theorems;
+mod variants;
 
-pub use analysis::{AnalysisOptions, BoxChoice, LipschitzOverrides, analyse};
+pub use analysis::{AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, analyse};
 pub use error::BoundsError;
 pub use lipschitz::{SamplingSettings, StateBox};
 pub use magnitude::{Bound, Magnitude};
@@ -54,4 +55,7 @@ pub use report::{
     LipschitzReport, RunCheck, SubsystemLipschitz, WindowReport,
 };
 pub use theorem_bound::{Theorem, TheoremBound};
-pub use theorems::{BoundInputs, DurationBound, LipschitzConstants, RestingBound};
+pub use theorems::{BoundInputs, Coupling, DurationBound, LipschitzConstants, RestingBound};
+pub use variants::{
+    Interconnection, Variant, VariantBounds, VariantWindow, VariantWindowInput, coupling, variant_bounds,
+};

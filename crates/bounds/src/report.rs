@@ -6,10 +6,12 @@ use resilient_anomaly::{ScheduleParameter, Target};
 
 use resilient_simulation::Divergence;
 
+use crate::analysis::ParameterBounds;
 use crate::lipschitz::StateBox;
 use crate::magnitude::Bound;
 use crate::theorem_bound::{Theorem, TheoremBound};
-use crate::theorems::{BoundInputs, DurationBound, RestingBound};
+use crate::theorems::{BoundInputs, Coupling, DurationBound, RestingBound};
+use crate::variants::VariantBounds;
 
 /// How one subsystem's Lipschitz constant was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -254,6 +256,10 @@ pub struct BoundsReport {
     pub checks: Vec<AssumptionCheck>,
     /// Set when a window is not a replay: the theorems then do not apply and no bound is given.
     pub not_applicable: Option<String>,
+    /// Where θ̄ and λ̄ came from.
+    pub parameter_bounds: ParameterBounds,
+    /// The variants computed (docs/bounds.md), in the order asked for.
+    pub variants: Vec<VariantBounds>,
 }
 
 /// A finite number as JSON, `null` otherwise (JSON has no inf or NaN).
@@ -266,6 +272,71 @@ fn bound_json(bound: &Bound) -> (Value, Value, Value) {
         Bound::Positive(m) => (m.value().map_or(Value::Null, number), number(m.log10()), Value::Null),
         other => (Value::Null, Value::Null, json!(other.reason())),
     }
+}
+
+fn parameter_bounds_json(source: &ParameterBounds) -> Value {
+    match source {
+        ParameterBounds::Given => json!({ "source": "given" }),
+        ParameterBounds::Projection => json!({ "source": "projection" }),
+        ParameterBounds::BaselineRun { relative_margin, absolute_margin } => json!({
+            "source": "baseline_run",
+            "relative_margin": relative_margin,
+            "absolute_margin": absolute_margin,
+        }),
+    }
+}
+
+/// The constants of one coupling and the bounds they give (a variant as a whole, or one of its windows).
+fn coupling_json(
+    coupling: &Coupling,
+    duration: &DurationBound,
+    resting: &RestingBound,
+) -> serde_json::Map<String, Value> {
+    let (t_d_bound, t_d_bound_log10, t_d_bound_note) = bound_json(&duration.t_d_bound);
+    let value = json!({
+        "D_beta": number(coupling.propagation),
+        "D_beta_eq88": number(coupling.lyapunov),
+        "gamma_growth": number(coupling.gain_growth),
+        "gamma_decay": number(coupling.gain_decay),
+        "rho1_mended": coupling.mended_rho1,
+        "w1": number(duration.w1),
+        "w2": number(duration.w2),
+        "w2_eq89": number(duration.w2_eq89),
+        "w3": number(duration.w3),
+        "t_d_bound": t_d_bound,
+        "t_d_bound_log10": t_d_bound_log10,
+        "t_d_bound_note": t_d_bound_note,
+        "rho1": number(resting.rho1),
+        "rho2": number(resting.rho2),
+        "kappa": number(resting.kappa),
+    });
+    match value {
+        Value::Object(map) => map,
+        _ => unreachable!("json! of an object literal is an object"),
+    }
+}
+
+/// One variant: its constants for the schedule as a whole and, per window, its own and the bounds there.
+fn variant_json(v: &VariantBounds) -> Value {
+    let mut object = coupling_json(&v.coupling, &v.duration, &v.resting);
+    let windows: Vec<Value> = v
+        .windows
+        .iter()
+        .enumerate()
+        .map(|(h, w)| {
+            let mut window = coupling_json(&w.coupling, &w.duration, &w.resting);
+            let (t_r_bound, t_r_bound_log10, t_r_bound_note) = bound_json(&w.required_resting_time);
+            window.insert("h".into(), json!(h + 1));
+            window.insert("t_d_holds".into(), json!(w.duration_holds));
+            window.insert("t_r_bound".into(), t_r_bound);
+            window.insert("t_r_bound_log10".into(), t_r_bound_log10);
+            window.insert("t_r_bound_note".into(), t_r_bound_note);
+            window.insert("t_r_holds".into(), json!(w.resting_holds));
+            Value::Object(window)
+        })
+        .collect();
+    object.insert("windows".into(), Value::Array(windows));
+    Value::Object(object)
 }
 
 fn box_json(b: &StateBox) -> Value {
@@ -420,6 +491,12 @@ impl BoundsReport {
             "run": run,
             "assumptions": checks,
             "not_applicable": self.not_applicable,
+            "theta_bar_source": parameter_bounds_json(&self.parameter_bounds),
+            "variants": self
+                .variants
+                .iter()
+                .map(|v| (v.variant.name().to_string(), variant_json(v)))
+                .collect::<serde_json::Map<String, Value>>(),
         });
         let object = report.as_object_mut().expect("an object");
         for (name, value) in lipschitz {

@@ -6,6 +6,7 @@ use resilient_text::number;
 
 use crate::magnitude::Bound;
 use crate::report::{BoundsReport, BoxSource};
+use crate::variants::VariantBounds;
 
 fn list(values: &[f64]) -> String {
     values.iter().map(|v| number::significant(*v)).collect::<Vec<_>>().join(", ")
@@ -150,6 +151,10 @@ impl BoundsReport {
         out!("  ρ2  = {}", number::significant(resting.rho2));
         out!("  κ   = {}", number::significant(resting.kappa));
         out!();
+        if !report.variants.is_empty() {
+            text.push_str(&report.variants_table());
+            out!();
+        }
         if report.windows.is_empty() {
             out!("No anomaly window.");
         } else {
@@ -212,6 +217,70 @@ impl BoundsReport {
             for part in parts {
                 out!("  {:<10}   {part}", "");
             }
+        }
+        text
+    }
+}
+
+/// The most windows whose per-window rows the variants table shows (the JSON has them all).
+const TABLE_WINDOWS: usize = 12;
+
+impl BoundsReport {
+    /// The variants side by side (docs/bounds.md): one column per variant, one row per constant, then t_d* and t_r*
+    /// per window (up to 12 windows). Empty when no variant was computed.
+    pub fn variants_table(&self) -> String {
+        let variants = &self.variants;
+        if variants.is_empty() {
+            return String::new();
+        }
+        let mut rows: Vec<(String, Vec<String>)> = Vec::new();
+        let mut row = |label: &str, cell: &dyn Fn(&VariantBounds) -> String| {
+            rows.push((label.to_string(), variants.iter().map(cell).collect()));
+        };
+        row("D_β (eq. 83; M L_β as printed)", &|v| number::significant(v.coupling.propagation));
+        row("D_β in eq. 88", &|v| number::significant(v.coupling.lyapunov));
+        row("γ⁺ (w1, w2, ρ1, ρ2)", &|v| number::significant(v.coupling.gain_growth));
+        row("γ⁻ (eq. 91)", &|v| number::significant(v.coupling.gain_decay));
+        row("w1", &|v| number::significant(v.duration.w1));
+        row("w2", &|v| number::significant(v.duration.w2));
+        row("w3", &|v| number::significant(v.duration.w3));
+        row("t_d* (eq. 20)", &|v| v.duration.t_d_bound.cell());
+        row("ρ1", &|v| number::significant(v.resting.rho1));
+        row("ρ2", &|v| number::significant(v.resting.rho2));
+        row("κ", &|v| number::significant(v.resting.kappa));
+        let windows = variants.iter().map(|v| v.windows.len()).max().unwrap_or(0);
+        for h in 0..windows.min(TABLE_WINDOWS) {
+            let cell = |bound: Option<&Bound>| bound.map_or("-".to_string(), Bound::cell);
+            row(&format!("window {}: t_d*", h + 1), &|v| cell(v.windows.get(h).map(|w| &w.duration.t_d_bound)));
+            row(&format!("window {}: t_r*", h + 1), &|v| cell(v.windows.get(h).map(|w| &w.required_resting_time)));
+        }
+        let label_width = rows.iter().map(|(label, _)| label.chars().count()).max().unwrap_or(0);
+        let width = rows
+            .iter()
+            .flat_map(|(_, cells)| cells.iter().map(|c| c.chars().count()))
+            .chain(variants.iter().map(|v| v.variant.name().len()))
+            .max()
+            .unwrap_or(0);
+        let pad =
+            |text: &str, width: usize| format!("{}{text}", " ".repeat(width.saturating_sub(text.chars().count())));
+        let mut text = String::new();
+        let _ =
+            writeln!(text, "Variants (docs/bounds.md: paper as printed; topology and attacked tightened and mended)");
+        let header: Vec<String> = variants.iter().map(|v| pad(v.variant.name(), width)).collect();
+        let _ = writeln!(text, "  {}{}  {}", "", " ".repeat(label_width), header.join("  "));
+        for (label, cells) in &rows {
+            let cells: Vec<String> = cells.iter().map(|c| pad(c, width)).collect();
+            let label_pad = " ".repeat(label_width - label.chars().count());
+            let _ = writeln!(text, "  {label}{label_pad}  {}", cells.join("  "));
+        }
+        if windows > TABLE_WINDOWS {
+            let _ = writeln!(text, "  (windows {}–{windows}: see --json)", TABLE_WINDOWS + 1);
+        }
+        if variants.iter().any(|v| v.variant == crate::Variant::Attacked) {
+            let _ = writeln!(
+                text,
+                "  attacked: the rows above the windows read the union of all windows' channels; a window row, its own B_h."
+            );
         }
         text
     }

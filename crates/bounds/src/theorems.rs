@@ -18,6 +18,26 @@ pub struct LipschitzConstants {
     pub omega: f64,
 }
 
+/// How one variant of the bounds reads the gains and the interconnection (docs/bounds.md): the printed theorems
+/// are [`BoundInputs::paper_coupling`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coupling {
+    /// γ where a larger γ makes a term grow: the γ_i of eq. 33, 68–70, 74 and 81, hence of w1, w2 (eq. 21), ρ1 and
+    /// ρ2 (eq. 92). `max_i γ_i` bounds every one of them; the printed theorems have one common γ.
+    pub gain_growth: f64,
+    /// γ where a larger γ makes a term decay: the −γ_i Σ_k z_ik² of eq. 88–90 and 101–102, hence the 2γ Σ ϑ_i of
+    /// eq. 91. `min_i γ_i` bounds every one of them.
+    pub gain_decay: f64,
+    /// D_β, the multiplier of `c_m e_h` in the interconnection term of eq. 83 (`M L_β` as printed): it enters w1,
+    /// w2 (eq. 84) and ρ1, ρ2 (eq. 98).
+    pub propagation: f64,
+    /// The multiplier of `c_m e_h Σ_i z_i` in the interconnection term of eq. 88 (`M L_β` as printed): it enters
+    /// w3 only, through the w2 of eq. 89–90.
+    pub lyapunov: f64,
+    /// ρ1 with `5θ̄L_π + 5λ̄L_Ω`, what eq. 83 and 97 give (docs/bounds.md), instead of the printed `4θ̄L_π + 4λ̄L_Ω`.
+    pub mended_rho1: bool,
+}
+
 /// Everything Theorems 1 and 2 take.
 ///
 /// `M` is the number of subsystems and `n_i` their orders: both are read from
@@ -112,55 +132,71 @@ impl BoundInputs {
         self.c_max * (l.alpha + k * self.theta_bar * l.pi + k * self.lambda_bar * l.omega)
     }
 
-    /// Theorem 1 (eq. 20–21): the constants w1, w2, w3 and the duration bound t_d*.
+    /// The theorems as printed: one γ (`gain`) everywhere, `M L_β` in eq. 83 and eq. 88, ρ1 as printed.
+    pub fn paper_coupling(&self) -> Coupling {
+        let m_beta = self.subsystem_count() as f64 * self.lipschitz.beta;
+        Coupling {
+            gain_growth: self.gain,
+            gain_decay: self.gain,
+            propagation: m_beta,
+            lyapunov: m_beta,
+            mended_rho1: false,
+        }
+    }
+
+    /// Theorem 1 (eq. 20–21) as printed: [`duration_bound_with`](Self::duration_bound_with) the
+    /// [`paper_coupling`](Self::paper_coupling).
     pub fn duration_bound(&self) -> Result<DurationBound, BoundsError> {
+        self.duration_bound_with(&self.paper_coupling())
+    }
+
+    /// Theorem 1 (eq. 20–21) under `coupling`: the constants w1, w2, w3 and the duration bound t_d*.
+    ///
+    /// `w1 = c_m(L_α + 3θ̄L_π + 3λ̄L_Ω + D_β) + 3γ⁺ + 4 + b_m`, `w2 = c_m(L_α + 3θ̄L_π + 3λ̄L_Ω + D_β) + γ⁺ + b_m`
+    /// (γ⁺ = [`Coupling::gain_growth`], D_β = [`Coupling::propagation`]); w3 the positive root of eq. 90 with the
+    /// w2 of eq. 89, whose interconnection multiplier is [`Coupling::lyapunov`].
+    pub fn duration_bound_with(&self, coupling: &Coupling) -> Result<DurationBound, BoundsError> {
         self.validate()?;
+        validate_coupling(coupling)?;
         let m = self.subsystem_count() as f64;
         let n_m = self.max_order() as f64;
-        let gamma = self.gain;
+        let gamma = coupling.gain_growth;
         let l = &self.lipschitz;
-        // c_m (L_α + 3θ̄L_π + 3λ̄L_Ω + M L_β), shared by w1 and w2.
-        let shared = self.lipschitz_part(3.0) + self.c_max * m * l.beta;
+        // c_m (L_α + 3θ̄L_π + 3λ̄L_Ω + D_β), shared by w1 and w2.
+        let shared = self.lipschitz_part(3.0) + self.c_max * coupling.propagation;
         let w1 = representable("w1", shared + 3.0 * gamma + 4.0 + self.b_max)?;
         let w2 = representable("w2", shared + gamma + self.b_max)?;
+        // The coefficient of e_h Σ z_i in eq. 88–89: as w2, with the interconnection multiplier of eq. 88.
+        let w2_eq89 = representable(
+            "w2 (eq. 89)",
+            self.lipschitz_part(3.0) + self.c_max * coupling.lyapunov + gamma + self.b_max,
+        )?;
         // c_m (λ̄ L_Ω + θ̄ L_π): the estimators' part of eq. 21 and eq. 89.
         let estimator =
             representable("c_m(λ̄L_Ω + θ̄L_π)", self.c_max * (self.lambda_bar * l.omega + self.theta_bar * l.pi))?;
         // w3 = (√(w2² + 8E/(M n_m)) − w2) / (4E), E = c_m(λ̄L_Ω + θ̄L_π), is the positive root of
         // 2E w3² + w2 w3 = 1/(M n_m) (eq. 90). Multiplying by the conjugate gives the same number without the
         // cancellation of √(w2² + ε) − w2, and the limit 1/(M n_m w2) when E = 0, where the printed form is 0/0.
-        let root = w2.hypot((8.0 * estimator / (m * n_m)).sqrt());
-        let w3 = representable("w3", 2.0 / (m * n_m * (root + w2)))?;
-        // w1 − w2 = 2γ + 4 > 0 for valid inputs, so the first two cases below are guards, not expected outcomes.
-        let t_d_bound = if w1 == w2 {
-            Bound::Undefined { reason: "w1 = w2: eq. 20 divides by zero".into() }
-        } else {
-            let denominator = w2 * w3 + w1;
-            let argument = (w1 * w3 + w1) / denominator;
-            if denominator == 0.0 || argument.is_nan() || argument <= 0.0 {
-                Bound::Undefined { reason: format!("the argument of ln in eq. 20 is {argument}, not positive") }
-            } else {
-                // ln((w1 w3 + w1)/(w2 w3 + w1)) = ln(1 + (w1 − w2) w3/(w2 w3 + w1)), without rounding the 1 away.
-                let t_d = ((w1 - w2) * w3 / denominator).ln_1p() / (w1 - w2);
-                if !t_d.is_finite() {
-                    Bound::Undefined { reason: format!("eq. 20 evaluates to {t_d}") }
-                } else if t_d <= 0.0 {
-                    Bound::NotPositive { reason: "no anomaly duration is tolerated".into() }
-                } else {
-                    Bound::Positive(Magnitude::from_value(t_d))
-                }
-            }
-        };
-        Ok(DurationBound { w1, w2, w3, estimator_limit: estimator == 0.0, t_d_bound })
+        let root = w2_eq89.hypot((8.0 * estimator / (m * n_m)).sqrt());
+        let w3 = representable("w3", 2.0 / (m * n_m * (root + w2_eq89)))?;
+        let t_d_bound = eq86(w1, w2, w3, 0.0);
+        Ok(DurationBound { w1, w2, w2_eq89, w3, estimator_limit: estimator == 0.0, t_d_bound })
     }
 
-    /// Theorem 2 (eq. 91–92): the constants s_i, ρ1, ρ2, κ and the resting-time bound for each duration of
-    /// [`durations`](Self::durations).
+    /// Theorem 2 (eq. 91–92) as printed: [`resting_bound_with`](Self::resting_bound_with) the
+    /// [`paper_coupling`](Self::paper_coupling).
     pub fn resting_bound(&self) -> Result<RestingBound, BoundsError> {
+        self.resting_bound_with(&self.paper_coupling())
+    }
+
+    /// Theorem 2 (eq. 91–92) under `coupling`: the constants s_i, ρ1, ρ2, κ and the resting-time bound for each
+    /// duration of [`durations`](Self::durations). γ⁺ = [`Coupling::gain_growth`] in ρ1 and ρ2,
+    /// γ⁻ = [`Coupling::gain_decay`] in the denominator of eq. 91, D_β = [`Coupling::propagation`] for `M L_β`.
+    pub fn resting_bound_with(&self, coupling: &Coupling) -> Result<RestingBound, BoundsError> {
         self.validate()?;
-        let m = self.subsystem_count() as f64;
-        let gamma = self.gain;
-        let l = &self.lipschitz;
+        validate_coupling(coupling)?;
+        let gamma = coupling.gain_growth;
+        let estimator_factor = if coupling.mended_rho1 { 5.0 } else { 4.0 };
         let s: Vec<f64> = self
             .initial_errors
             .iter()
@@ -172,11 +208,13 @@ impl BoundInputs {
             "Σ√(2 n_i s_i)",
             self.initial_errors.iter().zip(&s).map(|(z, s)| (2.0 * z.len() as f64 * s).sqrt()).sum(),
         )?;
-        let rho1 =
-            representable("rho1", self.lipschitz_part(4.0) + self.c_max * m * l.beta + 3.0 * gamma + self.b_max + 2.0)?;
+        let rho1 = representable(
+            "rho1",
+            self.lipschitz_part(estimator_factor) + self.c_max * coupling.propagation + 3.0 * gamma + self.b_max + 2.0,
+        )?;
         let rho2 = representable(
             "rho2",
-            root_sum * self.lipschitz_part(3.0) + root_sum * (gamma + self.b_max + m * l.beta * self.c_max),
+            root_sum * self.lipschitz_part(3.0) + root_sum * (gamma + self.b_max + coupling.propagation * self.c_max),
         )?;
         let kappa = representable("kappa", root_sum + rho2 / rho1)?;
         let mut bound = RestingBound {
@@ -186,13 +224,28 @@ impl BoundInputs {
             rho1,
             rho2,
             kappa,
-            gain: gamma,
+            gain: coupling.gain_decay,
             vartheta_sum: self.vartheta.iter().sum(),
             required: Vec::new(),
         };
         bound.required = self.durations.iter().map(|&t_d| bound.required_resting_time(t_d)).collect();
         Ok(bound)
     }
+}
+
+/// Every multiplier finite and ≥ 0, both gains finite and > 0.
+fn validate_coupling(coupling: &Coupling) -> Result<(), BoundsError> {
+    for (field, value) in [("gamma (growth)", coupling.gain_growth), ("gamma (decay)", coupling.gain_decay)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(input(field, format!("must be a finite number > 0, got {value}")));
+        }
+    }
+    for (field, value) in [("D_beta", coupling.propagation), ("D_beta_eq88", coupling.lyapunov)] {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
+        }
+    }
+    Ok(())
 }
 
 fn representable(quantity: &'static str, value: f64) -> Result<f64, BoundsError> {
@@ -206,7 +259,11 @@ pub struct DurationBound {
     pub w1: f64,
     /// w2 = c_m(L_α + 3θ̄L_π + 3λ̄L_Ω + M L_β) + γ + b_m (eq. 21).
     pub w2: f64,
-    /// w3 = (√(w2² + 8c_m(λ̄L_Ω + θ̄L_π)/(M n_m)) − w2) / (4c_m(λ̄L_Ω + θ̄L_π)) (eq. 21).
+    /// The coefficient of `e_h Σ_i z_i` in eq. 89, which defines w3 through eq. 90: w2 as printed, w2 with the
+    /// interconnection multiplier of eq. 88 ([`Coupling::lyapunov`]) in the tightened variants.
+    pub w2_eq89: f64,
+    /// w3 = (√(w2² + 8c_m(λ̄L_Ω + θ̄L_π)/(M n_m)) − w2) / (4c_m(λ̄L_Ω + θ̄L_π)) (eq. 21), with w2 the
+    /// [`w2_eq89`](Self::w2_eq89).
     pub w3: f64,
     /// True when c_m(λ̄L_Ω + θ̄L_π) = 0, where eq. 21 reads 0/0 and w3 is its limit 1/(M n_m w2).
     pub estimator_limit: bool,
@@ -214,7 +271,42 @@ pub struct DurationBound {
     pub t_d_bound: Bound,
 }
 
+/// Eq. 86 for an anomaly that starts at the ratio `r0 = e_h(t_h)/Σ_i z_i(t_h)`: the longest t_d for which the
+/// solution of eq. 84 from r0 stays ≤ w3, `ln[(1 + w3)(w1 + w2 r0) / ((w1 + w2 w3)(1 + r0))] / (w1 − w2)`. The paper
+/// (eq. 85) takes r0 = 0, where this is eq. 20.
+fn eq86(w1: f64, w2: f64, w3: f64, r0: f64) -> Bound {
+    // w1 − w2 = 2γ + 4 > 0 for valid inputs, so the first two cases below are guards, not expected outcomes.
+    if w1 == w2 {
+        return Bound::Undefined { reason: "w1 = w2: eq. 20 divides by zero".into() };
+    }
+    let denominator = w2 * w3 + w1;
+    let argument = (w1 * w3 + w1) / denominator;
+    if denominator == 0.0 || argument.is_nan() || argument <= 0.0 {
+        return Bound::Undefined { reason: format!("the argument of ln in eq. 20 is {argument}, not positive") };
+    }
+    // (1 + w3)(w1 + w2 r0) − (w1 + w2 w3)(1 + r0) = (w1 − w2)(w3 − r0): the logarithm is
+    // ln(1 + (w1 − w2)(w3 − r0)/((w2 w3 + w1)(1 + r0))), without rounding the 1 away.
+    let t_d = ((w1 - w2) * (w3 - r0) / (denominator * (1.0 + r0))).ln_1p() / (w1 - w2);
+    if !t_d.is_finite() {
+        Bound::Undefined { reason: format!("eq. 20 evaluates to {t_d}") }
+    } else if t_d <= 0.0 {
+        Bound::NotPositive { reason: "no anomaly duration is tolerated".into() }
+    } else {
+        Bound::Positive(Magnitude::from_value(t_d))
+    }
+}
+
 impl DurationBound {
+    /// Eq. 86 mended for an anomaly that starts at `r0 = e_h(t_h)/Σ_i z_i(t_h) ≥ 0` (eq. 85 takes r0 = 0;
+    /// docs/bounds.md): `ln[(1 + w3)(w1 + w2 r0) / ((w1 + w2 w3)(1 + r0))] / (w1 − w2)`, not positive once
+    /// r0 ≥ w3. At r0 = 0 it is [`t_d_bound`](Self::t_d_bound).
+    pub fn t_d_bound_from_ratio(&self, r0: f64) -> Bound {
+        if !(r0.is_finite() && r0 >= 0.0) {
+            return Bound::Undefined { reason: format!("the initial ratio {r0} is not a finite number ≥ 0") };
+        }
+        eq86(self.w1, self.w2, self.w3, r0)
+    }
+
     /// Whether a window of duration `t_d` satisfies eq. 20 (`None` when the bound is undefined).
     pub fn holds(&self, t_d: f64) -> Option<bool> {
         match &self.t_d_bound {

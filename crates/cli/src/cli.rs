@@ -179,12 +179,18 @@ pub struct SimulateArgs {
 pub struct BoundsArgs {
     /// A scenario (a built-in `paper:…` name, see `resilient simulate --list`).
     pub scenario: String,
-    /// θ̄, the bound on ‖θ*_i‖ and ‖θ̂_i‖ (default 1).
+    /// θ̄, the bound on ‖θ*_i‖ and ‖θ̂_i‖ (default: the projection's bound when every subsystem projects, else 1).
     #[arg(long, value_name = "THETA_BAR", allow_negative_numbers = true)]
     pub theta_bar: Option<f64>,
-    /// λ̄, the bound on |λ*_i| and |λ̂_i| (default 1).
+    /// λ̄, the bound on |λ*_i| and |λ̂_i| (default: the projection's bound when every subsystem projects, else 1).
     #[arg(long, value_name = "LAMBDA_BAR", allow_negative_numbers = true)]
     pub lambda_bar: Option<f64>,
+    /// θ̄ and λ̄ from the baseline run (no anomaly): the supremum of ‖θ̂_i‖ and of |λ̂_i| over it, × 1.1 + 0.01.
+    #[arg(long, conflicts_with_all = ["theta_bar", "lambda_bar"])]
+    pub bounds_from_run: bool,
+    /// Which variants of the bounds to show beside the printed ones (docs/bounds.md).
+    #[arg(long, value_name = "paper|topology|attacked|all", default_value = "all")]
+    pub variant: String,
     /// ϑ_i of Theorem 2: one value for every subsystem, or one per subsystem separated by commas (default 1).
     #[arg(long, value_name = "V[,V...]", value_delimiter = ',', allow_negative_numbers = true)]
     pub vartheta: Option<Vec<f64>>,

@@ -4,7 +4,9 @@
 use std::io::Write as _;
 use std::process::ExitCode;
 
-use resilient_bounds::{AnalysisOptions, BoxChoice, LipschitzOverrides, SamplingSettings, StateBox, analyse};
+use resilient_bounds::{
+    AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, SamplingSettings, StateBox, Variant, analyse,
+};
 use resilient_simulation::Scenario;
 
 use crate::cli::BoundsArgs;
@@ -62,6 +64,30 @@ fn options(args: &BoundsArgs, scenario: &Scenario) -> Result<AnalysisOptions, Fa
             omega: args.lipschitz_omega.map(|v| non_negative("--lipschitz-omega", v)).transpose()?,
         },
         ..defaults
+    };
+    options.parameter_bounds = if args.bounds_from_run {
+        ParameterBounds::FROM_BASELINE_RUN
+    } else if args.theta_bar.is_none()
+        && args.lambda_bar.is_none()
+        && scenario.system().controllers().iter().all(|c| c.projection().is_some())
+    {
+        ParameterBounds::Projection
+    } else {
+        ParameterBounds::Given
+    };
+    options.variants = match args.variant.as_str() {
+        "all" => Variant::ALL.to_vec(),
+        name => match Variant::parse(name) {
+            Some(variant) => vec![variant],
+            None => {
+                return Err(input(format!(
+                    "--variant must be paper, topology, attacked or all, got `{name}`{}",
+                    resilient_text::suggest::closest(name, &["paper", "topology", "attacked", "all"])
+                        .map(|s| format!(" (did you mean `{s}`?)"))
+                        .unwrap_or_default()
+                )));
+            }
+        },
     };
     if let Some(vartheta) = &args.vartheta {
         let m = scenario.system().network().len();
