@@ -295,3 +295,34 @@ proptest! {
         prop_assert!(t_d(&attacked.duration.t_d_bound) >= t_d(&topology.duration.t_d_bound));
     }
 }
+
+#[test]
+fn the_variants_json_parses_back_with_every_number_finite() {
+    let scenario = PaperScenario::SufficientResting.scenario();
+    let options = AnalysisOptions { check_run: false, ..AnalysisOptions::default() };
+    let json = analyse(&scenario, &options).unwrap().to_json();
+    // Parsed back, the same fields (serde_json parses floats to within an ulp, not always exactly).
+    let text = serde_json::to_string(&json).unwrap();
+    let parsed: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(parsed["variants"]["topology"]["D_beta"].as_f64(), json["variants"]["topology"]["D_beta"].as_f64());
+    let variants = json["variants"].as_object().unwrap();
+    assert_eq!(variants.keys().collect::<Vec<_>>(), ["attacked", "paper", "topology"]);
+    for (name, v) in variants {
+        for key in ["D_beta", "D_beta_eq88", "w1", "w2", "w3", "t_d_bound", "t_d_bound_log10", "rho1", "rho2", "kappa"]
+        {
+            assert!(v[key].as_f64().is_some_and(f64::is_finite), "{name}.{key} = {}", v[key]);
+        }
+        let windows = v["windows"].as_array().unwrap();
+        assert_eq!(windows.len(), 2);
+        for w in windows {
+            // A t_r* beyond f64 is null beside its log10; one within f64 is both.
+            let log10 = w["t_r_bound_log10"].as_f64().unwrap();
+            match w["t_r_bound"].as_f64() {
+                Some(value) => assert!((value.log10() - log10).abs() < 1e-12, "{name}: {value} vs 10^{log10}"),
+                None => assert!(w["t_r_bound"].is_null() && log10 > 308.0, "{name}: {}", w["t_r_bound"]),
+            }
+        }
+    }
+    assert_eq!(variants["paper"]["w1"], json["w1"]);
+    assert_eq!(variants["paper"]["windows"][1]["t_r_bound_log10"], json["windows"][1]["t_r_bound_log10"]);
+}
