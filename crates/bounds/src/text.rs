@@ -267,7 +267,7 @@ impl BoundsReport {
         let _ =
             writeln!(text, "Variants (docs/bounds.md: paper as printed; topology and attacked tightened and mended)");
         let header: Vec<String> = variants.iter().map(|v| pad(v.variant.name(), width)).collect();
-        let _ = writeln!(text, "  {}{}  {}", "", " ".repeat(label_width), header.join("  "));
+        let _ = writeln!(text, "  {}  {}", " ".repeat(label_width), header.join("  "));
         for (label, cells) in &rows {
             let cells: Vec<String> = cells.iter().map(|c| pad(c, width)).collect();
             let label_pad = " ".repeat(label_width - label.chars().count());

@@ -23,7 +23,8 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a scenario (a built-in `paper:…` name or a scenario file) and write its trajectory and summary.
     Simulate(SimulateArgs),
-    /// Benchmarks that print tables: `scale` (networks of growing size), `precision` (work–precision).
+    /// Benchmarks that print tables: `scale` (networks of growing size), `precision` (work–precision), `bounds`
+    /// (t_d* of each variant against the network size).
     Bench(crate::commands::bench::BenchArgs),
     /// The resilience bounds of Theorems 1–2 for a scenario, with every constant and the checks of their assumptions.
     Bounds(BoundsArgs),

@@ -2,6 +2,7 @@
 //!
 //! * `scale` — generated pendulum networks of growing size: wall time, time per step per subsystem, peak heap
 //!   bytes per subsystem, so linear cost shows (or does not) in one table.
+//! * `bounds` — t_d* of each variant of Theorem 1 against the network size (see `bench_bounds`).
 //! * `precision` — work–precision of RK4 (several dt) and DP5 (several rtol) on a paper scenario against a tight
 //!   DP5 reference.
 
@@ -32,6 +33,8 @@ pub enum BenchKind {
     Scale(ScaleArgs),
     /// Error against a tight reference versus wall time, for RK4 and DP5.
     Precision(PrecisionArgs),
+    /// t_d* of each variant of Theorem 1 against the size of generated networks (docs/bounds.md).
+    Bounds(super::bench_bounds::BoundsScalingArgs),
 }
 
 /// `resilient bench scale`.
@@ -79,6 +82,7 @@ pub fn run(args: BenchArgs) -> Result<ExitCode, Failure> {
     match args.which {
         BenchKind::Scale(args) => scale(args),
         BenchKind::Precision(args) => precision(args),
+        BenchKind::Bounds(args) => super::bench_bounds::run(args),
     }
 }
 

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+mod bench_bounds;
 mod bench_sweep;
 mod bounds;
 mod check;

@@ -156,3 +156,49 @@ fn bad_input_exits_with_code_2_naming_the_flag() {
         assert!(text(&out.stderr).contains(fragment), "{full:?}: {}", text(&out.stderr));
     }
 }
+
+#[test]
+fn variant_selects_the_variants_and_bounds_from_run_sets_theta_bar() {
+    let all = json(&["bounds", "paper:bounded-duration", "--json"]);
+    let names: Vec<&String> = all["variants"].as_object().unwrap().keys().collect();
+    assert_eq!(names, ["attacked", "paper", "topology"]);
+    let one = json(&["bounds", "paper:bounded-duration", "--json", "--variant", "topology", "--bounds-from-run"]);
+    let names: Vec<&String> = one["variants"].as_object().unwrap().keys().collect();
+    assert_eq!(names, ["topology"]);
+    assert_eq!(one["theta_bar_source"]["source"], "baseline_run");
+    // 1.1 × the baseline's largest ‖θ̂_i‖ + 0.01: above ‖θ̂_i(0)‖ = √10 (docs/model.md §8).
+    assert!(one["theta_bar"].as_f64().unwrap() > 1.1 * 10f64.sqrt() + 0.01);
+    // The printed constants stay where they are, whatever the variants.
+    assert_eq!(all["w1"], all["variants"]["paper"]["w1"]);
+    let out = resilient(&["bounds", "paper:bounded-duration", "--variant", "tight"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).starts_with("error: --variant"), "{}", text(&out.stderr));
+    let out = resilient(&["bounds", "paper:bounded-duration", "--bounds-from-run", "--theta-bar", "2"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn the_text_shows_the_variants_side_by_side() {
+    let out = resilient(&["bounds", "paper:bounded-duration"]);
+    let stdout = text(&out.stdout);
+    let header = stdout.lines().skip_while(|l| !l.starts_with("Variants (")).nth(1).unwrap();
+    let columns: Vec<&str> = header.split_whitespace().collect();
+    assert_eq!(columns, ["paper", "topology", "attacked"]);
+    let d_beta = stdout.lines().find(|l| l.starts_with("  D_β (eq. 83")).unwrap();
+    // M L_β = 69.23 printed, D_β = 18.31 from the path of four pendulums.
+    assert!(d_beta.contains("69.23") && d_beta.contains("18.31"), "{d_beta}");
+}
+
+#[test]
+fn bench_bounds_prints_the_exponents_on_rings() {
+    let out = resilient(&["bench", "bounds", "--topology", "ring", "--sizes", "100,1000", "--samples", "16"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let row = stdout.lines().find(|l| l.starts_with("ring") && l.split_whitespace().nth(1) == Some("1000")).unwrap();
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    // Topology: D_β = 2 L_β on every ring, so t_d* ∝ 1/N (docs/bounds.md §2).
+    assert_eq!(cells[3], "2.0000");
+    assert_eq!(cells[9], "-1.000", "{row}");
+    let paper: f64 = cells[8].parse().unwrap();
+    assert!(paper < -2.5, "{row}");
+}
