@@ -12,6 +12,10 @@
 //!   from a baseline run, the four Lipschitz constants (or the user's), both theorems per window, and the checks
 //!   of their assumptions (γ > 1, ‖θ̂‖ < θ̄, the run staying in the box, replay-only windows) in a
 //!   [`BoundsReport`] with a JSON form.
+//! * [`Variant`] — the bounds three ways (docs/bounds.md): `paper` as printed, `topology` (D_β from the neighbour
+//!   graph, [`Interconnection`], in place of `M L_β`; max_i γ_i where γ makes a term grow; ρ1 mended) and
+//!   `attacked` (D_β over each window's attacked channels); a [`Coupling`] holds a variant's constants,
+//!   [`BoundsReport::variants`] the results and [`BoundsReport::variants_table`] them side by side.
 //!
 //! ```
 //! use resilient_bounds::{BoundInputs, LipschitzConstants};
