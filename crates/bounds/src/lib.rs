@@ -12,6 +12,10 @@
 //!   from a baseline run, the four Lipschitz constants (or the user's), both theorems per window, and the checks
 //!   of their assumptions (γ > 1, ‖θ̂‖ < θ̄, the run staying in the box, replay-only windows) in a
 //!   [`BoundsReport`] with a JSON form.
+//! * [`Variant`] — the bounds three ways (docs/bounds.md): `paper` as printed, `topology` (D_β from the neighbour
+//!   graph, [`Interconnection`], in place of `M L_β`; max_i γ_i where γ makes a term grow; ρ1 mended) and
+//!   `attacked` (D_β over each window's attacked channels); a [`Coupling`] holds a variant's constants,
+//!   [`BoundsReport::variants`] the results and [`BoundsReport::variants_table`] them side by side.
 //!
 //! ```
 //! use resilient_bounds::{BoundInputs, LipschitzConstants};
@@ -34,7 +38,9 @@
 //! ```
 
 mod analysis;
+mod checks;
 mod error;
+mod estimates;
 pub mod lipschitz;
 mod magnitude;
 mod report;
@@ -42,8 +48,9 @@ mod run_check;
 mod text;
 mod theorem_bound;
 mod theorems;
+mod variants;
 
-pub use analysis::{AnalysisOptions, BoxChoice, LipschitzOverrides, analyse};
+pub use analysis::{AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, analyse};
 pub use error::BoundsError;
 pub use lipschitz::{SamplingSettings, StateBox};
 pub use magnitude::{Bound, Magnitude};
@@ -52,4 +59,7 @@ pub use report::{
     LipschitzReport, RunCheck, SubsystemLipschitz, WindowReport,
 };
 pub use theorem_bound::{Theorem, TheoremBound};
-pub use theorems::{BoundInputs, DurationBound, LipschitzConstants, RestingBound};
+pub use theorems::{BoundInputs, Coupling, DurationBound, LipschitzConstants, RestingBound};
+pub use variants::{
+    Interconnection, Variant, VariantBounds, VariantWindow, VariantWindowInput, coupling, variant_bounds,
+};
