@@ -20,6 +20,7 @@ fn metadata(shard: Option<Shard>, total_runs: usize) -> SweepMetadata {
         converged: 0,
         diverged: 0,
         not_converged: 1,
+        resumed: 0,
         threads: 1,
         wall_seconds: 0.1,
         command: "resilient sweep".into(),

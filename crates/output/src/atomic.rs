@@ -129,6 +129,25 @@ pub fn remove_temporaries() -> usize {
     removed
 }
 
+/// Removes the temporaries that other processes left in `dir` (`.NAME.tmp-PID-N`, as a process killed by SIGKILL
+/// while writing leaves them), for a command that continues an interrupted run there; returns how many.
+pub fn remove_stale_temporaries(dir: &Path) -> Result<usize, OutputError> {
+    let own = std::process::id().to_string();
+    let mut removed = 0;
+    for entry in std::fs::read_dir(dir).map_err(io(dir))? {
+        let entry = entry.map_err(io(dir))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some((_, suffix)) = name.strip_prefix('.').and_then(|rest| rest.rsplit_once(".tmp-")) else { continue };
+        let Some((pid, n)) = suffix.split_once('-') else { continue };
+        let digits = |t: &str| !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit());
+        if digits(pid) && digits(n) && pid != own && entry.file_type().is_ok_and(|t| t.is_file()) {
+            std::fs::remove_file(entry.path()).map_err(io(&entry.path()))?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
 /// Writes `contents` to `path` through a temporary file in the same directory and a rename, so readers see the
 /// old file or the complete new one, never a part.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), OutputError> {
@@ -201,6 +220,26 @@ mod tests {
         assert!(matches!(prepare_directory(&file, true), Err(OutputError::NotADirectory(_))));
         // Under a file: refused by the check already.
         assert!(matches!(check_directory(&file.join("sub/dir"), false), Err(OutputError::NotADirectory(_))));
+        std::fs::remove_dir_all(&base).unwrap();
+    }
+
+    #[test]
+    fn stale_temporaries_of_other_processes_are_removed() {
+        let base = std::env::temp_dir().join(format!("resilient-output-stale-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&base);
+        prepare_directory(&base, false).unwrap();
+        let own = format!(".results.csv.tmp-{}-3", std::process::id());
+        let names = [".results.csv.tmp-4242-0", ".sweep.json.tmp-7-12", "results.csv", ".hidden", ".x.tmp-12", &own];
+        for name in names {
+            std::fs::write(base.join(name), b"x").unwrap();
+        }
+        assert_eq!(remove_stale_temporaries(&base).unwrap(), 2);
+        let mut left: Vec<String> =
+            std::fs::read_dir(&base).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        left.sort();
+        let mut expected = vec![own.clone(), ".hidden".into(), ".x.tmp-12".into(), "results.csv".into()];
+        expected.sort();
+        assert_eq!(left, expected);
         std::fs::remove_dir_all(&base).unwrap();
     }
 

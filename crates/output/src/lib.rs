@@ -8,8 +8,8 @@ mod summary;
 mod table;
 
 pub use atomic::{
-    OutputError, check_directory, prepare_directory, prepare_directory_for, remove_temporaries, write_atomic,
-    write_atomic_with,
+    OutputError, check_directory, prepare_directory, prepare_directory_for, remove_stale_temporaries,
+    remove_temporaries, write_atomic, write_atomic_with,
 };
 pub use manifest::{
     MANIFEST_JSON, Manifest, ScenarioSource, remove_previous_outputs, scenario_settings, schedule_seeds, sha256_hex,

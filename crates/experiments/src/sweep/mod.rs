@@ -8,6 +8,7 @@
 //! count, and the [`Shard`]s of a sweep merge back into the unsharded table byte for byte.
 
 mod file;
+pub mod journal;
 mod load;
 pub mod random;
 mod shard;

@@ -181,9 +181,12 @@ pub struct SweepMetadata {
     pub diverged: usize,
     /// Runs that stayed bounded but did not converge.
     pub not_converged: usize,
+    /// Runs taken from the journal of an interrupted run of the sweep (`--resume`), not run again.
+    #[serde(default)]
+    pub resumed: usize,
     /// Worker threads.
     pub threads: usize,
-    /// Wall-clock seconds of the runs.
+    /// Wall-clock seconds of the runs (of this invocation, when resumed).
     pub wall_seconds: f64,
     /// The command that wrote it.
     pub command: String,
@@ -216,6 +219,7 @@ impl SweepMetadata {
             converged,
             diverged,
             not_converged: records.len() - converged - diverged,
+            resumed: 0,
             threads,
             wall_seconds,
             command,
@@ -256,10 +260,79 @@ pub enum MergeError {
     /// The shards do not make one sweep.
     #[error("{0}")]
     Shards(String),
+    /// A shard's directory holds the journal of its unfinished run, and no table.
+    #[error(
+        "{directory}: shard {shard} of `{sweep}` is unfinished: {done} of {runs} runs done; missing {missing}; finish it \
+         with `resilient sweep {sweep} --resume {directory}{shard_flag}` and merge again",
+        directory = directory.display(),
+        shard = shard.map_or("1/1".to_string(), |s| s.to_string()),
+        shard_flag = shard.map_or(String::new(), |s| format!(" --shard {s}")),
+        missing = missing_runs(missing, runs - done),
+    )]
+    Unfinished {
+        /// The shard's directory.
+        directory: PathBuf,
+        /// The sweep, as its journal names it.
+        sweep: String,
+        /// The shard (none for a whole sweep).
+        shard: Option<Shard>,
+        /// Runs done.
+        done: usize,
+        /// Runs of the shard.
+        runs: usize,
+        /// The first missing runs (at most [`LISTED_MISSING`]).
+        missing: Vec<usize>,
+    },
 }
 
-/// Reads the table and metadata of a sweep directory.
+/// The most missing runs a message lists.
+pub const LISTED_MISSING: usize = 10;
+
+/// `runs 4, 7, 10` or `runs 4, 7, 10, … and 12 more`.
+fn missing_runs(listed: &[usize], total: usize) -> String {
+    let list = listed.iter().map(|r| r.to_string()).collect::<Vec<_>>().join(", ");
+    let noun = if total == 1 { "run" } else { "runs" };
+    if total > listed.len() {
+        format!("{noun} {list} and {} more", total - listed.len())
+    } else {
+        format!("{noun} {list}")
+    }
+}
+
+/// The error for a shard directory that holds a journal and no table: the sweep it belongs to and its missing runs.
+fn unfinished(directory: &Path, journal: &Path) -> MergeError {
+    match super::journal::read(journal) {
+        Ok(contents) => {
+            let Some(identity) = contents.identity.clone() else {
+                return MergeError::File {
+                    path: journal.to_path_buf(),
+                    message: "the journal of an unfinished sweep that holds no finished run yet".into(),
+                };
+            };
+            let missing = contents.missing();
+            MergeError::Unfinished {
+                directory: directory.to_path_buf(),
+                sweep: identity.sweep.clone(),
+                shard: identity.shard,
+                done: contents.records.len(),
+                runs: identity.runs().len(),
+                missing: missing.into_iter().take(LISTED_MISSING).collect(),
+            }
+        }
+        Err(error) => MergeError::File {
+            path: journal.to_path_buf(),
+            message: format!("the journal of an unfinished sweep, unreadable: {error}"),
+        },
+    }
+}
+
+/// Reads the table and metadata of a sweep directory. A directory that holds the journal of an unfinished sweep and
+/// no table is [`MergeError::Unfinished`], with its missing runs.
 pub fn read_shard(directory: &Path) -> Result<(SweepMetadata, SweepTable), MergeError> {
+    let journal = directory.join(super::journal::JOURNAL);
+    if !directory.join(METADATA_JSON).exists() && journal.exists() {
+        return Err(unfinished(directory, &journal));
+    }
     let read = |name: &str| {
         let path = directory.join(name);
         std::fs::read_to_string(&path)
@@ -393,6 +466,7 @@ pub fn merge_shards(
     metadata.converged = shards.iter().map(|s| s.1.converged).sum();
     metadata.diverged = shards.iter().map(|s| s.1.diverged).sum();
     metadata.not_converged = shards.iter().map(|s| s.1.not_converged).sum();
+    metadata.resumed = shards.iter().map(|s| s.1.resumed).sum();
     metadata.threads = shards.iter().map(|s| s.1.threads).max().unwrap_or(0);
     metadata.wall_seconds = shards.iter().map(|s| s.1.wall_seconds).sum();
     Ok((metadata, SweepTable { header: first_table.header.clone(), rows }))
