@@ -69,6 +69,30 @@ pub struct OptionalOutputDirectory {
     pub force: bool,
 }
 
+/// `--out DIR` or `--resume DIR`, and `--force`: where a sweep or a map writes, and whether it continues an
+/// interrupted run there.
+#[derive(Debug, Clone, Args)]
+pub struct ResumableOutput {
+    /// Write the outputs into this directory (created; a non-empty one needs --force).
+    #[arg(long, value_name = "DIR", required_unless_present = "resume")]
+    pub out: Option<PathBuf>,
+    /// Continue the interrupted run whose journal is in DIR: the runs it finished are not run again, and the outputs
+    /// are those of an uninterrupted run. A DIR without a journal (absent or empty) is started as with --out, so
+    /// that one command line serves a first start and a requeued job.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "force"])]
+    pub resume: Option<PathBuf>,
+    /// Overwrite the files of an existing non-empty output directory (and the journal of an unfinished run there).
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl ResumableOutput {
+    /// The output directory (of --out or --resume).
+    pub fn directory(&self) -> &std::path::Path {
+        self.resume.as_deref().or(self.out.as_deref()).expect("the parser requires --out or --resume")
+    }
+}
+
 /// `--threads N`.
 #[derive(Debug, Clone, Copy, Args)]
 pub struct Threads {
@@ -256,7 +280,7 @@ pub struct SweepArgs {
     pub file: PathBuf,
     /// Write results.csv and sweep.json (and results.parquet with --parquet) into this directory.
     #[command(flatten)]
-    pub output: OutputDirectory,
+    pub output: ResumableOutput,
     /// Run only the K-th of N deterministic slices (runs r with r mod N = K − 1); join them with `resilient merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
@@ -307,7 +331,7 @@ pub struct MapArgs {
     pub window: Option<usize>,
     /// Write map.csv, map.svg and map.png into this directory.
     #[command(flatten)]
-    pub output: OutputDirectory,
+    pub output: ResumableOutput,
     /// Worker threads.
     #[command(flatten)]
     pub threads: Threads,

@@ -5,7 +5,18 @@
 //! SIGINT, SIGTERM and SIGHUP are blocked in every thread (before any other thread starts, so the worker threads
 //! inherit the mask) and taken by one thread with `sigwait`, which is an ordinary thread: it may lock, allocate and
 //! print. It removes the temporaries in progress ([`resilient_output::remove_temporaries`]), says so, and exits
-//! with the shell's code for a signal, 128 + the signal number (130 for Ctrl-C, 143 for SIGTERM).
+//! with the shell's code for a signal, 128 + the signal number (130 for Ctrl-C, 143 for SIGTERM). A sweep's journal
+//! is not a temporary: it stays, and the message says how to resume ([`note_on_interrupt`]).
+
+use std::sync::Mutex;
+
+/// What the interrupt message adds (a sweep's journal and how to resume it).
+static NOTE: Mutex<Option<String>> = Mutex::new(None);
+
+/// Adds `note` to the message printed when a signal ends the process.
+pub fn note_on_interrupt(note: String) {
+    *NOTE.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(note);
+}
 
 /// Starts the signal thread. Call first in `main`, before any other thread exists.
 #[cfg(unix)]
@@ -40,7 +51,9 @@ pub fn install() {
                 1 => "; removed 1 unfinished temporary file".to_string(),
                 n => format!("; removed {n} unfinished temporary files"),
             };
-            eprintln!("\nerror: interrupted by {name}; every output written so far is complete{cleaned}");
+            let note = NOTE.lock().map(|note| note.clone()).unwrap_or_default();
+            let note = note.map(|n| format!("; {n}")).unwrap_or_default();
+            eprintln!("\nerror: interrupted by {name}; every output written so far is complete{cleaned}{note}");
             std::process::exit(128 + signal);
         }
     });

@@ -3,16 +3,18 @@
 use std::process::ExitCode;
 
 use resilient_experiments::map::{MapAxis, ResilienceMap, default_range, linspace, map_plan};
-use resilient_experiments::sweep::{Targets, records_csv};
+use resilient_experiments::sweep::journal::SweepIdentity;
+use resilient_experiments::sweep::{Targets, fingerprint, records_csv};
 use resilient_experiments::{ScheduleParameter, Target};
-use resilient_output::{check_directory, scenario_settings, schedule_seeds, write_atomic};
+use resilient_output::{scenario_settings, schedule_seeds, write_atomic};
 
 use crate::cli::MapArgs;
 use crate::commands::parallel::{pool, run_estimated};
+use crate::commands::resume::{IDENTITY_KEY, Prepared, Resumable, decisive_settings};
 use crate::commands::theorem_bounds;
 use crate::commands::threshold::{parameter, window};
-use crate::commands::{begin_outputs, write_manifest};
-use crate::failure::{Failure, input, output, run as run_failure};
+use crate::commands::write_manifest;
+use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
 
 /// Values per axis when the range gives no count.
@@ -92,7 +94,30 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     let y = axis(y_parameter, "--y", &args.y_range)?;
     let plan = map_plan(scenario, &x, &y, targets).map_err(|e| input(format!("the map: {e}")))?;
     let pool = pool(args.threads.threads)?;
-    check_directory(&args.output.out, args.output.force).map_err(output)?;
+    let axis_json =
+        |axis: &MapAxis| serde_json::json!({ "parameter": axis.parameter.keyword(), "values": axis.values });
+    let base_settings = scenario_settings(plan.base());
+    // The map's definition: the scenario (by its bytes when read from a file), the axes, the window.
+    let definition = serde_json::json!({
+        "scenario": source.sha256.clone().unwrap_or_else(|| source.name.clone()),
+        "x": axis_json(&x),
+        "y": axis_json(&y),
+        "window": args.window,
+    });
+    let identity = SweepIdentity::new(
+        &plan,
+        format!("map of {} ({} × {})", source.name, x_parameter.keyword(), y_parameter.keyword()),
+        fingerprint(&[definition.to_string().as_bytes(), env!("CARGO_PKG_VERSION").as_bytes()]),
+        &decisive_settings(plan.base(), source.sha256.as_deref()),
+        None,
+    );
+    let mut resumable = match Resumable::prepare(&args.output, &plan, identity.clone())? {
+        Prepared::Run(resumable) => resumable,
+        Prepared::Finished(message) => {
+            println!("{message}");
+            return Ok(ExitCode::SUCCESS);
+        }
+    };
     println!(
         "map of {}: {} × {} = {} runs ({} × {})",
         plan.base().name(),
@@ -102,8 +127,14 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
         x_parameter.keyword(),
         y_parameter.keyword()
     );
+    if let Some(note) = resumable.note() {
+        println!("{note}");
+    }
     let runs: Vec<usize> = (0..plan.len()).collect();
-    let (records, _) = run_estimated(&plan, &runs, &pool, args.yes)?;
+    let remaining = resumable.remaining(&runs);
+    let (new, _) = run_estimated(&plan, &remaining, &pool, args.yes, &resumable)?;
+    let resumed = resumable.resumed();
+    let records = resumable.all_records(new);
     let table = records_csv(&plan, &records);
     let map = ResilienceMap::new(&plan, x, y, records);
     let mut overlays = Vec::new();
@@ -129,30 +160,26 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     }
     let heat = map.heat_map(&overlays);
     let (converged, diverged, bounded) = map.counts();
-    begin_outputs(&args.output.out, args.output.force)?;
-    write_atomic(&args.output.out.join("map.csv"), &table.to_csv()).map_err(run_failure)?;
-    resilient_plot::write_figure(&heat, &args.output.out.join("map.svg"), &args.output.out.join("map.png"))
-        .map_err(run_failure)?;
-    let axis_json =
-        |axis: &MapAxis| serde_json::json!({ "parameter": axis.parameter.keyword(), "values": axis.values });
+    let dir = args.output.directory();
+    resumable.begin_outputs()?;
+    write_atomic(&dir.join("map.csv"), &table.to_csv()).map_err(run_failure)?;
+    resilient_plot::write_figure(&heat, &dir.join("map.svg"), &dir.join("map.png")).map_err(run_failure)?;
     let settings = serde_json::json!({
-        "base": scenario_settings(plan.base()),
+        "base": base_settings,
         "x": axis_json(&map.x),
         "y": axis_json(&map.y),
         "window": args.window,
         "threads": pool.current_num_threads(),
+        "resumed": resumed,
+        IDENTITY_KEY: identity,
     });
-    write_manifest(
-        &args.output.out,
-        vec![source],
-        settings,
-        schedule_seeds(plan.base()),
-        &["map.csv", "map.svg", "map.png"],
-    )?;
-    println!("{converged} converged, {diverged} diverged, {bounded} bounded but not converged");
+    write_manifest(dir, vec![source], settings, schedule_seeds(plan.base()), &["map.csv", "map.svg", "map.png"])?;
+    resumable.finish();
+    let from_journal = if resumed > 0 { format!(" ({resumed} runs from the journal)") } else { String::new() };
+    println!("{converged} converged, {diverged} diverged, {bounded} bounded but not converged{from_journal}");
     for note in heat.notes.iter().skip(2) {
         println!("{note}");
     }
-    println!("wrote {} (map.csv, map.svg, map.png)", args.output.out.display());
+    println!("wrote {} (map.csv, map.svg, map.png)", dir.display());
     Ok(ExitCode::SUCCESS)
 }

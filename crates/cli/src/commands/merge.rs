@@ -7,8 +7,8 @@ use resilient_output::{ScenarioSource, check_directory, sha256_hex};
 use resilient_text::list::count;
 
 use crate::cli::MergeArgs;
-use crate::commands::command_line;
 use crate::commands::sweep::{check_parquet, write_table};
+use crate::commands::{begin_outputs, command_line};
 use crate::failure::{Failure, input, output, run as run_failure};
 
 pub fn run(args: MergeArgs) -> Result<ExitCode, Failure> {
@@ -59,6 +59,7 @@ pub fn run(args: MergeArgs) -> Result<ExitCode, Failure> {
             }
         }
     }
-    write_table(&args.output.out, args.output.force, &table, &metadata, args.parquet, (sources, settings, seeds))?;
+    let (dir, force) = (&args.output.out, args.output.force);
+    write_table(dir, &|| begin_outputs(dir, force), &table, &metadata, args.parquet, (sources, settings, seeds))?;
     Ok(ExitCode::SUCCESS)
 }

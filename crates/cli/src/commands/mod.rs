@@ -9,6 +9,7 @@ mod merge;
 mod paper;
 mod parallel;
 mod plot;
+mod resume;
 mod simulate;
 mod sweep;
 mod threshold;

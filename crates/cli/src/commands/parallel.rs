@@ -5,9 +5,11 @@ use std::io::{BufRead, IsTerminal, Write};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use resilient_experiments::sweep::{Progress, RunRecord, SweepPlan, run_sweep};
+use resilient_experiments::sweep::journal::Journaled;
+use resilient_experiments::sweep::{Progress, RunRecord, SweepError, SweepPlan, run_sweep};
 use resilient_text::duration;
 
+use crate::commands::resume::Resumable;
 use crate::failure::{Failure, input, run as run_failure};
 
 /// Sweeps with more runs than this need `--yes` (or a "y" on a terminal).
@@ -61,13 +63,15 @@ impl Progress for Bar {
 }
 
 /// Runs `runs` of `plan` on `pool`: one run alone first to estimate the time (its result is kept), the estimate
-/// printed, a large sweep confirmed (`yes`, or a "y" typed on a terminal), then the rest in parallel with a
-/// progress bar. Returns the records in run order and the wall-clock seconds.
+/// printed, a large sweep confirmed (`yes`, or a "y" typed on a terminal), then the journal opened
+/// ([`Resumable::open`]) and the rest run in parallel with a progress bar, every finished run journaled. Returns
+/// the records in run order and the wall-clock seconds.
 pub fn run_estimated(
     plan: &SweepPlan,
     runs: &[usize],
     pool: &rayon::ThreadPool,
     yes: bool,
+    resumable: &Resumable,
 ) -> Result<(Vec<RunRecord>, f64), Failure> {
     let start = Instant::now();
     let threads = pool.current_num_threads();
@@ -89,11 +93,22 @@ pub fn run_estimated(
     if (runs.len() > LARGE_SWEEP || one + estimate > LONG_SWEEP || memory > BIG_SWEEP) && !yes {
         confirm(runs.len(), one + estimate, memory)?;
     }
+    let journal = resumable.open()?;
+    journal.append(&first[0]).map_err(run_failure)?;
     let bar = progress_bar(runs.len());
     bar.inc(1);
     let progress = Bar(bar);
-    let mut rest = pool.install(|| run_sweep(plan, &runs[1..], &progress)).map_err(run_failure)?;
+    let journaled = Journaled::new(&journal, &progress);
+    let rest = pool.install(|| run_sweep(plan, &runs[1..], &journaled));
+    let failure = journaled.failure();
     progress.0.finish_and_clear();
+    let mut rest = match (rest, failure) {
+        (Err(SweepError::Cancelled), Some(error)) => {
+            return Err(run_failure(format!("{error}; the runs journaled before it are kept, resume with --resume")));
+        }
+        (rest, _) => rest.map_err(run_failure)?,
+    };
+    journal.sync().map_err(run_failure)?;
     let mut records = first;
     records.append(&mut rest);
     Ok((records, start.elapsed().as_secs_f64()))

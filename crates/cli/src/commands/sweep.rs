@@ -3,16 +3,18 @@
 use std::path::Path;
 use std::process::ExitCode;
 
+use resilient_experiments::sweep::journal::SweepIdentity;
 use resilient_experiments::sweep::{
     METADATA_JSON, PARQUET_AVAILABLE, RESULTS_CSV, RESULTS_PARQUET, Shard, SweepMetadata, SweepPlan, SweepTable,
     fingerprint, records_csv,
 };
-use resilient_output::{ScenarioSource, check_directory, scenario_settings, schedule_seeds, write_atomic};
+use resilient_output::{ScenarioSource, scenario_settings, schedule_seeds, write_atomic};
 
 use crate::cli::SweepArgs;
 use crate::commands::parallel::{pool, run_estimated};
-use crate::commands::{begin_outputs, command_line, write_manifest};
-use crate::failure::{Failure, input, output, run as run_failure};
+use crate::commands::resume::{IDENTITY_KEY, Prepared, Resumable, decisive_settings};
+use crate::commands::{command_line, write_manifest};
+use crate::failure::{Failure, input, run as run_failure};
 use resilient_text::duration;
 
 /// Refuses `--parquet` in a build without the feature, before anything runs.
@@ -26,10 +28,11 @@ pub fn check_parquet(parquet: bool) -> Result<(), Failure> {
 }
 
 /// Writes the table (CSV, and Parquet when asked) and the metadata into `dir`, each atomically, then the run
-/// manifest (`sources`, `settings`, `seeds`) last.
+/// manifest (`sources`, `settings`, `seeds`) last. `begin` makes the directory ready, once the Parquet copy (which
+/// can fail) is made.
 pub fn write_table(
     dir: &Path,
-    force: bool,
+    begin: &dyn Fn() -> Result<(), Failure>,
     table: &SweepTable,
     metadata: &SweepMetadata,
     parquet: bool,
@@ -37,7 +40,7 @@ pub fn write_table(
 ) -> Result<(), Failure> {
     let csv = dir.join(RESULTS_CSV);
     let parquet_bytes = if parquet { Some(to_parquet(table)?) } else { None };
-    begin_outputs(dir, force)?;
+    begin()?;
     write_atomic(&csv, &table.to_csv()).map_err(run_failure)?;
     if let Some(bytes) = parquet_bytes {
         write_atomic(&dir.join(RESULTS_PARQUET), &bytes).map_err(run_failure)?;
@@ -91,7 +94,17 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         Some(shard) => shard.runs(plan.len()),
         None => (0..plan.len()).collect(),
     };
-    check_directory(&args.output.out, args.output.force).map_err(output)?;
+    let fingerprint = fingerprint(&[&bytes, env!("CARGO_PKG_VERSION").as_bytes()]);
+    let base_settings = scenario_settings(plan.base());
+    let decisive = decisive_settings(plan.base(), base_source.sha256.as_deref());
+    let identity = SweepIdentity::new(&plan, args.file.display().to_string(), fingerprint.clone(), &decisive, shard);
+    let mut resumable = match Resumable::prepare(&args.output, &plan, identity.clone())? {
+        Prepared::Run(resumable) => resumable,
+        Prepared::Finished(message) => {
+            println!("{message}");
+            return Ok(ExitCode::SUCCESS);
+        }
+    };
     let varied: Vec<&str> = plan.varied().iter().map(|p| p.keyword()).collect();
     let part = shard.map(|s| format!(", shard {s}: {} runs", runs.len())).unwrap_or_default();
     println!(
@@ -101,35 +114,57 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         varied.join(" × "),
         plan.base().name()
     );
-    let (records, wall) = run_estimated(&plan, &runs, &pool, args.yes)?;
+    if let Some(note) = resumable.note() {
+        println!("{note}");
+    }
+    let remaining = resumable.remaining(&runs);
+    let (new, wall) = run_estimated(&plan, &remaining, &pool, args.yes, &resumable)?;
+    let resumed = resumable.resumed();
+    let ran = new.len();
+    let records = resumable.all_records(new);
     let table = records_csv(&plan, &records);
-    let metadata = SweepMetadata::new(
+    let mut metadata = SweepMetadata::new(
         &plan,
         &records,
         args.file.display().to_string(),
-        fingerprint(&[&bytes, env!("CARGO_PKG_VERSION").as_bytes()]),
+        fingerprint,
         shard,
         pool.current_num_threads(),
         wall,
         command_line(),
     );
-    println!(
-        "{} runs in {} ({:.1} runs/s): {} converged, {} diverged, {} bounded but not converged",
-        records.len(),
-        duration::elapsed(wall),
-        records.len() as f64 / wall.max(1e-9),
-        metadata.converged,
-        metadata.diverged,
-        metadata.not_converged
+    metadata.resumed = resumed;
+    let outcomes = format!(
+        "{} converged, {} diverged, {} bounded but not converged",
+        metadata.converged, metadata.diverged, metadata.not_converged
     );
+    let rate = ran as f64 / wall.max(1e-9);
+    if resumed == 0 {
+        println!("{} runs in {} ({rate:.1} runs/s): {outcomes}", records.len(), duration::elapsed(wall));
+    } else {
+        println!(
+            "{} runs ({resumed} from the journal, {ran} run now in {}, {rate:.1} runs/s): {outcomes}",
+            records.len(),
+            duration::elapsed(wall)
+        );
+    }
     let settings = serde_json::json!({
-        "base": scenario_settings(plan.base()),
-        "sweep": { "fingerprint": metadata.fingerprint, "total_runs": plan.len(), "shard": shard, "threads": metadata.threads },
+        "base": base_settings,
+        "sweep": {
+            "fingerprint": metadata.fingerprint,
+            "total_runs": plan.len(),
+            "shard": shard,
+            "threads": metadata.threads,
+            "resumed": resumed,
+        },
+        IDENTITY_KEY: identity,
     });
     let mut seeds = sweep_seed(&plan);
     seeds.extend(schedule_seeds(plan.base()).into_iter().filter(|s| !seeds.contains(s)).collect::<Vec<_>>());
     let sweep_source = ScenarioSource::file(&args.file.display().to_string(), &args.file, &bytes);
     let manifest = (vec![sweep_source, base_source], settings, seeds);
-    write_table(&args.output.out, args.output.force, &table, &metadata, args.parquet, manifest)?;
+    let dir = args.output.directory();
+    write_table(dir, &|| resumable.begin_outputs(), &table, &metadata, args.parquet, manifest)?;
+    resumable.finish();
     Ok(ExitCode::SUCCESS)
 }

@@ -16,15 +16,6 @@ fn manifest(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&text).expect("valid JSON")
 }
 
-/// The files of `dir`, sorted; none may be a temporary.
-fn listing(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> =
-        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    names.sort();
-    assert!(names.iter().all(|n| !n.contains(".tmp-")), "a temporary file was left: {names:?}");
-    names
-}
-
 fn sha256(path: &str) -> String {
     let out = Command::new("sha256sum").arg(path).output().expect("sha256sum runs");
     String::from_utf8_lossy(&out.stdout).split_whitespace().next().unwrap().to_string()
@@ -224,7 +215,7 @@ fn interrupt(args: &[&str], marker: &str, delay: std::time::Duration) -> (Option
 
 #[cfg(unix)]
 #[test]
-fn an_interrupted_sweep_leaves_no_output_directory() {
+fn an_interrupted_sweep_leaves_its_journal_and_no_output() {
     let dir = TempDir::created("interrupt-sweep");
     let file = dir.join("long.toml");
     std::fs::write(
@@ -240,7 +231,9 @@ fn an_interrupted_sweep_leaves_no_output_directory() {
     );
     assert_eq!(code, Some(143), "{stderr}");
     assert!(stderr.contains("interrupted by SIGTERM"), "{stderr}");
-    assert!(!out_dir.exists(), "the output directory is created only when the results are written");
+    assert!(stderr.contains(&format!("run the same command with --resume {} to continue", out_dir.display())));
+    // The first run is journaled as the others start: the journal is the only file, the table is written at the end.
+    assert_eq!(listing(&out_dir), ["runs.journal"]);
 }
 
 #[cfg(unix)]

@@ -12,5 +12,6 @@ mod matrix;
 mod messages;
 mod paper;
 mod readme;
+mod resume;
 mod scenario_files;
 mod simulate;

@@ -1,7 +1,7 @@
 //! The harness every CLI test uses: the real binary, temporary directories, repository paths.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 static COUNTER: AtomicUsize = AtomicUsize::new(0);
@@ -51,6 +51,31 @@ impl Drop for TempDir {
 /// Runs the real binary.
 pub fn resilient(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_resilient")).args(args).output().expect("the binary runs")
+}
+
+/// Starts the real binary, standard output and error piped.
+pub fn spawn(args: &[&str]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_resilient"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts")
+}
+
+/// Sends `signal` (`TERM`, `KILL`, …) to a running child.
+pub fn send_signal(child: &Child, signal: &str) {
+    let sent = Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().expect("kill runs");
+    assert!(sent.success(), "kill -{signal} {}", child.id());
+}
+
+/// The files of `dir`, sorted; none may be a temporary.
+pub fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    assert!(names.iter().all(|n| !n.contains(".tmp-")), "a temporary file was left: {names:?}");
+    names
 }
 
 /// Bytes as text.

@@ -22,18 +22,28 @@
 //! Each record is written to the file as its run finishes, so a killed process loses none. The file is synced to
 //! the disk (`fdatasync`) every [`SYNC_RECORDS`] records, or with the first record that comes [`SYNC_INTERVAL`] or
 //! more after the previous sync: a power failure loses at most the records of the last batch, which are run again.
+//!
+//! # One writer
+//!
+//! A [`Journal`] holds an advisory lock (`flock`) on its file while it is open, so a second process that would
+//! append to the same journal (the same sweep started twice) is refused ([`JournalError::Busy`]).
+
+mod format;
+mod writer;
 
 use std::collections::HashMap;
-use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Read, Write};
+use std::fs::File;
+use std::io::BufReader;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 
 use super::{Progress, RunPoint, RunRecord, Shard, SweepPlan, columns};
+use format::{CHECK_DIGITS, Entry, Header, next_line, payload};
 use resilient_output::sha256_hex;
+pub use writer::Journal;
 
 /// The journal's file name inside a sweep's output directory.
 pub const JOURNAL: &str = "runs.journal";
@@ -44,8 +54,6 @@ pub const SYNC_RECORDS: usize = 32;
 /// … or with the first record that comes this long after the previous sync.
 pub const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 
-/// Hex digits of the check at the end of each line.
-const CHECK_DIGITS: usize = 16;
 /// The longest header line read (its columns grow with the subsystems).
 const MAX_HEADER: u64 = 64 << 20;
 
@@ -179,6 +187,15 @@ pub enum JournalError {
         /// What is wrong.
         reason: String,
     },
+    /// Another process has the journal open: it is running this sweep now.
+    #[error(
+        "{path} is in use: another process is running this sweep now (it holds the journal's lock); wait for it to \
+         end, or stop it first"
+    )]
+    Busy {
+        /// The journal.
+        path: PathBuf,
+    },
     /// The journal belongs to another sweep (or shard, version, settings).
     #[error("{path} is the journal of another sweep ({}): the journal's is {}, this one is {}", differs.join(", "), journal.describe(), this.describe())]
     OtherSweep {
@@ -276,168 +293,6 @@ fn same_point(a: &RunPoint, b: &RunPoint) -> bool {
         && bits(a.magnitude) == bits(b.magnitude)
 }
 
-/// An `f64` written as the 16 hex digits of its bits.
-#[derive(Debug, Clone, Copy)]
-struct Bits(f64);
-
-impl Serialize for Bits {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.serialize_str(&format!("{:016x}", self.0.to_bits()))
-    }
-}
-
-impl<'de> Deserialize<'de> for Bits {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let text = <std::borrow::Cow<'de, str>>::deserialize(deserializer)?;
-        if text.len() != 16 {
-            return Err(serde::de::Error::custom(format!("`{text}` is not 16 hex digits")));
-        }
-        u64::from_str_radix(&text, 16)
-            .map(|bits| Bits(f64::from_bits(bits)))
-            .map_err(|_| serde::de::Error::custom(format!("`{text}` is not 16 hex digits")))
-    }
-}
-
-fn bits(value: Option<f64>) -> Option<Bits> {
-    value.map(Bits)
-}
-
-fn value(bits: Option<Bits>) -> Option<f64> {
-    bits.map(|b| b.0)
-}
-
-/// The header line's payload.
-#[derive(Serialize, Deserialize)]
-struct Header {
-    format: String,
-    #[serde(flatten)]
-    identity: SweepIdentity,
-}
-
-/// A record line's payload: a [`RunRecord`] with every `f64` as its bits.
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Entry {
-    run: usize,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    windows: Option<usize>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    start: Option<Bits>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    duration: Option<Bits>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    resting: Option<Bits>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    delay: Option<Bits>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    channels: Option<Vec<usize>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    magnitude: Option<Bits>,
-    converged: bool,
-    diverged_at: Option<Bits>,
-    diverged_state: Option<String>,
-    end_time: Bits,
-    max_abs_state: Bits,
-    tail_error: Option<Bits>,
-    mse: Vec<Bits>,
-    steps: u64,
-}
-
-impl Entry {
-    fn of(record: &RunRecord) -> Self {
-        let p = &record.point;
-        Self {
-            run: record.run,
-            windows: p.windows,
-            start: bits(p.start),
-            duration: bits(p.duration),
-            resting: bits(p.resting),
-            delay: bits(p.delay),
-            channels: p.channels.clone(),
-            magnitude: bits(p.magnitude),
-            converged: record.converged,
-            diverged_at: bits(record.diverged_at),
-            diverged_state: record.diverged_state.clone(),
-            end_time: Bits(record.end_time),
-            max_abs_state: Bits(record.max_abs_state),
-            tail_error: bits(record.tail_error),
-            mse: record.mse.iter().map(|&v| Bits(v)).collect(),
-            steps: record.steps,
-        }
-    }
-
-    fn record(self) -> RunRecord {
-        RunRecord {
-            run: self.run,
-            point: RunPoint {
-                windows: self.windows,
-                start: value(self.start),
-                duration: value(self.duration),
-                resting: value(self.resting),
-                delay: value(self.delay),
-                channels: self.channels,
-                magnitude: value(self.magnitude),
-            },
-            converged: self.converged,
-            diverged_at: value(self.diverged_at),
-            diverged_state: self.diverged_state,
-            end_time: self.end_time.0,
-            max_abs_state: self.max_abs_state.0,
-            tail_error: value(self.tail_error),
-            mse: self.mse.into_iter().map(|b| b.0).collect(),
-            steps: self.steps,
-        }
-    }
-}
-
-/// `payload` as a journal line: the payload, a space, its check, a newline.
-fn line(payload: &[u8]) -> Vec<u8> {
-    let mut line = Vec::with_capacity(payload.len() + CHECK_DIGITS + 2);
-    line.extend_from_slice(payload);
-    line.push(b' ');
-    line.extend_from_slice(&sha256_hex(payload).as_bytes()[..CHECK_DIGITS]);
-    line.push(b'\n');
-    line
-}
-
-/// The payload of a complete line whose check holds.
-fn payload(line: &[u8]) -> Option<&[u8]> {
-    let body = line.strip_suffix(b"\n")?;
-    let split = body.len().checked_sub(CHECK_DIGITS + 1)?;
-    let (payload, check) = (&body[..split], &body[split..]);
-    (check[0] == b' ' && check[1..] == sha256_hex(payload).as_bytes()[..CHECK_DIGITS]).then_some(payload)
-}
-
-/// The journal line of `record`.
-fn record_line(record: &RunRecord) -> Vec<u8> {
-    line(&serde_json::to_vec(&Entry::of(record)).expect("a record serializes"))
-}
-
-fn header_line(identity: &SweepIdentity) -> Vec<u8> {
-    let header = Header { format: JOURNAL_FORMAT.into(), identity: identity.clone() };
-    line(&serde_json::to_vec(&header).expect("a header serializes"))
-}
-
-/// Reads the next line of at most `limit` bytes into `buffer` (a longer one is read to its end but not kept: it
-/// cannot pass its check). Returns the line's length in bytes, 0 at the end of the file.
-fn next_line(reader: &mut impl BufRead, limit: u64, buffer: &mut Vec<u8>) -> std::io::Result<u64> {
-    buffer.clear();
-    let mut length = reader.by_ref().take(limit).read_until(b'\n', buffer)? as u64;
-    if length == limit && buffer.last() != Some(&b'\n') {
-        let mut rest = Vec::new();
-        loop {
-            rest.clear();
-            let n = reader.by_ref().take(1 << 20).read_until(b'\n', &mut rest)?;
-            length += n as u64;
-            if n == 0 || rest.last() == Some(&b'\n') {
-                break;
-            }
-        }
-        buffer.clear();
-    }
-    Ok(length)
-}
-
 /// Reads the journal at `path` and checks every line (see the module's documentation): a torn last line is dropped
 /// and reported in [`JournalContents::torn`]; any other damage is an error naming the line and its byte offset.
 pub fn read(path: &Path) -> Result<JournalContents, JournalError> {
@@ -533,116 +388,6 @@ pub fn read(path: &Path) -> Result<JournalContents, JournalError> {
         }
     }
     Ok(contents)
-}
-
-/// The state behind the writer's lock.
-#[derive(Debug)]
-struct WriterState {
-    /// The file's length: every line written so far, complete.
-    length: u64,
-    unsynced: usize,
-    last_sync: Instant,
-    /// The first write error: no line is written after it (so that a partial line can only be the last).
-    failed: Option<String>,
-}
-
-/// A journal open for appending, shared by the worker threads of a sweep.
-#[derive(Debug)]
-pub struct Journal {
-    path: PathBuf,
-    file: File,
-    state: Mutex<WriterState>,
-}
-
-impl Journal {
-    /// Starts a new journal at `path` for `identity`'s sweep (an earlier file there is replaced), with its header
-    /// synced to the disk together with the directory entry.
-    pub fn create(path: &Path, identity: &SweepIdentity) -> Result<Self, JournalError> {
-        let io = |source| JournalError::Io { path: path.to_path_buf(), source };
-        let mut file = OpenOptions::new().write(true).create(true).truncate(true).open(path).map_err(io)?;
-        let header = header_line(identity);
-        file.write_all(&header).map_err(io)?;
-        file.sync_all().map_err(io)?;
-        sync_directory(path);
-        Ok(Self::writer(path, file, header.len() as u64))
-    }
-
-    /// Continues the journal at `path`, read as `contents` (and checked against `identity`): a torn last line is cut
-    /// off, and an empty journal gets `identity`'s header, before anything is appended.
-    pub fn resume(path: &Path, contents: &JournalContents, identity: &SweepIdentity) -> Result<Self, JournalError> {
-        if contents.identity.is_none() {
-            return Self::create(path, identity);
-        }
-        let io = |source| JournalError::Io { path: path.to_path_buf(), source };
-        let file = OpenOptions::new().append(true).open(path).map_err(io)?;
-        if file.metadata().map_err(io)?.len() != contents.intact_length {
-            file.set_len(contents.intact_length).map_err(io)?;
-            file.sync_all().map_err(io)?;
-        }
-        Ok(Self::writer(path, file, contents.intact_length))
-    }
-
-    fn writer(path: &Path, file: File, length: u64) -> Self {
-        let state = WriterState { length, unsynced: 0, last_sync: Instant::now(), failed: None };
-        Self { path: path.to_path_buf(), file, state: Mutex::new(state) }
-    }
-
-    /// The journal's file.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
-    /// Appends `record` (one `write`), and syncs the file when a batch is due (see the module's documentation).
-    /// After a failed write nothing more is appended: the failed line is cut off again where possible, and every
-    /// later call returns the first error.
-    pub fn append(&self, record: &RunRecord) -> Result<(), JournalError> {
-        let line = record_line(record);
-        let io = |source| JournalError::Io { path: self.path.clone(), source };
-        let mut state = self.state.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        if let Some(message) = &state.failed {
-            return Err(io(std::io::Error::other(message.clone())));
-        }
-        if let Err(error) = (&self.file).write_all(&line) {
-            let _ = self.file.set_len(state.length);
-            state.failed = Some(error.to_string());
-            return Err(io(error));
-        }
-        state.length += line.len() as u64;
-        state.unsynced += 1;
-        let due = state.unsynced >= SYNC_RECORDS || state.last_sync.elapsed() >= SYNC_INTERVAL;
-        if due {
-            state.unsynced = 0;
-            state.last_sync = Instant::now();
-        }
-        drop(state);
-        if due {
-            self.file.sync_data().map_err(io)?;
-        }
-        Ok(())
-    }
-
-    /// Syncs every record written so far to the disk.
-    pub fn sync(&self) -> Result<(), JournalError> {
-        self.file.sync_data().map_err(|source| JournalError::Io { path: self.path.clone(), source })
-    }
-
-    /// Removes the journal: the sweep's outputs are written.
-    pub fn remove(self) -> Result<(), JournalError> {
-        let path = self.path.clone();
-        drop(self.file);
-        std::fs::remove_file(&path).map_err(|source| JournalError::Io { path: path.clone(), source })?;
-        sync_directory(&path);
-        Ok(())
-    }
-}
-
-/// Syncs the directory that holds `path`, so that the file's creation or removal is on the disk too. Best effort:
-/// some file systems do not sync directories, and the journal's records do not depend on it.
-fn sync_directory(path: &Path) {
-    let directory = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    if let Ok(dir) = File::open(directory) {
-        let _ = dir.sync_all();
-    }
 }
 
 /// A [`Progress`] that appends every finished run to a journal before telling `inner`. When a write fails, it asks

@@ -1,5 +1,7 @@
+use super::format::line;
 use super::*;
 use crate::sweep::{from_text, records_csv, run_sweep};
+use std::time::Instant;
 
 /// A sweep of 6 quick runs (3 durations × 2 delays at a 0.3 s horizon) and its plan.
 fn plan() -> SweepPlan {
@@ -249,6 +251,26 @@ fn a_journal_of_another_sweep_is_refused_with_both_descriptions() {
     // Not a journal at all.
     std::fs::write(scratch.journal(), line(b"{\"format\":\"resilient-journal/9\"}")).unwrap();
     assert!(read(&scratch.journal()).unwrap_err().to_string().contains("not a sweep journal"));
+}
+
+#[cfg(unix)]
+#[test]
+fn one_journal_takes_one_writer_at_a_time() {
+    let plan = plan();
+    let scratch = Scratch::new("lock");
+    let identity = identity(&plan, None);
+    let record = &records(&plan)[0];
+    let first = Journal::create(&scratch.journal(), &identity).unwrap();
+    first.append(record).unwrap();
+    // Neither a new journal nor a resumed one while the first is open; the first's record is left alone.
+    assert!(matches!(Journal::create(&scratch.journal(), &identity), Err(JournalError::Busy { .. })));
+    let contents = read(&scratch.journal()).unwrap();
+    assert!(matches!(Journal::resume(&scratch.journal(), &contents, &identity), Err(JournalError::Busy { .. })));
+    assert_eq!(read(&scratch.journal()).unwrap().records.len(), 1);
+    drop(first);
+    let again = Journal::resume(&scratch.journal(), &contents, &identity).unwrap();
+    again.append(&records(&plan)[1]).unwrap();
+    assert_eq!(read(&scratch.journal()).unwrap().records.len(), 2);
 }
 
 #[test]
