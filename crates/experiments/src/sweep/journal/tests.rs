@@ -3,6 +3,8 @@ use super::*;
 use crate::sweep::{from_text, records_csv, run_sweep};
 use std::time::Instant;
 
+use resilient_test_support::temp::TempDir;
+
 /// A sweep of 6 quick runs (3 durations × 2 delays at a 0.3 s horizon) and its plan.
 fn plan() -> SweepPlan {
     let text = "base = \"paper:bounded-duration\"\n[settings]\nhorizon = 0.3\ndt = 0.01\n\
@@ -15,25 +17,16 @@ fn identity(plan: &SweepPlan, shard: Option<Shard>) -> SweepIdentity {
     SweepIdentity::new(plan, "test.toml".into(), "0123456789abcdef".into(), &settings, shard)
 }
 
-/// A temporary journal path, removed with its directory when dropped.
-struct Scratch(PathBuf);
+/// A temporary directory for a journal, removed when dropped.
+struct Scratch(TempDir);
 
 impl Scratch {
     fn new(name: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("resilient-journal-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Scratch(dir)
+        Scratch(TempDir::created(&format!("journal-{name}")))
     }
 
     fn journal(&self) -> PathBuf {
         self.0.join(JOURNAL)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
     }
 }
 
