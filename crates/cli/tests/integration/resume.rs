@@ -75,37 +75,29 @@ fn a_sweep_killed_at_random_moments_resumes_to_the_uninterrupted_table() {
     let file = sweep_file(&dir);
     let out = dir.join("out");
     let args = ["sweep", path(&file), "--resume", path(&out), "--threads", "2"];
-    // SIGKILL at seeded pseudo-random moments 40–640 ms after the start, until the sweep gets to its end.
-    let (mut kills, mut mid_sweep, mut done) = (0, 0, 0);
-    let mut last = None;
-    for attempt in 0..10u64 {
+    // Four SIGKILLs at seeded pseudo-random moments: once the journal holds a random number of further records (up
+    // to a third of those left, so the sweep is still running), and 0–20 ms later, which may fall inside a run or
+    // inside a record's write. Every start is the same command, with --resume.
+    let mut done = 0;
+    for attempt in 0..4u64 {
         let mut child = spawn(&args);
-        std::thread::sleep(Duration::from_millis(40 + (600.0 * random::unit(2024, attempt, 0)) as u64));
-        if child.try_wait().unwrap().is_some() {
-            last = Some(child.wait_with_output().unwrap());
-            break;
-        }
+        let target = done + 1 + (random::unit(2024, attempt, 0) * ((RUNS - done) / 3) as f64) as usize;
+        wait_for_records(&mut child, &out, target);
+        std::thread::sleep(Duration::from_micros((20_000.0 * random::unit(2024, attempt, 1)) as u64));
         child.kill().unwrap();
         child.wait().unwrap();
-        kills += 1;
         let now = journaled(&out);
-        assert!(now >= done, "attempt {attempt}: the journal went from {done} to {now} records");
-        mid_sweep += usize::from(0 < now && now < RUNS);
+        assert!(now >= target, "attempt {attempt}: the journal went from {target} to {now} records");
+        assert!(now < RUNS, "attempt {attempt}: the sweep ended before its kill");
         done = now;
-        if out.join("manifest.json").exists() && !out.join(journal::JOURNAL).exists() {
-            break;
-        }
     }
-    assert!(kills >= 2 && mid_sweep >= 1, "{kills} kills, {mid_sweep} in the middle of the sweep");
-    // The run that got to the end (on its own, or after the last kill).
-    let last = last.unwrap_or_else(|| resilient(&args));
+    // The last start gets to the end.
+    let last = resilient(&args);
     assert!(last.status.success(), "{}", text(&last.stderr));
     let stdout = text(&last.stdout);
-    if !stdout.contains("nothing to resume") {
-        assert!(stdout.contains(&format!("{done} of {RUNS} runs done (runs.journal)")), "{stdout}");
-        assert_eq!(metadata(&out)["resumed"], done, "every journaled run is counted, none run again");
-        assert_eq!(manifest(&out)["settings"]["sweep"]["resumed"], done);
-    }
+    assert!(stdout.contains(&format!("{done} of {RUNS} runs done (runs.journal)")), "{stdout}");
+    assert_eq!(metadata(&out)["resumed"], done, "every journaled run is counted, none run again");
+    assert_eq!(manifest(&out)["settings"]["sweep"]["resumed"], done);
     assert!(std::fs::read(out.join("results.csv")).unwrap() == uninterrupted(), "the table differs");
     assert_eq!(listing(&out), ["manifest.json", "results.csv", "sweep.json"], "the journal is removed at the end");
     // Resuming a finished sweep does nothing.
