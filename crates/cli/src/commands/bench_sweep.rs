@@ -1,12 +1,14 @@
-//! `resilient bench-sweep`: sweep throughput (runs per second) on 1 and 2 threads and the parallel efficiency.
+//! `resilient bench-sweep`: sweep throughput (runs per second) on 1 and 2 threads and the parallel efficiency, and
+//! the cost of the journal that makes a sweep resumable (the 2-thread sweep again, every run journaled).
 //!
-//! A benchmark, not a test: it prints medians over repeated measurements, alternating the thread counts so that
-//! a change in the machine's load affects both alike.
+//! A benchmark, not a test: it prints medians over repeated measurements, alternating the thread counts (and the
+//! journal) so that a change in the machine's load affects all alike.
 
 use std::process::ExitCode;
 use std::time::Instant;
 
 use resilient_experiments::map::linspace;
+use resilient_experiments::sweep::journal::{JOURNAL, Journal, Journaled, SYNC_INTERVAL, SYNC_RECORDS, SweepIdentity};
 use resilient_experiments::sweep::{Axis, AxisValues, Design, SweepPlan, Targets, run_sweep};
 use resilient_experiments::{ScheduleParameter, Target};
 use resilient_simulation::{IntegratorChoice, IntegratorKind, Overrides};
@@ -82,19 +84,46 @@ pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
         plan.base().settings().horizon,
         count(args.repeats, "repeat", "repeats")
     );
-    // Warm up (page in the code, fill the caches), then measure, alternating the thread counts.
+    // Warm up (page in the code, fill the caches), then measure, alternating the thread counts and the journal.
     let warm = pools[0].install(|| run_sweep(&plan, &runs[..1], &())).map_err(run_failure)?;
+    let scratch = Scratch::new()?;
+    let identity = SweepIdentity::new(&plan, "bench-sweep".into(), "bench-sweep".into(), &serde_json::json!({}), None);
     let mut times = vec![Vec::new(); threads.len()];
+    let mut journaled_times = Vec::new();
     let mut outcomes = (0, 0);
+    let mut last = Vec::new();
     for _ in 0..args.repeats {
         for (k, pool) in pools.iter().enumerate() {
             let start = Instant::now();
             let records = pool.install(|| run_sweep(&plan, &runs, &())).map_err(run_failure)?;
             times[k].push(start.elapsed().as_secs_f64());
             outcomes = (records.iter().filter(|r| r.converged).count(), records.len());
+            last = records;
         }
+        // As `resilient sweep` does it: the journal created, every run appended, synced at the end.
+        let start = Instant::now();
+        let journal = Journal::create(&scratch.0.join(JOURNAL), &identity).map_err(run_failure)?;
+        let journaled = Journaled::new(&journal, &());
+        pools[1].install(|| run_sweep(&plan, &runs, &journaled)).map_err(run_failure)?;
+        if let Some(error) = journaled.failure() {
+            return Err(run_failure(error));
+        }
+        journal.sync().map_err(run_failure)?;
+        journaled_times.push(start.elapsed().as_secs_f64());
     }
     drop(warm);
+    // The journal alone: the sweep's records appended from one thread, without the runs between them.
+    let mut alone = Vec::new();
+    for _ in 0..args.repeats {
+        let start = Instant::now();
+        let journal = Journal::create(&scratch.0.join(JOURNAL), &identity).map_err(run_failure)?;
+        for record in &last {
+            journal.append(record).map_err(run_failure)?;
+        }
+        journal.sync().map_err(run_failure)?;
+        alone.push(start.elapsed().as_secs_f64());
+    }
+    let alone = median(&mut alone);
     println!("{:>7}  {:>15}  {:>8}  {:>8}  {:>10}", "threads", "median wall (s)", "runs/s", "speed-up", "efficiency");
     let medians: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
     let mut largest_efficiency = 0.0f64;
@@ -110,6 +139,24 @@ pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
             efficiency
         );
     }
+    let with_journal = median(&mut journaled_times);
+    println!(
+        "{:>7}  {:>15.3}  {:>8.1}  (2 threads, every run journaled: {:+.3} s, {:+.1} % of the sweep)",
+        "journal",
+        with_journal,
+        plan.len() as f64 / with_journal,
+        with_journal - medians[1],
+        100.0 * (with_journal - medians[1]) / medians[1]
+    );
+    println!(
+        "the journal alone: {} written and synced (every {SYNC_RECORDS} records or {} s) in {:.2} ms, {:.1} µs a \
+         record, {:.2} % of the 2-thread sweep",
+        count(last.len(), "record", "records"),
+        SYNC_INTERVAL.as_secs_f64(),
+        1e3 * alone,
+        1e6 * alone / last.len().max(1) as f64,
+        100.0 * alone / medians[1]
+    );
     println!(
         "{} of {} converged; the machine's other load shows in these numbers (medians of {})",
         outcomes.0,
@@ -120,6 +167,23 @@ pub fn run(args: BenchSweepArgs) -> Result<ExitCode, Failure> {
         println!("{note}");
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A temporary directory for the benchmark's journal, removed when dropped.
+struct Scratch(std::path::PathBuf);
+
+impl Scratch {
+    fn new() -> Result<Self, Failure> {
+        let dir = std::env::temp_dir().join(format!("resilient-bench-sweep-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|e| run_failure(format!("{}: {e}", dir.display())))?;
+        Ok(Scratch(dir))
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
 
 #[cfg(test)]

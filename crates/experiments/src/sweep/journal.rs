@@ -50,7 +50,7 @@ pub const JOURNAL: &str = "runs.journal";
 /// The format tag of the header line.
 pub const JOURNAL_FORMAT: &str = "resilient-journal/1";
 /// The journal is synced to the disk at least every this many records.
-pub const SYNC_RECORDS: usize = 32;
+pub const SYNC_RECORDS: usize = 256;
 /// … or with the first record that comes this long after the previous sync.
 pub const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 
