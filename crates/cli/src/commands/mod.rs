@@ -11,6 +11,7 @@ mod paper;
 mod parallel;
 mod plot;
 mod readings;
+mod resume;
 mod simulate;
 mod sweep;
 mod threshold;

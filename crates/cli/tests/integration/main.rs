@@ -13,5 +13,6 @@ mod messages;
 mod paper;
 mod readme;
 mod robust;
+mod resume;
 mod scenario_files;
 mod simulate;
