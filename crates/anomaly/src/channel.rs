@@ -105,7 +105,9 @@ impl ChannelLayer {
         }
     }
 
-    /// Writes into `received` the plant states every reader receives at time `t`, given the true states `truth`.
+    /// Writes into `received` the plant states the readers of every attacked channel receive at time `t`, given the
+    /// true states `truth`. The blocks of the other channels are left as they are: their readers receive the truth,
+    /// which the caller reads from `truth` itself (so an evaluation costs the attacked channels, not the network).
     ///
     /// # Panics
     /// If a replayed channel has no history slot (a simulator bug, not a user error).
@@ -118,32 +120,67 @@ impl ChannelLayer {
         past: &impl PastValues,
         received: &mut [f64],
     ) {
-        received.copy_from_slice(truth);
         for &channel in &self.active_channels {
-            let channel = channel as usize;
-            let window_index = self.channel_window[channel] as usize;
-            let window = &schedule.windows()[window_index];
+            self.receive_attacked(schedule, t, channel as usize, truth, past, received);
+        }
+    }
+
+    /// Writes into `received` the block of channel `j` its readers receive at time `t`: the truth when it is not
+    /// attacked on the current segment, else what the attacking window makes of it (reading only `truth`'s block
+    /// of channel `j`, `past` and what the layer holds).
+    ///
+    /// # Panics
+    /// If a replayed channel has no history slot (a simulator bug, not a user error).
+    #[inline]
+    pub fn receive_channel(
+        &self,
+        schedule: &AnomalySchedule,
+        t: f64,
+        channel: usize,
+        truth: &[f64],
+        past: &impl PastValues,
+        received: &mut [f64],
+    ) {
+        if self.channel_window[channel] == NONE {
             let block = self.state_offsets[channel]..self.state_offsets[channel + 1];
-            match window.kind.source() {
-                ChannelSource::Delayed(tau) => {
-                    let slot = self.history_slot[channel];
-                    assert!(slot != NONE, "replayed channel {channel} has no history");
-                    past.past(slot as usize, t - tau, &mut received[block.clone()]);
-                }
-                ChannelSource::Held => received[block.clone()].copy_from_slice(&self.held[block.clone()]),
-                ChannelSource::Current => {}
+            received[block.clone()].copy_from_slice(&truth[block]);
+        } else {
+            self.receive_attacked(schedule, t, channel, truth, past, received);
+        }
+    }
+
+    #[inline]
+    fn receive_attacked(
+        &self,
+        schedule: &AnomalySchedule,
+        t: f64,
+        channel: usize,
+        truth: &[f64],
+        past: &impl PastValues,
+        received: &mut [f64],
+    ) {
+        let window_index = self.channel_window[channel] as usize;
+        let window = &schedule.windows()[window_index];
+        let block = self.state_offsets[channel]..self.state_offsets[channel + 1];
+        match window.kind.source() {
+            ChannelSource::Delayed(tau) => {
+                let slot = self.history_slot[channel];
+                assert!(slot != NONE, "replayed channel {channel} has no history");
+                past.past(slot as usize, t - tau, &mut received[block.clone()]);
             }
-            for (component, value) in received[block].iter_mut().enumerate() {
-                let context = CorruptionContext {
-                    time: t,
-                    window_start: window.start,
-                    window: window_index,
-                    channel,
-                    component,
-                    segment_start: self.segment_start,
-                };
-                *value = window.kind.corrupt(&context, *value);
-            }
+            ChannelSource::Held => received[block.clone()].copy_from_slice(&self.held[block.clone()]),
+            ChannelSource::Current => received[block.clone()].copy_from_slice(&truth[block.clone()]),
+        }
+        for (component, value) in received[block].iter_mut().enumerate() {
+            let context = CorruptionContext {
+                time: t,
+                window_start: window.start,
+                window: window_index,
+                channel,
+                component,
+                segment_start: self.segment_start,
+            };
+            *value = window.kind.corrupt(&context, *value);
         }
     }
 
@@ -180,7 +217,8 @@ mod tests {
         let plan = SegmentPlan::new(&schedule, 3.0);
         let mut layer = ChannelLayer::new(vec![0, 2, 4], vec![None, Some(0)]);
         let truth = [1.0, 2.0, 3.0, 4.0];
-        let mut received = [0.0; 4];
+        // Only attacked blocks are written: the rest keeps what it held (here the truth, as a caller mirrors it).
+        let mut received = truth;
         layer.begin_segment(&schedule, &plan, plan.segment_at(0.5), &truth);
         layer.receive(&schedule, 0.5, &truth, &Linear, &mut received);
         assert_eq!(received, truth);
@@ -189,9 +227,17 @@ mod tests {
         assert_eq!(received, [1.0, 2.0, 1.25, 101.25]);
         assert_eq!(layer.replay_time(&schedule, 1, 1.5), Some(1.25));
         assert_eq!(layer.replay_time(&schedule, 0, 1.5), None);
+        // Channel by channel: the unattacked one is the truth, whatever the buffer held.
+        let mut one_by_one = [-9.0; 4];
+        for channel in 0..2 {
+            layer.receive_channel(&schedule, 1.5, channel, &truth, &Linear, &mut one_by_one);
+        }
+        assert_eq!(one_by_one, [1.0, 2.0, 1.25, 101.25]);
         layer.begin_segment(&schedule, &plan, plan.segment_at(2.5), &truth);
-        layer.receive(&schedule, 2.5, &truth, &Linear, &mut received);
-        assert_eq!(received, truth);
         assert!(layer.active_channels().is_empty());
+        for channel in 0..2 {
+            layer.receive_channel(&schedule, 2.5, channel, &truth, &Linear, &mut received);
+        }
+        assert_eq!(received, truth);
     }
 }

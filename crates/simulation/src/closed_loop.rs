@@ -26,17 +26,24 @@ pub struct ClosedLoop<'a> {
     estimate_slot: Vec<u32>,
     mode: ReplayMode,
     max_weights: usize,
-    /// Per subsystem, for the current segment: bit 0 — its own channel is attacked; bit 1 — a neighbour's is.
-    /// When neither, the controller's α and β equal the plant's and are evaluated once.
+    /// Per subsystem, for the current segment: bit 0 — its own channel is attacked; bit 1 — a neighbour's is;
+    /// bit 2 — its block is in `mirrored`. When neither of the first two, the controller's α and β equal the
+    /// plant's and are evaluated once, on the truth.
     attacked: Vec<u8>,
     marked: Vec<u32>,
+    /// The unattacked channels a reader of an attacked channel also reads (its other neighbours): the evaluation
+    /// copies their truth into `received` beside the attacked blocks, so such a reader sees one consistent vector
+    /// while nothing else of the plant state is copied.
+    mirrored: Vec<u32>,
     max_step: f64,
 }
 
 /// Scratch memory of one right-hand-side evaluation.
 #[derive(Debug, Clone)]
 pub struct ClosedLoopScratch {
-    /// The plant states the controllers received (same layout as `x`).
+    /// The plant states the controllers received (same layout as `x`), written in the blocks an evaluation needs:
+    /// the attacked channels and the other neighbours of their readers (by the right-hand side), the subsystems
+    /// observed and their neighbours (by [`ClosedLoop::observe`]); an unattacked channel delivers the truth.
     pub received: Vec<f64>,
     /// The control inputs `u_i` of the last evaluation.
     pub controls: Vec<f64>,
@@ -86,6 +93,7 @@ impl<'a> ClosedLoop<'a> {
             max_weights,
             attacked: vec![0; network.len()],
             marked: Vec::new(),
+            mirrored: Vec::new(),
             max_step: f64::INFINITY,
         }
     }
@@ -112,6 +120,7 @@ impl<'a> ClosedLoop<'a> {
             self.attacked[i as usize] = 0;
         }
         self.marked.clear();
+        self.mirrored.clear();
         self.max_step = self
             .plan
             .active(k)
@@ -125,6 +134,17 @@ impl<'a> ClosedLoop<'a> {
             for &reader in network.readers(channel as usize) {
                 self.attacked[reader as usize] |= 2;
                 self.marked.push(reader);
+            }
+        }
+        for &channel in self.layer.active_channels() {
+            for &reader in network.readers(channel as usize) {
+                for &neighbour in network.neighbours(reader as usize) {
+                    if self.attacked[neighbour as usize] & 5 == 0 {
+                        self.attacked[neighbour as usize] |= 4;
+                        self.marked.push(neighbour);
+                        self.mirrored.push(neighbour);
+                    }
+                }
             }
         }
     }
@@ -196,6 +216,11 @@ impl DelaySystem for ClosedLoop<'_> {
     fn rhs(&self, t: f64, y: &[f64], past: &History, scratch: &mut ClosedLoopScratch, dydt: &mut [f64]) {
         let x = &y[..self.plant_dimension];
         self.layer.receive(self.schedule, t, x, past, &mut scratch.received);
+        let offsets = self.system.network().state_offsets();
+        for &channel in &self.mirrored {
+            let block = offsets[channel as usize]..offsets[channel as usize + 1];
+            scratch.received[block.clone()].copy_from_slice(&x[block]);
+        }
         let (plant, estimate_rate) = dydt.split_at_mut(self.plant_dimension);
         let (weights, bounds) = estimate_rate.split_at_mut(self.bound_start - self.plant_dimension);
         let out = Rates { plant, weights, bounds, controls: &mut scratch.controls };
@@ -327,9 +352,9 @@ impl ClosedLoop<'_> {
         let (t, received_all, past) = (inputs.t, inputs.received, inputs.past);
         let x = &inputs.y[..self.plant_dimension];
         let block = offsets[i]..offsets[i + 1];
-        let received = &received_all[block.clone()];
-        let state = &x[block];
+        let state = &x[block.clone()];
         let attacked = self.attacked[i];
+        let received = if attacked & 1 != 0 { &received_all[block] } else { state };
         let nominal_true = dynamics.nominal_dynamics(state);
         let nominal_received = if attacked & 1 != 0 { dynamics.nominal_dynamics(received) } else { nominal_true };
         let interconnection_true = dynamics.interconnection(&network.neighbour_states(x, i));
@@ -369,9 +394,10 @@ impl ClosedLoop<'_> {
 }
 
 impl ClosedLoop<'_> {
-    /// For output samples: the received states at `t` (all channels, into `scratch.received`) and the controls of
-    /// `subsystems` (into `scratch.controls[i]`), from the plant state `x` and the estimates of those subsystems
-    /// laid out one after the other in `estimates` (θ̂_i, then λ̂_i). Same computation as the right-hand side.
+    /// For output samples: the received states at `t` of `subsystems` and their neighbours (into their blocks of
+    /// `scratch.received`) and the controls of `subsystems` (into `scratch.controls[i]`), from the plant state `x`
+    /// (read in those blocks only) and the estimates of those subsystems laid out one after the other in
+    /// `estimates` (θ̂_i, then λ̂_i). Same computation as the right-hand side.
     pub fn observe(
         &self,
         t: f64,
@@ -381,7 +407,13 @@ impl ClosedLoop<'_> {
         past: &History,
         scratch: &mut ClosedLoopScratch,
     ) {
-        self.layer.receive(self.schedule, t, x, past, &mut scratch.received);
+        let network = self.system.network();
+        for &i in subsystems {
+            let channels = std::iter::once(i).chain(network.neighbours(i).iter().map(|&j| j as usize));
+            for channel in channels {
+                self.layer.receive_channel(self.schedule, t, channel, x, past, &mut scratch.received);
+            }
+        }
         let inputs = Inputs { t, y: x, received: &scratch.received, past };
         let mut at = 0;
         for &i in subsystems {

@@ -317,6 +317,21 @@ impl Integrator for Dp5 {
         c[0] + theta * (c[1] + theta * (c[2] + theta * (c[3] + theta * c[4])))
     }
 
+    fn interpolate_each(&self, t: f64, components: impl Iterator<Item = usize>, mut write: impl FnMut(usize, f64)) {
+        let h = self.t - self.t_previous;
+        if h <= 0.0 || t >= self.t {
+            components.for_each(|i| write(i, self.y[i]));
+        } else if t <= self.t_previous {
+            components.for_each(|i| write(i, self.dense[5 * i]));
+        } else {
+            let theta = (t - self.t_previous) / h;
+            for i in components {
+                let c = &self.dense[5 * i..5 * i + 5];
+                write(i, c[0] + theta * (c[1] + theta * (c[2] + theta * (c[3] + theta * c[4]))));
+            }
+        }
+    }
+
     fn statistics(&self) -> IntegratorStatistics {
         self.statistics
     }

@@ -79,6 +79,11 @@ pub trait Integrator {
     /// Component `component` of the state at `t` within the last step.
     fn interpolate_component(&self, t: f64, component: usize) -> f64;
 
+    /// Components `components` of the state at `t` within the last step, each handed to `write` with its index:
+    /// the values of [`interpolate_component`](Self::interpolate_component), the step's local coordinate computed
+    /// once for all of them.
+    fn interpolate_each(&self, t: f64, components: impl Iterator<Item = usize>, write: impl FnMut(usize, f64));
+
     /// Counters so far.
     fn statistics(&self) -> IntegratorStatistics;
 

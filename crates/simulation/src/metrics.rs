@@ -68,15 +68,13 @@ impl MetricGrid {
         let network = closed_loop.system().network();
         let offsets = network.state_offsets();
         while let Some(s) = due(self.next, self.interval, until, include_end) {
-            for i in 0..network.len() {
-                let first = integrator.interpolate_component(s, offsets[i]);
-                if !first.is_finite() {
-                    // Defensive: the divergence checks make this unreachable.
-                    let state = network.state_label(i, 0);
-                    divergence.found(Divergence { time: s, state, value: None, largest: None }, s);
-                    return;
-                }
-                self.x[offsets[i]] = first;
+            let x = &mut self.x;
+            integrator.interpolate_each(s, offsets[..network.len()].iter().copied(), |c, value| x[c] = value);
+            if let Some(i) = (0..network.len()).find(|&i| !self.x[offsets[i]].is_finite()) {
+                // Defensive: the divergence checks make this unreachable.
+                let state = network.state_label(i, 0);
+                divergence.found(Divergence { time: s, state, value: None, largest: None }, s);
+                return;
             }
             self.next += 1;
             self.points += 1;
@@ -86,10 +84,9 @@ impl MetricGrid {
             }
             if s >= self.window_start - 1e-9 * self.interval {
                 self.reached_tail = true;
+                let x = &mut self.x;
+                integrator.interpolate_each(s, 0..closed_loop.plant_dimension(), |c, value| x[c] = value);
                 for (i, controller) in closed_loop.system().controllers().iter().enumerate() {
-                    for c in offsets[i]..offsets[i + 1] {
-                        self.x[c] = integrator.interpolate_component(s, c);
-                    }
                     let error = controller.design().error_norm1(&self.x[offsets[i]..offsets[i + 1]]);
                     self.tail_error[i] = self.tail_error[i].max(error);
                 }

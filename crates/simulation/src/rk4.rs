@@ -187,6 +187,20 @@ impl Integrator for Rk4 {
         hermite(self.y_previous[i], self.y[i], self.f_previous[i], self.f[i], h, (t - self.t_previous) / h)
     }
 
+    fn interpolate_each(&self, t: f64, components: impl Iterator<Item = usize>, mut write: impl FnMut(usize, f64)) {
+        let h = self.t - self.t_previous;
+        if h <= 0.0 || t >= self.t {
+            components.for_each(|i| write(i, self.y[i]));
+        } else if t <= self.t_previous {
+            components.for_each(|i| write(i, self.y_previous[i]));
+        } else {
+            let theta = (t - self.t_previous) / h;
+            for i in components {
+                write(i, hermite(self.y_previous[i], self.y[i], self.f_previous[i], self.f[i], h, theta));
+            }
+        }
+    }
+
     fn statistics(&self) -> IntegratorStatistics {
         self.statistics
     }

@@ -32,7 +32,8 @@ impl<'s> Sample<'s> {
     }
 
     /// The plant state `x` (eq. 1) of every subsystem, blocks in network order
-    /// ([`resilient_model::Network::state_offsets`]).
+    /// ([`resilient_model::Network::state_offsets`]); for an observer whose
+    /// [`needs_state`](SampleObserver::needs_state) is false, only the recorded subsystems and their neighbours.
     pub fn state(&self) -> &[f64] {
         self.state
     }
@@ -50,15 +51,28 @@ impl<'s> Sample<'s> {
 
 /// Watches a run sample by sample (the observer pattern of the simulator: trajectory writers, checks, progress
 /// and cancellation live outside the engine). Every sample it sees is finite and lies before a divergence.
-pub trait SampleObserver {
+///
+/// `Send`: a large network's run, observer included, moves onto a worker of rayon's pool.
+pub trait SampleObserver: Send {
     /// Called once per output sample, in time order. [`ControlFlow::Break`] stops the run there: it ends with
     /// [`SimulationError::Cancelled`](crate::SimulationError::Cancelled) (a user's interrupt, a deadline).
     fn observe(&mut self, sample: &Sample<'_>) -> ControlFlow<()>;
+
+    /// Whether [`Sample::state`] must hold every subsystem (the default). An observer that reads only the time or
+    /// the estimates says `false`, and a large network's samples then interpolate only the recorded subsystems
+    /// and their neighbours.
+    fn needs_state(&self) -> bool {
+        true
+    }
 }
 
 /// Observes nothing.
 impl SampleObserver for () {
     fn observe(&mut self, _sample: &Sample<'_>) -> ControlFlow<()> {
         ControlFlow::Continue(())
+    }
+
+    fn needs_state(&self) -> bool {
+        false
     }
 }

@@ -28,6 +28,9 @@ pub(crate) struct Sampling<'s> {
     x: Vec<f64>,
     /// θ̂_i then λ̂_i of each recorded subsystem, interpolated at the sample time.
     estimates: Vec<f64>,
+    /// The plant-state components a sample needs when the observer does not need them all: the blocks of the
+    /// recorded subsystems and their neighbours (what [`ClosedLoop::observe`] reads), each once.
+    needed: Vec<usize>,
     scratch: ClosedLoopScratch,
     /// The sample at which the external observer stopped the run.
     pub(crate) cancelled_at: Option<f64>,
@@ -43,6 +46,17 @@ impl<'s> Sampling<'s> {
         let estimate_count = layout.recorded().iter().map(|&i| closed_loop.weight_range(i).len() + 1).sum();
         let samples = (settings.horizon / settings.sample_interval + 1e-9).floor() as usize + 1;
         let width = layout.width();
+        let network = closed_loop.system().network();
+        let offsets = network.state_offsets();
+        let mut seen = vec![false; network.len()];
+        let mut needed = Vec::new();
+        for &i in layout.recorded() {
+            for j in std::iter::once(i).chain(network.neighbours(i).iter().map(|&j| j as usize)) {
+                if !std::mem::replace(&mut seen[j], true) {
+                    needed.extend(offsets[j]..offsets[j + 1]);
+                }
+            }
+        }
         Self {
             schedule,
             interval: settings.sample_interval,
@@ -52,6 +66,7 @@ impl<'s> Sampling<'s> {
             next: 0,
             row: vec![0.0; width],
             estimates: vec![0.0; estimate_count],
+            needed,
             x: vec![0.0; closed_loop.plant_dimension()],
             scratch: closed_loop.scratch(),
             cancelled_at: None,
@@ -73,18 +88,22 @@ impl<'s> Sampling<'s> {
         let network = closed_loop.system().network();
         let plant = closed_loop.plant_dimension();
         let recorded = self.layout.recorded();
+        let everything = external.needs_state();
         while let Some(s) = due(self.next, self.interval, until, include_end) {
-            for c in 0..plant {
-                self.x[c] = integrator.interpolate_component(s, c);
+            let x = &mut self.x;
+            if everything {
+                integrator.interpolate_each(s, 0..plant, |c, value| x[c] = value);
+            } else {
+                integrator.interpolate_each(s, self.needed.iter().copied(), |c, value| x[c] = value);
             }
             let mut at = 0;
+            let estimates = &mut self.estimates;
             for &i in recorded {
-                for c in closed_loop.weight_range(i) {
-                    self.estimates[at] = integrator.interpolate_component(s, c);
+                let components = closed_loop.weight_range(i).chain([closed_loop.bound_index(i)]);
+                integrator.interpolate_each(s, components, |_, value| {
+                    estimates[at] = value;
                     at += 1;
-                }
-                self.estimates[at] = integrator.interpolate_component(s, closed_loop.bound_index(i));
-                at += 1;
+                });
             }
             closed_loop.observe(s, &self.x, recorded, &self.estimates, history, &mut self.scratch);
             let row = &mut self.row;
