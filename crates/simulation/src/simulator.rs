@@ -63,10 +63,23 @@ pub fn simulate(scenario: &Scenario) -> Result<SimulationResult, SimulationError
 }
 
 /// Runs a scenario and shows every output sample, of every subsystem, to `observer`.
+///
+/// A network large enough to evaluate its right-hand side in parallel
+/// ([`PARALLEL_MIN_SUBSYSTEMS`](crate::PARALLEL_MIN_SUBSYSTEMS)) runs on a worker of rayon's pool:
+/// each evaluation's `rayon::join` then pushes onto that worker's own queue instead of injecting a job from
+/// outside, which would wake and park threads and allocate a queue block every 63 evaluations.
 pub fn simulate_observed(
     scenario: &Scenario,
     observer: &mut dyn SampleObserver,
 ) -> Result<SimulationResult, SimulationError> {
+    let parallel = scenario.system().network().len() >= crate::closed_loop::PARALLEL_MIN_SUBSYSTEMS
+        && rayon::current_num_threads() > 1
+        && rayon::current_thread_index().is_none();
+    if parallel { rayon::scope(|_| simulate_here(scenario, observer)) } else { simulate_here(scenario, observer) }
+}
+
+/// [`simulate_observed`] on the calling thread.
+fn simulate_here(scenario: &Scenario, observer: &mut dyn SampleObserver) -> Result<SimulationResult, SimulationError> {
     match scenario.settings().integrator {
         IntegratorChoice::Rk4 { dt } => {
             let start = Instant::now();
