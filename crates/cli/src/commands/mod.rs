@@ -9,6 +9,7 @@ mod merge;
 mod paper;
 mod parallel;
 mod plot;
+mod run_progress;
 mod simulate;
 mod sweep;
 mod threshold;

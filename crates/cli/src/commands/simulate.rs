@@ -4,10 +4,11 @@ use std::process::ExitCode;
 
 use resilient_cases::BUILTIN_SCENARIOS;
 use resilient_output::{RunDirectory, check_directory};
-use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate};
+use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulate_observed};
 
 use crate::cli::SimulateArgs;
 use crate::commands::command_line;
+use crate::commands::run_progress::RunProgress;
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::overrides::{scenario_failure, simulation_failure};
 use crate::scenarios;
@@ -49,7 +50,10 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
     if let Some(dir) = &args.output.out {
         check_directory(dir, args.output.force).map_err(output)?;
     }
-    let result = simulate(&scenario).map_err(simulation_failure)?;
+    let mut progress = RunProgress::new(scenario.settings().horizon);
+    let result = simulate_observed(&scenario, &mut progress);
+    progress.finish();
+    let result = result.map_err(simulation_failure)?;
     print_table(&scenario, &result);
     if let Some(dir) = &args.output.out {
         let command = command_line();
