@@ -394,25 +394,22 @@ impl ClosedLoop<'_> {
 }
 
 impl ClosedLoop<'_> {
-    /// For output samples: the received states at `t` of `subsystems` and their neighbours (into their blocks of
-    /// `scratch.received`) and the controls of `subsystems` (into `scratch.controls[i]`), from the plant state `x`
-    /// (read in those blocks only) and the estimates of those subsystems laid out one after the other in
-    /// `estimates` (θ̂_i, then λ̂_i). Same computation as the right-hand side.
+    /// For output samples: the received states at `t` on `channels` (into their blocks of `scratch.received`) and
+    /// the controls of `subsystems` (into `scratch.controls[i]`), from the plant state `x` (read in the blocks of
+    /// `channels` only) and the estimates of those subsystems laid out one after the other in `estimates` (θ̂_i,
+    /// then λ̂_i). `channels` must hold `subsystems` and their neighbours. Same computation as the right-hand side.
     pub fn observe(
         &self,
         t: f64,
         x: &[f64],
         subsystems: &[usize],
+        channels: &[usize],
         estimates: &[f64],
         past: &History,
         scratch: &mut ClosedLoopScratch,
     ) {
-        let network = self.system.network();
-        for &i in subsystems {
-            let channels = std::iter::once(i).chain(network.neighbours(i).iter().map(|&j| j as usize));
-            for channel in channels {
-                self.layer.receive_channel(self.schedule, t, channel, x, past, &mut scratch.received);
-            }
+        for &channel in channels {
+            self.layer.receive_channel(self.schedule, t, channel, x, past, &mut scratch.received);
         }
         let inputs = Inputs { t, y: x, received: &scratch.received, past };
         let mut at = 0;

@@ -31,6 +31,8 @@ pub(crate) struct Sampling<'s> {
     /// The plant-state components a sample needs when the observer does not need them all: the blocks of the
     /// recorded subsystems and their neighbours (what [`ClosedLoop::observe`] reads), each once.
     needed: Vec<usize>,
+    /// The recorded subsystems and their neighbours, each once: the channels a sample receives.
+    channels: Vec<usize>,
     scratch: ClosedLoopScratch,
     /// The sample at which the external observer stopped the run.
     pub(crate) cancelled_at: Option<f64>,
@@ -49,11 +51,12 @@ impl<'s> Sampling<'s> {
         let network = closed_loop.system().network();
         let offsets = network.state_offsets();
         let mut seen = vec![false; network.len()];
-        let mut needed = Vec::new();
+        let (mut needed, mut channels) = (Vec::new(), Vec::new());
         for &i in layout.recorded() {
             for j in std::iter::once(i).chain(network.neighbours(i).iter().map(|&j| j as usize)) {
                 if !std::mem::replace(&mut seen[j], true) {
                     needed.extend(offsets[j]..offsets[j + 1]);
+                    channels.push(j);
                 }
             }
         }
@@ -67,6 +70,7 @@ impl<'s> Sampling<'s> {
             row: vec![0.0; width],
             estimates: vec![0.0; estimate_count],
             needed,
+            channels,
             x: vec![0.0; closed_loop.plant_dimension()],
             scratch: closed_loop.scratch(),
             cancelled_at: None,
@@ -105,7 +109,7 @@ impl<'s> Sampling<'s> {
                     at += 1;
                 });
             }
-            closed_loop.observe(s, &self.x, recorded, &self.estimates, history, &mut self.scratch);
+            closed_loop.observe(s, &self.x, recorded, &self.channels, &self.estimates, history, &mut self.scratch);
             let row = &mut self.row;
             let offsets = network.state_offsets();
             row[0] = s;

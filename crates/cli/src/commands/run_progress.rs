@@ -23,7 +23,7 @@ impl RunProgress {
     pub fn new(horizon: f64) -> Self {
         let bar = std::io::stderr().is_terminal().then(|| {
             let bar = ProgressBar::with_draw_target(Some((horizon * 1e3).round() as u64), ProgressDrawTarget::hidden());
-            let template = "{bar:40} t = {msg} s of simulated time  {elapsed} elapsed, ETA {eta}";
+            let template = "{bar:30} t = {msg} s simulated, {elapsed} elapsed, ETA {eta}";
             if let Ok(style) = ProgressStyle::with_template(template) {
                 bar.set_style(style);
             }
