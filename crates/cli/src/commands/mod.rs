@@ -12,6 +12,7 @@ mod parallel;
 mod plot;
 mod readings;
 mod resume;
+mod run_progress;
 mod simulate;
 mod sweep;
 mod threshold;
