@@ -5,10 +5,10 @@
 use std::path::Path;
 
 use resilient_cases::{BUILTIN_SCENARIOS, builtin};
-use resilient_output::ScenarioSource;
+use resilient_output::{ScenarioSource, sha256_hex};
 use resilient_simulation::Scenario;
 
-use crate::{ScenarioFile, ScenarioFileError, load_file, load_str};
+use crate::{ScenarioFile, ScenarioFileError, load_file, load_str, report};
 
 /// A scenario as named: the checked scenario, where it came from (for a run's manifest: a file's SHA-256 is of
 /// exactly the bytes that were read and validated), and the warnings of a file.
@@ -58,27 +58,45 @@ pub fn is_file(name: &str) -> bool {
     name.ends_with(".toml") || Path::new(name).is_file()
 }
 
-/// The scenario `name` names: a built-in one, or a file read and validated.
+/// The scenario `name` names: a built-in one, or a file read and validated ([`is_file`] tells which).
 pub fn named(name: &str) -> Result<NamedScenario, NameError> {
-    if is_file(name) {
-        let text = std::fs::read(name).ok().and_then(|bytes| String::from_utf8(bytes).ok());
-        return match text {
-            Some(text) => {
-                let file = load_str(&text, name)?;
-                Ok(NamedScenario {
-                    scenario: file.scenario.clone(),
-                    source: ScenarioSource::file(name, Path::new(name), text.as_bytes()),
-                    warnings: file.warnings(),
-                    file: Some(file),
-                })
-            }
-            // Unreadable or not UTF-8: the file loader says which, with the file's name.
-            None => Err(load_file(name)
-                .err()
-                .unwrap_or_else(|| ScenarioFileError::whole_file(name, "the file changed while it was read"))
-                .into()),
-        };
+    if is_file(name) { named_file(name) } else { named_builtin(name) }
+}
+
+/// The scenario file at `path`, read and validated.
+pub fn named_file(path: &str) -> Result<NamedScenario, NameError> {
+    match std::fs::read(path).ok().and_then(|bytes| String::from_utf8(bytes).ok()) {
+        Some(text) => {
+            let file = load_str(&text, path)?;
+            Ok(NamedScenario {
+                scenario: file.scenario.clone(),
+                source: ScenarioSource::file(path, Path::new(path), text.as_bytes()),
+                warnings: file.warnings(),
+                file: Some(file),
+            })
+        }
+        // Unreadable or not UTF-8: the file loader says which, with the file's name.
+        None => Err(load_file(path)
+            .err()
+            .unwrap_or_else(|| ScenarioFileError::whole_file(path, "the file changed while it was read"))
+            .into()),
     }
+}
+
+/// The text of a scenario file, validated; `name` names it in messages (`NAME:3:7: …`) and becomes the scenario's
+/// name. Its source records the SHA-256 of the text, without a file.
+pub fn named_text(text: &str, name: &str) -> Result<NamedScenario, NameError> {
+    let file = load_str(text, name)?;
+    Ok(NamedScenario {
+        scenario: file.scenario.clone(),
+        source: ScenarioSource { name: name.to_string(), file: None, sha256: Some(sha256_hex(text.as_bytes())) },
+        warnings: file.warnings(),
+        file: Some(file),
+    })
+}
+
+/// The built-in scenario `name` (`paper:bounded-duration`, `network:ring:100`).
+pub fn named_builtin(name: &str) -> Result<NamedScenario, NameError> {
     match builtin(name) {
         Some(Ok(scenario)) => {
             Ok(NamedScenario { scenario, source: ScenarioSource::builtin(name), warnings: Vec::new(), file: None })
@@ -89,5 +107,22 @@ pub fn named(name: &str) -> Result<NamedScenario, NameError> {
             let suggestion = resilient_text::suggest::closest(name, &names).map(str::to_string);
             Err(NameError::Unknown { name: name.to_string(), suggestion })
         }
+    }
+}
+
+impl NamedScenario {
+    /// What `resilient check NAME` prints: the report of what the scenario defines (with a file's expressions),
+    /// then `NAME is valid`, with the number of warnings.
+    pub fn check_report(&self, name: &str) -> String {
+        let report = match &self.file {
+            Some(file) => file.report(),
+            None => report(&self.scenario, None),
+        };
+        let warnings = match crate::warnings(&self.scenario).len() {
+            0 => String::new(),
+            1 => " (1 warning)".to_string(),
+            n => format!(" ({n} warnings)"),
+        };
+        format!("{report}\n{name} is valid{warnings}\n")
     }
 }
