@@ -186,36 +186,9 @@ impl RunFlags {
     }
 }
 
-/// What a `--horizon` shorter than the schedule does to it, in one line: windows that start at or after the horizon
-/// do not act in the run, a window that ends after it is cut there. (A scenario file whose own horizon does that is
-/// refused or warned about when it is read; the flag is the quick way to look at the start of a run, so it warns.)
+/// What a `--horizon` shorter than the schedule does to it, in one line (see [`Scenario::horizon_cut`]). (A scenario
+/// file whose own horizon does that is refused or warned about when it is read; the flag is the quick way to look at
+/// the start of a run, so it warns.)
 pub fn horizon_warning(scenario: &Scenario) -> Option<String> {
-    let horizon = scenario.settings().horizon;
-    let windows = scenario.schedule().windows();
-    let ignored: Vec<usize> = (0..windows.len()).filter(|&k| windows[k].start >= horizon).collect();
-    let cut: Vec<usize> =
-        (0..windows.len()).filter(|&k| windows[k].start < horizon && windows[k].end() > horizon).collect();
-    let mut parts = Vec::new();
-    if !ignored.is_empty() {
-        let verb = if ignored.len() == 1 { "starts at or after it and does" } else { "start at or after it and do" };
-        parts.push(format!("{} {verb} not act", window_list(&ignored)));
-    }
-    if !cut.is_empty() {
-        let verb = if cut.len() == 1 { "ends" } else { "end" };
-        parts.push(format!(
-            "{} {verb} after it and {} cut there",
-            window_list(&cut),
-            if cut.len() == 1 { "is" } else { "are" }
-        ));
-    }
-    if parts.is_empty() {
-        return None;
-    }
-    Some(format!("--horizon {horizon} s: anomaly {} (the summary lists the schedule as given)", parts.join("; ")))
-}
-
-/// `window 3`, `windows 2, 5`, `windows 2–6` (1-based) for 0-based indices in increasing order.
-fn window_list(indices: &[usize]) -> String {
-    let numbers: Vec<usize> = indices.iter().map(|k| k + 1).collect();
-    resilient_text::list::items(&numbers, "window", "windows")
+    scenario.horizon_cut().map(|cut| format!("--horizon {} s: {cut}", scenario.settings().horizon))
 }

@@ -246,3 +246,41 @@ impl Overrides {
         parameters.check().map_err(OverrideError::Scenario)
     }
 }
+
+impl Scenario {
+    /// What a horizon shorter than the schedule does to it, for a warning: windows that start at or after the horizon
+    /// do not act in the run, a window that ends after it is cut there (`anomaly windows 5–6 start at or after it and
+    /// do not act; window 4 ends after it and is cut there (the summary lists the schedule as given)`). `None` when
+    /// the schedule fits. Each interface puts the horizon in front in its own words (`--horizon 3 s: …`).
+    pub fn horizon_cut(&self) -> Option<String> {
+        let horizon = self.settings().horizon;
+        let windows = self.schedule().windows();
+        let ignored: Vec<usize> = (0..windows.len()).filter(|&k| windows[k].start >= horizon).collect();
+        let cut: Vec<usize> =
+            (0..windows.len()).filter(|&k| windows[k].start < horizon && windows[k].end() > horizon).collect();
+        let mut parts = Vec::new();
+        if !ignored.is_empty() {
+            let verb =
+                if ignored.len() == 1 { "starts at or after it and does" } else { "start at or after it and do" };
+            parts.push(format!("{} {verb} not act", window_list(&ignored)));
+        }
+        if !cut.is_empty() {
+            let verb = if cut.len() == 1 { "ends" } else { "end" };
+            parts.push(format!(
+                "{} {verb} after it and {} cut there",
+                window_list(&cut),
+                if cut.len() == 1 { "is" } else { "are" }
+            ));
+        }
+        if parts.is_empty() {
+            return None;
+        }
+        Some(format!("anomaly {} (the summary lists the schedule as given)", parts.join("; ")))
+    }
+}
+
+/// `window 3`, `windows 2, 5`, `windows 2–6` (1-based) for 0-based indices in increasing order.
+fn window_list(indices: &[usize]) -> String {
+    let numbers: Vec<usize> = indices.iter().map(|k| k + 1).collect();
+    resilient_text::list::items(&numbers, "window", "windows")
+}

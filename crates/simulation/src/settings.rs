@@ -204,6 +204,11 @@ pub enum SettingError {
         /// Subsystems in the network.
         count: usize,
     },
+    /// A recorded subsystem is listed twice.
+    RecordedTwice {
+        /// 1-based.
+        subsystem: usize,
+    },
     /// A sample grid has more than [`MAX_SAMPLES`] points.
     TooManySamples {
         /// [`Setting::Sample`] or [`Setting::MetricInterval`].
@@ -254,7 +259,7 @@ impl SettingError {
             | SettingError::StepLongerThanDelay { .. }
             | SettingError::TooManySteps { .. } => Setting::Dt,
             SettingError::ToleranceTooTight { .. } => Setting::Rtol,
-            SettingError::NoSuchSubsystem { .. } => Setting::Record,
+            SettingError::NoSuchSubsystem { .. } | SettingError::RecordedTwice { .. } => Setting::Record,
             SettingError::TrajectoryTooLarge { .. } => Setting::Sample,
             SettingError::HistoryTooLarge { .. } => Setting::Delay,
         }
@@ -282,6 +287,7 @@ impl SettingError {
             SettingError::NoSuchSubsystem { subsystem, count } => {
                 format!("subsystem {subsystem} does not exist (the network has {count})")
             }
+            SettingError::RecordedTwice { subsystem } => format!("subsystem {subsystem} is listed twice"),
             SettingError::TooManySamples { interval, samples, horizon, .. } => {
                 format!("{interval} s gives {samples:.3e} samples over {horizon} s; the limit is {MAX_SAMPLES}")
             }
@@ -357,6 +363,12 @@ impl SimulationSettings {
             && let Some(bad) = recorded.iter().find(|&&i| i >= subsystem_count)
         {
             return Err(SettingError::NoSuchSubsystem { subsystem: bad + 1, count: subsystem_count });
+        }
+        if let Some(recorded) = &self.recorded_subsystems {
+            let mut seen = vec![false; subsystem_count];
+            if let Some(&twice) = recorded.iter().find(|&&i| std::mem::replace(&mut seen[i], true)) {
+                return Err(SettingError::RecordedTwice { subsystem: twice + 1 });
+            }
         }
         for (setting, interval) in
             [(Setting::Sample, self.sample_interval), (Setting::MetricInterval, self.metric_interval)]

@@ -301,6 +301,19 @@ fn a_delay_shorter_than_the_step_is_refused() {
     assert!(error.contains("dt") && error.contains("τ"), "{error}");
 }
 
+/// The recorded subsystems must exist, each listed once (the trajectory's columns are named by subsystem).
+#[test]
+fn recorded_subsystems_are_checked() {
+    for (recorded, message) in
+        [(vec![0, 0], "subsystem 1 is listed twice"), (vec![1], "subsystem 2 does not exist (the network has 1)")]
+    {
+        let mut parameters = scalar_parameters(no_uncertainty(), 1.0, vec![], rk4(0.01, 2.0));
+        parameters.settings.recorded_subsystems = Some(recorded);
+        let error = parameters.check().unwrap_err().to_string();
+        assert_eq!(error, format!("simulation setting `record` {message}"));
+    }
+}
+
 /// The uniform sample grid does not depend on the step.
 #[test]
 fn samples_are_on_the_requested_grid_whatever_the_step() {
