@@ -152,8 +152,12 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
             return Err(input(field, format!("must be a finite number ≥ 0, got {v}")));
         }
     }
-    if options.sampling.samples == 0 {
-        return Err(input("samples", "must be at least 1"));
+    let samples = options.sampling.samples;
+    if !(1..=SamplingSettings::MAX_SAMPLES).contains(&samples) {
+        return Err(input(
+            "samples",
+            format!("must be between 1 and {}, got {samples}", SamplingSettings::MAX_SAMPLES),
+        ));
     }
     let everything_given =
         overrides.alpha.is_some() && overrides.beta.is_some() && overrides.pi.is_some() && overrides.omega.is_some();

@@ -132,6 +132,12 @@ pub struct SamplingSettings {
     pub refinement_tolerance: f64,
 }
 
+impl SamplingSettings {
+    /// The most samples an analysis may ask for: each is evaluated for every constant and subsystem, and 10⁸
+    /// already take hours.
+    pub const MAX_SAMPLES: usize = 100_000_000;
+}
+
 impl Default for SamplingSettings {
     /// 4096 samples, 8 refinements, tolerance 1e-10.
     fn default() -> Self {

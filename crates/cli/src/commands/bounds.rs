@@ -35,9 +35,6 @@ fn emit(text: &str) -> Result<ExitCode, Failure> {
     }
 }
 
-/// The most low-discrepancy samples `--samples` may ask for.
-const MAX_SAMPLES: usize = 100_000_000;
-
 fn non_negative(flag: &str, value: f64) -> Result<f64, Failure> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
@@ -77,9 +74,11 @@ fn options(args: &BoundsArgs, scenario: &Scenario) -> Result<AnalysisOptions, Fa
         options.vartheta = vartheta.clone();
     }
     if let Some(samples) = args.samples {
-        // Each sample is evaluated for every constant and subsystem: 10⁸ already takes hours.
-        if !(1..=MAX_SAMPLES).contains(&samples) {
-            return Err(input(format!("--samples must be between 1 and {MAX_SAMPLES}, got {samples}")));
+        if !(1..=SamplingSettings::MAX_SAMPLES).contains(&samples) {
+            return Err(input(format!(
+                "--samples must be between 1 and {}, got {samples}",
+                SamplingSettings::MAX_SAMPLES
+            )));
         }
         options.sampling = SamplingSettings { samples, ..options.sampling };
     }
