@@ -316,6 +316,11 @@ impl<'a> ThresholdProblem<'a> {
         Ok(problem)
     }
 
+    /// The scenario searched on.
+    pub fn base(&self) -> &'a Scenario {
+        self.base
+    }
+
     /// The parameter.
     pub fn parameter(&self) -> ScheduleParameter {
         self.parameter

@@ -38,12 +38,10 @@ pub fn run(cli: Cli) -> Result<ExitCode, Failure> {
     }
 }
 
-/// The bounds of Theorems 1–2 for `scenario` with the default options of `resilient bounds` (θ̄ = λ̄ = ϑ_i = 1,
-/// Lipschitz constants estimated over the default box), for the commands that compare with them (`threshold`,
-/// `map`). The bounds do not depend on the scenario's own run, so it is not checked.
+/// The bounds of Theorems 1–2 that `map` compares with (see
+/// [`resilient_experiments::threshold_request::comparison_bounds`]).
 pub fn theorem_bounds(scenario: &resilient_simulation::Scenario) -> Result<resilient_bounds::BoundsReport, String> {
-    let options = resilient_bounds::AnalysisOptions { check_run: false, ..Default::default() };
-    resilient_bounds::analyse(scenario, &options).map_err(|e| format!("the bounds: {e}"))
+    resilient_experiments::threshold_request::comparison_bounds(scenario)
 }
 
 /// The command line as typed, for summaries and manifests, starting `resilient` whatever path ran the binary (so a

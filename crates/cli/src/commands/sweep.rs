@@ -4,8 +4,8 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use resilient_experiments::sweep::{
-    METADATA_JSON, PARQUET_AVAILABLE, RESULTS_CSV, RESULTS_PARQUET, Shard, SweepMetadata, SweepPlan, SweepTable,
-    fingerprint, records_csv,
+    LoadedSweep, METADATA_JSON, PARQUET_AVAILABLE, RESULTS_CSV, RESULTS_PARQUET, Shard, SweepMetadata, SweepPlan,
+    SweepTable, records_csv,
 };
 use resilient_output::{ScenarioSource, check_directory, scenario_settings, schedule_seeds, write_atomic};
 
@@ -107,7 +107,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         &plan,
         &records,
         args.file.display().to_string(),
-        fingerprint(&[&bytes, env!("CARGO_PKG_VERSION").as_bytes()]),
+        LoadedSweep::fingerprint_of(&bytes),
         shard,
         pool.current_num_threads(),
         wall,

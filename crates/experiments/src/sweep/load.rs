@@ -8,7 +8,7 @@ use resilient_output::ScenarioSource;
 use resilient_scenario::NameError;
 use resilient_simulation::{Override, OverrideError};
 
-use super::{SweepError, SweepFile, SweepPlan};
+use super::{SweepError, SweepFile, SweepPlan, fingerprint};
 
 /// A sweep file read and planned.
 #[derive(Debug, Clone)]
@@ -21,6 +21,18 @@ pub struct LoadedSweep {
     pub base: ScenarioSource,
     /// The base scenario file's warnings.
     pub warnings: Vec<String>,
+}
+
+impl LoadedSweep {
+    /// The sweep's fingerprint: shards merge only with shards of the same sweep file run by the same version.
+    pub fn fingerprint(&self) -> String {
+        Self::fingerprint_of(&self.bytes)
+    }
+
+    /// The fingerprint of a sweep file of these bytes ([`fingerprint`] of the bytes and this version).
+    pub fn fingerprint_of(bytes: &[u8]) -> String {
+        fingerprint(&[bytes, env!("CARGO_PKG_VERSION").as_bytes()])
+    }
 }
 
 /// Why a sweep file does not give a plan; each names the file.
