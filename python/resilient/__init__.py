@@ -126,6 +126,7 @@ def simulate(
     *,
     omega: Optional[str] = None,
     replay: Optional[str] = None,
+    robust: Optional[str] = None,
     integrator: Optional[str] = None,
     dt: Optional[float] = None,
     rtol: Optional[float] = None,
@@ -142,7 +143,8 @@ def simulate(
     ``scenario`` is a built-in name (``"paper:bounded-duration"``, ``"network:ring:100"``), the path of a scenario
     file, or a :class:`Scenario`. The keywords are the flags of ``resilient simulate`` with the same meaning and
     defaults (``None`` keeps the scenario's own): ``omega`` (``"one"``, ``"norm"``, ``"norm1"``), ``replay``
-    (``"measurements"``, ``"controller"``), ``integrator`` (``"rk4"``, ``"dp5"``), ``dt``, ``rtol``, ``atol``,
+    (``"measurements"``, ``"controller"``), ``robust`` (the robust law of eq. 13, 17: ``"literal"``, the default,
+    ``"sign"``, ``"smooth"`` or ``"smooth:ε"``), ``integrator`` (``"rk4"``, ``"dp5"``), ``dt``, ``rtol``, ``atol``,
     ``horizon``, ``sample``, ``sigma``, ``max_memory`` (bytes), ``record`` (``"all"`` or 1-based subsystem
     numbers) and ``weights``. Raises :class:`ScenarioError` for bad input, :class:`SimulationError` when the run
     cannot be carried out (a diverging run is a result: see ``Run.diverged``), ``KeyboardInterrupt`` on Ctrl-C.
@@ -152,6 +154,7 @@ def simulate(
             scenario,
             omega=omega,
             replay=replay,
+            robust=robust,
             integrator=integrator,
             dt=dt,
             rtol=rtol,

@@ -54,6 +54,7 @@ def simulate(
     *,
     omega: Optional[str] = None,
     replay: Optional[str] = None,
+    robust: Optional[str] = None,
     integrator: Optional[str] = None,
     dt: Optional[float] = None,
     rtol: Optional[float] = None,

@@ -103,7 +103,7 @@ impl BoxSpec {
     scenario, *, theta_bar = None, lambda_bar = None, vartheta = None, lipschitz_alpha = None, lipschitz_beta = None,
     lipschitz_pi = None, lipschitz_omega = None, r#box = None, samples = None,
     omega = None, replay = None, integrator = None, dt = None, rtol = None, atol = None, horizon = None,
-    sample = None, sigma = None, max_memory = None
+    sample = None, sigma = None, max_memory = None, robust = None
 ))]
 pub fn bounds(
     py: Python<'_>,
@@ -127,8 +127,10 @@ pub fn bounds(
     sample: Option<f64>,
     sigma: Option<f64>,
     max_memory: Option<u64>,
+    robust: Option<String>,
 ) -> PyResult<String> {
-    let keywords = RunKeywords { omega, sigma, integrator, dt, rtol, atol, horizon, sample, replay, max_memory };
+    let keywords =
+        RunKeywords { omega, sigma, integrator, dt, rtol, atol, horizon, sample, replay, max_memory, robust };
     let state_box = guarded(|| r#box.as_ref().map(BoxSpec::read).transpose())?;
     let (json, warnings) = guarded(|| {
         py.detach(|| {
@@ -171,7 +173,7 @@ pub fn bounds(
     scenario, vary = "duration".to_string(), *, window = None, tol = None, points = None, min = None, max = None,
     threads = None,
     omega = None, replay = None, integrator = None, dt = None, rtol = None, atol = None, horizon = None,
-    sample = None, sigma = None, max_memory = None
+    sample = None, sigma = None, max_memory = None, robust = None
 ))]
 pub fn threshold(
     py: Python<'_>,
@@ -193,8 +195,10 @@ pub fn threshold(
     sample: Option<f64>,
     sigma: Option<f64>,
     max_memory: Option<u64>,
+    robust: Option<String>,
 ) -> PyResult<String> {
-    let keywords = RunKeywords { omega, sigma, integrator, dt, rtol, atol, horizon, sample, replay, max_memory };
+    let keywords =
+        RunKeywords { omega, sigma, integrator, dt, rtol, atol, horizon, sample, replay, max_memory, robust };
     let (json, warnings) = guarded(|| {
         py.detach(|| {
             let varied = Varied::parse(&vary).map_err(errors::request)?;

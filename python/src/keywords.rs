@@ -2,7 +2,7 @@
 //! into the library's [`Overrides`], which applies and checks them as it does for the command line and sweep files.
 
 use resilient_anomaly::ReplayMode;
-use resilient_controller::StandardBound;
+use resilient_controller::{StandardBound, StandardRobustLaw};
 use resilient_simulation::{IntegratorKind, Overrides, Scenario};
 use resilient_text::number;
 
@@ -32,6 +32,8 @@ pub struct RunKeywords {
     pub replay: Option<String>,
     /// `max_memory=`, in bytes.
     pub max_memory: Option<u64>,
+    /// `robust=`: `literal`, `sign`, `smooth` or `smooth:ε` (eq. 13, 17).
+    pub robust: Option<String>,
 }
 
 /// A keyword that takes one of a few words.
@@ -74,6 +76,14 @@ impl RunKeywords {
             sample: self.sample,
             replay: choice("replay", &self.replay, ReplayMode::from_keyword, "measurements or controller")?,
             max_memory: self.max_memory,
+            robust: self
+                .robust
+                .as_deref()
+                .map(|given| {
+                    StandardRobustLaw::from_keyword(given)
+                        .map_err(|message| input(format!("{}{given:?}: {message}", keyword("robust"))))
+                })
+                .transpose()?,
         })
     }
 
@@ -111,6 +121,7 @@ impl RunKeywords {
         word("omega", &self.omega);
         word("integrator", &self.integrator);
         word("replay", &self.replay);
+        word("robust", &self.robust);
         for (name, value) in [
             ("sigma", self.sigma),
             ("dt", self.dt),

@@ -209,7 +209,7 @@ impl NativeRun {
 #[pyfunction]
 #[pyo3(signature = (
     scenario, *, omega = None, replay = None, integrator = None, dt = None, rtol = None, atol = None, horizon = None,
-    sample = None, sigma = None, max_memory = None, record = None, weights = false
+    sample = None, sigma = None, max_memory = None, robust = None, record = None, weights = false
 ))]
 pub fn simulate(
     py: Python<'_>,
@@ -224,10 +224,12 @@ pub fn simulate(
     sample: Option<f64>,
     sigma: Option<f64>,
     max_memory: Option<u64>,
+    robust: Option<String>,
     record: Option<Record>,
     weights: bool,
 ) -> PyResult<NativeRun> {
-    let keywords = RunKeywords { omega, sigma, integrator, dt, rtol, atol, horizon, sample, replay, max_memory };
+    let keywords =
+        RunKeywords { omega, sigma, integrator, dt, rtol, atol, horizon, sample, replay, max_memory, robust };
     let (run, warnings) = guarded(|| {
         py.detach(|| {
             let (resolved, changed, warnings) = keywords.prepare(&scenario)?;

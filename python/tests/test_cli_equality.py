@@ -42,6 +42,8 @@ CASES = [
      ["--record", "1,3", "--dt", "0.005", "--horizon", "3", "--sigma", "0.4"]),
     (str(SCENARIOS / "examples" / "kind-mixed.toml"), {"horizon": 5, "weights": True}, ["--horizon", "5", "--weights"]),
     (str(SCENARIOS / "examples" / "third-order-arm.toml"), {}, []),
+    ("paper:bounded-duration", {"robust": "sign", "horizon": 4}, ["--robust", "sign", "--horizon", "4"]),
+    ("paper:baseline", {"robust": "smooth:0.05", "horizon": 2}, ["--robust", "smooth:0.05", "--horizon", "2"]),
 ]
 
 
@@ -106,7 +108,8 @@ def test_check_prints_what_the_command_prints(cli, spec):
           "theta_bar": 4, "lambda_bar": 2, "vartheta": [1, 2, 3, 4], "lipschitz_omega": 1.5},
          ["--box=-1:3,-9:3;-2:3,-8:3;-1:4,-9:3;-1:3,-7:3", "--theta-bar", "4", "--lambda-bar", "2",
           "--vartheta", "1,2,3,4", "--lipschitz-omega", "1.5"]),
-        ({"samples": 256, "horizon": 10, "dt": 0.002}, ["--samples", "256", "--horizon", "10", "--dt", "0.002"]),
+        ({"samples": 256, "horizon": 10, "dt": 0.002, "robust": "sign"},
+         ["--samples", "256", "--horizon", "10", "--dt", "0.002", "--robust", "sign"]),
     ],
 )
 def test_bounds_are_the_commands_json(cli, options, flags):
@@ -119,8 +122,9 @@ def test_bounds_are_the_commands_json(cli, options, flags):
     [
         ("paper:bounded-duration", "duration", {"horizon": 4, "tol": 0.01, "points": 6},
          ["--horizon", "4", "--tol", "0.01", "--points", "6"]),
-        ("paper:bounded-duration", "delay", {"horizon": 4, "tol": 0.02, "points": 4, "window": 2, "threads": 1},
-         ["--horizon", "4", "--tol", "0.02", "--points", "4", "--window", "2", "--threads", "1"]),
+        ("paper:bounded-duration", "delay",
+         {"horizon": 4, "tol": 0.02, "points": 4, "window": 2, "threads": 1, "robust": "smooth"},
+         ["--horizon", "4", "--tol", "0.02", "--points", "4", "--window", "2", "--threads", "1", "--robust", "smooth"]),
         (str(SCENARIOS / "examples" / "kind-bias.toml"), "bias", {"tol": 0.05, "points": 4, "horizon": 6},
          ["--tol", "0.05", "--points", "4", "--horizon", "6"]),
     ],

@@ -76,6 +76,8 @@ def test_toml_text_is_named_in_its_messages(cli, tmp_path):
         ({"record": [5]}, "record=: subsystem 5 does not exist (the network has 4)"),
         ({"record": "some"}, 'record= must be "all" or a list of subsystem numbers, got "some"'),
         ({"max_memory": 10}, "max_memory= must be at least 1000 bytes, got 10"),
+        ({"robust": "sgn"}, 'robust="sgn": must be literal, sign, smooth or smooth:ε, got `sgn`'),
+        ({"robust": "smooth:0"}, 'robust="smooth:0": the ε of `smooth:ε` must be a finite number > 0, got `0`'),
         ({"sample": 1e-4, "max_memory": 10_000_000},
          "sample=: 0.0001 s gives a trajectory of 150001 samples × 30 columns = 36.0 MB in memory, above the limit "
          "of 10.0 MB; sample less often (sample=), record fewer subsystems (record=), or raise the limit "
