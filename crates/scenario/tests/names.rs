@@ -14,14 +14,14 @@ fn a_files_text_is_the_file_without_a_path() {
     let path = example("first-order-chain.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     let file = named_file(&path).unwrap();
-    let from_text = named_text(&text, "rooms").unwrap();
-    assert_eq!(from_text.scenario.name(), "rooms");
-    assert_eq!(from_text.source.name, "rooms");
+    let from_text = named_text(&text, "<chain>").unwrap();
+    assert_eq!(from_text.scenario.name(), "<chain>");
+    assert_eq!(from_text.source.name, "<chain>");
     assert_eq!(from_text.source.file, None);
     assert_eq!(from_text.source.sha256, file.source.sha256, "the digest of the same bytes");
     assert_eq!(file.source.file.as_deref(), Some(path.as_str()));
     // The same system: the report differs only in the name it is given.
-    assert_eq!(from_text.check_report("rooms").replace("rooms", &path), file.check_report(&path));
+    assert_eq!(from_text.check_report("<chain>").replace("<chain>", &path), file.check_report(&path));
     // `named` tells a file by its name.
     assert_eq!(named(&path).unwrap().source, file.source);
 }
