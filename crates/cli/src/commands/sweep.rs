@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use resilient_experiments::sweep::journal::SweepIdentity;
 use resilient_experiments::sweep::{
-    METADATA_JSON, PARQUET_AVAILABLE, RESULTS_CSV, RESULTS_PARQUET, Shard, SweepMetadata, SweepPlan, SweepTable,
-    fingerprint, records_csv,
+    LoadedSweep, METADATA_JSON, PARQUET_AVAILABLE, RESULTS_CSV, RESULTS_PARQUET, Shard, SweepMetadata, SweepPlan,
+    SweepTable, records_csv,
 };
 use resilient_output::{ScenarioSource, scenario_settings, schedule_seeds, write_atomic};
 
@@ -94,7 +94,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode, Failure> {
         Some(shard) => shard.runs(plan.len()),
         None => (0..plan.len()).collect(),
     };
-    let fingerprint = fingerprint(&[&bytes, env!("CARGO_PKG_VERSION").as_bytes()]);
+    let fingerprint = LoadedSweep::fingerprint_of(&bytes);
     let base_settings = scenario_settings(plan.base());
     let decisive = decisive_settings(plan.base(), base_source.sha256.as_deref());
     let identity = SweepIdentity::new(&plan, args.file.display().to_string(), fingerprint.clone(), &decisive, shard);

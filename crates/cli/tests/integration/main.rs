@@ -12,7 +12,7 @@ mod matrix;
 mod messages;
 mod paper;
 mod readme;
-mod robust;
 mod resume;
+mod robust;
 mod scenario_files;
 mod simulate;
