@@ -46,6 +46,7 @@ pub struct RawSubsystem {
     pub interconnection: Option<Spanned<RawInterconnection>>,
     pub basis: Option<Spanned<RawBasis>>,
     pub omega: Option<Spanned<String>>,
+    pub robust: Option<Spanned<String>>,
     pub initial_weights: Option<Spanned<Numbers>>,
     pub initial_bounding_parameter: Option<Number>,
     pub weight_adaptation_gain: Option<Spanned<Numbers>>,

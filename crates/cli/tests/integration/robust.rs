@@ -115,3 +115,25 @@ fn the_default_smooth_law_is_resolved_by_both_integrators_and_dp5_refuses_the_si
     let stderr = text(&out.stderr);
     assert!(stderr.contains("switches on z_in = 0") && stderr.contains("rk4") && stderr.contains("smooth"), "{stderr}");
 }
+
+/// `robust` in `[defaults]` and per subsystem: the subsystem's own value wins, `check` shows both, the summary
+/// records them.
+#[test]
+fn a_scenario_file_sets_the_law_in_its_defaults_and_per_subsystem() {
+    let dir = TempDir::new("robust-file");
+    std::fs::create_dir_all(dir.path()).unwrap();
+    let file = dir.path().join("laws.toml");
+    std::fs::write(
+        &file,
+        "[defaults]\nrobust = \"sign\"\nnominal = \"-sin(x1)\"\n\n[[subsystem]]\nname = \"a\"\norder = 2\n\
+         initial_state = [1, 0]\ngain = 2\n\n[[subsystem]]\nname = \"b\"\norder = 2\ninitial_state = [0.5, 0]\n\
+         gain = 1.5\nrobust = \"smooth:0.1\"\ninterconnection = { a = \"0.2*a.x1\" }\n\n[simulation]\nhorizon = 1\n",
+    )
+    .unwrap();
+    let out = resilient(&["check", path(&file)]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("robust law") && stdout.contains("sign") && stdout.contains("smooth:0.1"), "{stdout}");
+    let (summary, ..) = run(&[path(&file)]);
+    assert_eq!(summary["robust"], serde_json::json!(["sign", "smooth:0.1"]));
+}

@@ -5,7 +5,8 @@ use std::ops::Range;
 use std::sync::Arc;
 
 use resilient_controller::{
-    BasisChoice, BoundingChoice, CentreLayout, ControllerSettings, GaussianRbfSettings, Projection, StandardBound,
+    BasisChoice, BoundingChoice, CentreLayout, ControllerSettings, GaussianRbfSettings, Projection, RobustChoice,
+    StandardBound, StandardRobustLaw,
 };
 use toml::Spanned;
 
@@ -155,9 +156,15 @@ impl Builder<'_> {
                 })
             }
         };
+        let robust = match merged.get(|s| s.robust.as_ref()) {
+            None => StandardRobustLaw::Literal,
+            Some((text, from_defaults)) => StandardRobustLaw::from_keyword(text.get_ref().trim())
+                .map_err(|message| self.error(span(text), field_context(table, "robust", from_defaults), message))?,
+        };
         let settings = ControllerSettings {
             gain,
             basis: BasisChoice::Gaussian(basis),
+            robust: RobustChoice::Standard(robust),
             bounding,
             initial_weights,
             initial_bounding_parameter,
