@@ -169,6 +169,10 @@ pub struct PaperArgs {
     /// Worker threads.
     #[command(flatten)]
     pub threads: Threads,
+    /// Also search every reading of the open choices (288 × 5 scenarios, as `resilient readings`) and add its
+    /// section, figure and tables to the report.
+    #[arg(long)]
+    pub explore: bool,
 }
 
 /// `resilient plot`.

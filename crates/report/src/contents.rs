@@ -56,6 +56,7 @@ pub fn document(
     figures_section(&mut doc, report, figures);
     tables_section(&mut doc, report);
     claims_section(&mut doc, report);
+    crate::reading_space::section(&mut doc, report, figures);
     bounds_section(&mut doc, report);
     thresholds_section(&mut doc, report);
     files_section(&mut doc, report);

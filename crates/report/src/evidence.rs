@@ -49,6 +49,8 @@ pub struct Evidence {
     pub bounds: Vec<BoundsEntry>,
     /// The threshold searches (empty when skipped).
     pub thresholds: Vec<ThresholdEntry>,
+    /// The reading space searched (`--explore`), one result per reading.
+    pub reading_space: Option<Vec<resilient_experiments::readings::ReadingResult>>,
     /// The stages' wall times.
     pub timings: Vec<Timing>,
     /// Worker threads.
@@ -61,7 +63,7 @@ impl Evidence {
     /// The number of stages of `resilient paper` under these settings (its progress lines count them): the runs,
     /// the bounds, the thresholds when searched, and writing.
     pub fn stages(settings: &ReportSettings) -> usize {
-        if settings.thresholds.is_some() { 4 } else { 3 }
+        3 + usize::from(settings.thresholds.is_some()) + usize::from(settings.explore)
     }
 
     /// Runs everything, reporting each stage through `progress`.
@@ -165,7 +167,24 @@ impl Evidence {
                 .collect();
             timings.push(Timing { stage: "thresholds".into(), seconds: clock.elapsed().as_secs_f64() });
         }
-        Ok(Self { settings: settings.clone(), runs, bounds, thresholds, timings, threads, started })
+        let mut reading_space = None;
+        if settings.explore {
+            use resilient_experiments::readings::{ExploreOptions, Reading as OpenChoices, explore};
+            let all = OpenChoices::all();
+            let stage = stages - 1;
+            progress(&format!(
+                "[{stage}/{stages}] the reading space: {} readings × 5 scenarios (resilient readings)",
+                all.len()
+            ));
+            let clock = Instant::now();
+            let never = std::sync::atomic::AtomicBool::new(false);
+            let results = explore(&all, &ExploreOptions { horizon: settings.horizon }, &|_, _| {}, &never)
+                .map_err(|e| ReportError::Input(e.to_string()))?;
+            progress(&format!("      {} readings in {:.1} s", results.len(), clock.elapsed().as_secs_f64()));
+            timings.push(Timing { stage: "reading space".into(), seconds: clock.elapsed().as_secs_f64() });
+            reading_space = Some(results);
+        }
+        Ok(Self { settings: settings.clone(), runs, bounds, thresholds, reading_space, timings, threads, started })
     }
 
     /// The run of a scenario under a reading.

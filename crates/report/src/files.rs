@@ -17,8 +17,8 @@ use crate::contents::{RenderedFigure, document};
 use crate::evidence::{Evidence, Timing};
 use crate::figures::RunPlot;
 use crate::layout::{
-    BOUNDS_CSV, REPORT_HTML, REPORT_JSON, REPORT_MD, TABLES_MD, THRESHOLDS_CSV, bounds_json, figure_jobs, folders,
-    probe_json, table_csv, threshold_json,
+    BOUNDS_CSV, READINGS, READINGS_STEM, REPORT_HTML, REPORT_JSON, REPORT_MD, TABLES_MD, THRESHOLDS_CSV, bounds_json,
+    figure_jobs, folders, probe_json, table_csv, threshold_json,
 };
 use crate::paper::PaperReport;
 use crate::report_json::report_json;
@@ -138,6 +138,25 @@ pub fn write_report(
         })
         .collect::<Result<_, ReportError>>()?;
     let mut figures = BTreeMap::new();
+    if let Some(results) = &evidence.reading_space {
+        use resilient_experiments::readings::output;
+        let horizon = evidence.settings.horizon.unwrap_or(PaperScenario::Baseline.scenario().settings().horizon);
+        let figure = output::figure(results, horizon);
+        let (svg, png) = (render_svg(&figure)?, render_png(&figure)?);
+        for (name, bytes) in [
+            (format!("{READINGS}/readings.csv"), output::to_csv(results).into_bytes()),
+            (format!("{READINGS}/readings.json"), pretty(&output::to_json(results, horizon)).into_bytes()),
+            (format!("{READINGS_STEM}.svg"), svg.into_bytes()),
+            (format!("{READINGS_STEM}.png"), png.clone()),
+        ] {
+            write_atomic(&dir.join(&name), &bytes)?;
+            files.push(name);
+        }
+        let caption = "Claims (a)–(i) of Section V (columns) under every reading of the open choices (rows, most \
+                       claims first); the strips show each row's robust law, replay mode and Ω."
+            .to_string();
+        figures.insert(READINGS_STEM.to_string(), RenderedFigure { alt: figure.title.clone(), caption, png });
+    }
     for (stem, figure) in rendered {
         files.push(format!("{stem}.svg"));
         files.push(format!("{stem}.png"));

@@ -20,6 +20,10 @@ pub const TABLES: &str = "tables";
 pub const BOUNDS: &str = "bounds";
 /// The folder of the threshold searches.
 pub const THRESHOLDS: &str = "thresholds";
+/// The folder of the reading-space search (`--explore`): readings.csv, readings.json, readings.svg/png.
+pub const READINGS: &str = "readings";
+/// The stem of the readings × claims figure.
+pub const READINGS_STEM: &str = "readings/readings";
 /// Every table in Markdown.
 pub const TABLES_MD: &str = "tables/tables.md";
 /// The bounds as CSV, one row per reading, scenario and window.
@@ -59,6 +63,9 @@ pub fn folders(settings: &ReportSettings) -> Vec<String> {
     let mut folders = vec![FIGURES.to_string(), TABLES.into(), BOUNDS.into()];
     if settings.thresholds.is_some() {
         folders.push(THRESHOLDS.into());
+    }
+    if settings.explore {
+        folders.push(READINGS.into());
     }
     for r in settings.readings.iter().skip(1) {
         folders.push(format!("{FIGURES}/{}", r.keyword()));

@@ -40,6 +40,7 @@ pub mod paper;
 pub mod prose;
 pub mod provenance;
 pub mod reading;
+pub mod reading_space;
 pub mod report_json;
 pub mod run;
 pub mod run_figures;

@@ -2,7 +2,7 @@
 //! takes for it.
 
 use resilient_anomaly::ReplayMode;
-use resilient_controller::StandardBound;
+use resilient_controller::{StandardBound, StandardRobustLaw};
 use resilient_simulation::Overrides;
 use serde::Serialize;
 
@@ -19,20 +19,23 @@ pub enum Reading {
     /// Eq. 25 read literally: an attacked controller applies ū_i(t − τ) with its estimates of τ ago
     /// (`--replay controller`).
     ReplayController,
+    /// The robust term with sgn(z_in), the standard design eq. 13 and 17 leave out (`--robust sign`).
+    SignLaw,
 }
 
 impl Reading {
-    /// All four, the defaults first.
-    pub const ALL: [Reading; 4] =
-        [Reading::Defaults, Reading::OmegaOne, Reading::OmegaNorm1, Reading::ReplayController];
+    /// All five, the defaults first.
+    pub const ALL: [Reading; 5] =
+        [Reading::Defaults, Reading::OmegaOne, Reading::OmegaNorm1, Reading::ReplayController, Reading::SignLaw];
 
-    /// `default`, `one`, `norm1`, `controller`: used in file names and on the command line.
+    /// `default`, `one`, `norm1`, `controller`, `sign`: used in file names and on the command line.
     pub fn keyword(self) -> &'static str {
         match self {
             Reading::Defaults => "default",
             Reading::OmegaOne => "one",
             Reading::OmegaNorm1 => "norm1",
             Reading::ReplayController => "controller",
+            Reading::SignLaw => "sign",
         }
     }
 
@@ -48,6 +51,7 @@ impl Reading {
             Reading::OmegaOne => "Ω = 1",
             Reading::OmegaNorm1 => "Ω = ‖x‖₁",
             Reading::ReplayController => "controller replay",
+            Reading::SignLaw => "sign law",
         }
     }
 
@@ -63,6 +67,8 @@ impl Reading {
             (Reading::OmegaNorm1, false) => "Ω = ‖x‖₁",
             (Reading::ReplayController, true) => "Ω = ‖x‖₂, the whole controller replayed",
             (Reading::ReplayController, false) => "Ω = ‖x‖₂ (no window, so nothing is replayed)",
+            (Reading::SignLaw, true) => "Ω = ‖x‖₂, measurements replayed, robust term × sgn(z_in)",
+            (Reading::SignLaw, false) => "Ω = ‖x‖₂, robust term × sgn(z_in)",
         }
     }
 
@@ -79,6 +85,10 @@ impl Reading {
                 "eq. 25 read literally: an attacked subsystem applies ū_i(t − τ), computed with the replayed states \
                  and its estimates θ̂_i, λ̂_i of τ ago; Ω_i = ‖x_i‖₂"
             }
+            Reading::SignLaw => {
+                "the robust term and λ̂_i's update with sgn(z_in), as the design the paper builds on has them: \
+                 ū_i,3 = −λ̂_i Ω_i sgn(z_in), λ̂_i' = ζ_i |z_in| Ω_i (docs/model.md §3); the defaults otherwise"
+            }
         }
     }
 
@@ -89,6 +99,7 @@ impl Reading {
             Reading::OmegaOne => &["--omega", "one"],
             Reading::OmegaNorm1 => &["--omega", "norm1"],
             Reading::ReplayController => &["--replay", "controller"],
+            Reading::SignLaw => &["--robust", "sign"],
         }
     }
 
@@ -99,6 +110,7 @@ impl Reading {
             Reading::OmegaOne => Overrides { omega: Some(StandardBound::One), ..Overrides::default() },
             Reading::OmegaNorm1 => Overrides { omega: Some(StandardBound::ManhattanNorm), ..Overrides::default() },
             Reading::ReplayController => Overrides { replay: Some(ReplayMode::Controller), ..Overrides::default() },
+            Reading::SignLaw => Overrides { robust: Some(StandardRobustLaw::Sign), ..Overrides::default() },
         }
     }
 }
@@ -126,8 +138,11 @@ mod tests {
                 Reading::OmegaOne => ("one", ReplayMode::Measurements),
                 Reading::OmegaNorm1 => ("norm1", ReplayMode::Measurements),
                 Reading::ReplayController => ("norm", ReplayMode::Controller),
+                Reading::SignLaw => ("norm", ReplayMode::Measurements),
             };
             assert_eq!((omega.as_str(), replay), expected, "{reading}");
+            let law = scenario.system().controllers()[0].robust_law().describe();
+            assert_eq!(law, if reading == Reading::SignLaw { "sign" } else { "literal" }, "{reading}");
         }
     }
 }

@@ -9,7 +9,7 @@ use crate::reading::Reading;
 /// What `resilient paper` runs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReportSettings {
-    /// The readings of the open choices (default: all four, the defaults first).
+    /// The readings of the open choices (default: all five, the defaults first).
     pub readings: Vec<Reading>,
     /// A horizon instead of the paper's 15 s (for quick checks; the report says so).
     pub horizon: Option<f64>,
@@ -19,6 +19,8 @@ pub struct ReportSettings {
     pub thresholds: Option<SearchSettings>,
     /// The command line, for the manifest and the report.
     pub command: String,
+    /// Also search the whole reading space (`--explore`: 288 readings × 5 scenarios, `resilient readings`).
+    pub explore: bool,
 }
 
 impl Default for ReportSettings {
@@ -29,6 +31,7 @@ impl Default for ReportSettings {
             dt: None,
             thresholds: Some(SearchSettings::default()),
             command: "resilient paper".into(),
+            explore: false,
         }
     }
 }

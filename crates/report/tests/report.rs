@@ -23,6 +23,7 @@ fn shortened() -> ReportSettings {
         dt: Some(0.005),
         thresholds: Some(SearchSettings { tolerance: 0.25, points: 3, minimum: None, maximum: None }),
         command: "resilient paper --horizon 3 --dt 0.005 --points 3 --tol 0.25".into(),
+        explore: false,
     }
 }
 
@@ -62,9 +63,10 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     let lines = std::sync::Mutex::new(Vec::<String>::new());
     let progress = |line: &str| lines.lock().unwrap().push(line.to_string());
     let report = PaperReport::build(&settings, &progress).unwrap();
-    assert_eq!(report.evidence.runs.len(), 20);
-    assert_eq!(report.evidence.bounds.len(), 16);
-    assert_eq!(report.evidence.thresholds.len(), 20);
+    let readings = Reading::ALL.len();
+    assert_eq!(report.evidence.runs.len(), 5 * readings, "five scenarios per reading");
+    assert_eq!(report.evidence.bounds.len(), 4 * readings, "the four anomaly scenarios per reading");
+    assert_eq!(report.evidence.thresholds.len(), 5 * readings, "five searches per reading");
     let written = write_report(&report, dir.path(), false, &progress).unwrap();
     let lines = lines.into_inner().unwrap();
     for stage in ["[1/4] simulating", "[2/4] resilience bounds", "[3/4] empirical thresholds", "[4/4] writing"] {
@@ -87,7 +89,7 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     .into_iter()
     .map(String::from)
     .collect::<Vec<_>>();
-    for reading in ["one", "norm1", "controller"] {
+    for reading in Reading::ALL.iter().skip(1).map(|r| r.keyword()) {
         for name in [
             "fig05-long-duration",
             "fig07-bounded-duration",
@@ -119,8 +121,8 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     // Tables: the paper's numbers equal docs/model.md §8, read through PaperScenario::paper_mse and as written there.
     let table1 = read_csv(&dir.path().join("tables/table1.csv"));
     let table2 = read_csv(&dir.path().join("tables/table2.csv"));
-    assert_eq!(table1.len(), 4 * 2 * 4, "4 readings × 2 scenarios × 4 states");
-    assert_eq!(table2.len(), 32);
+    assert_eq!(table1.len(), Reading::ALL.len() * 2 * 4, "readings × 2 scenarios × 4 states");
+    assert_eq!(table2.len(), table1.len());
     for (rows, paper, spec) in [
         (&table1, PaperScenario::LongDuration, PAPER_TABLE_I_LONG),
         (&table1, PaperScenario::BoundedDuration, PAPER_TABLE_I_BOUNDED),
@@ -151,7 +153,7 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert!(md_tables.contains("| MSE x_31 | 207 |"));
     assert_no_non_finite("tables.md", &md_tables);
     let bounds = read_csv(&dir.path().join("tables/bounds.csv"));
-    assert_eq!(bounds.len(), 4 * (6 + 6 + 2 + 2), "one row per reading and window");
+    assert_eq!(bounds.len(), Reading::ALL.len() * (6 + 6 + 2 + 2), "one row per reading and window");
     for row in &bounds {
         let log10: f64 = row["t_d_bound_log10"].parse().unwrap();
         assert!((-8.0..-4.0).contains(&log10), "t_d* is microseconds: 10^{log10}");
@@ -185,7 +187,7 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     assert_eq!(html.matches("data:image/png;base64,").count(), figures.len(), "every figure inline");
     assert!(!html.contains("<img src=\"figures/"), "no figure is linked instead of inlined");
     for claim in &report.claims {
-        assert_eq!(claim.checks.len(), 4, "{}: one check per reading", claim.id);
+        assert_eq!(claim.checks.len(), Reading::ALL.len(), "{}: one check per reading", claim.id);
         assert!(md.contains(&claim.statement), "{} in the report", claim.id);
     }
     // Theorem 1 does not cover the paper's 0.63 s windows under any reading: t_d* is microseconds.
@@ -219,7 +221,7 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap()).unwrap();
-    assert_eq!(json["runs"].as_array().unwrap().len(), 20);
+    assert_eq!(json["runs"].as_array().unwrap().len(), 5 * Reading::ALL.len());
     assert_eq!(json["shortened"], true);
     // On disk: exactly the listed files and the manifest (no temporary, nothing unlisted).
     let on_disk = files_below(dir.path());

@@ -27,7 +27,8 @@ pub fn run(args: PaperArgs) -> Result<ExitCode, Failure> {
             let mut readings = vec![Reading::Defaults];
             for keyword in list {
                 let reading = Reading::from_keyword(keyword.trim()).ok_or_else(|| {
-                    input(format!("--readings: `{keyword}` is not a reading; give default, one, norm1, controller"))
+                    let all: Vec<&str> = Reading::ALL.iter().map(|r| r.keyword()).collect();
+                    input(format!("--readings: `{keyword}` is not a reading; give {}", all.join(", ")))
                 })?;
                 if !readings.contains(&reading) {
                     readings.push(reading);
@@ -47,6 +48,7 @@ pub fn run(args: PaperArgs) -> Result<ExitCode, Failure> {
             maximum: None,
         }),
         command: super::command_line(),
+        explore: args.explore,
     };
     settings.validate().map_err(failure)?;
     prepare_report_directory(&args.out, args.force).map_err(failure)?;

@@ -27,18 +27,29 @@ pub fn run(args: ReadingsArgs) -> Result<ExitCode, Failure> {
     let all = Reading::all();
     let horizon = args.horizon.unwrap_or(resilient_cases::paper::PaperScenario::Baseline.scenario().settings().horizon);
     println!(
-        "{} readings × 5 paper scenarios = {} runs, T = {} s, on {} threads",
+        "{} readings × 5 paper scenarios ({} runs: the baseline's is shared by the two replay modes), T = {} s, on {} \
+         threads",
         all.len(),
-        5 * all.len(),
+        4 * all.len() + all.len() / 2,
         resilient_text::number::exact(horizon),
         pool.current_num_threads()
     );
     let start = Instant::now();
-    let bar = progress_bar(5 * all.len());
+    let bar = progress_bar(4 * all.len() + all.len() / 2);
     let options = ExploreOptions { horizon: args.horizon };
     let never = AtomicBool::new(false);
     let results = pool
-        .install(|| readings::explore(&all, &options, &|_, _| bar.inc(1), &never))
+        .install(|| {
+            readings::explore(
+                &all,
+                &options,
+                &|_, total| {
+                    bar.set_length(total as u64);
+                    bar.inc(1)
+                },
+                &never,
+            )
+        })
         .map_err(|e| run_failure(e.to_string()))?;
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
@@ -56,7 +67,7 @@ pub fn run(args: ReadingsArgs) -> Result<ExitCode, Failure> {
         "projection_margin": readings::PROJECTION_MARGIN,
     });
     write_manifest(dir, vec![], settings, vec![], &OUTPUTS)?;
-    println!("{} runs in {}", 5 * all.len(), resilient_text::duration::elapsed(seconds));
+    println!("done in {}", resilient_text::duration::elapsed(seconds));
     println!("readings that hold each claim of Section V:");
     for claim in Claim::ALL {
         let count = results.iter().filter(|r| r.claims.holds(claim)).count();

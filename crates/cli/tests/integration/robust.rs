@@ -137,3 +137,40 @@ fn a_scenario_file_sets_the_law_in_its_defaults_and_per_subsystem() {
     let (summary, ..) = run(&[path(&file)]);
     assert_eq!(summary["robust"], serde_json::json!(["sign", "smooth:0.1"]));
 }
+
+/// `resilient readings` on a shortened horizon: all 288 readings, each with its six choices and nine claims as
+/// true/false, every number finite, the figure written.
+#[test]
+fn the_reading_search_writes_every_reading_and_every_claim() {
+    let dir = TempDir::new("readings");
+    let out = resilient(&["readings", "--horizon", "0.2", "--out", path(dir.path())]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let csv = std::fs::read_to_string(dir.path().join("readings.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 288);
+    let claim_columns: Vec<usize> =
+        (0..header.len()).filter(|&k| header[k].len() > 2 && header[k].as_bytes()[1] == b'_').collect();
+    assert_eq!(claim_columns.len(), 9, "{header:?}");
+    let mut labels = std::collections::BTreeSet::new();
+    for row in &rows {
+        assert_eq!(row.len(), header.len());
+        labels.insert(row[..6].join(" "));
+        for &k in &claim_columns {
+            assert!(row[k] == "true" || row[k] == "false", "{}: {}", header[k], row[k]);
+        }
+        let held = claim_columns.iter().filter(|&&k| row[k] == "true").count();
+        assert_eq!(row[6], held.to_string());
+        for (k, cell) in row.iter().enumerate().skip(7) {
+            if let Ok(v) = cell.parse::<f64>() {
+                assert!(v.is_finite(), "{}: {cell}", header[k]);
+            }
+        }
+    }
+    assert_eq!(labels.len(), 288, "every reading once");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("readings.json")).unwrap()).unwrap();
+    assert_eq!(json["readings"].as_array().unwrap().len(), 288);
+    assert!(std::fs::metadata(dir.path().join("readings.png")).unwrap().len() > 1000);
+}

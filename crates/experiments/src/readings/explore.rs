@@ -98,8 +98,9 @@ pub enum ExploreError {
 }
 
 /// Runs every reading in `readings` on the five paper scenarios, on the current rayon pool; `progress` hears of each
-/// finished run (runs done, runs in all), and the search stops soon after `cancelled` is set. Results come in
-/// `readings`' order.
+/// finished run (runs done, runs to do), and the search stops soon after `cancelled` is set. Results come in
+/// `readings`' order. The baseline has no anomaly window, so the replay mode cannot change it: its run is shared by
+/// the two readings that differ only there (1 296 runs for the 288 readings, not 1 440).
 pub fn explore(
     readings: &[Reading],
     options: &ExploreOptions,
@@ -115,12 +116,36 @@ pub fn explore(
                 source: source.into(),
             },
         )?;
-    let total = readings.len() * bases.len();
+    // A scenario without anomaly windows replays nothing, so its run is the same under either replay mode: it runs
+    // once, under the measurements mode, and both readings take its outcome.
+    let canonical = |reading: &Reading, k: usize| -> Reading {
+        if bases[k].schedule().windows().is_empty() {
+            Reading { replay: resilient_anomaly::ReplayMode::Measurements, ..*reading }
+        } else {
+            *reading
+        }
+    };
+    let mut unique: Vec<(Reading, usize)> = Vec::new();
+    let mut slot_of = Vec::with_capacity(readings.len() * bases.len());
+    for reading in readings {
+        for k in 0..bases.len() {
+            let key = (canonical(reading, k), k);
+            let slot = match unique.iter().position(|u| *u == key) {
+                Some(slot) => slot,
+                None => {
+                    unique.push(key);
+                    unique.len() - 1
+                }
+            };
+            slot_of.push(slot);
+        }
+    }
+    let total = unique.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let outcomes: Vec<ScenarioOutcome> = (0..total)
-        .into_par_iter()
-        .map(|run| {
-            let (reading, k) = (&readings[run / bases.len()], run % bases.len());
+    let computed: Vec<ScenarioOutcome> = unique
+        .par_iter()
+        .map(|(reading, k)| {
+            let k = *k;
             let paper = PaperScenario::ALL[k];
             let scenario = reading.apply(&bases[k]).map_err(|source| ExploreError::Reading {
                 reading: reading.label(),
@@ -151,7 +176,8 @@ pub fn explore(
             })
         })
         .collect::<Result<_, _>>()?;
-    let mut outcomes = outcomes.into_iter();
+    let outcomes = slot_of.into_iter().map(|slot| computed[slot].clone());
+    let mut outcomes = outcomes;
     Ok(readings
         .iter()
         .map(|reading| {

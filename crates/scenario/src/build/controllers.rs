@@ -171,7 +171,6 @@ impl Builder<'_> {
             weight_adaptation_gain,
             bounding_adaptation_gain,
             projection,
-            ..ControllerSettings::paper(gain)
         };
         // Everything is checked above; the engine's own validation must agree.
         settings.build(order).map_err(|e| self.error(block, table, e.to_string()))?;
