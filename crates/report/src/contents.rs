@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 
+use resilient_bounds::Variant;
 use resilient_cases::{PaperScenario, PaperTable};
 use resilient_experiments::ScheduleParameter;
 use resilient_simulation::SimulationSettings;
@@ -21,6 +22,7 @@ use crate::provenance::{git_commit, timings_text};
 use crate::reading::Reading;
 use crate::section_v::first_states;
 use crate::tables::bounds::bounds_table;
+use crate::tables::bounds_variants::{duration_ratio_text, variants_table};
 use crate::tables::mse::mse_table;
 use crate::tables::thresholds::thresholds_table;
 use crate::tables::{glance_table, readings_table, runs_table};
@@ -212,6 +214,21 @@ fn bounds_section(doc: &mut Document, report: &PaperReport) {
             .into(),
     ));
     doc.push(Block::Table(bounds_table(evidence)));
+    let paper = PaperScenario::BoundedDuration;
+    if let Some(b) = evidence.bounds_of(paper, Reading::Defaults)
+        && !b.variants.is_empty()
+    {
+        let empirical =
+            evidence.threshold_of(paper, ScheduleParameter::Duration, Reading::Defaults).and_then(|t| t.empirical());
+        doc.push(Block::Paragraph(format!(
+            "The variants side by side ({paper} schedule, defaults; derived in docs/bounds.md): `paper` as printed, \
+             `topology` with D_β from the neighbour graph in place of M L_β, `attacked` with D_β over the attacked \
+             channels only (its rows above the windows read the union of every window's channels). A ratio of the \
+             empirical threshold to t_d* is a conservativeness only where every checked assumption of Theorem 1 \
+             holds; elsewhere it is the formula's value, not a guarantee."
+        )));
+        doc.push(Block::Table(variants_table(b, empirical)));
+    }
     let failing = failing_assumptions(evidence);
     if !failing.is_empty() {
         doc.push(Block::Paragraph(
@@ -248,15 +265,16 @@ fn thresholds_section(doc: &mut Document, report: &PaperReport) {
         evidence.threshold_of(duration_schedule, ScheduleParameter::Duration, d),
         evidence.bounds_of(duration_schedule, d),
     ) && let (Some(th), Some(log)) = (t.empirical(), b.duration.t_d_bound.log10())
+        && let Some(paper_variant) = b.variants.iter().find(|v| v.variant == Variant::Paper)
+        && let Some(ratio) = duration_ratio_text(b, paper_variant, Some(th))
     {
         let first_window = resting_schedule.windows().first().map_or(0.0, |w| w.duration);
         doc.push(Block::Paragraph(format!(
-            "Under the defaults Theorem 1 admits anomalies of {} s; the {duration_schedule} schedule survives {} s: \
-             the bound is conservative by a factor of about {}. After the first {} s window of the resting-time \
+            "Under the defaults Theorem 1 as printed admits anomalies of {} s; the {duration_schedule} schedule \
+             survives {} s; empirical / t_d*: {ratio}. After the first {} s window of the resting-time \
              schedule Theorem 2 asks for {} of rest, while {}.",
             number::paper(10f64.powf(log)),
             number::short(th),
-            number::paper(10f64.powf(th.log10() - log)),
             number::short(first_window),
             evidence
                 .bounds_of(resting_schedule, d)

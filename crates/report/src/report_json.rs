@@ -2,11 +2,14 @@
 
 use serde_json::{Value, json};
 
+use resilient_experiments::ScheduleParameter;
+
 use crate::evidence::Timing;
 use crate::layout::{bounds_json, threshold_json};
 use crate::paper::PaperReport;
 use crate::provenance::git_commit;
 use crate::run::Outcome;
+use crate::tables::bounds_variants::variants_json;
 
 /// `report.json`: the settings, the stages' wall times, the claims, each run, analysis and search with its file,
 /// and every file of the report.
@@ -35,12 +38,17 @@ pub fn report_json(report: &PaperReport, timings: &[Timing], total: f64, files: 
         .evidence.bounds
         .iter()
         .map(|b| {
+            let empirical = report
+                .evidence
+                .threshold_of(b.paper, ScheduleParameter::Duration, b.reading)
+                .and_then(|t| t.empirical());
             json!({
                 "reading": b.reading.keyword(),
                 "scenario": b.paper.name(),
                 "file": bounds_json(b.reading, b.paper),
                 "t_d_bound_log10": b.report.as_ref().ok().and_then(|r| r.duration.t_d_bound.log10()),
                 "t_r_bound_log10": b.report.as_ref().ok().map(|r| r.windows.iter().map(|w| w.required_resting_time.log10()).collect::<Vec<_>>()),
+                "variants": b.report.as_ref().ok().map(|r| variants_json(r, empirical)),
                 "error": b.report.as_ref().err(),
             })
         })

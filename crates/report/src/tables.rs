@@ -3,6 +3,7 @@
 //! `tables/`; the verdicts at a glance, the runs and the readings in the report itself.
 
 pub mod bounds;
+pub mod bounds_variants;
 pub mod mse;
 pub mod thresholds;
 
