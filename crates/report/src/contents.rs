@@ -238,18 +238,20 @@ fn bounds_section(doc: &mut Document, report: &PaperReport) {
     }
 }
 
-/// The threshold searches beside the theorems' bounds, and the conservativeness under the defaults.
+/// The threshold searches beside the theorems' bounds, and their ratio under the defaults.
 fn thresholds_section(doc: &mut Document, report: &PaperReport) {
     let evidence = &report.evidence;
-    doc.push(Block::Heading(2, "Empirical thresholds and the conservativeness of the bounds".into()));
+    doc.push(Block::Heading(2, "Empirical thresholds beside the bounds".into()));
     let Some(search) = evidence.settings.thresholds else {
         doc.push(Block::Paragraph("The threshold searches were skipped (`--no-thresholds`).".into()));
         return;
     };
     doc.push(Block::Paragraph(format!(
         "Bracketing (a scan of {} points, run in parallel) and bisection to {} s, as `resilient threshold` does. \
-         Conservativeness: empirical / bound for durations (how much longer than t_d* an anomaly may last), bound / \
-         empirical for resting times (how much longer than needed t_r* makes the system rest).",
+         The ratio: empirical / bound for durations (how much longer than t_d* an anomaly may last), bound / \
+         empirical for resting times (how much longer than needed t_r* makes the system rest). It measures the \
+         bound's conservativeness only where every assumption of its theorem holds; where one fails (the bounds \
+         section lists them) it is the formula's value, not a guarantee.",
         search.points,
         number::short(search.tolerance)
     )));

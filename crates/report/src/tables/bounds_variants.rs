@@ -27,17 +27,19 @@ pub fn failing_assumptions(b: &BoundsReport, v: &VariantBounds) -> Vec<String> {
 /// `empirical / t_d*` in words: a conservativeness where every assumption holds, otherwise the formula's value
 /// with the assumptions that fail. `None` without an empirical threshold or a positive t_d*.
 pub fn duration_ratio_text(b: &BoundsReport, v: &VariantBounds, empirical: Option<f64>) -> Option<String> {
-    let (empirical, log10) = (empirical?, v.duration.t_d_bound.log10()?);
-    if !(empirical.is_finite() && empirical > 0.0) {
-        return None;
-    }
-    let ratio = ratio_of_logs(empirical.log10() - log10);
+    let ratio = ratio_of_logs(ratio_log10(v, empirical)?);
     let failing = failing_assumptions(b, v);
     Some(if failing.is_empty() {
         format!("conservativeness ≈ {ratio}")
     } else {
         format!("≈ {ratio}: the formula's value, not a guarantee ({} fails)", failing.join("; "))
     })
+}
+
+/// log10(empirical / t_d*), when both are positive.
+fn ratio_log10(v: &VariantBounds, empirical: Option<f64>) -> Option<f64> {
+    let (empirical, log10) = (empirical?, v.duration.t_d_bound.log10()?);
+    (empirical.is_finite() && empirical > 0.0).then(|| empirical.log10() - log10)
 }
 
 /// A ratio given by its log10, as `3.4 × 10^5` or `10^420` beyond f64.
@@ -85,17 +87,13 @@ pub fn variants_table(b: &BoundsReport, empirical: Option<f64>) -> Table {
         if failing.is_empty() { "every checked one holds".into() } else { format!("fails: {}", failing.join("; ")) }
     });
     if empirical.is_some() {
-        row("empirical duration threshold / t_d*", &|v| {
-            let ratio = empirical.zip(v.duration.t_d_bound.log10()).filter(|(e, _)| e.is_finite() && *e > 0.0);
-            match ratio {
-                None => "–".into(),
-                Some((e, log10)) if failing_assumptions(b, v).is_empty() => {
-                    format!("conservativeness ≈ {}", ratio_of_logs(e.log10() - log10))
-                }
-                Some((e, log10)) => format!(
-                    "≈ {}: the formula's value, not a guarantee (the assumptions above fail)",
-                    ratio_of_logs(e.log10() - log10)
-                ),
+        row("empirical duration threshold / t_d*", &|v| match ratio_log10(v, empirical) {
+            None => "–".into(),
+            Some(log10) if failing_assumptions(b, v).is_empty() => {
+                format!("conservativeness ≈ {}", ratio_of_logs(log10))
+            }
+            Some(log10) => {
+                format!("≈ {}: the formula's value, not a guarantee (the assumptions above fail)", ratio_of_logs(log10))
             }
         });
     }
@@ -111,10 +109,7 @@ pub fn variants_json(b: &BoundsReport, empirical: Option<f64>) -> Value {
         .iter()
         .map(|v| {
             let failing = failing_assumptions(b, v);
-            let ratio_log10 = match (empirical, v.duration.t_d_bound.log10()) {
-                (Some(e), Some(log10)) if e.is_finite() && e > 0.0 => Some(e.log10() - log10),
-                _ => None,
-            };
+            let ratio_log10 = ratio_log10(v, empirical);
             let holds = failing.is_empty();
             let value = json!({
                 "D_beta": finite(v.coupling.propagation),

@@ -1,5 +1,5 @@
 //! The threshold searches as one table: as CSV one row per search made, with its range, outcome, bound and ratio;
-//! in Markdown one row per search of the report, with the threshold, the theorem's bound and the conservativeness in
+//! in Markdown one row per search of the report, with the threshold, the theorem's bound and their ratio in
 //! words. A column both show is listed once.
 
 use resilient_experiments::{ScheduleParameter, Target, ThresholdOutcome};
@@ -48,7 +48,7 @@ fn spec<'a>() -> TableSpec<'a, &'a ThresholdEntry> {
             (None, Some(note)) => Cell::Text(format!("– ({note})")),
             (None, None) => Cell::Missing,
         })
-        .markdown_column("conservativeness", |e| {
+        .markdown_column("ratio to the bound", |e| {
             let what = match e.spec.parameter {
                 ScheduleParameter::Resting => "bound / empirical",
                 _ => "empirical / bound",
