@@ -2,8 +2,9 @@
 
 use resilient_simulation::Scenario;
 
-use crate::report::{AssumptionCheck, BoxReport, BoxSource, CheckStatus, RunCheck};
+use crate::report::{AssumptionCheck, BoundsReport, BoxReport, BoxSource, CheckStatus, RunCheck};
 use crate::theorems::BoundInputs;
+use crate::variants::{Variant, VariantBounds};
 
 /// A divergence as one clause of a check's detail: `diverged at t = 2.9210 s (x2_2 became non-finite, largest
 /// state just before: x3_2 = 1.569e5)`. The renderers split a detail into lines at `; `, so the clause holds none:
@@ -170,4 +171,25 @@ pub(crate) fn assumption_checks(
         },
     }
     checks
+}
+
+impl BoundsReport {
+    /// The assumptions of Theorem 1 that fail for variant `v` (docs/bounds.md §3, §5): every failing check, and for
+    /// `paper` with gains that differ its min_i γ_i in the terms γ makes grow. Empty when every checked assumption
+    /// holds: only then is the ratio of an empirical threshold to v's t_d* a conservativeness.
+    pub fn failing_assumptions(&self, v: &VariantBounds) -> Vec<String> {
+        let mut failing: Vec<String> =
+            self.checks.iter().filter(|c| c.status == CheckStatus::Fails).map(|c| c.assumption.clone()).collect();
+        let heterogeneous = self.gains.iter().any(|g| *g != self.inputs.gain);
+        if v.variant == Variant::Paper && heterogeneous {
+            let high = self.gains.iter().copied().fold(self.inputs.gain, f64::max);
+            failing.push(format!(
+                "γ bounds the growing terms of w1, w2 (γ_i from {} to {}, the printed bound takes min_i γ_i; \
+                 docs/bounds.md §3)",
+                resilient_text::number::short(self.inputs.gain),
+                resilient_text::number::short(high)
+            ));
+        }
+        failing
+    }
 }

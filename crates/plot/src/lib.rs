@@ -28,7 +28,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use heatmap::{ColourBar, HeatMap, Marker};
-pub use loglog::{LogLogChart, Series};
+pub use loglog::{LegendCorner, LogLogChart, Series};
 pub use matrix::{Strip, YesNoMatrix};
 pub use plotters::style::RGBColor;
 

@@ -8,7 +8,7 @@ use crate::{FONT, Figure, PlotError, draw_error, superscript_power};
 /// One series: a name, its colour and its points `(x, y)`, both positive.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    /// The legend entry.
+    /// The legend entry (none when empty).
     pub name: String,
     /// The colour.
     pub colour: RGBColor,
@@ -33,6 +33,18 @@ pub struct LogLogChart {
     pub series: Vec<Series>,
     /// A line of text under the title.
     pub subtitle: String,
+    /// The corner of the legend (where the series leave room).
+    pub legend: LegendCorner,
+}
+
+/// Where a chart's legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LegendCorner {
+    /// Upper right.
+    #[default]
+    UpperRight,
+    /// Lower left.
+    LowerLeft,
 }
 
 impl LogLogChart {
@@ -97,11 +109,13 @@ impl Figure for LogLogChart {
             .map_err(draw_error)?;
         for series in &self.series {
             let colour = series.colour;
-            chart
+            let line = chart
                 .draw_series(LineSeries::new(series.points.iter().copied(), colour.stroke_width(2)))
-                .map_err(draw_error)?
-                .label(series.name.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3)));
+                .map_err(draw_error)?;
+            if !series.name.is_empty() {
+                line.label(series.name.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3)));
+            }
             chart.draw_series(series.points.iter().map(|&p| Circle::new(p, 5, colour.filled()))).map_err(draw_error)?;
             for (point, label) in series.points.iter().zip(&series.labels) {
                 chart
@@ -118,7 +132,10 @@ impl Figure for LogLogChart {
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(match self.legend {
+                LegendCorner::UpperRight => SeriesLabelPosition::UpperRight,
+                LegendCorner::LowerLeft => SeriesLabelPosition::LowerLeft,
+            })
             .background_style(WHITE.mix(0.9))
             .border_style(RGBColor(160, 160, 160))
             .label_font((FONT, 18))

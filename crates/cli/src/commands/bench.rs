@@ -257,6 +257,7 @@ fn draw_precision(
             series("rk4", "RK4 (fixed step dt)", RGBColor(0, 90, 170)),
             series("dp5", "DP5 (rtol; atol = 1e-3 rtol)", RGBColor(200, 60, 20)),
         ],
+        legend: resilient_plot::LegendCorner::UpperRight,
     };
     let mut csv = String::from("method,setting,wall_ms,max_error\n");
     for (integrator, label, wall, error) in rows {

@@ -3,25 +3,14 @@
 //! condition under which the ratio of an empirical threshold to t_d* is a conservativeness and not just the
 //! formula's value.
 
-use resilient_bounds::{Bound, BoundsReport, CheckStatus, Variant, VariantBounds};
+use resilient_bounds::{Bound, BoundsReport, VariantBounds};
 use resilient_text::number;
 use resilient_text::table::Table;
 use serde_json::{Value, json};
 
-/// The assumptions of Theorem 1 that fail for variant `v` of `b`: every failing check of the analysis, and for
-/// `paper` with gains that differ, its min_i γ_i in the terms γ makes grow (docs/bounds.md §3). Empty when every
-/// checked assumption holds.
+/// The assumptions of Theorem 1 that fail for variant `v` of `b` ([`BoundsReport::failing_assumptions`]).
 pub fn failing_assumptions(b: &BoundsReport, v: &VariantBounds) -> Vec<String> {
-    let mut failing: Vec<String> =
-        b.checks.iter().filter(|c| c.status == CheckStatus::Fails).map(|c| c.assumption.clone()).collect();
-    let heterogeneous = b.gains.iter().any(|g| (g - b.inputs.gain).abs() > 0.0);
-    if v.variant == Variant::Paper && heterogeneous {
-        failing.push(format!(
-            "γ bounds the growing terms of w1, w2 (γ_i = {}, the printed bound takes min_i γ_i; docs/bounds.md §3)",
-            number::paper_list(&b.gains)
-        ));
-    }
-    failing
+    b.failing_assumptions(v)
 }
 
 /// `empirical / t_d*` in words: a conservativeness where every assumption holds, otherwise the formula's value
