@@ -191,7 +191,18 @@ fn the_text_shows_the_variants_side_by_side() {
 
 #[test]
 fn bench_bounds_prints_the_exponents_on_rings() {
-    let out = resilient(&["bench", "bounds", "--topology", "ring", "--sizes", "100,1000", "--samples", "16"]);
+    let out = resilient(&[
+        "bench",
+        "bounds",
+        "--topology",
+        "ring",
+        "--sizes",
+        "100,1000",
+        "--samples",
+        "16",
+        "--threshold-max",
+        "0",
+    ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
     let row = stdout.lines().find(|l| l.starts_with("ring") && l.split_whitespace().nth(1) == Some("1000")).unwrap();
@@ -201,4 +212,59 @@ fn bench_bounds_prints_the_exponents_on_rings() {
     assert_eq!(cells[9], "-1.000", "{row}");
     let paper: f64 = cells[8].parse().unwrap();
     assert!(paper < -2.5, "{row}");
+}
+
+#[test]
+fn bench_bounds_writes_its_figure_and_finite_data_with_the_thresholds_of_rings() {
+    let dir = TempDir::new("bench-bounds");
+    let out = resilient(&[
+        "bench",
+        "bounds",
+        "--topology",
+        "ring,grid",
+        "--sizes",
+        "16,20",
+        "--samples",
+        "16",
+        "--threshold-max",
+        "20",
+        "--points",
+        "4",
+        "--tol",
+        "0.1",
+        "--out",
+        path(dir.path()),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let png = std::fs::read(dir.path().join("bounds_scaling.png")).expect("the PNG is written");
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let svg = std::fs::read_to_string(dir.path().join("bounds_scaling.svg")).expect("the SVG is written");
+    assert!(svg.contains("t_d* topology") && svg.contains("empirical threshold"), "the legend names the series");
+    let csv = std::fs::read_to_string(dir.path().join("bounds_scaling.csv")).expect("the CSV is written");
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    for row in &rows {
+        let log10 = |variant: &str| -> f64 { row[column(&format!("t_d_bound_log10_{variant}"))].parse().unwrap() };
+        let (paper, topology, attacked) = (log10("paper"), log10("topology"), log10("attacked"));
+        assert!(paper.is_finite() && topology.is_finite() && attacked.is_finite(), "{csv}");
+        // Tightened bounds are never below the printed one (docs/bounds.md §2).
+        assert!(topology >= paper && attacked >= topology - 1e-12, "{csv}");
+        let threshold = &row[column("threshold")];
+        if &row[column("network")] == "ring" {
+            let threshold: f64 = threshold.parse().expect("rings of N ≤ 20 are searched");
+            assert!(threshold.is_finite() && threshold > 10f64.powf(topology), "{csv}");
+            // The paper's gains differ (1.5 and 2): its ratio is never a conservativeness.
+            assert_eq!(&row[column("assumptions_hold_paper")], "false", "{csv}");
+        } else {
+            assert_eq!(threshold, "", "only rings are searched");
+        }
+    }
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("ratio paper (f): the formula's value, not a guarantee"), "{stdout}");
+    let bad = resilient(&["bench", "bounds", "--sizes", "16", "--threshold-max", "0", "--plot", "figure.pdf"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(text(&bad.stderr).starts_with("error: --plot figure.pdf"), "{}", text(&bad.stderr));
 }
