@@ -317,7 +317,7 @@ impl ClosedLoop<'_> {
             let weights = &y[weights_range.clone()];
             let bound = y[self.bound_start + i];
             let p = weights.len();
-            let (output, nominal, interconnection) = self.subsystem_control(i, inputs, weights, bound, work);
+            let (output, nominal, interconnection) = self.subsystem_control::<true>(i, inputs, weights, bound, work);
             let local = i - range.start;
             out.controls[local] = output.control;
             let block = offsets[i]..offsets[i + 1];
@@ -336,8 +336,10 @@ impl ClosedLoop<'_> {
     /// `weights`, `bound` (or, in `controller` replay mode while replayed, those of τ ago from the history).
     /// Returns the control output and the plant's own α_i(x_i), β_i(x̄_i) on the truth (computed once when nothing
     /// it reads is attacked). Leaves π_i(received) in `work[..p_i]`.
+    /// `TRUTH = false` (output samples, which read only the control) skips the plant's own α_i, β_i where they
+    /// differ from the received ones, and returns the received ones in their place.
     #[inline]
-    fn subsystem_control(
+    fn subsystem_control<const TRUTH: bool>(
         &self,
         i: usize,
         inputs: &Inputs<'_>,
@@ -355,13 +357,19 @@ impl ClosedLoop<'_> {
         let state = &x[block.clone()];
         let attacked = self.attacked[i];
         let received = if attacked & 1 != 0 { &received_all[block] } else { state };
-        let nominal_true = dynamics.nominal_dynamics(state);
-        let nominal_received = if attacked & 1 != 0 { dynamics.nominal_dynamics(received) } else { nominal_true };
-        let interconnection_true = dynamics.interconnection(&network.neighbour_states(x, i));
-        let interconnection_received = if attacked & 2 != 0 {
-            dynamics.interconnection(&network.neighbour_states(received_all, i))
+        let (nominal_true, nominal_received) = if attacked & 1 == 0 {
+            let nominal = dynamics.nominal_dynamics(state);
+            (nominal, nominal)
         } else {
-            interconnection_true
+            let received = dynamics.nominal_dynamics(received);
+            (if TRUTH { dynamics.nominal_dynamics(state) } else { received }, received)
+        };
+        let (interconnection_true, interconnection_received) = if attacked & 2 == 0 {
+            let interconnection = dynamics.interconnection(&network.neighbour_states(x, i));
+            (interconnection, interconnection)
+        } else {
+            let received = dynamics.interconnection(&network.neighbour_states(received_all, i));
+            (if TRUTH { dynamics.interconnection(&network.neighbour_states(x, i)) } else { received }, received)
         };
         let p = weights.len();
         let (basis_values, delayed_estimates) = work.split_at_mut(self.max_weights);
@@ -417,7 +425,7 @@ impl ClosedLoop<'_> {
             let p = self.weight_range(i).len();
             let (weights, bound) = (&estimates[at..at + p], estimates[at + p]);
             at += p + 1;
-            let (output, _, _) = self.subsystem_control(i, &inputs, weights, bound, &mut scratch.work);
+            let (output, _, _) = self.subsystem_control::<false>(i, &inputs, weights, bound, &mut scratch.work);
             scratch.controls[i] = output.control;
         }
     }
