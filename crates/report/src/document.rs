@@ -64,6 +64,7 @@ impl Document {
     pub fn to_html(&self) -> String {
         let mut out = String::new();
         out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+        out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
         out.push_str(&format!("<title>{}</title>\n", escape(&self.title)));
         out.push_str(STYLE);
         out.push_str("</head>\n<body>\n");
@@ -79,7 +80,8 @@ impl Document {
 const STYLE: &str = "<style>
 body { font-family: 'DejaVu Sans', 'Helvetica Neue', Arial, sans-serif; max-width: 62rem; margin: 2rem auto;
        padding: 0 1rem; line-height: 1.45; color: #1a1a1a; }
-table { border-collapse: collapse; margin: 0.8rem 0 1.2rem; font-size: 0.9rem; }
+table { border-collapse: collapse; margin: 0.8rem 0 1.2rem; font-size: 0.9rem; display: block; overflow-x: auto;
+        max-width: 100%; }
 th, td { border: 1px solid #bbb; padding: 0.25rem 0.55rem; text-align: left; vertical-align: top; }
 th { background: #f0f0f0; }
 code, pre { font-family: 'DejaVu Sans Mono', Menlo, Consolas, monospace; font-size: 0.88em; }
@@ -89,6 +91,13 @@ figure img { max-width: 40rem; width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: 0.9rem; color: #333; max-width: 40rem; }
 details { margin: 0.8rem 0; }
 summary { cursor: pointer; font-weight: bold; }
+@media (max-width: 40rem) {
+  body { margin: 1rem auto; padding: 0 0.6rem; }
+  h1 { font-size: 1.45rem; }
+  h2 { font-size: 1.2rem; }
+  table { font-size: 0.8rem; }
+  th, td { padding: 0.2rem 0.35rem; min-width: 6rem; }
+}
 </style>
 ";
 
