@@ -106,6 +106,9 @@ fn opening(doc: &mut Document, report: &PaperReport, timings: &[Timing], total: 
 /// The verdict at a glance, why our runs differ, and the readings.
 fn verdicts(doc: &mut Document, report: &PaperReport) {
     doc.push(Block::Heading(2, "Verdict at a glance".into()));
+    if let Some(paragraph) = robust_law_headline(report) {
+        doc.push(Block::Paragraph(paragraph));
+    }
     doc.push(Block::Table(glance_table(report)));
     let discussion = discussion(&report.evidence);
     if !discussion.is_empty() {
@@ -120,6 +123,47 @@ fn verdicts(doc: &mut Document, report: &PaperReport) {
             .into(),
     ));
     doc.push(Block::Table(readings_table(&report.evidence.settings.readings)));
+}
+
+/// Which verdicts depend on the robust law: the claims that reproduce under the literal law (the defaults) against
+/// those under the sign law, when both readings ran.
+fn robust_law_headline(report: &PaperReport) -> Option<String> {
+    use crate::claims::Verdict;
+    if !report.evidence.settings.readings.contains(&Reading::SignLaw) {
+        return None;
+    }
+    let holds = |reading: Reading| {
+        report.claims.iter().filter(|c| c.check(reading).is_some_and(|k| k.verdict == Verdict::Reproduces)).count()
+    };
+    let changed: Vec<String> = report
+        .claims
+        .iter()
+        .filter(|c| {
+            let (literal, sign) = (c.check(Reading::Defaults), c.check(Reading::SignLaw));
+            literal.zip(sign).is_some_and(|(a, b)| a.verdict != b.verdict)
+        })
+        .map(|c| {
+            format!("“{}” ({} → {})", c.statement, verdict_of(c, Reading::Defaults), verdict_of(c, Reading::SignLaw))
+        })
+        .collect();
+    let total = report.claims.len();
+    let mut text = format!(
+        "**The robust law decides part of this verdict.** Eq. 13 and 17 print the robust term without sgn(z_in) (the \
+         `literal` law of the defaults); the design they build on has it (`sign`, the fifth reading; docs/model.md \
+         §3). {} of {total} claims reproduce under the literal law, {} under the sign law.",
+        holds(Reading::Defaults),
+        holds(Reading::SignLaw)
+    );
+    if changed.is_empty() {
+        text.push_str(" No claim's verdict changes with the law.");
+    } else {
+        text.push_str(&format!(" The verdicts that change with it: {}.", changed.join("; ")));
+    }
+    Some(text)
+}
+
+fn verdict_of(claim: &crate::claims::Claim, reading: Reading) -> &'static str {
+    claim.check(reading).map_or("not run", |c| c.verdict.text())
 }
 
 /// The paper's figures from our runs under the defaults, then the other readings' folded.
