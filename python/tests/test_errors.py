@@ -107,7 +107,7 @@ def test_the_command_lines_messages_for_the_same_mistakes(cli):
     "call, message",
     [
         (lambda: resilient.threshold("paper:bounded-duration", "durations"),
-         "vary= must be duration, resting, delay, magnitude or a kind's magnitude (bias, ramp, scale, noise, drop), "
+         "vary= must be duration, resting, delay, magnitude or a kind's magnitude (drop, bias, ramp, scale, noise), "
          "got `durations` (did you mean `duration`?)"),
         (lambda: resilient.threshold("paper:bounded-duration", window=0),
          "window=: windows are numbered from 1, got 0"),
