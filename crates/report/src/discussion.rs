@@ -10,7 +10,7 @@ use crate::layout::probe_json;
 use crate::prose::last_seconds_words;
 use crate::reading::Reading;
 use crate::run::{Outcome, PaperRun};
-use crate::section_v::{all_channel, duration, uncertainty_note};
+use crate::section_v::{all_channel, duration};
 use crate::thresholds::band_over_runs;
 
 /// Data-driven sentences on why the paper's contrasts do or do not appear: the duration schedules, the
@@ -52,7 +52,7 @@ fn both_durations_diverge(evidence: &Evidence, long: &PaperRun, bounded: &PaperR
     if let (Some(a), Some(b)) = (ol.escaped_subsystem(), ob.escaped_subsystem())
         && a == b
     {
-        text.push_str(&format!("; in both, subsystem {a} escapes first{}", uncertainty_note(a)));
+        text.push_str(&format!("; in both, subsystem {a} escapes first"));
     }
     text.push('.');
     if let Some(t) = evidence.threshold_of(bounded.paper, ScheduleParameter::Duration, Reading::Defaults)

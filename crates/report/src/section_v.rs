@@ -1,10 +1,10 @@
 //! The facts of the case study (Section V) in the report's words, each derived from [`resilient_cases::paper`]:
 //! the schedules (`six replay windows of t_d = 0.63 s on channels 1–3`), their durations and resting times, the
 //! setting (`x_i(0) = (3, 2), γ = (2, 1.5, 1.5, 2), τ = 0.18 s`), where the paper reports a scenario
-//! (`Section V.A, Fig. 7`), and which subsystem has which uncertainty. No number of Section V is typed in the report.
+//! (`Section V.A, Fig. 7`). No number of Section V is typed in the report.
 
 use resilient_anomaly::AnomalyWindow;
-use resilient_cases::paper::{DELAY, GAINS, INITIAL_STATE, SUBSYSTEMS, uncertainty};
+use resilient_cases::paper::{DELAY, GAINS, INITIAL_STATE, SUBSYSTEMS};
 use resilient_cases::{PaperScenario, PaperTable};
 use resilient_text::{list, number};
 
@@ -83,18 +83,6 @@ pub fn table_figures(table: PaperTable) -> String {
     format!("Figs. {}", numbers.join(" and "))
 }
 
-/// What the uncertainty of subsystem `i` makes of its growth, when it is a polynomial: ` (its uncertainty
-/// η_3 = x_31 x_32 is quadratic in its state)`; empty otherwise.
-pub fn uncertainty_note(i: usize) -> String {
-    let Some(eta) = uncertainty(i) else { return String::new() };
-    let degree = match eta.polynomial_degree() {
-        Some(2) => "quadratic",
-        Some(3) => "cubic",
-        _ => return String::new(),
-    };
-    format!(" (its uncertainty η_{i} = {} is {degree} in its state)", eta.formula(i))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -118,7 +106,5 @@ mod tests {
         assert_eq!(table_figures(PaperTable::Duration), "Figs. 5 and 7");
         assert_eq!(first_states(" … "), "x_11 … x_41");
         assert!(all_channel(PaperScenario::SufficientResting) && !all_channel(PaperScenario::BoundedDuration));
-        assert_eq!(uncertainty_note(3), " (its uncertainty η_3 = x_31 x_32 is quadratic in its state)");
-        assert_eq!(uncertainty_note(1), "", "x_11 cos(x_12²) is no polynomial");
     }
 }
