@@ -256,7 +256,7 @@ pub struct BoundsArgs {
     /// The box of the Lipschitz estimates: `H` (every coordinate in [−H, H]), `LO:HI,LO:HI` (one range per state
     /// coordinate x_ik, the same for every subsystem) or `LO:HI,LO:HI;LO:HI,LO:HI;…` (one group per subsystem).
     /// Default: the baseline run's box, each side grown by 10% of its width plus 0.1.
-    #[arg(long = "box", value_name = "SPEC", allow_hyphen_values = true)]
+    #[arg(long = "box", value_name = "BOX", allow_hyphen_values = true)]
     pub state_box: Option<String>,
     /// Low-discrepancy samples per constant and subsystem (default 4096), before local refinement.
     #[arg(long, value_name = "N")]

@@ -26,7 +26,7 @@ use crate::tables::bounds_variants::{duration_ratio_text, variants_table};
 use crate::tables::mse::mse_table;
 use crate::tables::thresholds::thresholds_table;
 use crate::tables::{glance_table, readings_table, runs_table};
-use crate::thresholds::THRESHOLD_SPECS;
+use crate::thresholds::THRESHOLD_SEARCHES;
 
 /// A figure as drawn: its alt text, caption and PNG.
 #[derive(Debug, Clone, PartialEq)]
@@ -300,7 +300,7 @@ fn thresholds_section(doc: &mut Document, report: &PaperReport) {
         search.points,
         number::short(search.tolerance)
     )));
-    let purposes: Vec<String> = THRESHOLD_SPECS
+    let purposes: Vec<String> = THRESHOLD_SEARCHES
         .iter()
         .map(|s| format!("{} — {}: {}", s.paper.short_name(), s.parameter.keyword(), s.purpose()))
         .collect();

@@ -16,7 +16,7 @@ use crate::ReportError;
 use crate::reading::Reading;
 use crate::run::{Outcome, PaperRun, scenario, simulate_command};
 use crate::settings::ReportSettings;
-use crate::thresholds::{THRESHOLD_SPECS, ThresholdEntry, ThresholdSpec, search};
+use crate::thresholds::{THRESHOLD_SEARCHES, ThresholdEntry, ThresholdSpec, search};
 
 /// The bounds of one scenario under one reading.
 #[derive(Debug, Clone)]
@@ -135,11 +135,11 @@ impl Evidence {
         let mut thresholds = Vec::new();
         if let Some(settings_of_search) = &settings.thresholds {
             let jobs: Vec<(Reading, ThresholdSpec)> =
-                settings.readings.iter().flat_map(|&r| THRESHOLD_SPECS.map(|s| (r, s))).collect();
+                settings.readings.iter().flat_map(|&r| THRESHOLD_SEARCHES.map(|s| (r, s))).collect();
             progress(&format!(
                 "[3/{stages}] empirical thresholds: {} searches ({} per reading; tolerance {} s, {} scan points)",
                 jobs.len(),
-                THRESHOLD_SPECS.len(),
+                THRESHOLD_SEARCHES.len(),
                 number::short(settings_of_search.tolerance),
                 settings_of_search.points
             ));

@@ -57,7 +57,7 @@ pub use reading::Reading;
 pub use run::PaperRun;
 pub use run_figures::plot_run_directory;
 pub use settings::ReportSettings;
-pub use thresholds::THRESHOLD_SPECS;
+pub use thresholds::THRESHOLD_SEARCHES;
 
 /// Why the report (or a run's figures) cannot be produced.
 #[derive(Debug, thiserror::Error)]

@@ -1,4 +1,4 @@
-//! The empirical thresholds of the report: which searches it runs ([`THRESHOLD_SPECS`]), each search beside its
+//! The empirical thresholds of the report: which searches it runs ([`THRESHOLD_SEARCHES`]), each search beside its
 //! theorem's bound ([`ThresholdEntry`]), with a finer scan around a found duration threshold, and the band where the
 //! outcomes alternate when a scan is not monotone.
 
@@ -72,17 +72,17 @@ impl ThresholdSpec {
     }
 }
 
-/// The scenario of the first duration search on a partial-channel schedule in [`THRESHOLD_SPECS`]: the others are
+/// The scenario of the first duration search on a partial-channel schedule in [`THRESHOLD_SEARCHES`]: the others are
 /// described as "the same".
 fn first_duration_search() -> Option<PaperScenario> {
-    THRESHOLD_SPECS
+    THRESHOLD_SEARCHES
         .iter()
         .find(|s| s.parameter == ScheduleParameter::Duration && s.paper.attacked_channels().len() < SUBSYSTEMS)
         .map(|s| s.paper)
 }
 
 /// The searches of the report.
-pub const THRESHOLD_SPECS: [ThresholdSpec; 5] = [
+pub const THRESHOLD_SEARCHES: [ThresholdSpec; 5] = [
     ThresholdSpec {
         paper: PaperScenario::BoundedDuration,
         parameter: ScheduleParameter::Duration,
@@ -294,7 +294,7 @@ pub(crate) mod tests {
 
     #[test]
     fn purposes_name_the_paper_schedules() {
-        let purposes: Vec<String> = THRESHOLD_SPECS.iter().map(ThresholdSpec::purpose).collect();
+        let purposes: Vec<String> = THRESHOLD_SEARCHES.iter().map(ThresholdSpec::purpose).collect();
         assert_eq!(
             purposes[0],
             "Table I: the largest duration of all six windows (starts kept) of the bounded-duration schedule"

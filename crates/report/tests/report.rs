@@ -283,7 +283,7 @@ fn settings_are_checked() {
 #[test]
 fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
     use resilient_experiments::{ScheduleParameter, Target, Theorem, TheoremBound, ThresholdOutcome, ThresholdProblem};
-    use resilient_report::THRESHOLD_SPECS;
+    use resilient_report::THRESHOLD_SEARCHES;
     use resilient_report::thresholds::ThresholdEntry;
 
     // Window 3 alone almost gone, the other five windows still make the run diverge (as under `norm1`).
@@ -299,7 +299,7 @@ fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
     let search = problem.run(&settings, Some(bound)).unwrap();
     assert!(matches!(search.search.outcome, ThresholdOutcome::FailsEverywhere { .. }), "{:?}", search.search.outcome);
     let entry = ThresholdEntry {
-        spec: THRESHOLD_SPECS[0],
+        spec: THRESHOLD_SEARCHES[0],
         reading: Reading::Defaults,
         bound: Some(bound),
         bound_note: None,

@@ -7,7 +7,7 @@ use resilient_text::table::{Cell, Style, Table, TableSpec};
 
 use crate::evidence::Evidence;
 use crate::reading::Reading;
-use crate::thresholds::{THRESHOLD_SPECS, ThresholdEntry};
+use crate::thresholds::{THRESHOLD_SEARCHES, ThresholdEntry};
 
 fn spec<'a>() -> TableSpec<'a, &'a ThresholdEntry> {
     let number = |value: f64| Cell::Number(value, Style::Exact);
@@ -82,7 +82,7 @@ pub fn thresholds_csv(evidence: &Evidence) -> String {
 /// The searches of the report under `readings`, in Markdown.
 pub fn thresholds_table(evidence: &Evidence, readings: &[Reading]) -> Table {
     let rows = readings.iter().flat_map(|&reading| {
-        THRESHOLD_SPECS.iter().filter_map(move |spec| evidence.threshold_of(spec.paper, spec.parameter, reading))
+        THRESHOLD_SEARCHES.iter().filter_map(move |spec| evidence.threshold_of(spec.paper, spec.parameter, reading))
     });
     spec().to_table(rows)
 }
