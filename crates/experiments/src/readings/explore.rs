@@ -67,6 +67,11 @@ impl SampleObserver for LambdaRange<'_> {
         }
         if self.stop.load(Ordering::Relaxed) { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
     }
+
+    /// Only the estimates λ̂_i are read.
+    fn needs_state(&self) -> bool {
+        false
+    }
 }
 
 /// Why a search stopped.
