@@ -99,7 +99,8 @@ proptest! {
     ) {
         match NetworkSpec::parse(&text) {
             Ok(spec) => {
-                prop_assert!((2..=resilient_cases::networks::MAX_SUBSYSTEMS).contains(&spec.subsystems), "{}", text);
+                // Rings and grids of one subsystem (no neighbours) are networks too (README, Large networks).
+                prop_assert!((1..=resilient_cases::networks::MAX_SUBSYSTEMS).contains(&spec.subsystems), "{}", text);
                 prop_assert!((0.0..=1.0).contains(&spec.attacked_fraction));
                 // Build the small ones all the way.
                 if spec.subsystems <= 200 {
