@@ -152,7 +152,7 @@ pub struct PaperArgs {
     /// Write into a non-empty directory that does not hold a previous report.
     #[arg(long)]
     pub force: bool,
-    /// The readings besides the defaults: a comma-separated list of one, norm1, controller (default: all three);
+    /// The readings besides the defaults: a comma-separated list of one, norm1, controller, sign (default: all four);
     /// `default` alone runs the defaults only.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub readings: Option<Vec<String>>,

@@ -7,7 +7,8 @@
 //!   files rendered first, then written atomically, so a failure leaves no half-written figure);
 //! * [`LogLogChart`] — point series on log–log axes (a work–precision diagram);
 //! * [`HeatMap`] — a cell grid with categorical colours, a colour bar, legend swatches, marker lines and notes;
-//! * [`YesNoMatrix`] — yes/no cells, rows × questions (readings × claims), with categorical strips and a key;
+//! * [`CategoryMatrix`] — categorical cells, rows × questions (claims × readings), with row labels or categorical
+//!   strips and a key; [`YesNoMatrix`] its two-category case (readings × claims);
 //! * the toolkit for figures laid out for a paper's column: [`layout`] (sizes, the header of title and subtitle,
 //!   notes), [`legend`] (items laid out in rows above the plots), [`text`] (text widths in the embedded font,
 //!   wrapping), [`clip`] (a curve clipped to a plot's y range), [`tick_label`], [`axis_label`], [`subscript`] and
@@ -29,7 +30,7 @@ use plotters::prelude::*;
 
 pub use heatmap::{ColourBar, HeatMap, Marker};
 pub use loglog::{LegendCorner, LogLogChart, Series};
-pub use matrix::{Strip, YesNoMatrix};
+pub use matrix::{CategoryMatrix, NO, Strip, YES, YesNoMatrix};
 pub use plotters::style::RGBColor;
 
 /// The embedded font (DejaVu Sans; see `assets/fonts/LICENSE-DejaVu.txt`).

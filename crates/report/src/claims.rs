@@ -62,6 +62,8 @@ pub struct ClaimCheck {
 pub struct Claim {
     /// A short identifier (`fig7-bounded-stable`).
     pub id: &'static str,
+    /// A label of a few words for a figure's row (`Fig. 7: 0.63 s windows converge`).
+    pub label: String,
     /// Where the paper makes it.
     pub source: String,
     /// The claim, in the paper's terms.
@@ -121,6 +123,11 @@ pub fn figure_reference(paper: PaperScenario, reading: Reading) -> String {
     if reading == Reading::Defaults { format!("{which} (ours)") } else { format!("{which} (ours, `{reading}`)") }
 }
 
+/// `Fig. 7: ` for a scenario with a states figure in the paper, nothing otherwise.
+fn figure_prefix(paper: PaperScenario) -> String {
+    paper.figures().map_or(String::new(), |f| format!("Fig. {}: ", f.states.number))
+}
+
 /// True when ours is within 10% of the paper's number.
 pub fn agrees(ours: f64, paper: f64) -> bool {
     (ours - paper).abs() <= 0.1 * paper.abs()
@@ -174,6 +181,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
     let mut list = vec![
         Claim {
             id: "baseline-converges",
+            label: "Baseline converges".into(),
             source: "Section V (the premise of the case study)".into(),
             statement: "Without anomalies the distributed adaptive controller drives every state to zero.".into(),
             paper: "implied (no figure, no table)".into(),
@@ -181,6 +189,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "fig5-long-unstable",
+            label: format!("{}{unstable_duration} s windows not stable", figure_prefix(LongDuration)),
             source: source(LongDuration, false),
             statement: format!("With {} the states cannot be kept stable.", schedule_words(LongDuration)),
             paper: format!("not stable; {}", table_mse(LongDuration)),
@@ -188,6 +197,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "fig7-bounded-stable",
+            label: format!("{}{stable_duration} s windows converge", figure_prefix(BoundedDuration)),
             source: source(BoundedDuration, false),
             statement: format!("With {} the states converge asymptotically to zero.", schedule_words(BoundedDuration)),
             paper: format!("converges; {}", table_mse(BoundedDuration)),
@@ -195,6 +205,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "table1-order",
+            label: format!("Table {}: bounded < long MSE", PaperTable::Duration.numeral()),
             source: table_source(PaperTable::Duration),
             statement: "The MSE with bounded anomaly duration is smaller than with long anomaly duration.".into(),
             paper: "every x_i1: bounded < long".into(),
@@ -202,6 +213,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "table1-values",
+            label: format!("Table {}: MSE within 10%", PaperTable::Duration.numeral()),
             source: table_source(PaperTable::Duration),
             statement: format!(
                 "The MSE of {states} under long and bounded duration (our numbers within 10% of the paper's)."
@@ -211,6 +223,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "duration-contrast",
+            label: format!("{stable_duration}/{unstable_duration} s contrast"),
             source: format!("{}, {}", PaperTable::Duration.section(), table_figures(PaperTable::Duration)),
             statement: format!(
                 "The admissible anomaly duration of these schedules lies between {stable_duration} s and \
@@ -222,6 +235,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "fig9-insufficient-unbounded",
+            label: format!("{}{insufficient_rest} s rest leaves the set", figure_prefix(InsufficientResting)),
             source: source(InsufficientResting, true),
             statement: format!(
                 "With a resting time of {insufficient_rest} s between the {}windows {} the states are not kept \
@@ -234,6 +248,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "fig11-sufficient-bounded",
+            label: format!("{}{sufficient_rest} s rest stays bounded", figure_prefix(SufficientResting)),
             source: source(SufficientResting, false),
             statement: format!(
                 "With a resting time of {sufficient_rest} s (second window at {} s) all signals remain bounded.",
@@ -244,6 +259,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "table2-order",
+            label: format!("Table {}: sufficient < insufficient MSE", PaperTable::Resting.numeral()),
             source: table_source(PaperTable::Resting),
             statement: "The MSE with sufficient resting time is smaller than with insufficient resting time.".into(),
             paper: "every x_i1: sufficient < insufficient".into(),
@@ -251,6 +267,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "table2-values",
+            label: format!("Table {}: MSE within 10%", PaperTable::Resting.numeral()),
             source: table_source(PaperTable::Resting),
             statement: format!(
                 "The MSE of {states} under insufficient and sufficient resting time (our numbers within 10% of the \
@@ -265,6 +282,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "resting-contrast",
+            label: format!("{insufficient_rest}/{sufficient_rest} s contrast"),
             source: format!("{}, {}", PaperTable::Resting.section(), table_figures(PaperTable::Resting)),
             statement: format!(
                 "The required resting time lies between {insufficient_rest} s and {sufficient_rest} s: \
@@ -275,6 +293,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "theorem1-covers-simulation",
+            label: format!("Theorem 1 admits {stable_duration} s"),
             source: "Sections I and V (\"simulation results … demonstrate the effectiveness of the theoretical \
                      analysis\"), Theorem 1"
                 .into(),
@@ -287,6 +306,7 @@ pub fn claims(evidence: &Evidence) -> Vec<Claim> {
         },
         Claim {
             id: "theorem2-covers-simulation",
+            label: format!("Theorem 2 admits {sufficient_rest} s rest"),
             source: "Sections I and V, Theorem 2".into(),
             statement: format!(
                 "The sufficient resting time ({sufficient_rest} s) illustrates Theorem 2: it meets t_r,h ≥ t_r* \

@@ -13,7 +13,7 @@ use resilient_text::number;
 use crate::discussion::discussion;
 use crate::document::{Block, Document};
 use crate::evidence::Timing;
-use crate::layout::{flag_stem, states_stem};
+use crate::layout::{VERDICTS_STEM, flag_stem, states_stem};
 use crate::paper::PaperReport;
 use crate::prose::{
     constants_paragraph, failing_assumptions, integrator_text, scenario_words, setting_paragraph, verdict_cell,
@@ -54,7 +54,7 @@ pub fn document(
         blocks: Vec::new(),
     };
     opening(&mut doc, report, timings, total);
-    verdicts(&mut doc, report);
+    verdicts(&mut doc, report, figures);
     figures_section(&mut doc, report, figures);
     tables_section(&mut doc, report);
     claims_section(&mut doc, report);
@@ -104,8 +104,17 @@ fn opening(doc: &mut Document, report: &PaperReport, timings: &[Timing], total: 
 }
 
 /// The verdict at a glance, why our runs differ, and the readings.
-fn verdicts(doc: &mut Document, report: &PaperReport) {
+fn verdicts(doc: &mut Document, report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>) {
     doc.push(Block::Heading(2, "Verdict at a glance".into()));
+    if let Some(f) = figures.get(VERDICTS_STEM) {
+        doc.push(Block::Figure {
+            alt: f.alt.clone(),
+            path: format!("{VERDICTS_STEM}.png"),
+            svg: format!("{VERDICTS_STEM}.svg"),
+            caption: f.caption.clone(),
+            png: f.png.clone(),
+        });
+    }
     if let Some(paragraph) = robust_law_headline(report) {
         doc.push(Block::Paragraph(paragraph));
     }

@@ -14,17 +14,20 @@
 //! * [`RunPlot`] — what the figures show, read from a run's summary and trajectory;
 //! * [`StatesFigure`] — the state trajectories, one panel per subsystem;
 //! * [`AnomalyFlagFigure`] — the anomaly flag `J(t)` with durations and resting times written on;
-//! * [`schedule_text`] — a schedule in a line, for subtitles and captions.
+//! * [`schedule_text`] — a schedule in a line, for subtitles and captions;
+//! * [`verdict_matrix`] — the verdict at a glance: the claims under each main reading.
 
 mod anomaly_flag;
 mod run_plot;
 mod schedule;
 mod states;
+mod verdicts;
 
 pub use anomaly_flag::AnomalyFlagFigure;
 pub use run_plot::{FigureError, RunPlot, SubsystemStates};
 pub use schedule::{active_intervals, channels_text, schedule_text};
 pub use states::{MAX_STATES_DRAWN, StatesFigure, state_symbol};
+pub use verdicts::verdict_matrix;
 
 use resilient_output::WindowSummary;
 use resilient_plot::RGBColor;

@@ -17,8 +17,8 @@ use crate::contents::{RenderedFigure, document};
 use crate::evidence::{Evidence, Timing};
 use crate::figures::RunPlot;
 use crate::layout::{
-    BOUNDS_CSV, READINGS, READINGS_STEM, REPORT_HTML, REPORT_JSON, REPORT_MD, TABLES_MD, THRESHOLDS_CSV, bounds_json,
-    figure_jobs, folders, probe_json, table_csv, threshold_json,
+    BOUNDS_CSV, READINGS, READINGS_STEM, REPORT_HTML, REPORT_JSON, REPORT_MD, TABLES_MD, THRESHOLDS_CSV, VERDICTS_STEM,
+    bounds_json, figure_jobs, folders, probe_json, table_csv, threshold_json,
 };
 use crate::paper::PaperReport;
 use crate::report_json::report_json;
@@ -156,6 +156,18 @@ pub fn write_report(
                        claims first); the strips show each row's robust law, replay mode and Ω."
             .to_string();
         figures.insert(READINGS_STEM.to_string(), RenderedFigure { alt: figure.title.clone(), caption, png });
+    }
+    {
+        let figure = crate::figures::verdict_matrix(&report.claims, &evidence.settings.readings);
+        let (svg, png) = (render_svg(&figure)?, render_png(&figure)?);
+        write_atomic(&dir.join(format!("{VERDICTS_STEM}.svg")), svg.as_bytes())?;
+        write_atomic(&dir.join(format!("{VERDICTS_STEM}.png")), &png)?;
+        files.push(format!("{VERDICTS_STEM}.svg"));
+        files.push(format!("{VERDICTS_STEM}.png"));
+        let caption = "The verdict at a glance: each claim of Section V (rows) under each main reading (columns), \
+                       from the checks of the table below."
+            .to_string();
+        figures.insert(VERDICTS_STEM.to_string(), RenderedFigure { alt: figure.title.clone(), caption, png });
     }
     for (stem, figure) in rendered {
         files.push(format!("{stem}.svg"));

@@ -24,6 +24,8 @@ pub const THRESHOLDS: &str = "thresholds";
 pub const READINGS: &str = "readings";
 /// The stem of the readings × claims figure.
 pub const READINGS_STEM: &str = "readings/readings";
+/// The stem of the claims × readings figure that opens the verdict at a glance.
+pub const VERDICTS_STEM: &str = "figures/verdicts";
 /// Every table in Markdown.
 pub const TABLES_MD: &str = "tables/tables.md";
 /// The bounds as CSV, one row per reading, scenario and window.

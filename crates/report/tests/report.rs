@@ -111,6 +111,14 @@ fn the_report_runs_end_to_end_and_writes_every_file() {
         assert!(info.height > 300, "{stem}");
         assert!(written.files.contains(&format!("{stem}.png")), "{stem} listed");
     }
+    // The verdict at a glance opens with the claims × readings figure: every claim's row and every reading's column.
+    let labels: Vec<String> = report.claims.iter().map(|c| c.label.replace('<', "&lt;")).collect();
+    let labels: Vec<&str> = labels.iter().map(String::as_str).collect();
+    let keywords: Vec<&str> = Reading::ALL.iter().map(|r| r.keyword()).collect();
+    assert!(svg_holds(dir.path(), "figures/verdicts", &labels), "a row per claim (SVG-escaped)");
+    assert!(svg_holds(dir.path(), "figures/verdicts", &keywords), "a column per reading");
+    assert!(written.files.contains(&"figures/verdicts.png".to_string()));
+    figures.push("figures/verdicts".into());
     assert!(svg_holds(
         dir.path(),
         "figures/fig07-bounded-duration-states",
