@@ -9,6 +9,7 @@ use crate::error::{BoundsError, input};
 use crate::estimates::estimate_constants;
 use crate::lipschitz::{SamplingSettings, StateBox};
 use crate::magnitude::Bound;
+use crate::progress::{AnalysisProgress, AnalysisStage, Silent};
 use crate::report::{BoundsReport, BoxReport, BoxSource, RunCheck, WindowReport};
 use crate::run_check::{divergence_exit, run_and_check};
 use crate::theorems::{BoundInputs, LipschitzConstants};
@@ -168,6 +169,15 @@ impl BoundInputs {
 /// 3. Theorem 1 and, per window, Theorem 2, from [`BoundInputs::from_scenario`].
 /// 4. With [`AnalysisOptions::check_run`], the scenario's own run: does it leave the box, does ‖θ̂_i‖ reach θ̄?
 pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsReport, BoundsError> {
+    analyse_reporting(scenario, options, &Silent)
+}
+
+/// [`analyse`], reporting each stage and how far it has got to `progress` (a progress bar on large networks).
+pub fn analyse_reporting(
+    scenario: &Scenario,
+    options: &AnalysisOptions,
+    progress: &dyn AnalysisProgress,
+) -> Result<BoundsReport, BoundsError> {
     let network = scenario.system().network();
     let m = network.len();
     let overrides = &options.lipschitz;
@@ -217,22 +227,21 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
                     return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
                 }
             }
-            let (result, check) = baseline_run(scenario)?;
+            let (result, check) = baseline_run(scenario, progress)?;
             let boxes = check.visited.iter().map(|b| b.enlarged(relative_margin, absolute_margin)).collect();
             let divergence = result.metrics.divergence.clone();
             baseline_result = Some((result, check));
             BoxReport { source: BoxSource::Baseline { relative_margin, absolute_margin, divergence }, boxes }
         }
     };
-    let lipschitz =
-        estimate_constants(scenario, overrides, &state_box.boxes, &options.sampling).map_err(|error| {
-            match (&state_box.source, error) {
-                (BoxSource::Baseline { divergence: Some(d), .. }, error @ BoundsError::NonFiniteGradient { .. }) => {
-                    input("box", format!("the default box holds the baseline run, which {d}; {error}"))
-                }
-                (_, error) => error,
+    let lipschitz = estimate_constants(scenario, overrides, &state_box.boxes, &options.sampling, progress).map_err(
+        |error| match (&state_box.source, error) {
+            (BoxSource::Baseline { divergence: Some(d), .. }, error @ BoundsError::NonFiniteGradient { .. }) => {
+                input("box", format!("the default box holds the baseline run, which {d}; {error}"))
             }
-        })?;
+            (_, error) => error,
+        },
+    )?;
     let constants = LipschitzConstants {
         alpha: lipschitz.alpha.value,
         beta: lipschitz.beta.value,
@@ -249,7 +258,7 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
                 }
             }
             if baseline_result.is_none() {
-                baseline_result = Some(baseline_run(scenario)?);
+                baseline_result = Some(baseline_run(scenario, progress)?);
             }
             let check = &baseline_result.as_ref().expect("just run").1;
             let sup = |values: &[f64]| values.iter().copied().fold(0.0, f64::max);
@@ -316,7 +325,8 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
                 let run = scenario
                     .modified(|p| p.settings.sample_interval = dense_sampling(scenario.settings()))
                     .map_err(|e| simulation(e.into()))?;
-                run_and_check(&run, Some(&state_box.boxes)).map_err(simulation)?.1
+                progress.begin(AnalysisStage::AnomalousRun, horizon_ms(&run));
+                run_and_check(&run, Some(&state_box.boxes), progress).map_err(simulation)?.1
             }
         };
         Some(check)
@@ -371,8 +381,16 @@ pub fn analyse(scenario: &Scenario, options: &AnalysisOptions) -> Result<BoundsR
     })
 }
 
+/// A run's horizon in ms of simulated time, its progress's total.
+fn horizon_ms(scenario: &Scenario) -> u64 {
+    (scenario.settings().horizon * 1e3).round() as u64
+}
+
 /// The scenario without anomaly, densely sampled, and what it does.
-fn baseline_run(scenario: &Scenario) -> Result<(resilient_simulation::SimulationResult, RunCheck), BoundsError> {
+fn baseline_run(
+    scenario: &Scenario,
+    progress: &dyn AnalysisProgress,
+) -> Result<(resilient_simulation::SimulationResult, RunCheck), BoundsError> {
     let simulation = |source| BoundsError::Simulation { run: "baseline", source };
     let baseline = scenario
         .modified(|p| {
@@ -380,7 +398,8 @@ fn baseline_run(scenario: &Scenario) -> Result<(resilient_simulation::Simulation
             p.settings.sample_interval = dense_sampling(scenario.settings());
         })
         .map_err(|e| simulation(e.into()))?;
-    run_and_check(&baseline, None).map_err(simulation)
+    progress.begin(AnalysisStage::BaselineRun, horizon_ms(&baseline));
+    run_and_check(&baseline, None, progress).map_err(simulation)
 }
 
 /// θ̄ and λ̄ from the projection's bounds: the largest over the subsystems.

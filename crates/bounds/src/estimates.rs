@@ -10,6 +10,7 @@ use crate::lipschitz::{
     Maximum, NonFinite, SamplingSettings, StateBox, central_gradient, central_jacobian, lipschitz_euclidean,
     lipschitz_sum_norm,
 };
+use crate::progress::{AnalysisProgress, AnalysisStage};
 use crate::report::{LipschitzEstimate, LipschitzMethod, LipschitzReport, SubsystemLipschitz};
 
 fn non_finite(constant: &'static str, i: usize) -> impl FnOnce(NonFinite) -> BoundsError {
@@ -67,17 +68,27 @@ type SubsystemConstants = [Option<SubsystemLipschitz>; 4];
 
 /// The four constants: given, or per subsystem the sampled supremum of the gradient norm in its box. Subsystems are
 /// estimated in parallel (each estimate is deterministic, so the result does not depend on the threads); the first
-/// failing subsystem in network order is reported.
+/// failing subsystem in network order is reported. The number of subsystems done goes to `progress`.
 pub(crate) fn estimate_constants(
     scenario: &Scenario,
     overrides: &LipschitzOverrides,
     boxes: &[StateBox],
     sampling: &SamplingSettings,
+    progress: &dyn AnalysisProgress,
 ) -> Result<LipschitzReport, BoundsError> {
     use rayon::prelude::*;
+    use std::sync::atomic::{AtomicU64, Ordering};
     let m = scenario.system().network().len();
-    let estimates: Vec<Result<SubsystemConstants, BoundsError>> =
-        (0..m).into_par_iter().map(|i| subsystem_constants(scenario, overrides, boxes, sampling, i)).collect();
+    progress.begin(AnalysisStage::LipschitzEstimates, m as u64);
+    let done = AtomicU64::new(0);
+    let estimates: Vec<Result<SubsystemConstants, BoundsError>> = (0..m)
+        .into_par_iter()
+        .map(|i| {
+            let estimate = subsystem_constants(scenario, overrides, boxes, sampling, i);
+            progress.update(done.fetch_add(1, Ordering::Relaxed) + 1);
+            estimate
+        })
+        .collect();
     let (mut alpha, mut beta, mut pi, mut omega) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for estimate in estimates {
         let [a, b, p, o] = estimate?;

@@ -43,6 +43,7 @@ mod error;
 mod estimates;
 pub mod lipschitz;
 mod magnitude;
+mod progress;
 mod report;
 mod run_check;
 mod text;
@@ -50,10 +51,11 @@ mod theorem_bound;
 mod theorems;
 mod variants;
 
-pub use analysis::{AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, analyse};
+pub use analysis::{AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, analyse, analyse_reporting};
 pub use error::BoundsError;
 pub use lipschitz::{SamplingSettings, StateBox};
 pub use magnitude::{Bound, Magnitude};
+pub use progress::{AnalysisProgress, AnalysisStage, Silent};
 pub use report::{
     AssumptionCheck, BoundsReport, BoxExit, BoxReport, BoxSource, CheckStatus, LipschitzEstimate, LipschitzMethod,
     LipschitzReport, RunCheck, SubsystemLipschitz, WindowReport,

@@ -8,6 +8,7 @@ use resilient_model::Network;
 use resilient_simulation::{Sample, SampleObserver, Scenario, SimulationError, SimulationResult, simulate_observed};
 
 use crate::lipschitz::StateBox;
+use crate::progress::AnalysisProgress;
 use crate::report::{BoxExit, RunCheck};
 
 /// Watches a run: per state the smallest and largest sample (starting from `x(0)`), the first sample outside
@@ -20,10 +21,16 @@ struct RunWatch<'a> {
     exit: Option<BoxExit>,
     max_weight_norm: Vec<f64>,
     max_bounding_parameter: Vec<f64>,
+    progress: &'a dyn AnalysisProgress,
 }
 
 impl<'a> RunWatch<'a> {
-    fn new(network: &'a Network, initial_state: &[f64], limits: Option<&'a [StateBox]>) -> Self {
+    fn new(
+        network: &'a Network,
+        initial_state: &[f64],
+        limits: Option<&'a [StateBox]>,
+        progress: &'a dyn AnalysisProgress,
+    ) -> Self {
         Self {
             network,
             limits: limits.filter(|boxes| !boxes.is_empty()),
@@ -32,6 +39,7 @@ impl<'a> RunWatch<'a> {
             exit: None,
             max_weight_norm: vec![0.0; network.len()],
             max_bounding_parameter: vec![0.0; network.len()],
+            progress,
         }
     }
 
@@ -77,18 +85,20 @@ impl SampleObserver for RunWatch<'_> {
             self.max_weight_norm[i] = self.max_weight_norm[i].max(sample.weight_norm(i).abs());
             self.max_bounding_parameter[i] = self.max_bounding_parameter[i].max(sample.bounding_parameter(i).abs());
         }
+        self.progress.update((sample.time() * 1e3).round() as u64);
         ControlFlow::Continue(())
     }
 }
 
 /// Runs `scenario` and checks what it does against `limits` (the box of the Lipschitz constants; `None` or empty:
-/// no box was used).
+/// no box was used), reporting the simulated time to `progress`.
 pub(crate) fn run_and_check(
     scenario: &Scenario,
     limits: Option<&[StateBox]>,
+    progress: &dyn AnalysisProgress,
 ) -> Result<(SimulationResult, RunCheck), SimulationError> {
     let network = scenario.system().network();
-    let mut watch = RunWatch::new(network, scenario.system().initial_state(), limits);
+    let mut watch = RunWatch::new(network, scenario.system().initial_state(), limits, progress);
     let result = simulate_observed(scenario, &mut watch)?;
     let left_box = watch.exit.take().or_else(|| divergence_exit(network, &result, watch.limits.unwrap_or(&[])));
     let check = RunCheck {

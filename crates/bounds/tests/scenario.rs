@@ -535,3 +535,41 @@ fn a_gain_at_most_one_and_a_diverging_baseline_are_flagged() {
     assert!(message.contains("`box`") && message.contains("baseline run") && message.contains("diverged"), "{message}");
     assert!(message.contains("L_beta of subsystem 1"), "{message}");
 }
+
+/// The analysis reports its stages in order — the baseline run over its horizon, the Lipschitz estimates over the
+/// subsystems, the run under the anomaly — and each stage's progress reaches its total without going past it.
+#[test]
+fn the_analysis_reports_its_stages_and_their_progress() {
+    use resilient_bounds::{AnalysisProgress, AnalysisStage, analyse_reporting};
+    use std::sync::Mutex;
+
+    #[derive(Default)]
+    struct Recorder(Mutex<Vec<(AnalysisStage, u64, u64)>>);
+    impl AnalysisProgress for Recorder {
+        fn begin(&self, stage: AnalysisStage, total: u64) {
+            self.0.lock().unwrap().push((stage, total, 0));
+        }
+        fn update(&self, done: u64) {
+            let mut stages = self.0.lock().unwrap();
+            let current = stages.last_mut().expect("an update belongs to a stage begun");
+            current.2 = current.2.max(done);
+        }
+    }
+
+    let scenario = PaperScenario::BoundedDuration.scenario().modified(|p| p.settings.horizon = 2.0).unwrap();
+    let recorder = Recorder::default();
+    let reported = analyse_reporting(&scenario, &AnalysisOptions::default(), &recorder).unwrap();
+    assert_eq!(reported, analyse(&scenario, &AnalysisOptions::default()).unwrap(), "progress changes nothing");
+    let stages = recorder.0.into_inner().unwrap();
+    let order: Vec<AnalysisStage> = stages.iter().map(|s| s.0).collect();
+    assert_eq!(
+        order,
+        [AnalysisStage::BaselineRun, AnalysisStage::LipschitzEstimates, AnalysisStage::AnomalousRun],
+        "{stages:?}"
+    );
+    assert_eq!(stages[0].1, 2_000, "the baseline run counts ms of simulated time");
+    assert_eq!(stages[1].1, 4, "the estimates count the four subsystems");
+    for (stage, total, done) in &stages {
+        assert_eq!(done, total, "{stage} reaches its total");
+    }
+}

@@ -5,18 +5,23 @@ use std::io::Write as _;
 use std::process::ExitCode;
 
 use resilient_bounds::{
-    AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, SamplingSettings, StateBox, Variant, analyse,
+    AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, SamplingSettings, StateBox, Variant,
+    analyse_reporting,
 };
 use resilient_simulation::Scenario;
 
 use crate::cli::BoundsArgs;
+use crate::commands::progress::AnalysisBar;
 use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
 
 pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
     let scenario = args.overrides.apply(&scenarios::load(&args.scenario)?)?;
     let options = options(&args, &scenario)?;
-    let report = analyse(&scenario, &options).map_err(input)?;
+    let bar = AnalysisBar::new();
+    let report = analyse_reporting(&scenario, &options, &bar);
+    bar.finish();
+    let report = report.map_err(input)?;
     let text = if args.json {
         let mut text = serde_json::to_string_pretty(&report.to_json()).expect("a JSON value serialises");
         text.push('\n');

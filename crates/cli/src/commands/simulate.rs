@@ -8,7 +8,7 @@ use resilient_simulation::{IntegratorChoice, Scenario, SimulationResult, simulat
 
 use crate::cli::SimulateArgs;
 use crate::commands::command_line;
-use crate::commands::run_progress::RunProgress;
+use crate::commands::progress::RunProgress;
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::overrides::{scenario_failure, simulation_failure};
 use crate::scenarios;
