@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use resilient_bounds::{AnalysisOptions, BoxChoice, LipschitzOverrides, SamplingSettings, StateBox, analyse};
 use resilient_experiments::SearchSettings;
 use resilient_experiments::threshold_request::{self, Varied};
-use resilient_simulation::Scenario;
+use resilient_simulation::{OverrideWords, Scenario};
 
 use crate::errors::{self, Failure, guarded, input, keyword, warn};
 use crate::keywords::RunKeywords;
@@ -129,8 +129,19 @@ pub fn bounds(
     max_memory: Option<u64>,
     robust: Option<String>,
 ) -> PyResult<String> {
-    let keywords =
-        RunKeywords { omega, sigma, integrator, dt, rtol, atol, horizon, sample, replay, max_memory, robust };
+    let keywords = RunKeywords(OverrideWords {
+        omega,
+        sigma,
+        integrator,
+        dt,
+        rtol,
+        atol,
+        horizon,
+        sample,
+        replay,
+        max_memory,
+        robust,
+    });
     let state_box = guarded(|| r#box.as_ref().map(BoxSpec::read).transpose())?;
     let (json, warnings) = guarded(|| {
         py.detach(|| {
@@ -197,8 +208,19 @@ pub fn threshold(
     max_memory: Option<u64>,
     robust: Option<String>,
 ) -> PyResult<String> {
-    let keywords =
-        RunKeywords { omega, sigma, integrator, dt, rtol, atol, horizon, sample, replay, max_memory, robust };
+    let keywords = RunKeywords(OverrideWords {
+        omega,
+        sigma,
+        integrator,
+        dt,
+        rtol,
+        atol,
+        horizon,
+        sample,
+        replay,
+        max_memory,
+        robust,
+    });
     let (json, warnings) = guarded(|| {
         py.detach(|| {
             let varied = Varied::parse(&vary).map_err(errors::request)?;

@@ -11,7 +11,9 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use resilient_output::{RunDirectory, RunSummary, ScenarioSource};
-use resilient_simulation::{Sample, SampleObserver, Scenario, SimulationError, SimulationResult, simulate_observed};
+use resilient_simulation::{
+    OverrideWords, Sample, SampleObserver, Scenario, SimulationError, SimulationResult, simulate_observed,
+};
 
 use crate::errors::{self, Failure, guarded, input, keyword, warn};
 use crate::keywords::RunKeywords;
@@ -228,8 +230,19 @@ pub fn simulate(
     record: Option<Record>,
     weights: bool,
 ) -> PyResult<NativeRun> {
-    let keywords =
-        RunKeywords { omega, sigma, integrator, dt, rtol, atol, horizon, sample, replay, max_memory, robust };
+    let keywords = RunKeywords(OverrideWords {
+        omega,
+        sigma,
+        integrator,
+        dt,
+        rtol,
+        atol,
+        horizon,
+        sample,
+        replay,
+        max_memory,
+        robust,
+    });
     let (run, warnings) = guarded(|| {
         py.detach(|| {
             let (resolved, changed, warnings) = keywords.prepare(&scenario)?;

@@ -227,13 +227,11 @@ impl BoundsReport {
 const TABLE_WINDOWS: usize = 12;
 
 impl BoundsReport {
-    /// The variants side by side (docs/bounds.md): one column per variant, one row per constant, then t_d* and t_r*
-    /// per window (up to 12 windows). Empty when no variant was computed.
-    pub fn variants_table(&self) -> String {
+    /// The rows of the variants' table, described once for `resilient bounds` and the paper report: each constant's
+    /// label and its cell under each variant, then t_d* and t_r* per window for the first `windows` windows (`–`
+    /// where a variant has no such window).
+    pub fn variant_rows(&self, windows: usize) -> Vec<(String, Vec<String>)> {
         let variants = &self.variants;
-        if variants.is_empty() {
-            return String::new();
-        }
         let mut rows: Vec<(String, Vec<String>)> = Vec::new();
         let mut row = |label: &str, cell: &dyn Fn(&VariantBounds) -> String| {
             rows.push((label.to_string(), variants.iter().map(cell).collect()));
@@ -249,12 +247,24 @@ impl BoundsReport {
         row("ρ1", &|v| number::significant(v.resting.rho1));
         row("ρ2", &|v| number::significant(v.resting.rho2));
         row("κ", &|v| number::significant(v.resting.kappa));
-        let windows = variants.iter().map(|v| v.windows.len()).max().unwrap_or(0);
-        for h in 0..windows.min(TABLE_WINDOWS) {
-            let cell = |bound: Option<&Bound>| bound.map_or("-".to_string(), Bound::cell);
+        let present = variants.iter().map(|v| v.windows.len()).max().unwrap_or(0);
+        for h in 0..present.min(windows) {
+            let cell = |bound: Option<&Bound>| bound.map_or("–".to_string(), Bound::cell);
             row(&format!("window {}: t_d*", h + 1), &|v| cell(v.windows.get(h).map(|w| &w.duration.t_d_bound)));
             row(&format!("window {}: t_r*", h + 1), &|v| cell(v.windows.get(h).map(|w| &w.required_resting_time)));
         }
+        rows
+    }
+
+    /// The variants side by side (docs/bounds.md): one column per variant, one row per constant, then t_d* and t_r*
+    /// per window (up to 12 windows). Empty when no variant was computed.
+    pub fn variants_table(&self) -> String {
+        let variants = &self.variants;
+        if variants.is_empty() {
+            return String::new();
+        }
+        let rows = self.variant_rows(TABLE_WINDOWS);
+        let windows = variants.iter().map(|v| v.windows.len()).max().unwrap_or(0);
         let label_width = rows.iter().map(|(label, _)| label.chars().count()).max().unwrap_or(0);
         let width = rows
             .iter()

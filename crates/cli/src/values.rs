@@ -114,7 +114,7 @@ pub fn parse_bytes(flag: &str, text: &str) -> Result<u64, String> {
     if !bytes.is_finite() || bytes > u64::MAX as f64 {
         return Err(bad());
     }
-    if bytes < 1e3 {
+    if bytes < resilient_simulation::Overrides::SMALLEST_MEMORY_LIMIT as f64 {
         return Err(format!("{flag}: {text} is below the smallest limit of 1 kB"));
     }
     Ok(bytes as u64)

@@ -105,6 +105,11 @@ pub struct Overrides {
     pub robust: Option<StandardRobustLaw>,
 }
 
+impl Overrides {
+    /// The smallest memory limit a run may have: 1 kB.
+    pub const SMALLEST_MEMORY_LIMIT: u64 = 1000;
+}
+
 /// Why overrides cannot be applied.
 #[derive(Debug, Clone, PartialEq)]
 pub enum OverrideError {

@@ -18,73 +18,28 @@
 
 use serde::Deserialize;
 
-use resilient_anomaly::ReplayMode;
-use resilient_controller::{StandardBound, StandardRobustLaw};
-use resilient_simulation::{IntegratorKind, Overrides};
+use resilient_simulation::{OverrideWords, Overrides, WordError};
 
 use super::{Axis, AxisValues, Design, Distribution, SweepError, Targets, field};
 use resilient_anomaly::{ScheduleParameter, Target};
 
-/// Overrides of the base scenario's settings (the flags of `resilient simulate`).
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SettingsOverrides {
-    /// Bounding function Ω: `one`, `norm`, `norm1`.
-    pub omega: Option<String>,
-    /// Width σ of the Gaussian bases.
-    pub sigma: Option<f64>,
-    /// Integrator: `rk4` or `dp5`.
-    pub integrator: Option<String>,
-    /// RK4 step.
-    pub dt: Option<f64>,
-    /// DP5 relative tolerance.
-    pub rtol: Option<f64>,
-    /// DP5 absolute tolerance.
-    pub atol: Option<f64>,
-    /// Horizon T.
-    pub horizon: Option<f64>,
-    /// Trajectory sample interval.
-    pub sample: Option<f64>,
-    /// Replay mode: `measurements` or `controller`.
-    pub replay: Option<String>,
-    /// Robust law: `literal`, `sign`, `smooth` or `smooth:ε` (eq. 13, 17).
-    pub robust: Option<String>,
+/// The base scenario's settings changed by `[settings]` ([`OverrideWords`]), with a wrong word named by its key.
+fn settings_overrides(words: &OverrideWords) -> Result<Overrides, SweepError> {
+    words.parse().map_err(|error| match error {
+        WordError::NotAChoice { key, value, choices } => {
+            field(format!("[settings] {key}"), format!("must be {choices}, got `{value}`"))
+        }
+        WordError::RobustLaw { message, .. } => field("[settings] robust", message),
+        WordError::MemoryLimitTooSmall { bytes } => {
+            field("[settings] max_memory", format!("must be at least 1000 bytes (1 kB), got {bytes}"))
+        }
+    })
 }
 
-impl SettingsOverrides {
-    /// The settings as the library's overrides; a keyword that is not one of the choices names its key.
+impl SweepFile {
+    /// `[settings]` as the library's overrides; a keyword that is not one of the choices names its key.
     pub fn overrides(&self) -> Result<Overrides, SweepError> {
-        fn choice<T>(
-            key: &str,
-            value: &Option<String>,
-            parse: fn(&str) -> Option<T>,
-            choices: &str,
-        ) -> Result<Option<T>, SweepError> {
-            match value {
-                None => Ok(None),
-                Some(text) => parse(text)
-                    .map(Some)
-                    .ok_or_else(|| field(format!("[settings] {key}"), format!("must be {choices}, got `{text}`"))),
-            }
-        }
-        Ok(Overrides {
-            omega: choice("omega", &self.omega, StandardBound::from_keyword, "one, norm or norm1")?,
-            sigma: self.sigma,
-            integrator: choice("integrator", &self.integrator, IntegratorKind::from_keyword, "rk4 or dp5")?,
-            dt: self.dt,
-            rtol: self.rtol,
-            atol: self.atol,
-            horizon: self.horizon,
-            sample: self.sample,
-            replay: choice("replay", &self.replay, ReplayMode::from_keyword, "measurements or controller")?,
-            max_memory: None,
-            robust: match &self.robust {
-                None => None,
-                Some(text) => {
-                    Some(StandardRobustLaw::from_keyword(text).map_err(|message| field("[settings] robust", message))?)
-                }
-            },
-        })
+        settings_overrides(&self.settings)
     }
 }
 
@@ -96,9 +51,9 @@ pub struct SweepFile {
     pub base: String,
     /// The seed of a random sweep.
     pub seed: Option<u64>,
-    /// Setting overrides.
+    /// Setting overrides: the flags of `resilient simulate` (`[settings]`).
     #[serde(default)]
-    pub settings: SettingsOverrides,
+    pub settings: OverrideWords,
     /// A grid.
     pub grid: Option<GridSection>,
     /// Random sampling.

@@ -107,7 +107,7 @@ pub fn from_text(text: &str, file: &str, directory: Option<&Path>) -> Result<Loa
     let sweep = SweepFile::parse(text).map_err(|message| SweepLoadError::Syntax { file: file.to_string(), message })?;
     let named = resilient_scenario::named(&base_name(directory, &sweep.base))
         .map_err(|error| SweepLoadError::Base { file: file.to_string(), error: Box::new(error) })?;
-    let overrides = sweep.settings.overrides().map_err(plan_error)?;
+    let overrides = sweep.overrides().map_err(plan_error)?;
     let scenario =
         overrides.apply(&named.scenario).map_err(|error| SweepLoadError::Settings { file: file.to_string(), error })?;
     let (design, targets) = sweep.design().map_err(plan_error)?;

@@ -20,7 +20,7 @@ use resilient_simulation::{Scenario, simulate};
 use crate::variation::{ScheduleChange, VariationError, channels_text};
 use resilient_anomaly::{ScheduleParameter, Target};
 
-pub use file::{SettingsOverrides, SweepFile};
+pub use file::SweepFile;
 pub use load::{LoadedSweep, SweepLoadError, from_text, load};
 pub use shard::{Shard, ShardError};
 pub use table::{

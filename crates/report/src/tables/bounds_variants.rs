@@ -3,7 +3,7 @@
 //! condition under which the ratio of an empirical threshold to t_d* is a conservativeness and not just the
 //! formula's value.
 
-use resilient_bounds::{Bound, BoundsReport, VariantBounds};
+use resilient_bounds::{BoundsReport, VariantBounds};
 use resilient_text::number;
 use resilient_text::table::Table;
 use serde_json::{Value, json};
@@ -36,11 +36,6 @@ fn ratio_of_logs(log10: f64) -> String {
     if log10.abs() < 300.0 { number::paper(10f64.powf(log10)) } else { format!("10^{}", log10.round()) }
 }
 
-/// A bound's cell: `≈ 1.55 × 10^-6 s`, or why there is none.
-fn bound(bound: Option<&Bound>) -> String {
-    bound.map_or("–".into(), Bound::cell)
-}
-
 /// The most windows the table shows (the analyses in `bounds/` have them all).
 const TABLE_WINDOWS: usize = 4;
 
@@ -50,27 +45,16 @@ pub fn variants_table(b: &BoundsReport, empirical: Option<f64>) -> Table {
     let mut header = vec!["constant"];
     header.extend(b.variants.iter().map(|v| v.variant.name()));
     let mut table = Table::new(&header);
+    for (label, cells) in b.variant_rows(TABLE_WINDOWS) {
+        let mut row = vec![label];
+        row.extend(cells);
+        table.push(row);
+    }
     let mut row = |label: &str, cell: &dyn Fn(&VariantBounds) -> String| {
         let mut cells = vec![label.to_string()];
         cells.extend(b.variants.iter().map(cell));
         table.push(cells);
     };
-    row("D_β (eq. 83; M L_β as printed)", &|v| number::significant(v.coupling.propagation));
-    row("D_β in eq. 88", &|v| number::significant(v.coupling.lyapunov));
-    row("γ⁺ (w1, w2, ρ1, ρ2)", &|v| number::significant(v.coupling.gain_growth));
-    row("γ⁻ (eq. 91)", &|v| number::significant(v.coupling.gain_decay));
-    row("w1", &|v| number::significant(v.duration.w1));
-    row("w2", &|v| number::significant(v.duration.w2));
-    row("w3", &|v| number::significant(v.duration.w3));
-    row("t_d* (eq. 20)", &|v| v.duration.t_d_bound.cell());
-    row("ρ1", &|v| number::significant(v.resting.rho1));
-    row("ρ2", &|v| number::significant(v.resting.rho2));
-    row("κ", &|v| number::significant(v.resting.kappa));
-    let windows = b.variants.iter().map(|v| v.windows.len()).max().unwrap_or(0);
-    for h in 0..windows.min(TABLE_WINDOWS) {
-        row(&format!("window {}: t_d*", h + 1), &|v| bound(v.windows.get(h).map(|w| &w.duration.t_d_bound)));
-        row(&format!("window {}: t_r*", h + 1), &|v| bound(v.windows.get(h).map(|w| &w.required_resting_time)));
-    }
     row("assumptions of Theorem 1", &|v| {
         let failing = failing_assumptions(b, v);
         if failing.is_empty() { "every checked one holds".into() } else { format!("fails: {}", failing.join("; ")) }
