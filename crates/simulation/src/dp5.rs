@@ -6,7 +6,7 @@
 //! `t + c·h` reads the past at `t + c·h − τ`, which must be a completed step). The continuous extension of every step
 //! is appended to the [`History`] in power form (degree 4, five coefficients per component).
 
-use crate::history::History;
+use crate::history::{History, MAX_COEFFICIENTS};
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::system::DelaySystem;
 
@@ -330,6 +330,11 @@ impl Integrator for Dp5 {
                 write(i, c[0] + theta * (c[1] + theta * (c[2] + theta * (c[3] + theta * c[4]))));
             }
         }
+    }
+
+    fn extension_coefficients(&self, i: usize) -> [f64; MAX_COEFFICIENTS] {
+        let c = &self.dense[5 * i..5 * i + 5];
+        [c[0], c[1], c[2], c[3], c[4]]
     }
 
     fn statistics(&self) -> IntegratorStatistics {

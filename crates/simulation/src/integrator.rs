@@ -1,6 +1,6 @@
 //! The stepping interface shared by the integrators (modelled on diffsol's `OdeSolverMethod`).
 
-use crate::history::History;
+use crate::history::{History, MAX_COEFFICIENTS};
 use crate::system::DelaySystem;
 
 /// Why [`Integrator::step`] returned.
@@ -84,9 +84,27 @@ pub trait Integrator {
     /// once for all of them.
     fn interpolate_each(&self, t: f64, components: impl Iterator<Item = usize>, write: impl FnMut(usize, f64));
 
+    /// The power-basis coefficients, lowest degree first, of component `component`'s continuous extension over the last
+    /// step, in the step's local coordinate `θ = (t − previous_time)/(time − previous_time)`: the polynomial that
+    /// [`interpolate_component`](Self::interpolate_component) evaluates by Horner's rule strictly inside the step
+    /// (the first [`history_coefficients`](Self::history_coefficients) of them; the rest are zero).
+    fn extension_coefficients(&self, component: usize) -> [f64; MAX_COEFFICIENTS];
+
     /// Counters so far.
     fn statistics(&self) -> IntegratorStatistics;
 
     /// Number of history coefficients per component this integrator writes.
     fn history_coefficients(&self) -> usize;
+}
+
+/// An extension polynomial of [`Integrator::extension_coefficients`] at `θ`, by Horner's rule over its first
+/// `count` coefficients (5: degree 4; fewer: the cubic form, the zeros beyond `count` adding nothing): bit for bit
+/// what the integrators' own interpolation computes inside a step.
+#[inline(always)]
+pub(crate) fn extension_value(c: &[f64; MAX_COEFFICIENTS], count: usize, theta: f64) -> f64 {
+    if count == 5 {
+        c[0] + theta * (c[1] + theta * (c[2] + theta * (c[3] + theta * c[4])))
+    } else {
+        c[0] + theta * (c[1] + theta * (c[2] + theta * c[3]))
+    }
 }

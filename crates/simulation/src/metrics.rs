@@ -2,7 +2,7 @@
 
 use crate::closed_loop::ClosedLoop;
 use crate::divergence::{Divergence, DivergenceWatch};
-use crate::integrator::Integrator;
+use crate::integrator::{Integrator, extension_value};
 use crate::settings::SimulationSettings;
 
 /// The metrics of one run.
@@ -57,6 +57,10 @@ impl MetricGrid {
     }
 
     /// Adds the grid points before `until` (and at it when `include_end`).
+    ///
+    /// The points strictly inside the last step and before the convergence window go by [`Self::add_inside`]: each
+    /// subsystem's polynomial of x_i1 taken once, all the points evaluated in one loop. The others (the step's ends,
+    /// the window, an extension too large to be sure of finite values) one by one.
     pub(crate) fn sample<I: Integrator>(
         &mut self,
         closed_loop: &ClosedLoop<'_>,
@@ -67,7 +71,19 @@ impl MetricGrid {
     ) {
         let network = closed_loop.system().network();
         let offsets = network.state_offsets();
+        let (start, end) = (integrator.previous_time(), integrator.time());
+        let window = self.window_start - 1e-9 * self.interval;
+        // Whether every x_i1 polynomial of the step is finite everywhere on it: decided at its first inside point.
+        let mut bounded = None;
         while let Some(s) = due(self.next, self.interval, until, include_end) {
+            if s > start
+                && s < end
+                && s < window
+                && *bounded.get_or_insert_with(|| bounded_extension(integrator, offsets, network.len()))
+            {
+                self.add_inside(integrator, offsets, network.len(), until, include_end, window);
+                continue;
+            }
             let x = &mut self.x;
             integrator.interpolate_each(s, offsets[..network.len()].iter().copied(), |c, value| x[c] = value);
             if let Some(i) = (0..network.len()).find(|&i| !self.x[offsets[i]].is_finite()) {
@@ -82,7 +98,7 @@ impl MetricGrid {
                 let first = self.x[offsets[i]];
                 self.squared_sum[i] += first * first;
             }
-            if s >= self.window_start - 1e-9 * self.interval {
+            if s >= window {
                 self.reached_tail = true;
                 let x = &mut self.x;
                 integrator.interpolate_each(s, 0..closed_loop.plant_dimension(), |c, value| x[c] = value);
@@ -92,6 +108,45 @@ impl MetricGrid {
                 }
             }
         }
+    }
+
+    /// Adds the next grid points strictly inside the last step and before `window` (up to [`INSIDE_CHUNK`] of them,
+    /// at least the next one): the same values and sums, in the same order per subsystem, as point by point.
+    fn add_inside<I: Integrator>(
+        &mut self,
+        integrator: &I,
+        offsets: &[usize],
+        subsystems: usize,
+        until: f64,
+        include_end: bool,
+        window: f64,
+    ) {
+        let (start, end) = (integrator.previous_time(), integrator.time());
+        let step = end - start;
+        let mut thetas = [0.0; INSIDE_CHUNK];
+        let mut count = 0;
+        while count < INSIDE_CHUNK {
+            match due(self.next + count as u64, self.interval, until, include_end) {
+                Some(s) if s > start && s < end && s < window => {
+                    thetas[count] = (s - start) / step;
+                    count += 1;
+                }
+                _ => break,
+            }
+        }
+        let thetas = &thetas[..count];
+        let count_coefficients = integrator.history_coefficients();
+        for (sum, &component) in self.squared_sum.iter_mut().zip(&offsets[..subsystems]) {
+            let c = integrator.extension_coefficients(component);
+            let mut total = *sum;
+            for &theta in thetas {
+                let value = extension_value(&c, count_coefficients, theta);
+                total += value * value;
+            }
+            *sum = total;
+        }
+        self.next += count as u64;
+        self.points += count;
     }
 
     /// The metrics of the run, the final errors evaluated at the divergence's last finite state or the end.
@@ -128,6 +183,15 @@ impl MetricGrid {
             metric_points: self.points,
         }
     }
+}
+
+/// Most grid points [`MetricGrid::add_inside`] takes at once (on the stack).
+const INSIDE_CHUNK: usize = 64;
+
+/// Whether the x_i1 extensions of the last step are finite everywhere on it: every coefficient below 10³⁰⁰ in
+/// magnitude, so that with `θ ∈ (0, 1)` no value can overflow.
+fn bounded_extension<I: Integrator>(integrator: &I, offsets: &[usize], subsystems: usize) -> bool {
+    offsets[..subsystems].iter().all(|&c| integrator.extension_coefficients(c).iter().all(|v| v.abs() < 1e300))
 }
 
 /// The time of grid point `index` on a grid of `interval`, when it is due before `until` (at `until` too when

@@ -7,7 +7,7 @@
 //! [`restart`](Integrator::restart) re-evaluates it with the new right-hand side. So the history holds the exact
 //! one-sided slopes on both sides of a breakpoint and stays 4th-order accurate across it.
 
-use crate::history::{History, hermite, hermite_coefficients};
+use crate::history::{History, MAX_COEFFICIENTS, hermite, hermite_coefficients};
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::system::DelaySystem;
 
@@ -199,6 +199,12 @@ impl Integrator for Rk4 {
                 write(i, hermite(self.y_previous[i], self.y[i], self.f_previous[i], self.f[i], h, theta));
             }
         }
+    }
+
+    fn extension_coefficients(&self, i: usize) -> [f64; MAX_COEFFICIENTS] {
+        let h = self.t - self.t_previous;
+        let [c0, c1, c2, c3] = hermite_coefficients(self.y_previous[i], self.y[i], self.f_previous[i], self.f[i], h);
+        [c0, c1, c2, c3, 0.0]
     }
 
     fn statistics(&self) -> IntegratorStatistics {

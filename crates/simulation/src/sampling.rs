@@ -7,7 +7,7 @@ use resilient_anomaly::AnomalySchedule;
 use crate::closed_loop::{ClosedLoop, ClosedLoopScratch};
 use crate::divergence::{Divergence, DivergenceWatch};
 use crate::history::History;
-use crate::integrator::Integrator;
+use crate::integrator::{Integrator, extension_value};
 use crate::layout::TrajectoryLayout;
 use crate::metrics::due;
 use crate::sample::{Sample, SampleObserver};
@@ -94,20 +94,22 @@ impl<'s> Sampling<'s> {
         let recorded = self.layout.recorded();
         let everything = external.needs_state();
         while let Some(s) = due(self.next, self.interval, until, include_end) {
+            let at = SampleTime::of(integrator, s);
             let x = &mut self.x;
             if everything {
-                integrator.interpolate_each(s, 0..plant, |c, value| x[c] = value);
+                (0..plant).for_each(|c| x[c] = at.value(integrator, c));
             } else {
-                integrator.interpolate_each(s, self.needed.iter().copied(), |c, value| x[c] = value);
+                self.needed.iter().for_each(|&c| x[c] = at.value(integrator, c));
             }
-            let mut at = 0;
-            let estimates = &mut self.estimates;
+            let mut slot = 0;
             for &i in recorded {
-                let components = closed_loop.weight_range(i).chain([closed_loop.bound_index(i)]);
-                integrator.interpolate_each(s, components, |_, value| {
-                    estimates[at] = value;
-                    at += 1;
-                });
+                let weights = closed_loop.weight_range(i);
+                let p = weights.len();
+                for (estimate, c) in self.estimates[slot..slot + p].iter_mut().zip(weights) {
+                    *estimate = at.value(integrator, c);
+                }
+                self.estimates[slot + p] = at.value(integrator, closed_loop.bound_index(i));
+                slot += p + 1;
             }
             closed_loop.observe(s, &self.x, recorded, &self.channels, &self.estimates, history, &mut self.scratch);
             let row = &mut self.row;
@@ -172,5 +174,35 @@ impl<'s> Sampling<'s> {
             self.trajectory.truncate(keep);
         }
         self.trajectory
+    }
+}
+
+/// Where a sample time lies in the integrator's last step: strictly inside (the local coordinate and the polynomial's
+/// coefficient count, computed once for every component of the sample) or at an end of it.
+#[derive(Clone, Copy)]
+enum SampleTime {
+    Inside { theta: f64, coefficients: usize },
+    Edge(f64),
+}
+
+impl SampleTime {
+    fn of<I: Integrator>(integrator: &I, s: f64) -> Self {
+        let (start, end) = (integrator.previous_time(), integrator.time());
+        if end - start > 0.0 && s > start && s < end {
+            Self::Inside { theta: (s - start) / (end - start), coefficients: integrator.history_coefficients() }
+        } else {
+            Self::Edge(s)
+        }
+    }
+
+    /// Component `c` at the sample time: [`Integrator::interpolate_component`]'s value.
+    #[inline(always)]
+    fn value<I: Integrator>(self, integrator: &I, c: usize) -> f64 {
+        match self {
+            Self::Inside { theta, coefficients } => {
+                extension_value(&integrator.extension_coefficients(c), coefficients, theta)
+            }
+            Self::Edge(s) => integrator.interpolate_component(s, c),
+        }
     }
 }
