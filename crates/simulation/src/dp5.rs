@@ -188,8 +188,11 @@ impl Integrator for Dp5 {
             }
             let t_end = if last { self.stop } else { t + h };
             let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-            let y = &self.y;
-            let stage = &mut self.stage;
+            // Every buffer sliced to `n`, so that the loops over `0..n` below run without bounds checks.
+            let (k1, k2, k3, k4) = (&mut k1[..n], &mut k2[..n], &mut k3[..n], &mut k4[..n]);
+            let (k5, k6, k7) = (&mut k5[..n], &mut k6[..n], &mut k7[..n]);
+            let y = &self.y[..n];
+            let stage = &mut self.stage[..n];
             for i in 0..n {
                 stage[i] = y[i] + h * A21 * k1[i];
             }
@@ -210,7 +213,7 @@ impl Integrator for Dp5 {
                 stage[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
             }
             system.rhs(t_end, stage, history, scratch, k6);
-            let y_new = &mut self.y_new;
+            let y_new = &mut self.y_new[..n];
             for i in 0..n {
                 y_new[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
             }
