@@ -108,3 +108,63 @@ pub(crate) fn extension_value(c: &[f64; MAX_COEFFICIENTS], count: usize, theta: 
         c[0] + theta * (c[1] + theta * (c[2] + theta * c[3]))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Dp5, Rk4};
+
+    /// A forced oscillator, y₀' = y₁, y₁' = −y₀ + sin t: smooth, with no past read.
+    struct Oscillator;
+
+    impl DelaySystem for Oscillator {
+        type Scratch = ();
+
+        fn dimension(&self) -> usize {
+            2
+        }
+
+        fn recorded_components(&self) -> &[usize] {
+            &[]
+        }
+
+        fn scratch(&self) {}
+
+        fn rhs(&self, t: f64, y: &[f64], _past: &History, _scratch: &mut (), dydt: &mut [f64]) {
+            dydt[0] = y[1];
+            dydt[1] = -y[0] + t.sin();
+        }
+    }
+
+    /// Inside every step, the extension's coefficients evaluated by [`extension_value`] give exactly the bits of
+    /// the integrator's own interpolation (what the metric grid and the samples rely on).
+    fn extension_matches_interpolation<I: Integrator>(mut integrator: I) {
+        let mut history = History::new(0.0, Vec::new(), integrator.history_coefficients(), 0.0, 4);
+        integrator.reset(0.0, vec![1.0, 0.5]);
+        integrator.restart(&Oscillator, &history, &mut ());
+        integrator.set_stop_time(2.0);
+        let count = integrator.history_coefficients();
+        for _ in 0..5 {
+            integrator.step(&Oscillator, &mut history, &mut ()).unwrap();
+            let (start, end) = (integrator.previous_time(), integrator.time());
+            for k in 1..10 {
+                let t = start + (end - start) * k as f64 / 10.0;
+                let theta = (t - start) / (end - start);
+                for c in 0..2 {
+                    let value = extension_value(&integrator.extension_coefficients(c), count, theta);
+                    assert_eq!(value.to_bits(), integrator.interpolate_component(t, c).to_bits(), "t = {t}, c = {c}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rk4_extension_coefficients_reproduce_its_interpolation() {
+        extension_matches_interpolation(Rk4::new(0.07, &[]));
+    }
+
+    #[test]
+    fn dp5_extension_coefficients_reproduce_its_interpolation() {
+        extension_matches_interpolation(Dp5::new(1e-6, 1e-9, 1e-12, &[]));
+    }
+}
