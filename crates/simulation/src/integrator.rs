@@ -1,6 +1,6 @@
 //! The stepping interface shared by the integrators (modelled on diffsol's `OdeSolverMethod`).
 
-use crate::history::History;
+use crate::history::{History, MAX_COEFFICIENTS};
 use crate::system::DelaySystem;
 
 /// Why [`Integrator::step`] returned.
@@ -84,9 +84,87 @@ pub trait Integrator {
     /// once for all of them.
     fn interpolate_each(&self, t: f64, components: impl Iterator<Item = usize>, write: impl FnMut(usize, f64));
 
+    /// The power-basis coefficients, lowest degree first, of component `component`'s continuous extension over the last
+    /// step, in the step's local coordinate `θ = (t − previous_time)/(time − previous_time)`: the polynomial that
+    /// [`interpolate_component`](Self::interpolate_component) evaluates by Horner's rule strictly inside the step
+    /// (the first [`history_coefficients`](Self::history_coefficients) of them; the rest are zero).
+    fn extension_coefficients(&self, component: usize) -> [f64; MAX_COEFFICIENTS];
+
     /// Counters so far.
     fn statistics(&self) -> IntegratorStatistics;
 
     /// Number of history coefficients per component this integrator writes.
     fn history_coefficients(&self) -> usize;
+}
+
+/// An extension polynomial of [`Integrator::extension_coefficients`] at `θ`, by Horner's rule over its first
+/// `count` coefficients (5: degree 4; fewer: the cubic form, the zeros beyond `count` adding nothing): bit for bit
+/// what the integrators' own interpolation computes inside a step.
+#[inline(always)]
+pub(crate) fn extension_value(c: &[f64; MAX_COEFFICIENTS], count: usize, theta: f64) -> f64 {
+    if count == 5 {
+        c[0] + theta * (c[1] + theta * (c[2] + theta * (c[3] + theta * c[4])))
+    } else {
+        c[0] + theta * (c[1] + theta * (c[2] + theta * c[3]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Dp5, Rk4};
+
+    /// A forced oscillator, y₀' = y₁, y₁' = −y₀ + sin t: smooth, with no past read.
+    struct Oscillator;
+
+    impl DelaySystem for Oscillator {
+        type Scratch = ();
+
+        fn dimension(&self) -> usize {
+            2
+        }
+
+        fn recorded_components(&self) -> &[usize] {
+            &[]
+        }
+
+        fn scratch(&self) {}
+
+        fn rhs(&self, t: f64, y: &[f64], _past: &History, _scratch: &mut (), dydt: &mut [f64]) {
+            dydt[0] = y[1];
+            dydt[1] = -y[0] + t.sin();
+        }
+    }
+
+    /// Inside every step, the extension's coefficients evaluated by [`extension_value`] give exactly the bits of
+    /// the integrator's own interpolation (what the metric grid and the samples rely on).
+    fn extension_matches_interpolation<I: Integrator>(mut integrator: I) {
+        let mut history = History::new(0.0, Vec::new(), integrator.history_coefficients(), 0.0, 4);
+        integrator.reset(0.0, vec![1.0, 0.5]);
+        integrator.restart(&Oscillator, &history, &mut ());
+        integrator.set_stop_time(2.0);
+        let count = integrator.history_coefficients();
+        for _ in 0..5 {
+            integrator.step(&Oscillator, &mut history, &mut ()).unwrap();
+            let (start, end) = (integrator.previous_time(), integrator.time());
+            for k in 1..10 {
+                let t = start + (end - start) * k as f64 / 10.0;
+                let theta = (t - start) / (end - start);
+                for c in 0..2 {
+                    let value = extension_value(&integrator.extension_coefficients(c), count, theta);
+                    assert_eq!(value.to_bits(), integrator.interpolate_component(t, c).to_bits(), "t = {t}, c = {c}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rk4_extension_coefficients_reproduce_its_interpolation() {
+        extension_matches_interpolation(Rk4::new(0.07, &[]));
+    }
+
+    #[test]
+    fn dp5_extension_coefficients_reproduce_its_interpolation() {
+        extension_matches_interpolation(Dp5::new(1e-6, 1e-9, 1e-12, &[]));
+    }
 }
