@@ -3,8 +3,8 @@
 use std::sync::Arc;
 
 use crate::backstepping::BacksteppingDesign;
-use crate::basis::Basis;
-use crate::bounding::BoundingFunction;
+use crate::basis::{Basis, GaussianRbf};
+use crate::bounding::{BoundingFunction, StandardBound};
 use crate::robust::RobustLaw;
 use crate::settings::RobustChoice;
 
@@ -40,7 +40,12 @@ pub struct ControlOutput {
 pub struct AdaptiveController {
     pub(crate) design: Arc<BacksteppingDesign>,
     pub(crate) basis: Arc<dyn Basis>,
+    /// The same basis as its concrete type when it is the built-in Gaussian one, called without a virtual call
+    /// (and inlined) in [`control`](Self::control).
+    pub(crate) gaussian: Option<Arc<GaussianRbf>>,
     pub(crate) bounding: Arc<dyn BoundingFunction>,
+    /// The same bounding function when it is a built-in one, likewise.
+    pub(crate) standard_bound: Option<StandardBound>,
     pub(crate) initial_weights: Arc<[f64]>,
     pub(crate) initial_bounding_parameter: f64,
     pub(crate) weight_adaptation_gain: Arc<[f64]>,
@@ -118,7 +123,7 @@ impl AdaptiveController {
     /// all evaluated at the state the controller received (`received`, with `nominal` = α(received) and
     /// `interconnection` = β of the received neighbour states). `basis_values` (length `p_i`) receives π(received)
     /// for [`update_laws`](Self::update_laws).
-    #[inline]
+    #[inline(always)]
     pub fn control(
         &self,
         received: &[f64],
@@ -129,9 +134,15 @@ impl AdaptiveController {
         basis_values: &mut [f64],
     ) -> ControlOutput {
         let (linear, last_error) = self.design.linear_control(received);
-        self.basis.evaluate(received, basis_values);
+        match &self.gaussian {
+            Some(gaussian) => gaussian.evaluate(received, basis_values),
+            None => self.basis.evaluate(received, basis_values),
+        }
         let approximation: f64 = weights.iter().zip(basis_values.iter()).map(|(w, p)| w * p).sum();
-        let bounding_value = self.bounding.evaluate(received);
+        let bounding_value = match self.standard_bound {
+            Some(bound) => bound.evaluate(received),
+            None => self.bounding.evaluate(received),
+        };
         let switching = self.switching(last_error, bounding_value);
         let control =
             linear - nominal - interconnection - approximation - bounding_parameter * bounding_value * switching;
@@ -140,7 +151,7 @@ impl AdaptiveController {
 
     /// The update laws of eq. 17: writes θ̂_i' = Γ_i z_n π_i into `weight_rate` and returns λ̂_i' = ζ_i z_n Ω_i s,
     /// projected when [`Projection`] is on (using the current estimates `weights`, `bounding_parameter`).
-    #[inline]
+    #[inline(always)]
     pub fn update_laws(
         &self,
         output: &ControlOutput,

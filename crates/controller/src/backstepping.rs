@@ -151,7 +151,7 @@ impl BacksteppingDesign {
     }
 
     /// The linear part of ū_i,1 (eq. 13) without α and β: `−γ z_n − z_n−1 + d · x`.
-    #[inline]
+    #[inline(always)]
     pub fn linear_control(&self, x: &[f64]) -> (f64, f64) {
         let n = self.order;
         let last_row = &self.transform[(n - 1) * n..n * n];

@@ -163,7 +163,7 @@ impl Basis for GaussianRbf {
     /// constant factor `exp(−nΔ²/σ²)`. The recurrence starts at the centre nearest the peak `S/n` and walks
     /// outwards, where the values only decrease, so nothing overflows and an underflow to 0 is exact to the last
     /// bit that matters (tested against the direct formula to 1e-14 relative per unit of exponent).
-    #[inline]
+    #[inline(always)]
     fn evaluate(&self, x: &[f64], out: &mut [f64]) {
         let n = self.dimension;
         if let Some(ladder) = self.ladder {

@@ -145,9 +145,10 @@ impl ControllerSettings {
         if self.gain <= 0.0 {
             return Err(ControllerError::Invalid { field: "gain", message: format!("must be > 0, got {}", self.gain) });
         }
-        let basis: Arc<dyn Basis> = match &self.basis {
+        let (basis, gaussian): (Arc<dyn Basis>, Option<Arc<GaussianRbf>>) = match &self.basis {
             BasisChoice::Gaussian(settings) if cache.bases.contains_key(&gaussian_key(order, settings)) => {
-                cache.bases[&gaussian_key(order, settings)].clone()
+                let gaussian = cache.bases[&gaussian_key(order, settings)].clone();
+                (gaussian.clone(), Some(gaussian))
             }
             BasisChoice::Gaussian(settings) => {
                 check_finite("basis.width", settings.width)?;
@@ -182,7 +183,7 @@ impl ControllerSettings {
                         });
                     }
                 }
-                let basis: Arc<dyn Basis> = Arc::new(match settings.layout {
+                let gaussian = Arc::new(match settings.layout {
                     CentreLayout::Diagonal => {
                         GaussianRbf::diagonal(order, settings.count, settings.low, settings.high, settings.width)
                     }
@@ -190,8 +191,8 @@ impl ControllerSettings {
                         GaussianRbf::grid(order, settings.count, settings.low, settings.high, settings.width)
                     }
                 });
-                cache.bases.insert(gaussian_key(order, settings), basis.clone());
-                basis
+                cache.bases.insert(gaussian_key(order, settings), gaussian.clone());
+                (gaussian.clone(), Some(gaussian))
             }
             BasisChoice::Custom(basis) => {
                 if basis.input_dimension() != order {
@@ -203,10 +204,14 @@ impl ControllerSettings {
                         ),
                     });
                 }
-                basis.clone()
+                (basis.clone(), None)
             }
         };
         let p = basis.len();
+        let standard_bound = match &self.bounding {
+            BoundingChoice::Standard(kind) => Some(*kind),
+            BoundingChoice::Custom(_) => None,
+        };
         let bounding: Arc<dyn BoundingFunction> = match &self.bounding {
             BoundingChoice::Standard(kind) => {
                 cache.bounds.entry(*kind).or_insert_with(|| Arc::new(*kind) as Arc<dyn BoundingFunction>).clone()
@@ -248,7 +253,9 @@ impl ControllerSettings {
         Ok(AdaptiveController {
             design,
             basis,
+            gaussian,
             bounding,
+            standard_bound,
             initial_weights: cache.share(initial_weights),
             initial_bounding_parameter: self.initial_bounding_parameter,
             weight_adaptation_gain: cache.share(weight_adaptation_gain),
@@ -263,7 +270,7 @@ impl ControllerSettings {
 #[derive(Debug, Default)]
 pub struct ControllerCache {
     designs: HashMap<(usize, u64), Arc<BacksteppingDesign>>,
-    bases: HashMap<GaussianKey, Arc<dyn Basis>>,
+    bases: HashMap<GaussianKey, Arc<GaussianRbf>>,
     vectors: HashMap<Vec<u64>, Arc<[f64]>>,
     bounds: HashMap<StandardBound, Arc<dyn BoundingFunction>>,
 }

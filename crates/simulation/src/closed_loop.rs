@@ -323,10 +323,13 @@ impl ClosedLoop<'_> {
             let block = offsets[i]..offsets[i + 1];
             let state = &x[block.clone()];
             let rate = &mut out.plant[block.start - plant_base..block.end - plant_base];
-            let n = state.len();
-            rate[..n - 1].copy_from_slice(&state[1..]);
+            let (last, shifted) = rate.split_last_mut().expect("a subsystem has order at least 1");
+            // x_ij' = x_i,j+1 (eq. 1), element by element: a block is a few values, not worth a `memcpy` call.
+            for (rate, value) in shifted.iter_mut().zip(&state[1..]) {
+                *rate = *value;
+            }
             let dynamics = network.subsystem(i);
-            rate[n - 1] = nominal + output.control + dynamics.model_uncertainty(state, t) + interconnection;
+            *last = nominal + output.control + dynamics.model_uncertainty(state, t) + interconnection;
             let weight_block = &mut out.weights[weights_range.start - weight_base..][..p];
             out.bounds[local] = controllers[i].update_laws(&output, &work[..p], weights, bound, weight_block);
         }
