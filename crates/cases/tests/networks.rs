@@ -4,10 +4,14 @@ use resilient_cases::networks::NetworkSpec;
 use resilient_simulation::{IntegratorChoice, SimulationResult, simulate};
 
 fn run_in_pool(threads: usize, name: &str) -> SimulationResult {
+    run_in_pool_until(threads, name, 2.6)
+}
+
+fn run_in_pool_until(threads: usize, name: &str, horizon: f64) -> SimulationResult {
     let scenario = NetworkSpec::parse(name).unwrap().scenario();
     let scenario = scenario
         .modified(|p| {
-            p.settings.horizon = 2.6;
+            p.settings.horizon = horizon;
             p.settings.integrator = IntegratorChoice::Rk4 { dt: 0.01 };
             p.settings.sample_interval = 0.1;
         })
@@ -27,6 +31,20 @@ fn parallel_and_sequential_right_hand_sides_agree_bit_for_bit() {
     assert_eq!(sequential.metrics, parallel.metrics);
     assert!(sequential.metrics.divergence.is_none());
     assert!(sequential.trajectory.column("J").unwrap().contains(&1.0), "the windows are active in the run");
+}
+
+/// A ring of 5100 subsystems (66 300 state components, above RK4's threshold for combining its stages in parallel)
+/// through its first replay window: one thread and two threads agree bit for bit.
+#[test]
+fn parallel_and_sequential_stage_combinations_agree_bit_for_bit() {
+    let name = "ring:5100:attacked=0.1";
+    let components = 5100 * (2 + 10 + 1);
+    assert!(components >= resilient_simulation::PARALLEL_MIN_COMPONENTS);
+    let sequential = run_in_pool_until(1, name, 2.2);
+    let parallel = run_in_pool_until(2, name, 2.2);
+    assert_eq!(sequential.trajectory, parallel.trajectory);
+    assert_eq!(sequential.metrics, parallel.metrics);
+    assert!(sequential.trajectory.column("J").unwrap().contains(&1.0), "the first window is active in the run");
 }
 
 /// Every subsystem of a generated network gets its metrics; the trajectory holds only the recorded ones.

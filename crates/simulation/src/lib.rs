@@ -35,7 +35,7 @@ pub use integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOut
 pub use layout::{Column, TrajectoryLayout};
 pub use metrics::Metrics;
 pub use overrides::{IntegratorKind, Override, OverrideError, Overrides};
-pub use rk4::Rk4;
+pub use rk4::{PARALLEL_MIN_COMPONENTS, Rk4};
 pub use sample::{Sample, SampleObserver};
 pub use scenario::{ClosedLoopSystem, Scenario, ScenarioError, ScenarioParameters};
 pub use settings::{

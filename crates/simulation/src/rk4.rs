@@ -67,6 +67,35 @@ impl Rk4 {
     }
 }
 
+/// States of at least this many components combine their stages in parallel (on rayon's pool, when the run is on
+/// one of its workers: see [`simulate_observed`](crate::simulate_observed)), in chunks of [`COMBINE_GRAIN`].
+/// Each component's arithmetic is the same on both paths, so results are bit-identical.
+pub const PARALLEL_MIN_COMPONENTS: usize = 1 << 16;
+
+/// Components per parallel chunk of a stage combination.
+const COMBINE_GRAIN: usize = 1 << 14;
+
+/// Runs `kernel` on the four equally long slices `(a, b, c, d)` at once, or on aligned chunks of them in parallel.
+fn combine(
+    parallel: bool,
+    a: &mut [f64],
+    b: &mut [f64],
+    c: &[f64],
+    d: &[f64],
+    kernel: impl Fn(&mut [f64], &mut [f64], &[f64], &[f64]) + Sync,
+) {
+    use rayon::prelude::*;
+    if parallel {
+        a.par_chunks_mut(COMBINE_GRAIN)
+            .zip(b.par_chunks_mut(COMBINE_GRAIN))
+            .zip(c.par_chunks(COMBINE_GRAIN))
+            .zip(d.par_chunks(COMBINE_GRAIN))
+            .for_each(|(((a, b), c), d)| kernel(a, b, c, d));
+    } else {
+        kernel(a, b, c, d);
+    }
+}
+
 impl Integrator for Rk4 {
     fn reset(&mut self, t: f64, y: Vec<f64>) {
         let n = y.len();
@@ -109,25 +138,34 @@ impl Integrator for Rk4 {
         let n = self.y.len();
         std::mem::swap(&mut self.y, &mut self.y_previous);
         std::mem::swap(&mut self.f, &mut self.f_previous);
+        let parallel = n >= PARALLEL_MIN_COMPONENTS && rayon::current_thread_index().is_some();
         let (y0, k1) = (&self.y_previous[..n], &self.f_previous[..n]);
-        for (((stage, y), y0), k1) in self.stage.iter_mut().zip(self.y.iter_mut()).zip(y0).zip(k1) {
-            *stage = y0 + half * k1;
-            *y = y0 + sixth * k1;
-        }
+        combine(parallel, &mut self.stage, &mut self.y, y0, k1, |stage, y, y0, k1| {
+            for (((stage, y), y0), k1) in stage.iter_mut().zip(y.iter_mut()).zip(y0).zip(k1) {
+                *stage = y0 + half * k1;
+                *y = y0 + sixth * k1;
+            }
+        });
         system.rhs(t + half, &self.stage, history, scratch, &mut self.k);
-        for (((stage, y), y0), k) in self.stage.iter_mut().zip(self.y.iter_mut()).zip(y0).zip(&self.k) {
-            *y += third * k;
-            *stage = y0 + half * k;
-        }
+        combine(parallel, &mut self.stage, &mut self.y, y0, &self.k, |stage, y, y0, k| {
+            for (((stage, y), y0), k) in stage.iter_mut().zip(y.iter_mut()).zip(y0).zip(k) {
+                *y += third * k;
+                *stage = y0 + half * k;
+            }
+        });
         system.rhs(t + half, &self.stage, history, scratch, &mut self.k);
-        for (((stage, y), y0), k) in self.stage.iter_mut().zip(self.y.iter_mut()).zip(y0).zip(&self.k) {
-            *y += third * k;
-            *stage = y0 + h * k;
-        }
+        combine(parallel, &mut self.stage, &mut self.y, y0, &self.k, |stage, y, y0, k| {
+            for (((stage, y), y0), k) in stage.iter_mut().zip(y.iter_mut()).zip(y0).zip(k) {
+                *y += third * k;
+                *stage = y0 + h * k;
+            }
+        });
         system.rhs(t_next, &self.stage, history, scratch, &mut self.k);
-        for (y, k) in self.y.iter_mut().zip(&self.k) {
-            *y += sixth * k;
-        }
+        combine(parallel, &mut self.stage, &mut self.y, y0, &self.k, |_, y, _, k| {
+            for (y, k) in y.iter_mut().zip(k) {
+                *y += sixth * k;
+            }
+        });
         system.rhs(t_next, &self.y, history, scratch, &mut self.f);
         self.statistics.rhs_evaluations += 4;
         self.statistics.steps += 1;
