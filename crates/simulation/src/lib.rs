@@ -37,7 +37,7 @@ pub use layout::{Column, TrajectoryLayout};
 pub use metrics::Metrics;
 pub use override_words::{OverrideWords, WordError};
 pub use overrides::{IntegratorKind, Override, OverrideError, Overrides};
-pub use rk4::Rk4;
+pub use rk4::{PARALLEL_MIN_COMPONENTS, Rk4};
 pub use sample::{Sample, SampleObserver};
 pub use scenario::{ClosedLoopSystem, Scenario, ScenarioError, ScenarioParameters};
 pub use settings::{
