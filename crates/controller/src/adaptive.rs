@@ -1,5 +1,6 @@
 //! One subsystem's control law (eq. 13, 17) and parameter update laws.
 
+use std::cell::Cell;
 use std::sync::Arc;
 
 use crate::backstepping::BacksteppingDesign;
@@ -19,6 +20,19 @@ pub struct Projection {
     pub weight_bound: f64,
     /// λ̄: bound on |λ̂_i|.
     pub bounding_parameter_bound: f64,
+}
+
+thread_local! {
+    /// Set by [`AdaptiveController::update_laws`] when a projection changes an update law on this thread.
+    static PROJECTION_ACTED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Whether a [`Projection`] changed an update law (removed the outward component of θ̂_i' or zeroed λ̂_i') on the
+/// calling thread since the last call; clears the flag. A run evaluated on one thread, with the flag cleared before
+/// it and still clear after it, computed exactly what the same run without projection computes: the projection was
+/// the identity at every evaluation.
+pub fn take_projection_acted() -> bool {
+    PROJECTION_ACTED.with(|acted| acted.replace(false))
 }
 
 /// What [`AdaptiveController::control`] computes besides the control input.
@@ -162,6 +176,7 @@ impl AdaptiveController {
                     let weighted: f64 =
                         weights.iter().zip(self.weight_adaptation_gain.iter()).map(|(w, g)| w * g * w).sum();
                     if weighted > 0.0 {
+                        PROJECTION_ACTED.with(|acted| acted.set(true));
                         for ((rate, gain), w) in
                             weight_rate.iter_mut().zip(self.weight_adaptation_gain.iter()).zip(weights)
                         {
@@ -173,6 +188,7 @@ impl AdaptiveController {
             if bounding_parameter.abs() >= projection.bounding_parameter_bound
                 && bounding_parameter * bounding_rate > 0.0
             {
+                PROJECTION_ACTED.with(|acted| acted.set(true));
                 bounding_rate = 0.0;
             }
         }
@@ -262,14 +278,17 @@ mod tests {
         let out = ControlOutput { control: 0.0, last_error: 1.0, bounding_value: 1.0, switching: 1.0 };
         let pi = [0.5, 0.5, 0.0];
         let mut rate = [0.0; 3];
+        take_projection_acted();
         let lambda_rate = c.update_laws(&out, &pi, &weights, 1.0, &mut rate);
         assert_abs_diff_eq!(rate[0], 0.0, epsilon = 1e-15);
         assert_abs_diff_eq!(rate[1], 0.5, epsilon = 1e-15);
         assert_eq!(lambda_rate, 0.0);
-        // Inward updates are left alone.
+        assert!(take_projection_acted() && !take_projection_acted(), "the flag is raised, then cleared by reading");
+        // Inward updates are left alone, and the flag stays down.
         let out = ControlOutput { last_error: -1.0, ..out };
         let lambda_rate = c.update_laws(&out, &pi, &weights, 1.0, &mut rate);
         assert_abs_diff_eq!(rate[0], -0.5, epsilon = 1e-15);
         assert_eq!(lambda_rate, -1.0);
+        assert!(!take_projection_acted());
     }
 }

@@ -38,9 +38,9 @@ pub fn run(args: ReadingsArgs) -> Result<ExitCode, Failure> {
     let bar = progress_bar(4 * all.len() + all.len() / 2);
     let options = ExploreOptions { horizon: args.horizon };
     let never = AtomicBool::new(false);
-    let results = pool
+    let search = pool
         .install(|| {
-            readings::explore(
+            readings::search(
                 &all,
                 &options,
                 &|_, total| {
@@ -53,6 +53,7 @@ pub fn run(args: ReadingsArgs) -> Result<ExitCode, Failure> {
         .map_err(|e| run_failure(e.to_string()))?;
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
+    let results = search.results;
     let figure = readings::output::figure(&results, horizon);
     begin_outputs(&args.output.out, args.output.force)?;
     let dir = &args.output.out;
@@ -67,7 +68,12 @@ pub fn run(args: ReadingsArgs) -> Result<ExitCode, Failure> {
         "projection_margin": readings::PROJECTION_MARGIN,
     });
     write_manifest(dir, vec![], settings, vec![], &OUTPUTS)?;
-    println!("done in {}", resilient_text::duration::elapsed(seconds));
+    println!(
+        "done in {}: {} runs simulated, {} taken from their twin with projection (the projection never acted there)",
+        resilient_text::duration::elapsed(seconds),
+        search.simulated,
+        search.reused
+    );
     println!("readings that hold each claim of Section V:");
     for claim in Claim::ALL {
         let count = results.iter().filter(|r| r.claims.holds(claim)).count();

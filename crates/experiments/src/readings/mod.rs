@@ -3,7 +3,8 @@
 //!
 //! A [`Reading`] is one value of each open choice: the bounding function Ω, the replay mode, the robust law, the
 //! basis width σ, the centre layout, and projection. [`Reading::all`] lists the 3 × 2 × 3 × 4 × 2 × 2 = 288 of them;
-//! [`explore`] runs each on the five scenarios of [`resilient_cases::paper::PaperScenario`] in parallel, and
+//! [`explore`] (or [`search`], which also counts the runs) runs each on the five scenarios of
+//! [`resilient_cases::paper::PaperScenario`] in parallel, and
 //! [`claims`] judges claims (a)–(i) of Section V on the outcomes.
 
 pub mod claims;
@@ -15,7 +16,7 @@ use resilient_controller::{BasisChoice, CentreLayout, Projection, StandardBound,
 use resilient_simulation::{OverrideError, Overrides, Scenario, ScenarioError};
 
 pub use claims::{Claim, ClaimResults};
-pub use explore::{ExploreOptions, ReadingResult, ScenarioOutcome, explore};
+pub use explore::{ExploreOptions, ReadingResult, ScenarioOutcome, Search, explore, search};
 
 /// How far projection's bounds lie beyond the initial estimates when a reading turns it on: θ̄ = 4 ‖θ̂_i(0)‖₂ and
 /// λ̄ = 4 |λ̂_i(0)|, wide enough to hold the initial estimates (the paper's simulation gives no bounds).
