@@ -169,8 +169,7 @@ impl AdaptiveController {
         }
         let mut bounding_rate = self.bounding_adaptation_gain * z * output.bounding_value * output.switching;
         if let Some(projection) = self.projection {
-            let norm_squared: f64 = weights.iter().map(|w| w * w).sum();
-            if norm_squared >= projection.weight_bound * projection.weight_bound {
+            if on_or_outside(weights, projection.weight_bound) {
                 let outward: f64 = weights.iter().zip(weight_rate.iter()).map(|(w, r)| w * r).sum();
                 if outward > 0.0 {
                     let weighted: f64 =
@@ -194,6 +193,35 @@ impl AdaptiveController {
         }
         bounding_rate
     }
+}
+
+/// Whether ‖θ̂‖² ≥ θ̄², decided exactly as the sum `Σ_k θ̂_k²` taken in order decides it. A four-lane sum (no
+/// chain of dependent additions) answers wherever it lies farther from θ̄² than the two sums can differ: both sum the
+/// same rounded squares, so each lies within (p − 1)u of their exact sum S in relative terms (u = 2⁻⁵³), and they
+/// differ by less than 4pu·S; the margin below is twice that. Inside the margin, or on NaN, the ordered sum decides.
+#[inline]
+fn on_or_outside(weights: &[f64], bound: f64) -> bool {
+    let limit = bound * bound;
+    let mut lanes = [0.0f64; 4];
+    let chunks = weights.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, w) in lanes.iter_mut().zip(chunk) {
+            *lane += w * w;
+        }
+    }
+    let mut fast = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+    for w in rest {
+        fast += w * w;
+    }
+    let margin = 4.0 * weights.len() as f64 * f64::EPSILON * fast;
+    if fast > limit + margin {
+        return true;
+    }
+    if fast < limit - margin {
+        return false;
+    }
+    weights.iter().map(|w| w * w).sum::<f64>() >= limit
 }
 
 #[cfg(test)]
@@ -269,6 +297,30 @@ mod tests {
         let out = c.control(&x, 0.7, -0.4, &weights, 1.5, &mut pi);
         let lambda_rate = c.update_laws(&out, &pi, &weights, 1.5, &mut [0.0; 3]);
         assert_abs_diff_eq!(lambda_rate, 0.1 * omega, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn the_boundary_test_decides_as_the_ordered_sum() {
+        let ordered = |w: &[f64], bound: f64| w.iter().map(|v| v * v).sum::<f64>() >= bound * bound;
+        for p in [1, 3, 4, 10, 37, 100] {
+            for k in 0..200 {
+                let w: Vec<f64> =
+                    (0..p).map(|j| 3.0 * ((k * 31 + j * 7) as f64 * 0.618).sin() + 1e-3 * j as f64).collect();
+                let norm = w.iter().map(|v| v * v).sum::<f64>().sqrt();
+                // Far inside, far outside, and the bounds whose squares straddle the ordered sum ulp by ulp.
+                let mut bounds = vec![0.5 * norm, 2.0 * norm, norm];
+                let (mut below, mut above) = (norm, norm);
+                for _ in 0..8 {
+                    below = below.next_down();
+                    above = above.next_up();
+                    bounds.extend([below, above]);
+                }
+                for bound in bounds {
+                    assert_eq!(on_or_outside(&w, bound), ordered(&w, bound), "p = {p}, k = {k}, θ̄ = {bound}");
+                }
+            }
+        }
+        assert!(!on_or_outside(&[f64::NAN, 1.0], 1.0) && on_or_outside(&[f64::INFINITY], 1.0));
     }
 
     #[test]
