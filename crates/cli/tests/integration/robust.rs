@@ -145,6 +145,11 @@ fn the_reading_search_writes_every_reading_and_every_claim() {
     let dir = TempDir::new("readings");
     let out = resilient(&["readings", "--horizon", "0.2", "--out", path(dir.path())]);
     assert!(out.status.success(), "{}", text(&out.stderr));
+    // Every one of the 1296 runs is either simulated or taken from its twin with projection.
+    let stdout = text(&out.stdout);
+    let done = stdout.lines().find(|l| l.starts_with("done in")).unwrap_or_else(|| panic!("{stdout}"));
+    let counts: Vec<usize> = done.split(' ').filter_map(|word| word.parse().ok()).collect();
+    assert_eq!(counts.iter().rev().take(2).sum::<usize>(), 1296, "{done}");
     let csv = std::fs::read_to_string(dir.path().join("readings.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
