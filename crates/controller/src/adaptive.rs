@@ -1,5 +1,6 @@
 //! One subsystem's control law (eq. 13, 17) and parameter update laws.
 
+use std::cell::Cell;
 use std::sync::Arc;
 
 use crate::backstepping::BacksteppingDesign;
@@ -19,6 +20,19 @@ pub struct Projection {
     pub weight_bound: f64,
     /// λ̄: bound on |λ̂_i|.
     pub bounding_parameter_bound: f64,
+}
+
+thread_local! {
+    /// Set by [`AdaptiveController::update_laws`] when a projection changes an update law on this thread.
+    static PROJECTION_ACTED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Whether a [`Projection`] changed an update law (removed the outward component of θ̂_i' or zeroed λ̂_i') on the
+/// calling thread since the last call; clears the flag. A run evaluated on one thread, with the flag cleared before
+/// it and still clear after it, computed exactly what the same run without projection computes: the projection was
+/// the identity at every evaluation.
+pub fn take_projection_acted() -> bool {
+    PROJECTION_ACTED.with(|acted| acted.replace(false))
 }
 
 /// What [`AdaptiveController::control`] computes besides the control input.
@@ -166,13 +180,13 @@ impl AdaptiveController {
         }
         let mut bounding_rate = self.bounding_adaptation_gain * z * output.bounding_value * output.switching;
         if let Some(projection) = self.projection {
-            let norm_squared: f64 = weights.iter().map(|w| w * w).sum();
-            if norm_squared >= projection.weight_bound * projection.weight_bound {
+            if on_or_outside(weights, projection.weight_bound) {
                 let outward: f64 = weights.iter().zip(weight_rate.iter()).map(|(w, r)| w * r).sum();
                 if outward > 0.0 {
                     let weighted: f64 =
                         weights.iter().zip(self.weight_adaptation_gain.iter()).map(|(w, g)| w * g * w).sum();
                     if weighted > 0.0 {
+                        PROJECTION_ACTED.with(|acted| acted.set(true));
                         for ((rate, gain), w) in
                             weight_rate.iter_mut().zip(self.weight_adaptation_gain.iter()).zip(weights)
                         {
@@ -184,11 +198,41 @@ impl AdaptiveController {
             if bounding_parameter.abs() >= projection.bounding_parameter_bound
                 && bounding_parameter * bounding_rate > 0.0
             {
+                PROJECTION_ACTED.with(|acted| acted.set(true));
                 bounding_rate = 0.0;
             }
         }
         bounding_rate
     }
+}
+
+/// Whether ‖θ̂‖² ≥ θ̄², decided exactly as the sum `Σ_k θ̂_k²` taken in order decides it. A four-lane sum (no
+/// chain of dependent additions) answers wherever it lies farther from θ̄² than the two sums can differ: both sum the
+/// same rounded squares, so each lies within (p − 1)u of their exact sum S in relative terms (u = 2⁻⁵³), and they
+/// differ by less than 4pu·S; the margin below is twice that. Inside the margin, or on NaN, the ordered sum decides.
+#[inline]
+fn on_or_outside(weights: &[f64], bound: f64) -> bool {
+    let limit = bound * bound;
+    let mut lanes = [0.0f64; 4];
+    let chunks = weights.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, w) in lanes.iter_mut().zip(chunk) {
+            *lane += w * w;
+        }
+    }
+    let mut fast = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+    for w in rest {
+        fast += w * w;
+    }
+    let margin = 4.0 * weights.len() as f64 * f64::EPSILON * fast;
+    if fast > limit + margin {
+        return true;
+    }
+    if fast < limit - margin {
+        return false;
+    }
+    weights.iter().map(|w| w * w).sum::<f64>() >= limit
 }
 
 #[cfg(test)]
@@ -267,20 +311,47 @@ mod tests {
     }
 
     #[test]
+    fn the_boundary_test_decides_as_the_ordered_sum() {
+        let ordered = |w: &[f64], bound: f64| w.iter().map(|v| v * v).sum::<f64>() >= bound * bound;
+        for p in [1, 3, 4, 10, 37, 100] {
+            for k in 0..200 {
+                let w: Vec<f64> =
+                    (0..p).map(|j| 3.0 * ((k * 31 + j * 7) as f64 * 0.618).sin() + 1e-3 * j as f64).collect();
+                let norm = w.iter().map(|v| v * v).sum::<f64>().sqrt();
+                // Far inside, far outside, and the bounds whose squares straddle the ordered sum ulp by ulp.
+                let mut bounds = vec![0.5 * norm, 2.0 * norm, norm];
+                let (mut below, mut above) = (norm, norm);
+                for _ in 0..8 {
+                    below = below.next_down();
+                    above = above.next_up();
+                    bounds.extend([below, above]);
+                }
+                for bound in bounds {
+                    assert_eq!(on_or_outside(&w, bound), ordered(&w, bound), "p = {p}, k = {k}, θ̄ = {bound}");
+                }
+            }
+        }
+        assert!(!on_or_outside(&[f64::NAN, 1.0], 1.0) && on_or_outside(&[f64::INFINITY], 1.0));
+    }
+
+    #[test]
     fn projection_removes_the_outward_component() {
         let c = controller(Some(Projection { weight_bound: 1.0, bounding_parameter_bound: 1.0 }));
         let weights = [1.0, 0.0, 0.0]; // on the sphere ‖θ̂‖ = θ̄
         let out = ControlOutput { control: 0.0, last_error: 1.0, bounding_value: 1.0, switching: 1.0 };
         let pi = [0.5, 0.5, 0.0];
         let mut rate = [0.0; 3];
+        take_projection_acted();
         let lambda_rate = c.update_laws(&out, &pi, &weights, 1.0, &mut rate);
         assert_abs_diff_eq!(rate[0], 0.0, epsilon = 1e-15);
         assert_abs_diff_eq!(rate[1], 0.5, epsilon = 1e-15);
         assert_eq!(lambda_rate, 0.0);
-        // Inward updates are left alone.
+        assert!(take_projection_acted() && !take_projection_acted(), "the flag is raised, then cleared by reading");
+        // Inward updates are left alone, and the flag stays down.
         let out = ControlOutput { last_error: -1.0, ..out };
         let lambda_rate = c.update_laws(&out, &pi, &weights, 1.0, &mut rate);
         assert_abs_diff_eq!(rate[0], -0.5, epsilon = 1e-15);
         assert_eq!(lambda_rate, -1.0);
+        assert!(!take_projection_acted());
     }
 }
