@@ -23,6 +23,8 @@
 
 use std::fmt::Debug;
 
+use crate::adaptive::ControlOutput;
+
 /// A robust law: the switching function s(z_in, Ω_i) with ū_i,3 = −λ̂_i Ω_i s and λ̂_i' = ζ_i z_in Ω_i s.
 ///
 /// Implementations must not allocate in [`switching`](Self::switching).
@@ -105,6 +107,21 @@ impl RobustLaw for StandardRobustLaw {
     }
 }
 
+impl ControlOutput {
+    /// The same output with the switching factor held at `switching` instead of the law's s (an integrator that
+    /// holds the mode of a switching law over a step, or Filippov's equivalent value s_eq ∈ [−1, 1] on the
+    /// switching surface): ū_i,3 = −λ̂_i Ω_i s changes by λ̂_i Ω_i (s − `switching`), where `bounding_parameter` is
+    /// the λ̂_i the control used. Holding the law's own value returns the output unchanged.
+    #[inline]
+    pub fn with_switching(self, switching: f64, bounding_parameter: f64) -> ControlOutput {
+        if switching == self.switching {
+            return self;
+        }
+        let control = self.control + bounding_parameter * self.bounding_value * (self.switching - switching);
+        ControlOutput { control, switching, ..self }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,5 +153,17 @@ mod tests {
         assert!((smooth.switching(0.001, 2.0) - 0.197_375_320_224_904).abs() < 1e-15);
         assert!((smooth.switching(-0.001, 2.0) + 0.197_375_320_224_904).abs() < 1e-15);
         assert!(StandardRobustLaw::Sign.switches() && !smooth.switches() && !StandardRobustLaw::Literal.switches());
+    }
+
+    /// Holding s: u = −λ̂ Ω s + rest, so with λ̂ = 1.5, Ω = 2 and s = 1 → s = −0.25 the control grows by
+    /// 1.5 · 2 · 1.25 = 3.75; holding the law's own s changes nothing.
+    #[test]
+    fn a_held_switching_factor_by_hand() {
+        let output = ControlOutput { control: 0.5, last_error: 0.1, bounding_value: 2.0, switching: 1.0 };
+        let held = output.with_switching(-0.25, 1.5);
+        assert_eq!(held.switching, -0.25);
+        assert!((held.control - 4.25).abs() < 1e-15);
+        assert_eq!(held.last_error, 0.1);
+        assert_eq!(output.with_switching(1.0, 1.5), output);
     }
 }

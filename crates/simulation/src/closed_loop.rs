@@ -36,6 +36,9 @@ pub struct ClosedLoop<'a> {
     /// while nothing else of the plant state is copied.
     mirrored: Vec<u32>,
     max_step: f64,
+    /// The subsystems whose robust law switches on z_in = 0 (one switching surface each), with the components
+    /// x_i,n_i and λ̂_i their switching factor enters.
+    switched: Vec<(usize, [usize; 2])>,
 }
 
 /// Scratch memory of one right-hand-side evaluation.
@@ -48,6 +51,9 @@ pub struct ClosedLoopScratch {
     /// The control inputs `u_i` of the last evaluation.
     pub controls: Vec<f64>,
     work: Vec<f64>,
+    /// Per subsystem (empty when no law switches): the switching factor an integrator holds, NaN where the law's
+    /// own s applies ([`DelaySystem::hold_switching`]).
+    held: Vec<f64>,
 }
 
 impl<'a> ClosedLoop<'a> {
@@ -79,6 +85,10 @@ impl<'a> ClosedLoop<'a> {
         }
         let layer = ChannelLayer::new(network.state_offsets().to_vec(), history_slot);
         let max_weights = system.controllers().iter().map(|c| c.weight_count()).max().unwrap_or(0);
+        let switched = (0..network.len())
+            .filter(|&i| system.controllers()[i].robust_law().switches())
+            .map(|i| (i, [network.state_offsets()[i + 1] - 1, bound_start + i]))
+            .collect();
         Self {
             system,
             schedule,
@@ -95,6 +105,7 @@ impl<'a> ClosedLoop<'a> {
             marked: Vec::new(),
             mirrored: Vec::new(),
             max_step: f64::INFINITY,
+            switched,
         }
     }
 
@@ -210,6 +221,7 @@ impl DelaySystem for ClosedLoop<'_> {
             received: vec![0.0; self.plant_dimension],
             controls: vec![0.0; self.system.controllers().len()],
             work: vec![0.0; 2 * self.max_weights + 1],
+            held: if self.switched.is_empty() { Vec::new() } else { vec![f64::NAN; self.system.controllers().len()] },
         }
     }
 
@@ -225,12 +237,44 @@ impl DelaySystem for ClosedLoop<'_> {
         let (weights, bounds) = estimate_rate.split_at_mut(self.bound_start - self.plant_dimension);
         let out = Rates { plant, weights, bounds, controls: &mut scratch.controls };
         let count = self.system.controllers().len();
-        let inputs = Inputs { t, y, received: &scratch.received, past };
+        let inputs = Inputs { t, y, received: &scratch.received, past, held: &scratch.held };
         if count >= PARALLEL_MIN_SUBSYSTEMS && rayon::current_num_threads() > 1 {
             self.rates_parallel(0..count, &inputs, out);
         } else {
             self.rates(0..count, &inputs, &mut scratch.work, out);
         }
+    }
+
+    fn switching_surfaces(&self) -> usize {
+        self.switched.len()
+    }
+
+    fn switched_components(&self, surface: usize) -> &[usize] {
+        &self.switched[surface].1
+    }
+
+    /// z_i,n_i as subsystem i's controller computes it from what it receives at `t` (eq. 3, 25, 27).
+    fn switching_argument(
+        &self,
+        surface: usize,
+        t: f64,
+        y: &[f64],
+        past: &History,
+        scratch: &mut ClosedLoopScratch,
+    ) -> f64 {
+        let i = self.switched[surface].0;
+        let x = &y[..self.plant_dimension];
+        self.layer.receive_channel(self.schedule, t, i, x, past, &mut scratch.received);
+        let offsets = self.system.network().state_offsets();
+        self.system.controllers()[i].design().last_error(&scratch.received[offsets[i]..offsets[i + 1]])
+    }
+
+    fn switching_delay(&self, surface: usize, t: f64) -> Option<f64> {
+        self.layer.replay_time(self.schedule, self.switched[surface].0, t).map(|past| t - past)
+    }
+
+    fn hold_switching(&self, scratch: &mut ClosedLoopScratch, surface: usize, switching: Option<f64>) {
+        scratch.held[self.switched[surface].0] = switching.unwrap_or(f64::NAN);
     }
 }
 
@@ -248,6 +292,8 @@ struct Inputs<'a> {
     y: &'a [f64],
     received: &'a [f64],
     past: &'a History,
+    /// Per subsystem, the held switching factor (NaN: the law's); empty when none is held.
+    held: &'a [f64],
 }
 
 /// The outputs of a contiguous range of subsystems, each slice starting at the range's first subsystem.
@@ -381,21 +427,29 @@ impl ClosedLoop<'_> {
             }
             _ => None,
         };
-        let output = if let Some((slot, s)) = delayed {
+        let (output, bound_used) = if let Some((slot, s)) = delayed {
             // Eq. 25 read literally: ū_i(t − τ) uses θ̂_i(t − τ), λ̂_i(t − τ).
             let estimates = &mut delayed_estimates[..p + 1];
             past.past(slot, s, estimates);
             let (delayed_weights, delayed_bound) = estimates.split_at(p);
-            controller.control(
+            let output = controller.control(
                 received,
                 nominal_received,
                 interconnection_received,
                 delayed_weights,
                 delayed_bound[0],
                 basis_values,
-            )
+            );
+            (output, delayed_bound[0])
         } else {
-            controller.control(received, nominal_received, interconnection_received, weights, bound, basis_values)
+            (
+                controller.control(received, nominal_received, interconnection_received, weights, bound, basis_values),
+                bound,
+            )
+        };
+        let output = match inputs.held.get(i) {
+            Some(&held) if !held.is_nan() => output.with_switching(held, bound_used),
+            _ => output,
         };
         (output, nominal_true, interconnection_true)
     }
@@ -419,7 +473,7 @@ impl ClosedLoop<'_> {
         for &channel in channels {
             self.layer.receive_channel(self.schedule, t, channel, x, past, &mut scratch.received);
         }
-        let inputs = Inputs { t, y: x, received: &scratch.received, past };
+        let inputs = Inputs { t, y: x, received: &scratch.received, past, held: &[] };
         let mut at = 0;
         for &i in subsystems {
             let p = self.weight_range(i).len();

@@ -10,6 +10,9 @@ use crate::history::History;
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::system::DelaySystem;
 
+mod switching;
+pub use switching::{Mode, SwitchedDp5, ZENO_EVENTS, ZENO_STEP_FACTOR};
+
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
 const C4: f64 = 4.0 / 5.0;

@@ -58,6 +58,11 @@ impl History {
         self.len = 0;
     }
 
+    /// How long segments are kept after they end (the largest delay read).
+    pub fn keep(&self) -> f64 {
+        self.keep
+    }
+
     /// Number of recorded components.
     pub fn width(&self) -> usize {
         self.width
@@ -103,6 +108,26 @@ impl History {
         let block = self.width * self.coefficients;
         fill(&mut self.data[physical * block..(physical + 1) * block]);
         self.len += 1;
+    }
+
+    /// Shortens the newest segment to `[start, start + step]` (`step` at most its length), keeping its polynomial:
+    /// in the new local coordinate θ' = θ · h / `step`, the coefficient of θ^k scales by (`step` / h)^k. An event
+    /// inside a step ends the step there.
+    pub fn truncate_last(&mut self, step: f64) {
+        if self.width == 0 || self.len == 0 {
+            return;
+        }
+        let physical = (self.head + self.len - 1) % self.starts.len();
+        let ratio = step / self.steps[physical];
+        self.steps[physical] = step;
+        let block = self.width * self.coefficients;
+        for component in self.data[physical * block..(physical + 1) * block].chunks_exact_mut(self.coefficients) {
+            let mut scale = 1.0;
+            for c in component.iter_mut() {
+                *c *= scale;
+                scale *= ratio;
+            }
+        }
     }
 
     /// Drops the segments that end before `now − keep` (always keeping the newest one), with a margin of a few

@@ -21,6 +21,8 @@ pub struct IntegratorStatistics {
     pub rejected_steps: u64,
     /// Right-hand-side evaluations.
     pub rhs_evaluations: u64,
+    /// Located crossings of a switching surface (DP5 with a switching robust law).
+    pub switching_events: u64,
 }
 
 /// Why an integration could not continue.
@@ -33,6 +35,20 @@ pub enum IntegrationError {
         time: f64,
         /// The step size.
         step: f64,
+    },
+    /// The switching surface of a robust law was crossed again and again at ever shorter intervals without
+    /// settling into a sliding mode (docs/model.md §3).
+    #[error(
+        "the switching surface z_n = 0 of subsystem {surface} was crossed {count} times in a row at intervals below \
+         {factor} minimum steps, ending at t = {time} s, without a sliding mode to settle into",
+        count = crate::dp5::ZENO_EVENTS,
+        factor = crate::dp5::ZENO_STEP_FACTOR
+    )]
+    SwitchingChatter {
+        /// Time of the last crossing.
+        time: f64,
+        /// 1-based number of the surface (of the switched subsystems, in network order).
+        surface: usize,
     },
 }
 

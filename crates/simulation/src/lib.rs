@@ -29,7 +29,7 @@ mod trajectory;
 pub use builder::{BuildError, ScenarioBuilder, Subsystem, Window};
 pub use closed_loop::{ClosedLoop, ClosedLoopScratch, PARALLEL_GRAIN, PARALLEL_MIN_SUBSYSTEMS};
 pub use divergence::Divergence;
-pub use dp5::Dp5;
+pub use dp5::{Dp5, Mode, SwitchedDp5};
 pub use history::{History, MAX_COEFFICIENTS, hermite, hermite_coefficients};
 pub use integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 pub use layout::{Column, TrajectoryLayout};

@@ -10,7 +10,7 @@ use resilient_controller::{
 use resilient_model::Network;
 
 use crate::layout::TrajectoryLayout;
-use crate::settings::{IntegratorChoice, SettingError, SimulationSettings};
+use crate::settings::{SettingError, SimulationSettings};
 
 /// Why a scenario or its settings are invalid.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -45,18 +45,6 @@ pub enum ScenarioError {
     /// The schedule does not fit the network (e.g. a bias with the wrong number of offsets).
     #[error(transparent)]
     Schedule(#[from] resilient_anomaly::ScheduleError),
-    /// A robust law that switches on z_in = 0 (`sign`) under the adaptive integrator (docs/model.md §3).
-    #[error(
-        "subsystem {subsystem}: the robust law `{law}` switches on z_in = 0, which the adaptive DP5 cannot step across \
-         (its error control shrinks the step without end at the switching surface); run this law with the rk4 \
-         integrator, or use its regularisation smooth:ε"
-    )]
-    SwitchingLawWithAdaptiveIntegrator {
-        /// 1-based subsystem number (the first such subsystem).
-        subsystem: usize,
-        /// The law's name.
-        law: String,
-    },
 }
 
 /// The interconnected plant with one adaptive controller per subsystem and the initial plant state.
@@ -238,14 +226,6 @@ impl ScenarioParameters {
         self.settings.check(&self.schedule, network.len())?;
         let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
         self.schedule.check_orders(&orders)?;
-        if matches!(self.settings.integrator, IntegratorChoice::Dp5 { .. })
-            && let Some(i) = self.system.controllers().iter().position(|c| c.robust_law().switches())
-        {
-            return Err(ScenarioError::SwitchingLawWithAdaptiveIntegrator {
-                subsystem: i + 1,
-                law: self.system.controllers()[i].robust_law().describe(),
-            });
-        }
         let scenario = Scenario {
             name: self.name,
             description: self.description,

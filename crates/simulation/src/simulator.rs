@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use crate::closed_loop::ClosedLoop;
 use crate::divergence::DivergenceWatch;
-use crate::dp5::Dp5;
+use crate::dp5::{Dp5, SwitchedDp5};
 use crate::history::History;
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::metrics::{MetricGrid, Metrics};
@@ -108,8 +108,13 @@ fn simulate_here(scenario: &Scenario, observer: &mut dyn SampleObserver) -> Resu
             let start = Instant::now();
             let mut closed_loop = ClosedLoop::new(scenario.system(), scenario.schedule(), scenario.settings().horizon);
             let min_step = MIN_STEP_FRACTION * scenario.settings().horizon;
-            let mut integrator = Dp5::new(rtol, atol, min_step, closed_loop.recorded_components());
-            let mut result = run(scenario, &mut closed_loop, &mut integrator, 64, observer)?;
+            let integrator = Dp5::new(rtol, atol, min_step, closed_loop.recorded_components());
+            let mut result = if closed_loop.switching_surfaces() > 0 {
+                run(scenario, &mut closed_loop, &mut SwitchedDp5::new(integrator), 64, observer)?
+            } else {
+                let mut integrator = integrator;
+                run(scenario, &mut closed_loop, &mut integrator, 64, observer)?
+            };
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)
         }
@@ -156,6 +161,7 @@ fn run<I: Integrator>(
                     divergence.step_size_collapsed(&*closed_loop, integrator, time, step);
                     break 'segments;
                 }
+                Err(error) => return Err(error.into()),
             };
             peak_history = peak_history.max(history.len());
             let last = outcome == StepOutcome::StopReached && k + 1 == segment_count;

@@ -144,8 +144,12 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
         0 => String::new(),
         n => format!(" ({n} rejected)"),
     };
+    let events = match result.statistics.switching_events {
+        0 => String::new(),
+        n => format!(", {n} switching events"),
+    };
     println!(
-        "{} steps{rejected}, {} RHS evaluations, {} segment{}, {:.1} ms",
+        "{} steps{rejected}, {} RHS evaluations{events}, {} segment{}, {:.1} ms",
         result.statistics.steps,
         result.statistics.rhs_evaluations,
         result.segments,
