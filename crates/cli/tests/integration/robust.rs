@@ -100,20 +100,47 @@ fn a_sweep_sets_the_law_in_its_settings_and_names_a_bad_one() {
 }
 
 /// Two integrators on one smooth law: DP5 (rtol 1e-8) and RK4 at the paper's dt = 1e-3 agree on the MSEs of the
-/// default ε = 0.05 (the reason for that default, crates/controller/src/robust.rs); the sign law is refused by DP5
-/// with a message that says why and what to use.
+/// default ε = 0.05 (the reason for that default, crates/controller/src/robust.rs).
 #[test]
-fn the_default_smooth_law_is_resolved_by_both_integrators_and_dp5_refuses_the_sign_law() {
+fn the_default_smooth_law_is_resolved_by_both_integrators() {
     let (rk4, ..) = run(&["paper:bounded-duration", "--robust", "smooth"]);
     let (dp5, ..) = run(&["paper:bounded-duration", "--robust", "smooth", "--integrator", "dp5"]);
     for i in 0..4 {
         let (a, b) = (rk4["mse"][i].as_f64().unwrap(), dp5["mse"][i].as_f64().unwrap());
         assert!((a - b).abs() < 1e-5, "x{}_1: RK4 {a}, DP5 {b}", i + 1);
     }
-    let out = resilient(&["simulate", "paper:baseline", "--robust", "sign", "--integrator", "dp5"]);
-    assert_eq!(out.status.code(), Some(2));
-    let stderr = text(&out.stderr);
-    assert!(stderr.contains("switches on z_in = 0") && stderr.contains("rk4") && stderr.contains("smooth"), "{stderr}");
+}
+
+/// DP5 with the sign law (Filippov sliding) against RK4's dt → 0 limit on the unattacked baseline (T = 3 s): RK4's
+/// chattering converges at first order, so its limit is extrapolated from dt = 1e-4 and 3e-5 as
+/// m(3e-5) + (m(3e-5) − m(1e-4)) · 3/7; DP5 at rtol 1e-8 lands within 5e-6 of it (RK4 at 3e-5 is itself ~2e-5 off).
+#[test]
+fn dp5_with_the_sign_law_lands_on_the_limit_of_rk4s_chattering() {
+    let base = ["paper:baseline", "--robust", "sign", "--horizon", "3"];
+    let with = |extra: &[&str]| run(&[&base[..], extra].concat()).0;
+    let (coarse, fine) = (with(&["--dt", "1e-4"]), with(&["--dt", "3e-5"]));
+    let dp5 = with(&["--integrator", "dp5", "--rtol", "1e-8"]);
+    for i in 0..4 {
+        let (m1, m2) = (coarse["mse"][i].as_f64().unwrap(), fine["mse"][i].as_f64().unwrap());
+        let limit = m2 + (m2 - m1) * 3.0 / 7.0;
+        let got = dp5["mse"][i].as_f64().unwrap();
+        assert!((got - limit).abs() < 5e-6, "x{}_1: DP5 {got}, RK4 limit {limit} (from {m1}, {m2})", i + 1);
+    }
+}
+
+/// Under a replay of measurements the controller reproduces the switching of τ earlier: DP5 with the sign law
+/// lands on the ε → 0 limit of the smooth law (which replays its own past value exactly), here within 5e-4 of
+/// smooth:0.001 on bounded-duration at T = 2.5 s, on every subsystem, including those replayed.
+#[test]
+fn dp5_with_the_sign_law_under_replay_is_the_limit_of_the_smooth_law() {
+    let base = ["paper:bounded-duration", "--horizon", "2.5", "--integrator", "dp5", "--rtol", "1e-8"];
+    let (sign, ..) = run(&[&base[..], &["--robust", "sign"]].concat());
+    let (smooth, ..) = run(&[&base[..], &["--robust", "smooth:0.001"]].concat());
+    for i in 0..4 {
+        let (a, b) = (sign["mse"][i].as_f64().unwrap(), smooth["mse"][i].as_f64().unwrap());
+        assert!((a - b).abs() < 5e-4, "x{}_1: sign {a}, smooth:0.001 {b}", i + 1);
+    }
+    assert_eq!(sign["converged"], smooth["converged"]);
 }
 
 /// `robust` in `[defaults]` and per subsystem: the subsystem's own value wins, `check` shows both, the summary

@@ -26,6 +26,9 @@ use std::cell::RefCell;
 use std::collections::VecDeque;
 
 use super::Dp5;
+use record::{Piece, Record};
+
+mod record;
 use crate::history::History;
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::system::DelaySystem;
@@ -70,73 +73,6 @@ struct SlidingWork {
     slope: Vec<f64>,
     /// Right-hand-side evaluations beyond the one per stage the integrator counts.
     extra_evaluations: u64,
-}
-
-/// One accepted step of one surface's switching factor as applied: linear from `from` to `to` over
-/// `[start, end]`, or `truth = false` where the controller read replayed values then.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Piece {
-    start: f64,
-    end: f64,
-    from: f64,
-    to: f64,
-    truth: bool,
-}
-
-/// Per surface: the pieces of its applied switching factor over the last `keep` seconds, and the replay delay of
-/// the current segment (NaN when its controller reads the present).
-#[derive(Debug, Clone, Default)]
-struct Record {
-    pieces: Vec<VecDeque<Piece>>,
-    delays: Vec<f64>,
-}
-
-impl Record {
-    /// The index of the piece holding `past`: at a boundary the later one when `past` is the step's start
-    /// (`opening`), else the earlier one (the step's interior lies in it).
-    fn find(&self, k: usize, past: f64, opening: bool) -> Option<usize> {
-        let pieces = &self.pieces[k];
-        let tolerance = 8.0 * f64::EPSILON * past.abs().max(1.0);
-        let i = if opening {
-            pieces.partition_point(|p| p.end <= past + tolerance)
-        } else {
-            pieces.partition_point(|p| p.end < past)
-        };
-        (i < pieces.len() && pieces[i].start <= past + tolerance).then_some(i)
-    }
-
-    /// The switching factor replayed at `t` for surface `k` (a step starting at `start`): the one applied at
-    /// `t − τ` when the controller then read the truth.
-    fn replayed(&self, k: usize, t: f64, start: f64) -> Option<f64> {
-        let delay = self.delays[k];
-        if delay.is_nan() {
-            return None;
-        }
-        let past = t - delay;
-        let opening = t <= start + 8.0 * f64::EPSILON * t.abs().max(1.0);
-        let piece = self.pieces[k][self.find(k, past, opening)?];
-        if !piece.truth {
-            return None;
-        }
-        let length = piece.end - piece.start;
-        let theta = if length > 0.0 { ((past - piece.start) / length).clamp(0.0, 1.0) } else { 1.0 };
-        Some(piece.from + theta * (piece.to - piece.from))
-    }
-
-    /// The first time after `t` where surface `k`'s replayed factor jumps or changes source, if any.
-    fn next_jump(&self, k: usize, t: f64) -> Option<f64> {
-        let delay = self.delays[k];
-        if delay.is_nan() {
-            return None;
-        }
-        let pieces = &self.pieces[k];
-        let first = self.find(k, t - delay, true)?;
-        (first + 1..pieces.len()).find_map(|j| {
-            let (p, q) = (pieces[j - 1], pieces[j]);
-            let jump = p.truth != q.truth || (p.truth && p.to != q.from) || p.end != q.start;
-            jump.then_some(p.end + delay)
-        })
-    }
 }
 
 /// The system with every surface's switching factor set by its mode (or replayed from its record).
@@ -629,12 +565,16 @@ impl Integrator for SwitchedDp5 {
                 continue;
             }
             let start = self.watched(system, k, watch, t0, history, scratch);
-            if start <= 0.0 {
-                // On the far side already at the step's start (rounding after a decision): decide again here.
-                decided[k] = true;
+            let t = if start > 0.0 {
+                self.locate(system, k, watch, (t0, start), (t1, end), history, scratch)
+            } else if end < start {
+                // The decided mode drives the watched function further to the far side: the measured field did
+                // not show how to stay on the surface. A short cut, counted by the Zeno guard, decides again.
+                t0 + (0.5 * (t1 - t0)).min(0.5 * ZENO_STEP_FACTOR * self.dp5.min_step)
+            } else {
+                // On the far side at the start by rounding after a decision, and moving back: nothing to locate.
                 continue;
-            }
-            let t = self.locate(system, k, watch, (t0, start), (t1, end), history, scratch);
+            };
             if earliest.is_none_or(|(first, _)| t < first) {
                 earliest = Some((t, k));
             }
