@@ -32,7 +32,8 @@ pub trait RobustLaw: Send + Sync + Debug {
     /// s(z_in, Ω_i), in [−1, 1] for the laws of the paper's family.
     fn switching(&self, last_error: f64, bounding_value: f64) -> f64;
 
-    /// True when s jumps where z_in changes sign (the adaptive integrator then steps onto each sign change).
+    /// True when s jumps where z_in changes sign (the adaptive integrator then holds the mode over each step, locates
+    /// each sign change and slides where the field holds z_in at 0, docs/model.md §3).
     fn switches(&self) -> bool {
         false
     }
