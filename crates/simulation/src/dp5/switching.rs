@@ -29,7 +29,7 @@ use super::Dp5;
 use record::{Piece, Record};
 
 mod record;
-use crate::history::History;
+use crate::history::{History, MAX_COEFFICIENTS};
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::system::DelaySystem;
 
@@ -653,6 +653,10 @@ impl Integrator for SwitchedDp5 {
 
     fn interpolate_each(&self, t: f64, components: impl Iterator<Item = usize>, write: impl FnMut(usize, f64)) {
         self.dp5.interpolate_each(t, components, write);
+    }
+
+    fn extension_coefficients(&self, component: usize) -> [f64; MAX_COEFFICIENTS] {
+        self.dp5.extension_coefficients(component)
     }
 
     fn statistics(&self) -> IntegratorStatistics {
