@@ -211,6 +211,7 @@ pub fn threshold(
                 points: points.unwrap_or(defaults.points),
                 minimum: min,
                 maximum: max,
+                ..defaults
             };
             problem.range(&settings).map_err(errors::threshold)?;
             let pool = pool(threads)?;

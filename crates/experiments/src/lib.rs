@@ -19,7 +19,8 @@ pub mod variation;
 pub use resilient_anomaly::{ScheduleParameter, Target};
 pub use resilient_bounds::{Theorem, TheoremBound};
 pub use threshold::{
-    BenignFailure, Comparison, Probe, Search, SearchRange, SearchSettings, ThresholdError, ThresholdOutcome,
-    ThresholdProblem, ThresholdReport, bracket_and_bisect,
+    BRACKETING_DIVERGENCE_THRESHOLD, BenignFailure, Comparison, MethodReport, Probe, Search, SearchMethod, SearchRange,
+    SearchSettings, ThresholdError, ThresholdOutcome, ThresholdProblem, ThresholdReport, bracket_and_bisect,
+    confirm_bracket,
 };
 pub use variation::{ScheduleChange, VariationError};

@@ -3,7 +3,7 @@
 use resilient_test_support::made_up as common;
 
 use resilient_experiments::{
-    ScheduleParameter, SearchSettings, Target, Theorem, TheoremBound, ThresholdError, ThresholdOutcome,
+    ScheduleParameter, SearchMethod, SearchSettings, Target, Theorem, TheoremBound, ThresholdError, ThresholdOutcome,
     ThresholdProblem,
 };
 use resilient_simulation::simulate;
@@ -28,7 +28,8 @@ fn bisection_finds_the_known_duration_threshold() {
     let exact = common::duration_threshold(0.5);
     assert!((exact - 1.597).abs() < 1e-3, "{exact}");
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
-    let settings = SearchSettings { tolerance: 1e-3, points: 16, minimum: None, maximum: Some(3.0) };
+    let settings =
+        SearchSettings { tolerance: 1e-3, points: 16, minimum: None, maximum: Some(3.0), method: SearchMethod::Direct };
     let report = problem.run(&settings, None).unwrap();
     let ThresholdOutcome::Found { converges, fails } = report.search.outcome else { panic!("{report:?}") };
     assert!(converges <= exact + 1e-9 && exact - 1e-9 < fails, "[{converges}, {fails}] misses {exact}");
@@ -51,7 +52,8 @@ fn bisection_finds_the_known_resting_threshold() {
     assert!((exact - 0.756).abs() < 1e-3, "{exact}");
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Resting, None).unwrap();
     assert_eq!(problem.target(), Target::Window(1));
-    let settings = SearchSettings { tolerance: 1e-3, points: 11, minimum: None, maximum: Some(2.0) };
+    let settings =
+        SearchSettings { tolerance: 1e-3, points: 11, minimum: None, maximum: Some(2.0), method: SearchMethod::Direct };
     let report = problem.run(&settings, None).unwrap();
     assert_eq!(report.range.low, 0.0);
     let ThresholdOutcome::Found { converges, fails } = report.search.outcome else { panic!("{report:?}") };
@@ -63,7 +65,8 @@ fn bisection_finds_the_known_resting_threshold() {
 fn a_theorem_bound_gives_the_conservativeness() {
     let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
-    let settings = SearchSettings { tolerance: 1e-2, points: 8, minimum: None, maximum: Some(3.0) };
+    let settings =
+        SearchSettings { tolerance: 1e-2, points: 8, minimum: None, maximum: Some(3.0), method: SearchMethod::Direct };
     let bound = TheoremBound::seconds(Theorem::Duration, 1.6e-3);
     let report = problem.run(&settings, Some(bound)).unwrap();
     let comparison = report.comparison.as_ref().unwrap();
@@ -83,7 +86,13 @@ fn no_threshold_in_range_is_said_plainly() {
     // Durations up to 1 s never reach D.
     let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
-    let settings = SearchSettings { tolerance: 1e-3, points: 4, minimum: Some(0.1), maximum: Some(1.0) };
+    let settings = SearchSettings {
+        tolerance: 1e-3,
+        points: 4,
+        minimum: Some(0.1),
+        maximum: Some(1.0),
+        method: SearchMethod::Direct,
+    };
     let report = problem.run(&settings, None).unwrap();
     assert_eq!(report.search.outcome, ThresholdOutcome::NeverFails { up_to: 1.0 });
     assert!(report.to_text().contains("never fails up to 1 s"), "{}", report.to_text());
@@ -116,7 +125,13 @@ fn a_search_that_fails_at_its_benign_end_claims_no_conservativeness() {
     // Durations from 2 s: every window is longer than the threshold (≈ 1.6 s), so the benign end diverges.
     let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
-    let settings = SearchSettings { tolerance: 1e-2, points: 4, minimum: Some(2.0), maximum: Some(3.0) };
+    let settings = SearchSettings {
+        tolerance: 1e-2,
+        points: 4,
+        minimum: Some(2.0),
+        maximum: Some(3.0),
+        method: SearchMethod::Direct,
+    };
     let bound = TheoremBound::seconds(Theorem::Duration, 1.6e-3);
     let report = problem.run(&settings, Some(bound)).unwrap();
     assert_eq!(report.search.outcome, ThresholdOutcome::FailsEverywhere { at: 2.0 });
@@ -145,7 +160,8 @@ fn a_short_horizon_says_that_the_benign_run_has_not_converged() {
     // x decays as e^{−2t}: by T = 1.6 s it is still ≈ 0.04–0.3 over [0.6, 1.6] s, above the tolerance 0.05.
     let scenario = common::scenario(&[(0.2, 0.1)], 4.0, 1.6);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
-    let settings = SearchSettings { tolerance: 1e-2, points: 3, minimum: None, maximum: Some(0.3) };
+    let settings =
+        SearchSettings { tolerance: 1e-2, points: 3, minimum: None, maximum: Some(0.3), method: SearchMethod::Direct };
     let report = problem.run(&settings, None).unwrap();
     assert!(matches!(report.search.outcome, ThresholdOutcome::FailsEverywhere { .. }), "{report:?}");
     let failure = report.benign_failure.as_ref().unwrap();
@@ -165,7 +181,8 @@ fn a_resting_time_not_needed_at_all_is_unbounded_in_words() {
     // Two short windows far from the divergence: the run converges at every resting time down to 0.
     let scenario = common::scenario(&[(0.5, 0.1), (1.0, 0.1)], 4.0, 8.0);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Resting, None).unwrap();
-    let settings = SearchSettings { tolerance: 1e-2, points: 4, minimum: None, maximum: Some(1.0) };
+    let settings =
+        SearchSettings { tolerance: 1e-2, points: 4, minimum: None, maximum: Some(1.0), method: SearchMethod::Direct };
     let bound = TheoremBound::log10_seconds(Theorem::Resting, 310.4);
     let report = problem.run(&settings, Some(bound)).unwrap();
     assert_eq!(report.search.outcome, ThresholdOutcome::NeverFails { up_to: 0.0 });

@@ -14,7 +14,7 @@ use resilient::anomaly::{
     AnomalyKind, AnomalySchedule, AnomalyWindow, ChannelSource, Colour, CorruptionContext, KindDescriptor,
     KindParameters, MagnitudeDescriptor, ParameterDescriptor, ParameterShape, ReplayMode, ScheduleParameter,
 };
-use resilient::experiments::{SearchSettings, ThresholdOutcome, ThresholdProblem};
+use resilient::experiments::{SearchMethod, SearchSettings, ThresholdOutcome, ThresholdProblem};
 use resilient::output::RunSummary;
 use resilient::plot::render_svg;
 use resilient::report::figures::{AnomalyFlagFigure, RunPlot, StatesFigure, kind_colour, schedule_text};
@@ -167,7 +167,8 @@ fn a_threshold_search_varies_the_magnitude_from_its_harmless_value() {
 
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Magnitude, None).unwrap();
     assert!(!problem.larger_is_worse(), "below the harmless fraction 1, smaller fractions corrupt more");
-    let settings = SearchSettings { tolerance: 1e-3, points: 11, minimum: None, maximum: None };
+    let settings =
+        SearchSettings { tolerance: 1e-3, points: 11, minimum: None, maximum: None, method: SearchMethod::Direct };
     let report = problem.run(&settings, None).unwrap();
     // From nothing getting through (0) up to the harmless fraction 1, which is also the probability's limit.
     assert_eq!((report.range.low, report.range.high), (0.0, 1.0));

@@ -12,13 +12,19 @@
 //! * `range` and `magnitude` — the searched range, its hard limits and what sets each end (a magnitude search starts
 //!   at the targeted kinds' harmless magnitude, from their [descriptors](resilient_anomaly::MagnitudeDescriptor));
 //! * [`bracket_and_bisect`] (`search`) — the scan and the bisection;
+//! * [`confirm_bracket`] (`confirm`) — with [`SearchMethod::Dp5Bracket`], the scan and the bisection run with DP5 and
+//!   the final bracket is confirmed (and repaired where needed) with the scenario's own integrator, so the reported
+//!   threshold always lies between a converging and a failing run of that integrator;
 //! * `report` — [`ThresholdReport`] as text and JSON.
 
+mod confirm;
 mod magnitude;
 mod problem;
 mod range;
 mod report;
 mod search;
+
+pub use confirm::Confirmation;
 
 use resilient_simulation::SimulationError;
 use serde::Serialize;
@@ -27,7 +33,8 @@ use crate::variation::VariationError;
 use resilient_anomaly::{ScheduleParameter, Target};
 use resilient_bounds::TheoremBound;
 
-pub use problem::ThresholdProblem;
+pub use confirm::confirm_bracket;
+pub use problem::{BRACKETING_DIVERGENCE_THRESHOLD, ThresholdProblem};
 pub use search::bracket_and_bisect;
 
 /// Why a threshold search cannot be carried out.
@@ -70,12 +77,68 @@ pub struct SearchSettings {
     pub minimum: Option<f64>,
     /// Upper end of the searched range.
     pub maximum: Option<f64>,
+    /// Which integrator brackets the threshold (default: the scenario's own, every run).
+    pub method: SearchMethod,
 }
 
 impl Default for SearchSettings {
     fn default() -> Self {
-        Self { tolerance: 1e-3, points: 32, minimum: None, maximum: None }
+        Self { tolerance: 1e-3, points: 32, minimum: None, maximum: None, method: SearchMethod::Direct }
     }
+}
+
+/// Which integrator runs the scan and the bisection of a search.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum SearchMethod {
+    /// Every run with the scenario's own integrator (for the paper's scenarios RK4 at dt = 1e-3).
+    #[default]
+    Direct,
+    /// The scan and the bisection with DP5 at these tolerances (a run counts as diverged at
+    /// |x| > [`BRACKETING_DIVERGENCE_THRESHOLD`]), then both ends of the final bracket run again with
+    /// the scenario's own integrator; where it disagrees, the bracket is widened and bisected again with that
+    /// integrator until a converging and a failing run of it lie within the tolerance ([`confirm_bracket`]). A
+    /// scenario that refuses DP5 (a switching robust law) or already runs DP5 is searched directly.
+    Dp5Bracket {
+        /// DP5's relative tolerance.
+        rtol: f64,
+        /// DP5's absolute tolerance.
+        atol: f64,
+    },
+}
+
+impl SearchMethod {
+    /// DP5 bracketing at the default DP5 tolerances (rtol 1e-8, atol 1e-10).
+    pub const fn dp5_bracket() -> Self {
+        match resilient_simulation::IntegratorChoice::dp5() {
+            resilient_simulation::IntegratorChoice::Dp5 { rtol, atol } => SearchMethod::Dp5Bracket { rtol, atol },
+            resilient_simulation::IntegratorChoice::Rk4 { .. } => SearchMethod::Direct,
+        }
+    }
+
+    /// `direct` or `dp5`: the keyword of `--bracket`.
+    pub fn keyword(&self) -> &'static str {
+        match self {
+            SearchMethod::Direct => "direct",
+            SearchMethod::Dp5Bracket { .. } => "dp5",
+        }
+    }
+}
+
+/// How a search was carried out: which integrator bracketed the threshold and which one decided it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MethodReport {
+    /// `direct` (every run with the scenario's integrator) or `dp5_bracket`.
+    pub kind: &'static str,
+    /// The integrator of the scan and the bisection (`DP5 rtol 1e-08, atol 1e-10`, `RK4 dt = 0.001 s`).
+    pub bracketing: String,
+    /// The integrator that decides the reported threshold: the scenario's own.
+    pub deciding: String,
+    /// Runs of the deciding integrator (all of them for a direct search).
+    pub deciding_runs: usize,
+    /// Why a DP5-bracketed search ran directly instead, when it did (DP5 refused, or the scenario runs DP5).
+    pub fallback: Option<String>,
+    /// The method in one sentence, as the report and the text output state it.
+    pub text: String,
 }
 
 impl SearchSettings {
@@ -153,6 +216,9 @@ pub struct Search {
     pub scan: Vec<Probe>,
     /// The bisection steps, in order.
     pub bisection: Vec<Probe>,
+    /// The runs of the deciding integrator that confirm (and where needed repair) a bracket found with another
+    /// integrator, in order (empty for a direct search).
+    pub confirmation: Vec<Probe>,
     /// What was found.
     pub outcome: ThresholdOutcome,
     /// Scanned values beyond the first failure where the run converges again (empty when the outcome is monotone
@@ -222,6 +288,8 @@ pub struct ThresholdReport {
     pub range: SearchRange,
     /// The bisection tolerance (seconds).
     pub tolerance: f64,
+    /// Which integrators bracketed and decided the threshold.
+    pub method: MethodReport,
     /// The scan and the bisection.
     pub search: Search,
     /// The empirical threshold: the converging end of the final bracket (None without a threshold in range).

@@ -1,12 +1,17 @@
 //! A threshold search on a scenario: the parameter, the windows it changes, the scenario at each value and the runs.
 
 use rayon::prelude::*;
-use resilient_simulation::{Scenario, simulate};
+use resilient_simulation::{IntegratorChoice, Scenario, simulate};
 
 use super::{
-    BenignFailure, Comparison, Probe, SearchSettings, ThresholdError, ThresholdOutcome, ThresholdReport,
-    bracket_and_bisect,
+    BenignFailure, Comparison, MethodReport, Probe, Search, SearchMethod, SearchRange, SearchSettings, ThresholdError,
+    ThresholdOutcome, ThresholdReport, bracket_and_bisect, confirm_bracket,
 };
+
+/// The divergence threshold of the bracketing runs of a DP5-bracketed search: lower than the default 10⁶, because
+/// DP5's error control takes ever smaller steps on the way up from here (the paper's long-duration run: 5 175 RHS
+/// evaluations to |x| = 10³, 1.3 million to 10⁶). The confirming runs keep the scenario's own threshold.
+pub const BRACKETING_DIVERGENCE_THRESHOLD: f64 = 1e3;
 use crate::variation::{ScheduleChange, VariationError};
 use resilient_anomaly::{ScheduleParameter, Target};
 use resilient_bounds::TheoremBound;
@@ -83,8 +88,13 @@ impl<'a> ThresholdProblem<'a> {
 
     /// The base scenario with the parameter set to `value`.
     pub fn scenario_at(&self, value: f64) -> Result<Scenario, VariationError> {
-        let schedule = self.change(value).apply(self.base.schedule(), self.base.system().network().len())?;
-        Ok(self.base.with_schedule(schedule)?)
+        self.scenario_on(self.base, value)
+    }
+
+    /// `base` (the base scenario, perhaps with another integrator) with the parameter set to `value`.
+    fn scenario_on(&self, base: &Scenario, value: f64) -> Result<Scenario, VariationError> {
+        let schedule = self.change(value).apply(base.schedule(), base.system().network().len())?;
+        Ok(base.with_schedule(schedule)?)
     }
 
     /// The parameter's value in the base scenario (the largest over the targeted windows or resting times).
@@ -128,11 +138,16 @@ impl<'a> ThresholdProblem<'a> {
 
     /// Runs the base scenario at each value, in parallel (on the current rayon pool).
     pub fn evaluate(&self, values: &[f64]) -> Result<Vec<Probe>, ThresholdError> {
+        self.evaluate_on(self.base, values)
+    }
+
+    /// Runs `base` at each value, in parallel.
+    fn evaluate_on(&self, base: &Scenario, values: &[f64]) -> Result<Vec<Probe>, ThresholdError> {
         let symbol = self.parameter.symbol();
         values
             .par_iter()
             .map(|&value| {
-                let scenario = self.scenario_at(value)?;
+                let scenario = self.scenario_on(base, value)?;
                 let result =
                     simulate(&scenario).map_err(|source| ThresholdError::Simulation { symbol, value, source })?;
                 let metrics = &result.metrics;
@@ -154,17 +169,22 @@ impl<'a> ThresholdProblem<'a> {
     ) -> Result<ThresholdReport, ThresholdError> {
         let start = std::time::Instant::now();
         let range = self.range(settings)?;
-        let search =
-            bracket_and_bisect(&range, self.larger_is_worse(), settings.tolerance, settings.points, |values| {
-                self.evaluate(values)
-            })?;
+        let (search, method) = self.search(&range, settings)?;
         let empirical = match search.outcome {
             ThresholdOutcome::Found { converges, .. } => Some(converges),
             _ => None,
         };
         let comparison = bound.map(|bound| self.compare(bound, search.outcome));
+        // The deciding integrator's run at the benign end: the scan's first run of a direct search, a confirming run
+        // of a bracketed one.
         let benign_failure = match search.outcome {
-            ThresholdOutcome::FailsEverywhere { .. } => search.scan.first().map(|probe| self.benign_failure(probe)),
+            ThresholdOutcome::FailsEverywhere { at } => search
+                .confirmation
+                .iter()
+                .rev()
+                .find(|p| p.value == at)
+                .or(search.scan.first())
+                .map(|probe| self.benign_failure(probe)),
             _ => None,
         };
         Ok(ThresholdReport {
@@ -173,9 +193,10 @@ impl<'a> ThresholdProblem<'a> {
             target: self.target,
             larger_is_worse: self.larger_is_worse(),
             description: self.parameter.describe(self.target),
-            runs: search.scan.len() + search.bisection.len(),
+            runs: search.scan.len() + search.bisection.len() + search.confirmation.len(),
             range,
             tolerance: settings.tolerance,
+            method,
             search,
             empirical,
             comparison,
@@ -187,6 +208,69 @@ impl<'a> ThresholdProblem<'a> {
 }
 
 impl ThresholdProblem<'_> {
+    /// The scan and the bisection over `range` as `settings.method` says, and how they were made.
+    fn search(&self, range: &SearchRange, settings: &SearchSettings) -> Result<(Search, MethodReport), ThresholdError> {
+        let deciding = describe(&self.base.settings().integrator);
+        let direct = |fallback: Option<String>| -> Result<(Search, MethodReport), ThresholdError> {
+            let search =
+                bracket_and_bisect(range, self.larger_is_worse(), settings.tolerance, settings.points, |values| {
+                    self.evaluate(values)
+                })?;
+            let runs = search.scan.len() + search.bisection.len();
+            let text = match &fallback {
+                None => format!("scan and bisection with {deciding}: {runs} runs"),
+                Some(why) => format!("scan and bisection with {deciding}: {runs} runs (not bracketed with DP5: {why})"),
+            };
+            let method = MethodReport {
+                kind: "direct",
+                bracketing: deciding.clone(),
+                deciding: deciding.clone(),
+                deciding_runs: runs,
+                fallback,
+                text,
+            };
+            Ok((search, method))
+        };
+        let SearchMethod::Dp5Bracket { rtol, atol } = settings.method else { return direct(None) };
+        if matches!(self.base.settings().integrator, IntegratorChoice::Dp5 { .. }) {
+            return direct(Some("the scenario runs DP5 itself".into()));
+        }
+        let integrator = IntegratorChoice::Dp5 { rtol, atol };
+        let divergence = self.base.settings().divergence_threshold.min(BRACKETING_DIVERGENCE_THRESHOLD);
+        let bracketing_base = match self.base.modified(|p| {
+            p.settings.integrator = integrator;
+            p.settings.divergence_threshold = divergence;
+        }) {
+            Ok(base) => base,
+            Err(refusal) => return direct(Some(refusal.to_string())),
+        };
+        let larger_is_worse = self.larger_is_worse();
+        let mut search = bracket_and_bisect(range, larger_is_worse, settings.tolerance, settings.points, |values| {
+            self.evaluate_on(&bracketing_base, values)
+        })?;
+        let confirmed = confirm_bracket(range, larger_is_worse, settings.tolerance, search.outcome, |values| {
+            self.evaluate(values)
+        })?;
+        search.outcome = confirmed.outcome;
+        search.converges_again_at.extend(confirmed.converges_again_at);
+        search.confirmation = confirmed.probes;
+        let bracketing = format!("{}, diverged at |x| > {}", describe(&integrator), number::short(divergence));
+        let runs = search.confirmation.len();
+        let method = MethodReport {
+            kind: "dp5_bracket",
+            text: format!(
+                "scan and bisection with {bracketing} ({} runs), bracket confirmed with {deciding}: {runs} {} runs",
+                search.scan.len() + search.bisection.len(),
+                self.base.settings().integrator.keyword().to_uppercase()
+            ),
+            bracketing,
+            deciding,
+            deciding_runs: runs,
+            fallback: None,
+        };
+        Ok((search, method))
+    }
+
     /// The empirical outcome of a search beside the theorem's `bound`.
     fn compare(&self, bound: TheoremBound, outcome: ThresholdOutcome) -> Comparison {
         let symbol = self.parameter.symbol();
@@ -256,6 +340,16 @@ impl ThresholdProblem<'_> {
             convergence_window: settings.convergence_window,
             explanation,
             hint,
+        }
+    }
+}
+
+/// An integrator in words: `RK4 dt = 0.001 s`, `DP5 rtol 1e-8, atol 1e-10`.
+fn describe(integrator: &IntegratorChoice) -> String {
+    match *integrator {
+        IntegratorChoice::Rk4 { dt } => format!("RK4 dt = {} s", number::short(dt)),
+        IntegratorChoice::Dp5 { rtol, atol } => {
+            format!("DP5 rtol {}, atol {}", number::short(rtol), number::short(atol))
         }
     }
 }

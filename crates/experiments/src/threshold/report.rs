@@ -43,6 +43,7 @@ impl ThresholdReport {
                 s(self.tolerance)
             ));
         }
+        line(format!("method: {}", self.method.text));
         let worse = if self.larger_is_worse { "up to" } else { "down to" };
         match self.search.outcome {
             ThresholdOutcome::Found { converges, fails } => line(format!(
@@ -51,10 +52,15 @@ impl ThresholdReport {
                 s(converges),
                 s(fails)
             )),
-            ThresholdOutcome::NeverFails { up_to } => line(format!(
+            ThresholdOutcome::NeverFails { up_to } if self.search.confirmation.is_empty() => line(format!(
                 "no threshold in the searched range: never fails {worse} {} (converges at all {} scanned points)",
                 s(up_to),
                 scan.len()
+            )),
+            ThresholdOutcome::NeverFails { up_to } => line(format!(
+                "no threshold in the searched range: never fails {worse} {} (the confirming run at the stressful end \
+                 converges)",
+                s(up_to)
             )),
             ThresholdOutcome::FailsEverywhere { at } => {
                 line(format!(

@@ -29,6 +29,7 @@ pub fn bracket_and_bisect<E>(
         return Ok(Search {
             scan,
             bisection: vec![],
+            confirmation: vec![],
             outcome: ThresholdOutcome::NeverFails { up_to },
             converges_again_at: vec![],
         });
@@ -39,6 +40,7 @@ pub fn bracket_and_bisect<E>(
         return Ok(Search {
             scan,
             bisection: vec![],
+            confirmation: vec![],
             outcome: ThresholdOutcome::FailsEverywhere { at: values[0] },
             converges_again_at,
         });
@@ -58,7 +60,13 @@ pub fn bracket_and_bisect<E>(
         }
         bisection.push(probe);
     }
-    Ok(Search { scan, bisection, outcome: ThresholdOutcome::Found { converges, fails }, converges_again_at })
+    Ok(Search {
+        scan,
+        bisection,
+        confirmation: vec![],
+        outcome: ThresholdOutcome::Found { converges, fails },
+        converges_again_at,
+    })
 }
 
 #[cfg(test)]

@@ -1,0 +1,92 @@
+//! The DP5-bracketed search against the all-RK4 search on the paper's bounded-duration schedule over a shortened
+//! horizon: the same threshold within the tolerance, every reported end an RK4 run, and a DP5 bracket that RK4
+//! contradicts (DP5 at a loose tolerance) repaired with RK4.
+
+use resilient_cases::PaperScenario;
+use resilient_experiments::{
+    Probe, ScheduleParameter, SearchMethod, SearchSettings, ThresholdOutcome, ThresholdProblem, ThresholdReport,
+};
+use resilient_simulation::{Overrides, Scenario};
+use resilient_test_support::made_up as common;
+
+/// The bounded-duration schedule over T = 4 s (its first two windows), where a run converges when it does not
+/// diverge (convergence tolerance 10³ on the tail error: 4 s is too short to settle to the default 0.05).
+fn short_bounded_duration() -> Scenario {
+    let short = Overrides { horizon: Some(4.0), ..Default::default() };
+    short
+        .apply(&PaperScenario::BoundedDuration.scenario())
+        .unwrap()
+        .modified(|p| p.settings.convergence_tolerance = 1e3)
+        .unwrap()
+}
+
+fn bracket(report: &ThresholdReport) -> (f64, f64) {
+    match report.search.outcome {
+        ThresholdOutcome::Found { converges, fails } => (converges, fails),
+        other => panic!("{other:?}\n{}", report.to_text()),
+    }
+}
+
+/// The RK4 run at `value` among the confirming runs.
+fn confirming(report: &ThresholdReport, value: f64) -> Probe {
+    *report.search.confirmation.iter().rev().find(|p| p.value == value).unwrap_or_else(|| panic!("{value} not run"))
+}
+
+/// Both searches of `parameter`: direct, and DP5-bracketed with `method`.
+fn both(parameter: ScheduleParameter, settings: SearchSettings, method: SearchMethod) -> [ThresholdReport; 2] {
+    let scenario = short_bounded_duration();
+    let problem = ThresholdProblem::new(&scenario, parameter, None).unwrap();
+    let direct = problem.run(&SearchSettings { method: SearchMethod::Direct, ..settings }, None).unwrap();
+    let bracketed = problem.run(&SearchSettings { method, ..settings }, None).unwrap();
+    [direct, bracketed]
+}
+
+/// The bracketed search's ends are RK4 runs (a converging and a failing one) and its bracket meets the direct
+/// one's, so the two thresholds are within the tolerance.
+fn assert_agree(direct: &ThresholdReport, bracketed: &ThresholdReport) {
+    let tolerance = direct.tolerance;
+    let (c_direct, f_direct) = bracket(direct);
+    let (c, f) = bracket(bracketed);
+    assert!(confirming(bracketed, c).converged && !confirming(bracketed, f).converged);
+    assert!((f - c).abs() <= tolerance && (f_direct - c_direct).abs() <= tolerance);
+    assert!((c - c_direct).abs() <= tolerance, "{c} vs {c_direct}\n{}\n{}", direct.to_text(), bracketed.to_text());
+    assert_eq!(direct.method.kind, "direct");
+    assert_eq!(direct.method.deciding_runs, direct.runs);
+    assert_eq!(bracketed.method.kind, "dp5_bracket");
+    assert_eq!(bracketed.method.deciding_runs, bracketed.search.confirmation.len());
+    assert!(bracketed.method.text.contains("confirmed with RK4 dt = 0.001 s"), "{}", bracketed.method.text);
+    assert!(bracketed.to_text().contains(&format!("method: {}", bracketed.method.text)));
+}
+
+#[test]
+fn a_bracketed_duration_search_agrees_with_the_all_rk4_one() {
+    let settings = SearchSettings { tolerance: 2e-3, points: 8, maximum: Some(1.2), ..Default::default() };
+    let [direct, bracketed] = both(ScheduleParameter::Duration, settings, SearchMethod::dp5_bracket());
+    assert_agree(&direct, &bracketed);
+    assert_eq!(bracketed.search.confirmation.len(), 2, "DP5 at rtol 1e-8 and RK4 agree on this bracket");
+}
+
+#[test]
+fn a_bracketed_delay_search_agrees_with_the_all_rk4_one() {
+    let settings = SearchSettings { tolerance: 2e-3, points: 8, ..Default::default() };
+    let [direct, bracketed] = both(ScheduleParameter::Delay, settings, SearchMethod::dp5_bracket());
+    assert_agree(&direct, &bracketed);
+}
+
+#[test]
+fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
+    // The made-up system of `common`, whose duration threshold is known in closed form and whose outcome is monotone
+    // in the duration (the paper's schedule at T = 4 s alternates near its switch). DP5 at rtol = atol = 0.5
+    // brackets elsewhere; RK4 disagrees at an end, and the repaired bracket holds the exact threshold.
+    let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
+    let exact = common::duration_threshold(0.5);
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+    let settings = SearchSettings { tolerance: 1e-3, points: 16, maximum: Some(3.0), ..Default::default() };
+    let direct = problem.run(&settings, None).unwrap();
+    let loose = SearchMethod::Dp5Bracket { rtol: 0.5, atol: 0.5 };
+    let bracketed = problem.run(&SearchSettings { method: loose, ..settings }, None).unwrap();
+    assert!(bracketed.search.confirmation.len() > 2, "RK4 confirmed the loose bracket:\n{}", bracketed.to_text());
+    assert_agree(&direct, &bracketed);
+    let (converges, fails) = bracket(&bracketed);
+    assert!(converges <= exact + 1e-9 && exact - 1e-9 < fails, "[{converges}, {fails}] misses {exact}");
+}
