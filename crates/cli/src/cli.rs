@@ -163,6 +163,11 @@ pub struct PaperArgs {
     /// How the threshold searches bracket and bisect.
     #[command(flatten)]
     pub search: SearchFlags,
+    /// Which integrator brackets each threshold: `direct` (the default: every run with the paper's RK4) or `dp5`
+    /// (scan and bisection with DP5 rtol 1e-8, then both ends of the bracket confirmed, and repaired where they
+    /// disagree, with RK4; slower on the paper's readings, whose failing runs cost DP5 up to millions of steps).
+    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "direct")]
+    pub bracket: String,
     /// Skip the threshold searches.
     #[arg(long)]
     pub no_thresholds: bool,
@@ -308,6 +313,11 @@ pub struct ThresholdArgs {
     /// Worker threads.
     #[command(flatten)]
     pub threads: Threads,
+    /// Which integrator brackets the threshold: `direct` (the default: every run with the scenario's integrator)
+    /// or `dp5` (scan and bisection with DP5 rtol 1e-8, then both ends of the bracket confirmed, and repaired where
+    /// they disagree, with the scenario's integrator; a scenario whose robust law DP5 refuses is searched directly).
+    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "direct")]
+    pub bracket: String,
     /// Print the report as JSON instead of text.
     #[arg(long)]
     pub json: bool,

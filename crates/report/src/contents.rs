@@ -26,7 +26,7 @@ use crate::tables::bounds_variants::{duration_ratio_text, variants_table};
 use crate::tables::mse::mse_table;
 use crate::tables::thresholds::thresholds_table;
 use crate::tables::{glance_table, readings_table, runs_table};
-use crate::thresholds::THRESHOLD_SEARCHES;
+use crate::thresholds::{THRESHOLD_SEARCHES, method_text};
 
 /// A figure as drawn: its alt text, caption and PNG.
 #[derive(Debug, Clone, PartialEq)]
@@ -292,13 +292,14 @@ fn thresholds_section(doc: &mut Document, report: &PaperReport) {
         return;
     };
     doc.push(Block::Paragraph(format!(
-        "Bracketing (a scan of {} points, run in parallel) and bisection to {} s, as `resilient threshold` does. \
+        "Bracketing (a scan of {} points, run in parallel) and bisection to {} s, as `resilient threshold` does. {} \
          The ratio: empirical / bound for durations (how much longer than t_d* an anomaly may last), bound / \
          empirical for resting times (how much longer than needed t_r* makes the system rest). It measures the \
          bound's conservativeness only where every assumption of its theorem holds; where one fails (the bounds \
          section lists them) it is the formula's value, not a guarantee.",
         search.points,
-        number::short(search.tolerance)
+        number::short(search.tolerance),
+        method_text(search.method, &evidence.thresholds)
     )));
     let purposes: Vec<String> = THRESHOLD_SEARCHES
         .iter()

@@ -7,7 +7,8 @@ use resilient_cases::PaperScenario;
 use resilient_cases::PaperTable;
 use resilient_cases::paper::{DELAY, SUBSYSTEMS};
 use resilient_experiments::{
-    ScheduleParameter, SearchSettings, Target, TheoremBound, ThresholdOutcome, ThresholdProblem, ThresholdReport,
+    Probe, ScheduleParameter, SearchMethod, SearchSettings, Target, TheoremBound, ThresholdOutcome, ThresholdProblem,
+    ThresholdReport,
 };
 use resilient_simulation::Scenario;
 use resilient_text::{list, number};
@@ -205,6 +206,7 @@ pub fn search(
                     points: PROBE_POINTS,
                     minimum: Some(0.85 * converges),
                     maximum: Some((1.1 * fails).min(found.range.high)),
+                    method: search.method,
                 };
                 Some(problem.run(&probe, bound).map_err(|e| e.to_string()))
             }
@@ -213,6 +215,44 @@ pub fn search(
         _ => None,
     };
     ThresholdEntry { spec, reading, bound, bound_note, report, boundary_probe }
+}
+
+/// How the searches `entries` (made with `method`) decided their thresholds, in sentences: which integrator
+/// bracketed, which one confirmed, how many runs of each, and which searches ran every point with RK4.
+pub fn method_text(method: SearchMethod, entries: &[ThresholdEntry]) -> String {
+    let reports: Vec<&ThresholdReport> =
+        entries.iter().flat_map(|e| e.report.iter().chain(e.boundary_probe.iter().flat_map(|p| p.iter()))).collect();
+    let total: usize = reports.iter().map(|r| r.runs).sum();
+    let deciding: usize = reports.iter().map(|r| r.method.deciding_runs).sum();
+    let SearchMethod::Dp5Bracket { .. } = method else {
+        return format!(
+            "Every run of every search ({total} runs) is an RK4 run at the scenario's step (`--bracket direct`)."
+        );
+    };
+    let bracketed: Vec<&&ThresholdReport> = reports.iter().filter(|r| r.method.kind == "dp5_bracket").collect();
+    let mut direct: Vec<String> = entries
+        .iter()
+        .filter(|e| e.report.as_ref().is_ok_and(|r| r.method.kind == "direct"))
+        .map(|e| format!("{} {} ({})", e.spec.paper.short_name(), e.spec.parameter.keyword(), e.reading.label()))
+        .collect();
+    direct.dedup();
+    let bracketing = bracketed.first().map_or("DP5".to_string(), |r| r.method.bracketing.clone());
+    let confirming = bracketed.first().map_or("RK4".to_string(), |r| r.method.deciding.clone());
+    let mut text = format!(
+        "The scan and the bisection run with {bracketing}; both ends of the final bracket then run again with the \
+         scenario's own integrator, {confirming}, and where it disagrees at an end, the bracket is widened from that end \
+         and bisected again with it, so every reported threshold lies between a converging and a failing run of \
+         {confirming} at most the tolerance apart (`--bracket dp5`; `--bracket direct` runs every point with RK4). \
+         The finer scans around the duration thresholds are searched the same way, so the bands where outcomes \
+         alternate are of DP5 runs except at the values RK4 ran. {deciding} of the {total} runs are RK4 runs."
+    );
+    if !direct.is_empty() {
+        text.push_str(&format!(
+            " DP5 refuses a switching robust law, so these searches run every point with RK4: {}.",
+            direct.join(", ")
+        ));
+    }
+    text
 }
 
 /// The band of a search whose scan was not monotone: `(first failure, last convergence)`, the values between which
@@ -233,7 +273,11 @@ pub fn boundary_band(report: &ThresholdReport) -> Option<(f64, f64)> {
 pub fn band_over_runs(reports: &[&ThresholdReport]) -> Option<(f64, f64)> {
     let larger_is_worse = reports.first()?.larger_is_worse;
     let severity = |v: f64| if larger_is_worse { v } else { -v };
-    let runs = reports.iter().flat_map(|r| r.search.scan.iter().chain(&r.search.bisection));
+    // A value that the deciding integrator ran again to confirm a bracket counts with its verdict.
+    let runs = reports.iter().flat_map(|r| {
+        let confirmed = |p: &&Probe| r.search.confirmation.iter().any(|c| c.value == p.value);
+        r.search.scan.iter().chain(&r.search.bisection).filter(move |p| !confirmed(p)).chain(&r.search.confirmation)
+    });
     let (mut first_failure, mut last_convergence): (Option<f64>, Option<f64>) = (None, None);
     for run in runs {
         let slot = if run.converged { &mut last_convergence } else { &mut first_failure };
@@ -254,7 +298,7 @@ pub fn band_over_runs(reports: &[&ThresholdReport]) -> Option<(f64, f64)> {
 
 #[cfg(test)]
 pub(crate) mod tests {
-    use resilient_experiments::{Probe, Search, SearchRange, Target};
+    use resilient_experiments::{MethodReport, Search, SearchRange, Target};
 
     use super::*;
 
@@ -270,9 +314,18 @@ pub(crate) mod tests {
             description: "the duration of every window (starts kept)".into(),
             range: SearchRange { low: 0.15, high: 0.3, low_reason: String::new(), high_reason: String::new() },
             tolerance: 1e-3,
+            method: MethodReport {
+                kind: "direct",
+                bracketing: "RK4 dt = 0.001 s".into(),
+                deciding: "RK4 dt = 0.001 s".into(),
+                deciding_runs: 4,
+                fallback: None,
+                text: "scan and bisection with RK4 dt = 0.001 s: 4 runs".into(),
+            },
             search: Search {
                 scan: vec![probe(0.15, true), probe(0.2, false), probe(0.234, true), probe(0.3, false)],
                 bisection: vec![],
+                confirmation: vec![],
                 outcome: ThresholdOutcome::Found { converges: 0.1992, fails: 0.2 },
                 converges_again_at,
             },

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use resilient_cases::PaperScenario;
-use resilient_experiments::SearchSettings;
+use resilient_experiments::{SearchMethod, SearchSettings};
 use resilient_output::{RunDirectory, ScenarioSource};
 use resilient_report::{PaperReport, Reading, ReportSettings, Verdict, write_report};
 
@@ -21,7 +21,13 @@ fn shortened() -> ReportSettings {
         readings: Reading::ALL.to_vec(),
         horizon: Some(3.0),
         dt: Some(0.005),
-        thresholds: Some(SearchSettings { tolerance: 0.25, points: 3, minimum: None, maximum: None }),
+        thresholds: Some(SearchSettings {
+            tolerance: 0.25,
+            points: 3,
+            minimum: None,
+            maximum: None,
+            method: SearchMethod::Direct,
+        }),
         command: "resilient paper --horizon 3 --dt 0.005 --points 3 --tol 0.25".into(),
         explore: false,
     }
@@ -294,7 +300,8 @@ fn a_search_failing_at_its_benign_end_shows_no_conservativeness() {
         })
         .expect("valid settings");
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, Some(Target::Window(3))).unwrap();
-    let settings = SearchSettings { tolerance: 1e-3, points: 4, minimum: None, maximum: None };
+    let settings =
+        SearchSettings { tolerance: 1e-3, points: 4, minimum: None, maximum: None, method: SearchMethod::Direct };
     let bound = TheoremBound::seconds(Theorem::Duration, 1.552e-6);
     let search = problem.run(&settings, Some(bound)).unwrap();
     assert!(matches!(search.search.outcome, ThresholdOutcome::FailsEverywhere { .. }), "{:?}", search.search.outcome);

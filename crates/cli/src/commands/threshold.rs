@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use resilient_experiments::threshold_request::{self, RequestError, Varied, VariedError};
-use resilient_experiments::{ScheduleParameter, SearchSettings, Target, ThresholdError};
+use resilient_experiments::{ScheduleParameter, SearchMethod, SearchSettings, Target, ThresholdError};
 
 use crate::cli::ThresholdArgs;
 use crate::commands::parallel::pool;
@@ -21,6 +21,14 @@ pub fn parameter(text: &str, flag: &str, allowed: &[ScheduleParameter]) -> Resul
 /// The window of `--window K`.
 pub fn window(window: Option<usize>) -> Result<Option<Target>, Failure> {
     threshold_request::target(window).map_err(request_failure)
+}
+
+/// The search method of `--bracket` (`direct` or `dp5`, checked by the parser).
+pub fn method(keyword: &str) -> SearchMethod {
+    match keyword {
+        "dp5" => SearchMethod::dp5_bracket(),
+        _ => SearchMethod::Direct,
+    }
 }
 
 /// A search named wrongly, in the command line's words.
@@ -41,8 +49,13 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
         VariedError::Request(e) => request_failure(e),
         VariedError::Threshold(e) => flag(e),
     })?;
-    let settings =
-        SearchSettings { tolerance: args.search.tol, points: args.search.points, minimum: args.min, maximum: args.max };
+    let settings = SearchSettings {
+        tolerance: args.search.tol,
+        points: args.search.points,
+        minimum: args.min,
+        maximum: args.max,
+        method: method(&args.bracket),
+    };
     // Check the range before starting the workers, so bad input fails fast.
     problem.range(&settings).map_err(flag)?;
     let pool = pool(args.threads.threads)?;
