@@ -3,6 +3,7 @@
 //! contradicts (DP5 at a loose tolerance) repaired with RK4.
 
 use resilient_cases::PaperScenario;
+use resilient_controller::StandardRobustLaw;
 use resilient_experiments::{
     Probe, ScheduleParameter, SearchMethod, SearchSettings, ThresholdOutcome, ThresholdProblem, ThresholdReport,
 };
@@ -89,4 +90,20 @@ fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
     assert_agree(&direct, &bracketed);
     let (converges, fails) = bracket(&bracketed);
     assert!(converges <= exact + 1e-9 && exact - 1e-9 < fails, "[{converges}, {fails}] misses {exact}");
+}
+
+#[test]
+fn a_law_that_dp5_refuses_is_searched_with_rk4_and_says_why() {
+    let sign = Overrides { robust: Some(StandardRobustLaw::Sign), horizon: Some(2.0), ..Default::default() };
+    let scenario = sign.apply(&PaperScenario::BoundedDuration.scenario()).unwrap();
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+    let settings =
+        SearchSettings { tolerance: 0.1, points: 2, method: SearchMethod::dp5_bracket(), ..Default::default() };
+    let report = problem.run(&settings, None).unwrap();
+    assert_eq!(report.method.kind, "direct");
+    assert!(report.search.confirmation.is_empty());
+    assert_eq!(report.method.deciding_runs, report.runs);
+    let why = report.method.fallback.as_deref().unwrap();
+    assert!(why.contains("the robust law `sign` switches on z_in = 0"), "{why}");
+    assert!(report.to_text().contains("(not bracketed with DP5: subsystem 1:"), "{}", report.to_text());
 }
