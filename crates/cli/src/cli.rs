@@ -315,7 +315,7 @@ pub struct ThresholdArgs {
     pub threads: Threads,
     /// Which integrator brackets the threshold: `direct` (the default: every run with the scenario's integrator)
     /// or `dp5` (scan and bisection with DP5 rtol 1e-8, then both ends of the bracket confirmed, and repaired where
-    /// they disagree, with the scenario's integrator; a scenario whose robust law DP5 refuses is searched directly).
+    /// they disagree, with the scenario's integrator; a scenario that already runs DP5 is searched directly).
     #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "direct")]
     pub bracket: String,
     /// Print the report as JSON instead of text.

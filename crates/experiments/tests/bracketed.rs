@@ -7,7 +7,7 @@ use resilient_controller::StandardRobustLaw;
 use resilient_experiments::{
     Probe, ScheduleParameter, SearchMethod, SearchSettings, ThresholdOutcome, ThresholdProblem, ThresholdReport,
 };
-use resilient_simulation::{Overrides, Scenario};
+use resilient_simulation::{IntegratorKind, Overrides, Scenario};
 use resilient_test_support::made_up as common;
 
 /// The bounded-duration schedule over T = 4 s (its first two windows), where a run converges when it does not
@@ -93,9 +93,9 @@ fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
 }
 
 #[test]
-fn a_law_that_dp5_refuses_is_searched_with_rk4_and_says_why() {
-    let sign = Overrides { robust: Some(StandardRobustLaw::Sign), horizon: Some(2.0), ..Default::default() };
-    let scenario = sign.apply(&PaperScenario::BoundedDuration.scenario()).unwrap();
+fn a_scenario_that_runs_dp5_itself_is_searched_directly_and_says_why() {
+    let dp5 = Overrides { integrator: Some(IntegratorKind::Dp5), horizon: Some(2.0), ..Default::default() };
+    let scenario = dp5.apply(&PaperScenario::BoundedDuration.scenario()).unwrap();
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
     let settings =
         SearchSettings { tolerance: 0.1, points: 2, method: SearchMethod::dp5_bracket(), ..Default::default() };
@@ -103,7 +103,25 @@ fn a_law_that_dp5_refuses_is_searched_with_rk4_and_says_why() {
     assert_eq!(report.method.kind, "direct");
     assert!(report.search.confirmation.is_empty());
     assert_eq!(report.method.deciding_runs, report.runs);
-    let why = report.method.fallback.as_deref().unwrap();
-    assert!(why.contains("the robust law `sign` switches on z_in = 0"), "{why}");
-    assert!(report.to_text().contains("(not bracketed with DP5: subsystem 1:"), "{}", report.to_text());
+    assert_eq!(report.method.fallback.as_deref(), Some("the scenario runs DP5 itself"));
+    assert!(
+        report.to_text().contains("(not bracketed with DP5: the scenario runs DP5 itself)"),
+        "{}",
+        report.to_text()
+    );
+}
+
+/// DP5 integrates the switching sign law (held modes, located crossings), so its search is bracketed with DP5 and
+/// confirmed with the scenario's RK4 like any other.
+#[test]
+fn the_sign_law_is_bracketed_with_dp5_and_confirmed_with_rk4() {
+    let sign = Overrides { robust: Some(StandardRobustLaw::Sign), horizon: Some(2.0), ..Default::default() };
+    let scenario = sign.apply(&PaperScenario::BoundedDuration.scenario()).unwrap();
+    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+    let settings =
+        SearchSettings { tolerance: 0.1, points: 2, method: SearchMethod::dp5_bracket(), ..Default::default() };
+    let report = problem.run(&settings, None).unwrap();
+    assert_eq!(report.method.kind, "dp5_bracket", "{}", report.to_text());
+    assert!(report.method.fallback.is_none());
+    assert_eq!(report.method.deciding_runs, report.search.confirmation.len());
 }

@@ -97,7 +97,7 @@ pub enum SearchMethod {
     /// |x| > [`BRACKETING_DIVERGENCE_THRESHOLD`]), then both ends of the final bracket run again with
     /// the scenario's own integrator; where it disagrees, the bracket is widened and bisected again with that
     /// integrator until a converging and a failing run of it lie within the tolerance ([`confirm_bracket`]). A
-    /// scenario that refuses DP5 (a switching robust law) or already runs DP5 is searched directly.
+    /// scenario that DP5 cannot run or that already runs DP5 is searched directly.
     Dp5Bracket {
         /// DP5's relative tolerance.
         rtol: f64,
