@@ -39,6 +39,17 @@ pub struct RenderedFigure {
     pub png: Vec<u8>,
 }
 
+/// The figure drawn under `stem` as a block of the report (its PNG inline, its SVG linked), when it was drawn.
+pub fn figure_block(figures: &BTreeMap<String, RenderedFigure>, stem: &str) -> Option<Block> {
+    figures.get(stem).map(|f| Block::Figure {
+        alt: f.alt.clone(),
+        path: format!("{stem}.png"),
+        svg: format!("{stem}.svg"),
+        caption: f.caption.clone(),
+        png: f.png.clone(),
+    })
+}
+
 /// The report as one document, with the stages' wall times, the figures drawn (by stem) and the total wall time in
 /// seconds.
 pub fn document(
@@ -106,14 +117,8 @@ fn opening(doc: &mut Document, report: &PaperReport, timings: &[Timing], total: 
 /// The verdict at a glance, why our runs differ, and the readings.
 fn verdicts(doc: &mut Document, report: &PaperReport, figures: &BTreeMap<String, RenderedFigure>) {
     doc.push(Block::Heading(2, "Verdict at a glance".into()));
-    if let Some(f) = figures.get(VERDICTS_STEM) {
-        doc.push(Block::Figure {
-            alt: f.alt.clone(),
-            path: format!("{VERDICTS_STEM}.png"),
-            svg: format!("{VERDICTS_STEM}.svg"),
-            caption: f.caption.clone(),
-            png: f.png.clone(),
-        });
+    if let Some(figure) = figure_block(figures, VERDICTS_STEM) {
+        doc.push(figure);
     }
     if let Some(paragraph) = robust_law_headline(report) {
         doc.push(Block::Paragraph(paragraph));
@@ -189,15 +194,7 @@ fn figures_section(doc: &mut Document, report: &PaperReport, figures: &BTreeMap<
          by kind; a run that diverged ends at a red line, the rest of its time axis is grey, and its y axes are \
          clipped so the final escape does not flatten the rest (triangles mark where a curve leaves the plot)."
     )));
-    let figure_block = |stem: &str| {
-        figures.get(stem).map(|f| Block::Figure {
-            alt: f.alt.clone(),
-            path: format!("{stem}.png"),
-            svg: format!("{stem}.svg"),
-            caption: f.caption.clone(),
-            png: f.png.clone(),
-        })
-    };
+    let figure_block = |stem: &str| figure_block(figures, stem);
     for p in figure_order() {
         let heading = match p.figures() {
             Some(f) => format!("Figs. {}–{}: {}", f.anomaly_flag.number, f.states.number, scenario_words(p)),

@@ -7,7 +7,7 @@ use resilient_experiments::readings::output::ranked;
 use resilient_experiments::readings::{Claim, ReadingResult};
 use resilient_text::number;
 
-use crate::contents::RenderedFigure;
+use crate::contents::{RenderedFigure, figure_block};
 use crate::document::{Block, Document};
 use crate::layout::READINGS_STEM;
 use crate::paper::PaperReport;
@@ -23,14 +23,8 @@ pub fn section(doc: &mut Document, report: &PaperReport, figures: &BTreeMap<Stri
          has every reading with each scenario's outcome, divergence time, MSE and range of λ̂.",
         results.len()
     )));
-    if let Some(f) = figures.get(READINGS_STEM) {
-        doc.push(Block::Figure {
-            alt: f.alt.clone(),
-            path: format!("{READINGS_STEM}.png"),
-            svg: format!("{READINGS_STEM}.svg"),
-            caption: f.caption.clone(),
-            png: f.png.clone(),
-        });
+    if let Some(figure) = figure_block(figures, READINGS_STEM) {
+        doc.push(figure);
     }
     let counts: Vec<String> = Claim::ALL
         .iter()
