@@ -247,18 +247,33 @@ pub(super) fn theorem1_check(evidence: &Evidence, reading: Reading) -> ClaimChec
                 reading,
                 holds,
                 format!(
-                    "{} (w1 = {}, w2 = {}, w3 = {}): the paper's {} s is {} times the bound, so Theorem 1 \
-                     guarantees nothing for any of the paper's windows",
+                    "{} (w1 = {}, w2 = {}, w3 = {}): {}",
                     bound.equation("t_d*"),
                     number::short(bounds.duration.w1),
                     number::short(bounds.duration.w2),
                     number::short(bounds.duration.w3),
-                    number::short(paper_duration),
-                    number::paper(factor)
+                    theorem1_verdict(holds, paper_duration, factor)
                 ),
             )
         }
         None => check(reading, false, format!("t_d* undefined: {bound}")),
+    }
+}
+
+/// What eq. 20 says of the paper's windows of `duration` seconds, `factor` times t_d*: admitted where `holds`.
+fn theorem1_verdict(holds: bool, duration: f64, factor: f64) -> String {
+    let duration = number::short(duration);
+    if holds {
+        format!(
+            "the paper's {duration} s is {} of the bound, so eq. 20 admits the paper's windows",
+            number::paper(factor)
+        )
+    } else {
+        format!(
+            "the paper's {duration} s is {} times the bound, so Theorem 1 guarantees nothing for any of the paper's \
+             windows",
+            number::paper(factor)
+        )
     }
 }
 
@@ -281,4 +296,19 @@ pub(super) fn theorem2_check(evidence: &Evidence, reading: Reading) -> ClaimChec
             number::short(resting_time(PaperScenario::SufficientResting))
         ),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sentence follows the verdict: a window inside t_d* is admitted, one beyond it is not covered.
+    #[test]
+    fn the_theorem_1_sentence_follows_its_verdict() {
+        let admitted = theorem1_verdict(true, 0.63, 0.5);
+        assert!(admitted.contains("admits") && !admitted.contains("guarantees nothing"), "{admitted}");
+        let beyond = theorem1_verdict(false, 0.63, 4.06e5);
+        assert!(beyond.contains("guarantees nothing") && !beyond.contains("admits"), "{beyond}");
+        assert!(beyond.contains("0.63 s is 4.06 × 10^5 times the bound"), "{beyond}");
+    }
 }
