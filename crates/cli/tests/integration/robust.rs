@@ -143,6 +143,25 @@ fn dp5_with_the_sign_law_under_replay_is_the_limit_of_the_smooth_law() {
     assert_eq!(sign["converged"], smooth["converged"]);
 }
 
+/// The same on generated networks, where several surfaces' replayed factors jump at the instant the driver also
+/// stops at (window start + τ, each sum rounded its own way): the run goes on past it (it once ended there with a
+/// step collapsed to a few ulps, reported as a divergence) and lands within 5e-4 of smooth:0.001 on every subsystem.
+#[test]
+fn dp5_with_the_sign_law_runs_through_the_replays_of_generated_networks() {
+    for network in ["network:ring:8", "network:random:12:3"] {
+        let base = [network, "--horizon", "3", "--integrator", "dp5", "--rtol", "1e-8"];
+        let (sign, ..) = run(&[&base[..], &["--robust", "sign"]].concat());
+        let (smooth, ..) = run(&[&base[..], &["--robust", "smooth:0.001"]].concat());
+        assert!(sign["diverged"].is_null(), "{network}: {}", sign["diverged"]);
+        let (a, b) = (sign["mse"].as_array().unwrap(), smooth["mse"].as_array().unwrap());
+        assert_eq!(a.len(), b.len());
+        for (i, (a, b)) in a.iter().zip(b).enumerate() {
+            let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            assert!((a - b).abs() < 5e-4, "{network} x{}_1: sign {a}, smooth:0.001 {b}", i + 1);
+        }
+    }
+}
+
 /// `robust` in `[defaults]` and per subsystem: the subsystem's own value wins, `check` shows both, the summary
 /// records them.
 #[test]

@@ -516,6 +516,10 @@ impl Integrator for SwitchedDp5 {
         let start = self.dp5.t;
         // Land on the next jump of a replayed switching factor.
         let landing = (0..self.modes.len()).filter_map(|k| self.record.next_jump(k, start)).fold(self.stop, f64::min);
+        // A jump a few ulps before the stop time (the driver's breakpoint at the same instant, `t_0 + τ`, computed
+        // another way) is the stop: landing on both would leave a step of a few ulps, which collapses DP5's step.
+        let landing =
+            if self.stop - landing <= 64.0 * f64::EPSILON * self.stop.abs().max(1.0) { self.stop } else { landing };
         self.dp5.set_stop_time(landing);
         let result = {
             let moded = Moded {

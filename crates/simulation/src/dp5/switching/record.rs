@@ -25,17 +25,20 @@ pub(super) struct Record {
 }
 
 impl Record {
-    /// The index of the piece holding `past`: at a boundary the later one when `past` is the step's start
-    /// (`opening`), else the earlier one (the step's interior lies in it).
-    pub(super) fn find(&self, k: usize, past: f64, opening: bool) -> Option<usize> {
+    /// The index of the piece whose replay holds time `t` (the piece holding `t − delay`): at a boundary the later
+    /// one when `t` is the step's start (`opening`), else the earlier one (the step's interior lies in it). The
+    /// boundaries are compared in the present, `p.end + delay` against `t`, the same sum [`next_jump`](Self::next_jump)
+    /// lands on, so a step started on a jump never sees the piece before it by rounding (`t − delay` does not
+    /// round-trip).
+    pub(super) fn find(&self, k: usize, t: f64, delay: f64, opening: bool) -> Option<usize> {
         let pieces = &self.pieces[k];
-        let tolerance = 8.0 * f64::EPSILON * past.abs().max(1.0);
+        let tolerance = 8.0 * f64::EPSILON * t.abs().max(1.0);
         let i = if opening {
-            pieces.partition_point(|p| p.end <= past + tolerance)
+            pieces.partition_point(|p| p.end + delay <= t + tolerance)
         } else {
-            pieces.partition_point(|p| p.end < past)
+            pieces.partition_point(|p| p.end + delay < t)
         };
-        (i < pieces.len() && pieces[i].start <= past + tolerance).then_some(i)
+        (i < pieces.len() && pieces[i].start + delay <= t + tolerance).then_some(i)
     }
 
     /// The switching factor replayed at `t` for surface `k` (a step starting at `start`): the one applied at
@@ -47,7 +50,7 @@ impl Record {
         }
         let past = t - delay;
         let opening = t <= start + 8.0 * f64::EPSILON * t.abs().max(1.0);
-        let piece = self.pieces[k][self.find(k, past, opening)?];
+        let piece = self.pieces[k][self.find(k, t, delay, opening)?];
         if !piece.truth {
             return None;
         }
@@ -63,11 +66,13 @@ impl Record {
             return None;
         }
         let pieces = &self.pieces[k];
-        let first = self.find(k, t - delay, true)?;
+        let first = self.find(k, t, delay, true)?;
+        // A jump within rounding of `t` has been reached (another surface, or the driver, landed there).
+        let reached = t + 64.0 * f64::EPSILON * t.abs().max(1.0);
         (first + 1..pieces.len()).find_map(|j| {
             let (p, q) = (pieces[j - 1], pieces[j]);
             let jump = p.truth != q.truth || (p.truth && p.to != q.from) || p.end != q.start;
-            jump.then_some(p.end + delay)
+            (jump && p.end + delay > reached).then_some(p.end + delay)
         })
     }
 }
