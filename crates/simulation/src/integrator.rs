@@ -40,7 +40,8 @@ pub enum IntegrationError {
     /// settling into a sliding mode (docs/model.md §3).
     #[error(
         "the switching surface z_n = 0 of subsystem {surface} was crossed {count} times in a row at intervals below \
-         {factor} minimum steps, ending at t = {time} s, without a sliding mode to settle into",
+         {factor} minimum steps, ending at t = {time} s, without a sliding mode to settle into; the rk4 integrator, or \
+         the regularised law smooth:ε, runs it",
         count = crate::dp5::ZENO_EVENTS,
         factor = crate::dp5::ZENO_STEP_FACTOR
     )]
