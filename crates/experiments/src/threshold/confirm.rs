@@ -3,6 +3,7 @@
 //! tolerance) until the deciding integrator has a converging and a failing run, and bisected with it down to the
 //! tolerance. The outcome is therefore decided by the deciding integrator alone.
 
+use super::search::bisect;
 use super::{Probe, SearchRange, ThresholdOutcome};
 
 /// What [`confirm_bracket`] found: the deciding integrator's runs and outcome.
@@ -97,18 +98,8 @@ pub fn confirm_bracket<E>(
         }
         step *= 2.0;
     }
-    let (mut converges, mut fails) = (converges.expect("set above"), fails.expect("set above"));
-    while (fails - converges).abs() > tolerance {
-        let middle = 0.5 * (converges + fails);
-        if middle == converges || middle == fails {
-            break;
-        }
-        if one(middle, &mut probes)? {
-            converges = middle;
-        } else {
-            fails = middle;
-        }
-    }
+    let (converges, fails) = (converges.expect("set above"), fails.expect("set above"));
+    let (converges, fails) = bisect(converges, fails, tolerance, |middle| one(middle, &mut probes))?;
     Ok(Confirmation { probes, outcome: ThresholdOutcome::Found { converges, fails }, converges_again_at })
 }
 

@@ -45,21 +45,13 @@ pub fn bracket_and_bisect<E>(
             converges_again_at,
         });
     }
-    let (mut converges, mut fails) = (values[first_failure - 1], values[first_failure]);
     let mut bisection = Vec::new();
-    while (fails - converges).abs() > tolerance {
-        let middle = 0.5 * (converges + fails);
-        if middle == converges || middle == fails {
-            break;
-        }
+    let (converges, fails) = bisect(values[first_failure - 1], values[first_failure], tolerance, |middle| {
         let probe = evaluate(&[middle])?.into_iter().next().expect("one probe per value");
-        if probe.converged {
-            converges = middle;
-        } else {
-            fails = middle;
-        }
+        let converged = probe.converged;
         bisection.push(probe);
-    }
+        Ok(converged)
+    })?;
     Ok(Search {
         scan,
         bisection,
@@ -67,6 +59,28 @@ pub fn bracket_and_bisect<E>(
         outcome: ThresholdOutcome::Found { converges, fails },
         converges_again_at,
     })
+}
+
+/// Halves the bracket between a `converges` and a `fails` value until it is at most `tolerance` wide (or no double
+/// lies between its ends); `converged` runs the middle and says whether it converged.
+pub(super) fn bisect<E>(
+    mut converges: f64,
+    mut fails: f64,
+    tolerance: f64,
+    mut converged: impl FnMut(f64) -> Result<bool, E>,
+) -> Result<(f64, f64), E> {
+    while (fails - converges).abs() > tolerance {
+        let middle = 0.5 * (converges + fails);
+        if middle == converges || middle == fails {
+            break;
+        }
+        if converged(middle)? {
+            converges = middle;
+        } else {
+            fails = middle;
+        }
+    }
+    Ok((converges, fails))
 }
 
 #[cfg(test)]
