@@ -163,10 +163,10 @@ pub struct PaperArgs {
     /// How the threshold searches bracket and bisect.
     #[command(flatten)]
     pub search: SearchFlags,
-    /// Which integrator brackets each threshold: `direct` (the default: every run with the paper's RK4) or `dp5`
-    /// (scan and bisection with DP5 rtol 1e-8, then both ends of the bracket confirmed, and repaired where they
-    /// disagree, with RK4; slower on the paper's readings, whose failing runs cost DP5 up to millions of steps).
-    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "direct")]
+    /// Which integrator brackets each threshold: `dp5` (the default: scan and bisection with DP5 rtol 1e-8, a run
+    /// that costs DP5 a quarter of RK4's evaluations handed to RK4, then both ends of the bracket confirmed, and
+    /// repaired where they disagree, with the paper's RK4) or `direct` (every run with the paper's RK4; 2.5× slower).
+    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "dp5")]
     pub bracket: String,
     /// Skip the threshold searches.
     #[arg(long)]
@@ -314,8 +314,9 @@ pub struct ThresholdArgs {
     #[command(flatten)]
     pub threads: Threads,
     /// Which integrator brackets the threshold: `direct` (the default: every run with the scenario's integrator)
-    /// or `dp5` (scan and bisection with DP5 rtol 1e-8, then both ends of the bracket confirmed, and repaired where
-    /// they disagree, with the scenario's integrator; a scenario that already runs DP5 is searched directly).
+    /// or `dp5` (scan and bisection with DP5 rtol 1e-8, a run that costs DP5 a quarter of RK4's evaluations handed
+    /// to the scenario's integrator, then both ends of the bracket confirmed, and repaired where they disagree, with
+    /// it; a scenario that already runs DP5 is searched directly).
     #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "direct")]
     pub bracket: String,
     /// Print the report as JSON instead of text.

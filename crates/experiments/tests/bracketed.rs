@@ -54,7 +54,10 @@ fn assert_agree(direct: &ThresholdReport, bracketed: &ThresholdReport) {
     assert_eq!(direct.method.kind, "direct");
     assert_eq!(direct.method.deciding_runs, direct.runs);
     assert_eq!(bracketed.method.kind, "dp5_bracket");
-    assert_eq!(bracketed.method.deciding_runs, bracketed.search.confirmation.len());
+    let handed_over = bracketed.search.scan.iter().chain(&bracketed.search.bisection).filter(|p| p.handed_over).count();
+    assert_eq!(bracketed.method.handed_over, handed_over);
+    let confirming = bracketed.search.confirmation.len() - bracketed.method.reused;
+    assert_eq!(bracketed.method.deciding_runs, confirming + handed_over);
     assert!(bracketed.method.text.contains("confirmed with RK4 dt = 0.001 s"), "{}", bracketed.method.text);
     assert!(bracketed.to_text().contains(&format!("method: {}", bracketed.method.text)));
 }
@@ -84,7 +87,10 @@ fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
     let settings = SearchSettings { tolerance: 1e-3, points: 16, maximum: Some(3.0), ..Default::default() };
     let direct = problem.run(&settings, None).unwrap();
-    let loose = SearchMethod::Dp5Bracket { rtol: 0.5, atol: 0.5 };
+    let SearchMethod::Dp5Bracket { handover_share, handover_at_start, .. } = SearchMethod::dp5_bracket() else {
+        unreachable!()
+    };
+    let loose = SearchMethod::Dp5Bracket { rtol: 0.5, atol: 0.5, handover_share, handover_at_start };
     let bracketed = problem.run(&SearchSettings { method: loose, ..settings }, None).unwrap();
     assert!(bracketed.search.confirmation.len() > 2, "RK4 confirmed the loose bracket:\n{}", bracketed.to_text());
     assert_agree(&direct, &bracketed);
@@ -124,4 +130,26 @@ fn the_sign_law_is_bracketed_with_dp5_and_confirmed_with_rk4() {
     assert_eq!(report.method.kind, "dp5_bracket", "{}", report.to_text());
     assert!(report.method.fallback.is_none());
     assert_eq!(report.method.deciding_runs, report.search.confirmation.len());
+}
+
+/// With no evaluations allowed, every DP5 bracketing run is handed over at its first step: the scan and the
+/// bisection are then RK4's own runs at the same values, so the outcome is the direct search's exactly, the
+/// bracket's ends are among the handed-over runs (confirmed without running again), and every run is an RK4 run.
+#[test]
+fn a_search_whose_every_run_is_handed_over_is_the_direct_search() {
+    let settings = SearchSettings { tolerance: 2e-3, points: 8, maximum: Some(1.2), ..Default::default() };
+    let everything = SearchMethod::Dp5Bracket { rtol: 1e-8, atol: 1e-10, handover_share: 0.0, handover_at_start: 0.0 };
+    let [direct, bracketed] = both(ScheduleParameter::Duration, settings, everything);
+    assert_eq!(bracketed.search.outcome, direct.search.outcome);
+    assert_eq!(
+        bracketed.search.scan.iter().map(|p| (p.value, p.converged)).collect::<Vec<_>>(),
+        direct.search.scan.iter().map(|p| (p.value, p.converged)).collect::<Vec<_>>()
+    );
+    assert!(bracketed.search.scan.iter().chain(&bracketed.search.bisection).all(|p| p.handed_over));
+    assert_eq!(bracketed.method.handed_over, direct.runs);
+    assert_eq!(bracketed.method.reused, 2);
+    assert_eq!(bracketed.runs, direct.runs);
+    assert_eq!(bracketed.method.deciding_runs, bracketed.runs);
+    assert!(bracketed.method.text.contains(&format!("{} of them stopped", direct.runs)), "{}", bracketed.method.text);
+    assert_agree(&direct, &bracketed);
 }

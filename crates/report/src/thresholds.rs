@@ -224,33 +224,39 @@ pub fn method_text(method: SearchMethod, entries: &[ThresholdEntry]) -> String {
         entries.iter().flat_map(|e| e.report.iter().chain(e.boundary_probe.iter().flat_map(|p| p.iter()))).collect();
     let total: usize = reports.iter().map(|r| r.runs).sum();
     let deciding: usize = reports.iter().map(|r| r.method.deciding_runs).sum();
-    let SearchMethod::Dp5Bracket { .. } = method else {
+    let SearchMethod::Dp5Bracket { handover_share, handover_at_start, .. } = method else {
         return format!(
             "Every run of every search ({total} runs) is an RK4 run at the scenario's step (`--bracket direct`)."
         );
     };
     let bracketed: Vec<&&ThresholdReport> = reports.iter().filter(|r| r.method.kind == "dp5_bracket").collect();
+    let handed_over: usize = bracketed.iter().map(|r| r.method.handed_over).sum();
     let mut direct: Vec<String> = entries
         .iter()
-        .filter(|e| e.report.as_ref().is_ok_and(|r| r.method.kind == "direct"))
-        .map(|e| format!("{} {} ({})", e.spec.paper.short_name(), e.spec.parameter.keyword(), e.reading.label()))
+        .filter_map(|e| {
+            let report = e.report.as_ref().ok().filter(|r| r.method.kind == "direct")?;
+            let why = report.method.fallback.as_deref().unwrap_or("direct");
+            Some(format!("{} {} ({}: {why})", e.spec.paper.short_name(), e.spec.parameter.keyword(), e.reading.label()))
+        })
         .collect();
     direct.dedup();
     let bracketing = bracketed.first().map_or("DP5".to_string(), |r| r.method.bracketing.clone());
     let confirming = bracketed.first().map_or("RK4".to_string(), |r| r.method.deciding.clone());
     let mut text = format!(
-        "The scan and the bisection run with {bracketing}; both ends of the final bracket then run again with the \
-         scenario's own integrator, {confirming}, and where it disagrees at an end, the bracket is widened from that end \
-         and bisected again with it, so every reported threshold lies between a converging and a failing run of \
-         {confirming} at most the tolerance apart (`--bracket dp5`; `--bracket direct` runs every point with RK4). \
-         The finer scans around the duration thresholds are searched the same way, so the bands where outcomes \
-         alternate are of DP5 runs except at the values RK4 ran. {deciding} of the {total} runs are RK4 runs."
+        "The scan and the bisection run with {bracketing}; a DP5 run that has used more than {} times the evaluations \
+         RK4 spends to the same time (beyond the first {}) is stopped there and its value run with {confirming} instead ({handed_over} \
+         runs: DP5 is cheap where a run converges and dear on the stiff way up to a blow-up). Both ends of the final \
+         bracket then run with the scenario's own integrator, {confirming}, and where it disagrees at an end, the \
+         bracket is widened from that end and bisected again with it, so every reported threshold lies between a \
+         converging and a failing run of {confirming} at most the tolerance apart (`--bracket dp5`, the default; \
+         `--bracket direct` runs every point with RK4). The finer scans around the duration thresholds are searched \
+         the same way, so the bands where outcomes alternate are of DP5 runs except at the values RK4 ran. {deciding} \
+         of the {total} runs are RK4 runs.",
+        number::short(handover_share),
+        number::short(handover_at_start),
     );
     if !direct.is_empty() {
-        text.push_str(&format!(
-            " DP5 refuses a switching robust law, so these searches run every point with RK4: {}.",
-            direct.join(", ")
-        ));
+        text.push_str(&format!(" These searches run every point with RK4: {}.", direct.join(", ")));
     }
     text
 }
@@ -305,7 +311,13 @@ pub(crate) mod tests {
     /// A duration search of the bounded-duration schedule with a threshold at 0.1992 s, converging again at
     /// `converges_again_at`.
     pub(crate) fn duration_search(converges_again_at: Vec<f64>) -> ThresholdReport {
-        let probe = |value: f64, converged: bool| Probe { value, converged, diverged_at: None, tail_error: None };
+        let probe = |value: f64, converged: bool| Probe {
+            value,
+            converged,
+            diverged_at: None,
+            tail_error: None,
+            handed_over: false,
+        };
         ThresholdReport {
             scenario: "paper:bounded-duration".into(),
             parameter: ScheduleParameter::Duration,
@@ -319,6 +331,8 @@ pub(crate) mod tests {
                 bracketing: "RK4 dt = 0.001 s".into(),
                 deciding: "RK4 dt = 0.001 s".into(),
                 deciding_runs: 4,
+                handed_over: 0,
+                reused: 0,
                 fallback: None,
                 text: "scan and bisection with RK4 dt = 0.001 s: 4 runs".into(),
             },
@@ -362,7 +376,13 @@ pub(crate) mod tests {
     /// converges again above the threshold: the mildest failure and the most severe convergence of both.
     #[test]
     fn the_band_spans_every_run_of_a_search_and_its_probe() {
-        let probe = |value: f64, converged: bool| Probe { value, converged, diverged_at: None, tail_error: None };
+        let probe = |value: f64, converged: bool| Probe {
+            value,
+            converged,
+            diverged_at: None,
+            tail_error: None,
+            handed_over: false,
+        };
         let mut search = duration_search(vec![]);
         search.search.scan = vec![probe(0.15, true), probe(0.3, false)];
         search.search.bisection = vec![probe(0.2, true), probe(0.25, false), probe(0.22, true)];

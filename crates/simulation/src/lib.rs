@@ -43,6 +43,6 @@ pub use scenario::{ClosedLoopSystem, Scenario, ScenarioError, ScenarioParameters
 pub use settings::{
     DEFAULT_MAX_MEMORY_BYTES, IntegratorChoice, MAX_SAMPLES, MAX_STEPS, Setting, SettingError, SimulationSettings,
 };
-pub use simulator::{SimulationError, SimulationResult, simulate, simulate_observed};
+pub use simulator::{EvaluationLimit, SimulationError, SimulationResult, simulate, simulate_observed, simulate_within};
 pub use system::DelaySystem;
 pub use trajectory::Trajectory;

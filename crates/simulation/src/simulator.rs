@@ -31,6 +31,14 @@ pub enum SimulationError {
         /// The last sample's time.
         time: f64,
     },
+    /// The run used more right-hand-side evaluations than the [`EvaluationLimit`] of [`simulate_within`] allows.
+    #[error("the run used {evaluations} right-hand-side evaluations by t = {time} s, more than its limit")]
+    EvaluationsExhausted {
+        /// The time the run had reached.
+        time: f64,
+        /// The evaluations it had used.
+        evaluations: u64,
+    },
 }
 
 /// Everything a run produces.
@@ -72,14 +80,57 @@ pub fn simulate_observed(
     scenario: &Scenario,
     observer: &mut dyn SampleObserver,
 ) -> Result<SimulationResult, SimulationError> {
+    simulate_limited(scenario, observer, EvaluationLimit::NONE)
+}
+
+/// How many right-hand-side evaluations a run may have used by time t: `at_start + per_second · t`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EvaluationLimit {
+    /// Evaluations allowed at t = 0.
+    pub at_start: f64,
+    /// Evaluations allowed per simulated second.
+    pub per_second: f64,
+}
+
+impl EvaluationLimit {
+    /// No limit.
+    pub const NONE: EvaluationLimit = EvaluationLimit { at_start: f64::INFINITY, per_second: 0.0 };
+
+    /// Whether `evaluations` by `time` are within the limit.
+    pub fn allows(&self, evaluations: u64, time: f64) -> bool {
+        evaluations as f64 <= self.at_start + self.per_second * time
+    }
+}
+
+/// Runs a scenario unless it needs more right-hand-side evaluations than `limit` allows: then it stops at the first
+/// step end past the limit with [`SimulationError::EvaluationsExhausted`]. A threshold search brackets with DP5 this
+/// way and hands a run DP5 finds expensive (the stiff way up to a blow-up) to the scenario's own RK4.
+pub fn simulate_within(scenario: &Scenario, limit: EvaluationLimit) -> Result<SimulationResult, SimulationError> {
+    simulate_limited(scenario, &mut (), limit)
+}
+
+/// [`simulate_observed`] with a limit on the evaluations.
+fn simulate_limited(
+    scenario: &Scenario,
+    observer: &mut dyn SampleObserver,
+    evaluation_limit: EvaluationLimit,
+) -> Result<SimulationResult, SimulationError> {
     let parallel = scenario.system().network().len() >= crate::closed_loop::PARALLEL_MIN_SUBSYSTEMS
         && rayon::current_num_threads() > 1
         && rayon::current_thread_index().is_none();
-    if parallel { rayon::scope(|_| simulate_here(scenario, observer)) } else { simulate_here(scenario, observer) }
+    if parallel {
+        rayon::scope(|_| simulate_here(scenario, observer, evaluation_limit))
+    } else {
+        simulate_here(scenario, observer, evaluation_limit)
+    }
 }
 
 /// [`simulate_observed`] on the calling thread.
-fn simulate_here(scenario: &Scenario, observer: &mut dyn SampleObserver) -> Result<SimulationResult, SimulationError> {
+fn simulate_here(
+    scenario: &Scenario,
+    observer: &mut dyn SampleObserver,
+    evaluation_limit: EvaluationLimit,
+) -> Result<SimulationResult, SimulationError> {
     match scenario.settings().integrator {
         IntegratorChoice::Rk4 { dt } => {
             let start = Instant::now();
@@ -100,7 +151,7 @@ fn simulate_here(scenario: &Scenario, observer: &mut dyn SampleObserver) -> Resu
                 return Err(ScenarioError::Setting(too_large).into());
             }
             let capacity = segments as usize;
-            let mut result = run(scenario, &mut closed_loop, &mut integrator, capacity, observer)?;
+            let mut result = run(scenario, &mut closed_loop, &mut integrator, capacity, observer, evaluation_limit)?;
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)
         }
@@ -110,10 +161,10 @@ fn simulate_here(scenario: &Scenario, observer: &mut dyn SampleObserver) -> Resu
             let min_step = MIN_STEP_FRACTION * scenario.settings().horizon;
             let integrator = Dp5::new(rtol, atol, min_step, closed_loop.recorded_components());
             let mut result = if closed_loop.switching_surfaces() > 0 {
-                run(scenario, &mut closed_loop, &mut SwitchedDp5::new(integrator), 64, observer)?
+                run(scenario, &mut closed_loop, &mut SwitchedDp5::new(integrator), 64, observer, evaluation_limit)?
             } else {
                 let mut integrator = integrator;
-                run(scenario, &mut closed_loop, &mut integrator, 64, observer)?
+                run(scenario, &mut closed_loop, &mut integrator, 64, observer, evaluation_limit)?
             };
             result.wall_seconds = start.elapsed().as_secs_f64();
             Ok(result)
@@ -121,13 +172,15 @@ fn simulate_here(scenario: &Scenario, observer: &mut dyn SampleObserver) -> Resu
     }
 }
 
-/// Runs `closed_loop` with `integrator`; `capacity` is the initial history capacity in segments.
+/// Runs `closed_loop` with `integrator`; `capacity` is the initial history capacity in segments; the run stops with
+/// [`SimulationError::EvaluationsExhausted`] once it has used more than `evaluation_limit` allows.
 fn run<I: Integrator>(
     scenario: &Scenario,
     closed_loop: &mut ClosedLoop<'_>,
     integrator: &mut I,
     capacity: usize,
     external: &mut dyn SampleObserver,
+    evaluation_limit: EvaluationLimit,
 ) -> Result<SimulationResult, SimulationError> {
     let settings = &scenario.settings();
     let horizon = settings.horizon;
@@ -174,6 +227,10 @@ fn run<I: Integrator>(
             }
             if outcome == StepOutcome::StopReached {
                 break;
+            }
+            let evaluations = integrator.statistics().rhs_evaluations;
+            if !evaluation_limit.allows(evaluations, integrator.time()) {
+                return Err(SimulationError::EvaluationsExhausted { time: integrator.time(), evaluations });
             }
         }
     }

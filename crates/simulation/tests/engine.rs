@@ -352,3 +352,27 @@ fn an_observer_can_cancel_a_run_at_a_sample() {
     assert_eq!(error, resilient_simulation::SimulationError::Cancelled { time: 0.5 });
     assert_eq!(stop.1, 51, "samples every 0.01 s from 0 to 0.5");
 }
+
+/// A run under an evaluation limit stops at the first step end past it (RK4: one evaluation at the start, 4 a step),
+/// and a limit it stays within changes nothing.
+#[test]
+fn an_evaluation_limit_stops_a_run_at_the_first_step_past_it() {
+    use resilient_simulation::{EvaluationLimit, SimulationError, simulate, simulate_within};
+    let scenario = scalar_scenario(no_uncertainty(), 1.0, vec![], rk4(1e-3, 2.0));
+    let free = simulate(&scenario).unwrap();
+    assert_eq!(free.statistics.rhs_evaluations, 8001);
+    // 400 + 1000·t evaluations allowed: 4k + 1 > 400 + k first after k = 134 steps (t = 0.134 s, 537 > 534).
+    let limit = EvaluationLimit { at_start: 400.0, per_second: 1000.0 };
+    let Err(SimulationError::EvaluationsExhausted { time, evaluations }) = simulate_within(&scenario, limit) else {
+        panic!("the run went past its limit")
+    };
+    assert_eq!(evaluations, 537);
+    assert!((time - 0.134).abs() < 1e-12, "{time}");
+    let roomy = EvaluationLimit { at_start: 8001.0, per_second: 0.0 };
+    let within = simulate_within(&scenario, roomy).unwrap();
+    assert_eq!(within.metrics, free.metrics);
+    assert_eq!(within.trajectory.columns(), free.trajectory.columns());
+    assert!(within.trajectory.column("x1_1").unwrap() == free.trajectory.column("x1_1").unwrap());
+    let none = simulate_within(&scenario, EvaluationLimit::NONE).unwrap();
+    assert_eq!(none.metrics, free.metrics);
+}

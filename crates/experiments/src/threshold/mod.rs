@@ -26,7 +26,7 @@ mod search;
 
 pub use confirm::Confirmation;
 
-use resilient_simulation::SimulationError;
+use resilient_simulation::{SimulationError, SimulationResult};
 use serde::Serialize;
 
 use crate::variation::VariationError;
@@ -34,7 +34,7 @@ use resilient_anomaly::{ScheduleParameter, Target};
 use resilient_bounds::TheoremBound;
 
 pub use confirm::confirm_bracket;
-pub use problem::{BRACKETING_DIVERGENCE_THRESHOLD, ThresholdProblem};
+pub use problem::{BRACKETING_DIVERGENCE_THRESHOLD, HANDOVER_AT_START, HANDOVER_SHARE, ThresholdProblem};
 pub use search::bracket_and_bisect;
 
 /// Why a threshold search cannot be carried out.
@@ -103,6 +103,11 @@ pub enum SearchMethod {
         rtol: f64,
         /// DP5's absolute tolerance.
         atol: f64,
+        /// The share of the deciding RK4's evaluations to the same time a DP5 run may use before it is stopped and
+        /// the value run with RK4 instead (default [`HANDOVER_SHARE`]).
+        handover_share: f64,
+        /// The evaluations a DP5 run may use before the share applies (default [`HANDOVER_AT_START`]).
+        handover_at_start: f64,
     },
 }
 
@@ -110,7 +115,12 @@ impl SearchMethod {
     /// DP5 bracketing at the default DP5 tolerances (rtol 1e-8, atol 1e-10).
     pub const fn dp5_bracket() -> Self {
         match resilient_simulation::IntegratorChoice::dp5() {
-            resilient_simulation::IntegratorChoice::Dp5 { rtol, atol } => SearchMethod::Dp5Bracket { rtol, atol },
+            resilient_simulation::IntegratorChoice::Dp5 { rtol, atol } => SearchMethod::Dp5Bracket {
+                rtol,
+                atol,
+                handover_share: HANDOVER_SHARE,
+                handover_at_start: HANDOVER_AT_START,
+            },
             resilient_simulation::IntegratorChoice::Rk4 { .. } => SearchMethod::Direct,
         }
     }
@@ -133,8 +143,15 @@ pub struct MethodReport {
     pub bracketing: String,
     /// The integrator that decides the reported threshold: the scenario's own.
     pub deciding: String,
-    /// Runs of the deciding integrator (all of them for a direct search).
+    /// Runs of the deciding integrator (all of them for a direct search): the confirming runs and the handed-over ones.
     pub deciding_runs: usize,
+    /// Values of the scan and the bisection that DP5 found too expensive ([`HANDOVER_SHARE`]) and handed to the
+    /// deciding integrator, which ran them instead.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub handed_over: usize,
+    /// Ends of the bracket whose confirming run is a handed-over run (not run again).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub reused: usize,
     /// Why a DP5-bracketed search ran directly instead, when it did (DP5 refused, or the scenario runs DP5).
     pub fallback: Option<String>,
     /// The method in one sentence, as the report and the text output state it.
@@ -183,6 +200,27 @@ pub struct Probe {
     pub diverged_at: Option<f64>,
     /// `max_i max_{t ∈ [T − 1, T]} Σ_k |z_ik|`, when the run reached the convergence window.
     pub tail_error: Option<f64>,
+    /// A DP5 bracketing run found too expensive ([`HANDOVER_SHARE`]): the outcome is the deciding integrator's.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub handed_over: bool,
+}
+
+impl Probe {
+    /// The probe of a run at `value`.
+    pub fn of(value: f64, result: &SimulationResult, handed_over: bool) -> Self {
+        let metrics = &result.metrics;
+        Probe {
+            value,
+            converged: metrics.converged,
+            diverged_at: metrics.divergence.as_ref().map(|d| d.time),
+            tail_error: metrics.tail_error.as_ref().map(|e| e.iter().copied().fold(0.0, f64::max)),
+            handed_over,
+        }
+    }
+}
+
+fn is_zero(count: &usize) -> bool {
+    *count == 0
 }
 
 /// What the search found.

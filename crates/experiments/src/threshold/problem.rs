@@ -1,7 +1,7 @@
 //! A threshold search on a scenario: the parameter, the windows it changes, the scenario at each value and the runs.
 
 use rayon::prelude::*;
-use resilient_simulation::{IntegratorChoice, Scenario, simulate};
+use resilient_simulation::{EvaluationLimit, IntegratorChoice, Scenario, SimulationError, simulate, simulate_within};
 
 use super::{
     BenignFailure, Comparison, MethodReport, Probe, Search, SearchMethod, SearchRange, SearchSettings, ThresholdError,
@@ -12,15 +12,31 @@ use super::{
 /// DP5's error control takes ever smaller steps on the way up from here (the paper's long-duration run: 5 175 RHS
 /// evaluations to |x| = 10³, 1.3 million to 10⁶). The confirming runs keep the scenario's own threshold.
 pub const BRACKETING_DIVERGENCE_THRESHOLD: f64 = 1e3;
+
+/// The share of the scenario's RK4 evaluations to the same time a DP5 bracketing run may use (beyond
+/// [`HANDOVER_AT_START`]); past it, the run stops and the value is run with the scenario's RK4 instead. DP5 is cheap
+/// where a run converges and dear on the stiff way up to a blow-up: on the paper's 25 searches with RK4 at dt = 1e-3
+/// (60 000 evaluations over 15 s), converging DP5 runs took 3 425 evaluations at the median, 5 782 at the 90th
+/// percentile and 40 939 at most, diverging ones 49 970 at the median and up to 14.6 million. At a quarter of RK4's
+/// pace `resilient paper` took 7.0 s; with a fixed 15 000 evaluations 7.9 s; at a tenth 10.1 s (converging runs
+/// handed over too); without hand-over 85 s. The outcome of a handed-over run is RK4's, as the report says.
+pub const HANDOVER_SHARE: f64 = 0.25;
+
+/// The evaluations a DP5 bracketing run may use before [`HANDOVER_SHARE`] applies (its start-up, the first steps
+/// after each breakpoint).
+pub const HANDOVER_AT_START: f64 = 2000.0;
 use crate::variation::{ScheduleChange, VariationError};
 use resilient_anomaly::{ScheduleParameter, Target};
 use resilient_bounds::TheoremBound;
-use resilient_text::number;
+use resilient_text::{list, number};
 
 /// A threshold search on a scenario: which parameter, for which windows.
 #[derive(Debug, Clone)]
 pub struct ThresholdProblem<'a> {
     pub(super) base: &'a Scenario,
+    /// `base` recording no subsystem: a probe needs the run's metrics only, so its runs skip the trajectory's
+    /// interpolation and control evaluations at every output sample (the integration is the same).
+    probes: Scenario,
     pub(super) parameter: ScheduleParameter,
     pub(super) target: Target,
 }
@@ -42,7 +58,13 @@ impl<'a> ThresholdProblem<'a> {
         ) {
             return Err(ThresholdError::Parameter(parameter.keyword()));
         }
-        let problem = Self { base, parameter, target: target.unwrap_or(parameter.default_target()) };
+        let probes = base
+            .modified(|p| {
+                p.settings.recorded_subsystems = Some(Vec::new());
+                p.settings.record_weights = false;
+            })
+            .map_err(VariationError::from)?;
+        let problem = Self { base, probes, parameter, target: target.unwrap_or(parameter.default_target()) };
         // The base values themselves must be a valid change (window numbers, replay windows, enough windows).
         let current = problem.current_value()?;
         problem.scenario_at(current)?;
@@ -138,7 +160,7 @@ impl<'a> ThresholdProblem<'a> {
 
     /// Runs the base scenario at each value, in parallel (on the current rayon pool).
     pub fn evaluate(&self, values: &[f64]) -> Result<Vec<Probe>, ThresholdError> {
-        self.evaluate_on(self.base, values)
+        self.evaluate_on(&self.probes, values)
     }
 
     /// Runs `base` at each value, in parallel.
@@ -150,15 +172,43 @@ impl<'a> ThresholdProblem<'a> {
                 let scenario = self.scenario_on(base, value)?;
                 let result =
                     simulate(&scenario).map_err(|source| ThresholdError::Simulation { symbol, value, source })?;
-                let metrics = &result.metrics;
-                Ok(Probe {
-                    value,
-                    converged: metrics.converged,
-                    diverged_at: metrics.divergence.as_ref().map(|d| d.time),
-                    tail_error: metrics.tail_error.as_ref().map(|e| e.iter().copied().fold(0.0, f64::max)),
-                })
+                Ok(Probe::of(value, &result, false))
             })
             .collect()
+    }
+
+    /// Runs `bracketing` (the DP5 base) at each value, in parallel; a run that needs more than `limit` allows is
+    /// stopped there and the value run with the scenario's own integrator instead (its probe says so).
+    fn evaluate_handing_over(
+        &self,
+        bracketing: &Scenario,
+        limit: EvaluationLimit,
+        values: &[f64],
+    ) -> Result<Vec<Probe>, ThresholdError> {
+        let symbol = self.parameter.symbol();
+        values
+            .par_iter()
+            .map(|&value| {
+                let failure = |source| ThresholdError::Simulation { symbol, value, source };
+                match simulate_within(&self.scenario_on(bracketing, value)?, limit) {
+                    Ok(result) => Ok(Probe::of(value, &result, false)),
+                    Err(SimulationError::EvaluationsExhausted { .. }) => {
+                        let result = simulate(&self.scenario_on(&self.probes, value)?).map_err(failure)?;
+                        Ok(Probe::of(value, &result, true))
+                    }
+                    Err(source) => Err(failure(source)),
+                }
+            })
+            .collect()
+    }
+
+    /// When a DP5 bracketing run is handed over: once it has used more than `share` of what the scenario's RK4
+    /// spends to reach the same time (4 evaluations per step), beyond `at_start`.
+    fn handover_limit(&self, share: f64, at_start: f64) -> EvaluationLimit {
+        match self.base.settings().integrator {
+            IntegratorChoice::Rk4 { dt } => EvaluationLimit { at_start, per_second: share * 4.0 / dt },
+            IntegratorChoice::Dp5 { .. } => EvaluationLimit::NONE,
+        }
     }
 
     /// Searches the threshold and compares it with `bound` when given.
@@ -193,7 +243,7 @@ impl<'a> ThresholdProblem<'a> {
             target: self.target,
             larger_is_worse: self.larger_is_worse(),
             description: self.parameter.describe(self.target),
-            runs: search.scan.len() + search.bisection.len() + search.confirmation.len(),
+            runs: search.scan.len() + search.bisection.len() + search.confirmation.len() - method.reused,
             range,
             tolerance: settings.tolerance,
             method,
@@ -222,6 +272,8 @@ impl ThresholdProblem<'_> {
                 Some(why) => format!("scan and bisection with {deciding}: {runs} runs (not bracketed with DP5: {why})"),
             };
             let method = MethodReport {
+                handed_over: 0,
+                reused: 0,
                 kind: "direct",
                 bracketing: deciding.clone(),
                 deciding: deciding.clone(),
@@ -231,13 +283,15 @@ impl ThresholdProblem<'_> {
             };
             Ok((search, method))
         };
-        let SearchMethod::Dp5Bracket { rtol, atol } = settings.method else { return direct(None) };
+        let SearchMethod::Dp5Bracket { rtol, atol, handover_share, handover_at_start } = settings.method else {
+            return direct(None);
+        };
         if matches!(self.base.settings().integrator, IntegratorChoice::Dp5 { .. }) {
             return direct(Some("the scenario runs DP5 itself".into()));
         }
         let integrator = IntegratorChoice::Dp5 { rtol, atol };
         let divergence = self.base.settings().divergence_threshold.min(BRACKETING_DIVERGENCE_THRESHOLD);
-        let bracketing_base = match self.base.modified(|p| {
+        let bracketing_base = match self.probes.modified(|p| {
             p.settings.integrator = integrator;
             p.settings.divergence_threshold = divergence;
         }) {
@@ -245,27 +299,56 @@ impl ThresholdProblem<'_> {
             Err(refusal) => return direct(Some(refusal.to_string())),
         };
         let larger_is_worse = self.larger_is_worse();
+        let handover = self.handover_limit(handover_share, handover_at_start);
         let mut search = bracket_and_bisect(range, larger_is_worse, settings.tolerance, settings.points, |values| {
-            self.evaluate_on(&bracketing_base, values)
+            self.evaluate_handing_over(&bracketing_base, handover, values)
         })?;
+        // The handed-over runs are runs of the deciding integrator already: an end of the bracket among them is
+        // confirmed without running it again.
+        let decided: Vec<Probe> =
+            search.scan.iter().chain(&search.bisection).filter(|p| p.handed_over).copied().collect();
+        let mut reused = 0;
         let confirmed = confirm_bracket(range, larger_is_worse, settings.tolerance, search.outcome, |values| {
-            self.evaluate(values)
+            let known = |v: f64| decided.iter().find(|p| p.value == v).copied();
+            let fresh: Vec<f64> = values.iter().copied().filter(|&v| known(v).is_none()).collect();
+            let mut ran = self.evaluate(&fresh)?.into_iter();
+            let probes: Vec<Probe> =
+                values.iter().map(|&v| known(v).or_else(|| ran.next()).expect("one probe per fresh value")).collect();
+            reused += values.len() - fresh.len();
+            Ok::<_, ThresholdError>(probes)
         })?;
+        let handed_over = decided.len();
         search.outcome = confirmed.outcome;
         search.converges_again_at.extend(confirmed.converges_again_at);
         search.confirmation = confirmed.probes;
         let bracketing = format!("{}, diverged at |x| > {}", describe(&integrator), number::short(divergence));
-        let runs = search.confirmation.len();
+        let runs = search.confirmation.len() - reused + handed_over;
+        let deciding_name = self.base.settings().integrator.keyword().to_uppercase();
+        let handed = match handed_over {
+            0 => String::new(),
+            n => format!(
+                "; {n} of them stopped once DP5 had spent {} times {deciding_name}'s evaluations to the same time and \
+                 run with {deciding_name}",
+                number::short(handover_share)
+            ),
+        };
+        let confirming = list::count(runs, &format!("{deciding_name} run"), &format!("{deciding_name} runs"));
+        let again = match reused {
+            0 => String::new(),
+            n => format!(", {n} of the bracket's ends among the runs handed over"),
+        };
         let method = MethodReport {
             kind: "dp5_bracket",
             text: format!(
-                "scan and bisection with {bracketing} ({} runs), bracket confirmed with {deciding}: {runs} {} runs",
+                "scan and bisection with {bracketing} ({} runs{handed}), bracket confirmed with {deciding}{again}: \
+                 {confirming}",
                 search.scan.len() + search.bisection.len(),
-                self.base.settings().integrator.keyword().to_uppercase()
             ),
             bracketing,
             deciding,
             deciding_runs: runs,
+            handed_over,
+            reused,
             fallback: None,
         };
         Ok((search, method))

@@ -95,7 +95,13 @@ mod tests {
         move |values| {
             Ok(values
                 .iter()
-                .map(|&value| Probe { value, converged: converged(value), diverged_at: None, tail_error: None })
+                .map(|&value| Probe {
+                    value,
+                    converged: converged(value),
+                    diverged_at: None,
+                    tail_error: None,
+                    handed_over: false,
+                })
                 .collect())
         }
     }
