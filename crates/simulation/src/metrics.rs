@@ -2,6 +2,7 @@
 
 use crate::closed_loop::ClosedLoop;
 use crate::divergence::{Divergence, DivergenceWatch};
+use crate::history::MAX_COEFFICIENTS;
 use crate::integrator::{Integrator, extension_value};
 use crate::settings::SimulationSettings;
 
@@ -61,7 +62,7 @@ impl MetricGrid {
     /// The points strictly inside the last step and before the convergence window go by [`Self::add_inside`]: each
     /// subsystem's polynomial of x_i1 taken once, all the points evaluated in one loop. The others (the step's ends,
     /// the window, an extension too large to be sure of finite values) one by one.
-    pub(crate) fn sample<I: Integrator>(
+    pub(crate) fn sample<I: Integrator + Sync>(
         &mut self,
         closed_loop: &ClosedLoop<'_>,
         integrator: &I,
@@ -73,15 +74,19 @@ impl MetricGrid {
         let offsets = network.state_offsets();
         let (start, end) = (integrator.previous_time(), integrator.time());
         let window = self.window_start - 1e-9 * self.interval;
-        // Whether every x_i1 polynomial of the step is finite everywhere on it: decided at its first inside point.
+        // Whether every x_i1 polynomial of the step is finite everywhere on it: decided at its first inside point;
+        // in the convergence window, every component's (the tail error reads them all).
         let mut bounded = None;
+        let mut bounded_all = None;
         while let Some(s) = due(self.next, self.interval, until, include_end) {
             if s > start
                 && s < end
-                && s < window
                 && *bounded.get_or_insert_with(|| bounded_extension(integrator, offsets, network.len()))
+                && (s < window
+                    || *bounded_all
+                        .get_or_insert_with(|| bounded_components(integrator, 0..closed_loop.plant_dimension())))
             {
-                self.add_inside(integrator, offsets, network.len(), until, include_end, window);
+                self.add_inside(closed_loop, integrator, until, include_end, window);
                 continue;
             }
             let x = &mut self.x;
@@ -110,40 +115,51 @@ impl MetricGrid {
         }
     }
 
-    /// Adds the next grid points strictly inside the last step and before `window` (up to [`INSIDE_CHUNK`] of them,
-    /// at least the next one): the same values and sums, in the same order per subsystem, as point by point.
-    fn add_inside<I: Integrator>(
+    /// Adds the next grid points strictly inside the last step (up to [`INSIDE_CHUNK`] of them, at least the next
+    /// one): the same values, sums and tail maxima, in the same order per subsystem, as point by point. Before
+    /// `window` only x_i1 is evaluated; from it on every component of the subsystem, for its tail error.
+    fn add_inside<I: Integrator + Sync>(
         &mut self,
+        closed_loop: &ClosedLoop<'_>,
         integrator: &I,
-        offsets: &[usize],
-        subsystems: usize,
         until: f64,
         include_end: bool,
         window: f64,
     ) {
+        let network = closed_loop.system().network();
         let (start, end) = (integrator.previous_time(), integrator.time());
         let step = end - start;
         let mut thetas = [0.0; INSIDE_CHUNK];
         let mut count = 0;
+        // The first of the points in the convergence window (the points increase).
+        let mut tail_from = INSIDE_CHUNK;
         while count < INSIDE_CHUNK {
             match due(self.next + count as u64, self.interval, until, include_end) {
-                Some(s) if s > start && s < end && s < window => {
+                Some(s) if s > start && s < end => {
+                    if s >= window && tail_from == INSIDE_CHUNK {
+                        tail_from = count;
+                    }
                     thetas[count] = (s - start) / step;
                     count += 1;
                 }
                 _ => break,
             }
         }
-        let thetas = &thetas[..count];
-        let count_coefficients = integrator.history_coefficients();
-        for (sum, &component) in self.squared_sum.iter_mut().zip(&offsets[..subsystems]) {
-            let c = integrator.extension_coefficients(component);
-            let mut total = *sum;
-            for &theta in thetas {
-                let value = extension_value(&c, count_coefficients, theta);
-                total += value * value;
-            }
-            *sum = total;
+        let points = InsidePoints {
+            thetas: &thetas[..count],
+            tail_from: tail_from.min(count),
+            coefficients: integrator.history_coefficients(),
+        };
+        let out = InsideSums { sums: &mut self.squared_sum, tails: &mut self.tail_error, x: &mut self.x };
+        let subsystems = 0..network.len();
+        if network.len() >= METRIC_PARALLEL_MIN && rayon::current_num_threads() > 1 {
+            add_inside_parallel(closed_loop, integrator, &points, subsystems, out);
+        } else {
+            add_inside_range(closed_loop, integrator, &points, subsystems, out);
+        }
+        let tail_from = points.tail_from;
+        if tail_from < count {
+            self.reached_tail = true;
         }
         self.next += count as u64;
         self.points += count;
@@ -188,10 +204,121 @@ impl MetricGrid {
 /// Most grid points [`MetricGrid::add_inside`] takes at once (on the stack).
 const INSIDE_CHUNK: usize = 64;
 
+/// Networks from this size on evaluate their grid points inside a step in parallel, in ranges of
+/// [`METRIC_PARALLEL_GRAIN`] subsystems (a point costs a subsystem a few multiplications: larger ranges than the
+/// right-hand side's). Each subsystem's sums are its own, so the result is the same on any number of threads.
+const METRIC_PARALLEL_MIN: usize = 4096;
+const METRIC_PARALLEL_GRAIN: usize = 2048;
+
+/// Subsystem orders up to this keep their extension polynomials on the stack for the tail error's points.
+const ORDER_ON_STACK: usize = 8;
+
+/// The grid points inside a step: their local coordinates θ, the first in the convergence window, and the number of
+/// extension coefficients.
+struct InsidePoints<'a> {
+    thetas: &'a [f64],
+    tail_from: usize,
+    coefficients: usize,
+}
+
+/// The sums of a contiguous range of subsystems, each slice starting at the range's first subsystem (`x` at its
+/// first state component).
+struct InsideSums<'a> {
+    sums: &'a mut [f64],
+    tails: &'a mut [f64],
+    x: &'a mut [f64],
+}
+
+/// [`add_inside_range`] split in halves down to [`METRIC_PARALLEL_GRAIN`] subsystems, the halves joined by rayon.
+fn add_inside_parallel<I: Integrator + Sync>(
+    closed_loop: &ClosedLoop<'_>,
+    integrator: &I,
+    points: &InsidePoints<'_>,
+    range: std::ops::Range<usize>,
+    out: InsideSums<'_>,
+) {
+    if range.len() <= METRIC_PARALLEL_GRAIN {
+        add_inside_range(closed_loop, integrator, points, range, out);
+        return;
+    }
+    let middle = range.start + range.len() / 2;
+    let offsets = closed_loop.system().network().state_offsets();
+    let (sums_left, sums_right) = out.sums.split_at_mut(middle - range.start);
+    let (tails_left, tails_right) = out.tails.split_at_mut(middle - range.start);
+    let (x_left, x_right) = out.x.split_at_mut(offsets[middle] - offsets[range.start]);
+    rayon::join(
+        || {
+            let out = InsideSums { sums: sums_left, tails: tails_left, x: x_left };
+            add_inside_parallel(closed_loop, integrator, points, range.start..middle, out)
+        },
+        || {
+            let out = InsideSums { sums: sums_right, tails: tails_right, x: x_right };
+            add_inside_parallel(closed_loop, integrator, points, middle..range.end, out)
+        },
+    );
+}
+
+/// The grid points inside the step for subsystems `range`: Σ x_i1² over every point, and from `points.tail_from`
+/// on the tail error's maximum.
+fn add_inside_range<I: Integrator>(
+    closed_loop: &ClosedLoop<'_>,
+    integrator: &I,
+    points: &InsidePoints<'_>,
+    range: std::ops::Range<usize>,
+    out: InsideSums<'_>,
+) {
+    let offsets = closed_loop.system().network().state_offsets();
+    let controllers = closed_loop.system().controllers();
+    let (thetas, tail_from, count) = (points.thetas, points.tail_from, points.coefficients);
+    let base = offsets[range.start];
+    for (k, i) in range.enumerate() {
+        let first = offsets[i];
+        let c = integrator.extension_coefficients(first);
+        let mut total = out.sums[k];
+        for &theta in &thetas[..tail_from] {
+            let value = extension_value(&c, count, theta);
+            total += value * value;
+        }
+        if tail_from < thetas.len() {
+            let block = first..offsets[i + 1];
+            let x = &mut out.x[block.start - base..block.end - base];
+            let design = controllers[i].design();
+            let mut tail = out.tails[k];
+            // Each component's polynomial taken once for all the points (recomputed per point past
+            // `ORDER_ON_STACK` components).
+            let mut polynomials = [[0.0; MAX_COEFFICIENTS]; ORDER_ON_STACK];
+            let on_stack = block.len() <= ORDER_ON_STACK;
+            if on_stack {
+                for (polynomial, component) in polynomials.iter_mut().zip(block.clone()) {
+                    *polynomial = integrator.extension_coefficients(component);
+                }
+            }
+            for &theta in &thetas[tail_from..] {
+                for (j, (value, component)) in x.iter_mut().zip(block.clone()).enumerate() {
+                    *value = if on_stack {
+                        extension_value(&polynomials[j], count, theta)
+                    } else {
+                        extension_value(&integrator.extension_coefficients(component), count, theta)
+                    };
+                }
+                total += x[0] * x[0];
+                tail = tail.max(design.error_norm1(x));
+            }
+            out.tails[k] = tail;
+        }
+        out.sums[k] = total;
+    }
+}
+
 /// Whether the x_i1 extensions of the last step are finite everywhere on it: every coefficient below 10³⁰⁰ in
 /// magnitude, so that with `θ ∈ (0, 1)` no value can overflow.
 fn bounded_extension<I: Integrator>(integrator: &I, offsets: &[usize], subsystems: usize) -> bool {
-    offsets[..subsystems].iter().all(|&c| integrator.extension_coefficients(c).iter().all(|v| v.abs() < 1e300))
+    bounded_components(integrator, offsets[..subsystems].iter().copied())
+}
+
+/// Whether the extensions of `components` over the last step are finite everywhere on it (as above).
+fn bounded_components<I: Integrator>(integrator: &I, mut components: impl Iterator<Item = usize>) -> bool {
+    components.all(|c| integrator.extension_coefficients(c).iter().all(|v| v.abs() < 1e300))
 }
 
 /// The time of grid point `index` on a grid of `interval`, when it is due before `until` (at `until` too when

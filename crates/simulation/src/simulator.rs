@@ -174,7 +174,7 @@ fn simulate_here(
 
 /// Runs `closed_loop` with `integrator`; `capacity` is the initial history capacity in segments; the run stops with
 /// [`SimulationError::EvaluationsExhausted`] once it has used more than `evaluation_limit` allows.
-fn run<I: Integrator>(
+fn run<I: Integrator + Sync>(
     scenario: &Scenario,
     closed_loop: &mut ClosedLoop<'_>,
     integrator: &mut I,
