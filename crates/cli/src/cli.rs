@@ -163,11 +163,16 @@ pub struct PaperArgs {
     /// How the threshold searches bracket and bisect.
     #[command(flatten)]
     pub search: SearchFlags,
-    /// Which integrator brackets each threshold: `dp5` (the default: scan and bisection with DP5 rtol 1e-8, a run
-    /// that costs DP5 a quarter of RK4's evaluations handed to RK4, then both ends of the bracket confirmed, and
-    /// repaired where they disagree, with the paper's RK4) or `direct` (every run with the paper's RK4; 2.5× slower).
+    /// Which integrator brackets each threshold: `dp5` (the default: scan and bisection with DP5 at
+    /// --bracket-rtol, a run that costs DP5 a quarter of RK4's evaluations handed to RK4, then both ends of the
+    /// bracket confirmed, and repaired where they disagree, with the paper's RK4) or `direct` (every run with the
+    /// paper's RK4; 3× slower).
     #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "dp5")]
     pub bracket: String,
+    /// DP5's relative tolerance in the bracketing runs of `--bracket dp5` (the reported ends are RK4 runs whatever
+    /// it is).
+    #[arg(long, value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
+    pub bracket_rtol: f64,
     /// Skip the threshold searches.
     #[arg(long)]
     pub no_thresholds: bool,
@@ -314,11 +319,15 @@ pub struct ThresholdArgs {
     #[command(flatten)]
     pub threads: Threads,
     /// Which integrator brackets the threshold: `direct` (the default: every run with the scenario's integrator)
-    /// or `dp5` (scan and bisection with DP5 rtol 1e-8, a run that costs DP5 a quarter of RK4's evaluations handed
-    /// to the scenario's integrator, then both ends of the bracket confirmed, and repaired where they disagree, with
-    /// it; a scenario that already runs DP5 is searched directly).
+    /// or `dp5` (scan and bisection with DP5 at --bracket-rtol, a run that costs DP5 a quarter of RK4's evaluations
+    /// handed to the scenario's integrator, then both ends of the bracket confirmed, and repaired where they
+    /// disagree, with it; a scenario that already runs DP5 is searched directly).
     #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "direct")]
     pub bracket: String,
+    /// DP5's relative tolerance in the bracketing runs of `--bracket dp5` (the reported ends are runs of the
+    /// scenario's integrator whatever it is).
+    #[arg(long, value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
+    pub bracket_rtol: f64,
     /// Print the report as JSON instead of text.
     #[arg(long)]
     pub json: bool,

@@ -23,10 +23,10 @@ pub fn window(window: Option<usize>) -> Result<Option<Target>, Failure> {
     threshold_request::target(window).map_err(request_failure)
 }
 
-/// The search method of `--bracket` (`direct` or `dp5`, checked by the parser).
-pub fn method(keyword: &str) -> SearchMethod {
+/// The search method of `--bracket` (`direct` or `dp5`, checked by the parser) and `--bracket-rtol`.
+pub fn method(keyword: &str, rtol: f64) -> SearchMethod {
     match keyword {
-        "dp5" => SearchMethod::dp5_bracket(),
+        "dp5" => SearchMethod::dp5_bracket_at(rtol),
         _ => SearchMethod::Direct,
     }
 }
@@ -54,7 +54,7 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
         points: args.search.points,
         minimum: args.min,
         maximum: args.max,
-        method: method(&args.bracket),
+        method: method(&args.bracket, args.bracket_rtol),
     };
     // Check the range before starting the workers, so bad input fails fast.
     problem.range(&settings).map_err(flag)?;

@@ -51,6 +51,8 @@ fn threshold_refuses_bad_input_with_code_2() {
         (vec!["--vary", "resting", "--window", "6"], "window 6 is the last window"),
         (vec!["--vary", "delay", "--tol", "0"], "--tol: must be a finite number > 0"),
         (vec!["--vary", "duration", "--min", "0"], "--min: t_d = 0 s is below the smallest possible value"),
+        (vec!["--vary", "duration", "--bracket", "dp5", "--bracket-rtol", "0"], "--bracket-rtol: must be a number"),
+        (vec!["--vary", "duration", "--bracket", "dp5", "--bracket-rtol", "NaN"], "--bracket-rtol: must be a number"),
     ] {
         let mut args = vec!["threshold", "paper:bounded-duration"];
         args.extend(extra.iter().copied());

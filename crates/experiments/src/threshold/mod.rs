@@ -34,7 +34,9 @@ use resilient_anomaly::{ScheduleParameter, Target};
 use resilient_bounds::TheoremBound;
 
 pub use confirm::confirm_bracket;
-pub use problem::{BRACKETING_DIVERGENCE_THRESHOLD, HANDOVER_AT_START, HANDOVER_SHARE, ThresholdProblem};
+pub use problem::{
+    BRACKETING_DIVERGENCE_THRESHOLD, BRACKETING_RTOL, HANDOVER_AT_START, HANDOVER_SHARE, ThresholdProblem,
+};
 pub use search::bracket_and_bisect;
 
 /// Why a threshold search cannot be carried out.
@@ -112,10 +114,16 @@ pub enum SearchMethod {
 }
 
 impl SearchMethod {
-    /// DP5 bracketing at the default DP5 tolerances (rtol 1e-8, atol 1e-10).
+    /// DP5 bracketing at [`BRACKETING_RTOL`] and DP5's default absolute tolerance (1e-10), handing over as
+    /// [`HANDOVER_SHARE`] and [`HANDOVER_AT_START`] say.
     pub const fn dp5_bracket() -> Self {
+        Self::dp5_bracket_at(BRACKETING_RTOL)
+    }
+
+    /// DP5 bracketing at relative tolerance `rtol` (the rest as [`dp5_bracket`](Self::dp5_bracket)).
+    pub const fn dp5_bracket_at(rtol: f64) -> Self {
         match resilient_simulation::IntegratorChoice::dp5() {
-            resilient_simulation::IntegratorChoice::Dp5 { rtol, atol } => SearchMethod::Dp5Bracket {
+            resilient_simulation::IntegratorChoice::Dp5 { atol, .. } => SearchMethod::Dp5Bracket {
                 rtol,
                 atol,
                 handover_share: HANDOVER_SHARE,
@@ -171,6 +179,7 @@ impl SearchSettings {
             "points" => "--points",
             "minimum" => "--min",
             "maximum" => "--max",
+            "bracket_rtol" => "--bracket-rtol",
             _ => "the searched range",
         }
     }

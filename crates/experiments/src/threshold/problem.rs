@@ -13,12 +13,21 @@ use super::{
 /// evaluations to |x| = 10³, 1.3 million to 10⁶). The confirming runs keep the scenario's own threshold.
 pub const BRACKETING_DIVERGENCE_THRESHOLD: f64 = 1e3;
 
+/// DP5's relative tolerance in the bracketing runs (`--bracket-rtol`). A bracketing run only says whether a value
+/// converges; the reported bracket's ends are the scenario's RK4 runs whatever it is. On the paper's 25 searches
+/// (`resilient paper`, quiet, 2 threads): rtol 1e-8 (DP5's own default, as accurate as RK4 at dt = 1e-3) 6.96 s,
+/// 282 runs handed over; 1e-7 6.40 s; 1e-6 5.87 s, 163 handed over, the same verdicts and thresholds as 1e-8 (one
+/// failing end 0.2 ms apart); 1e-5 5.23 s, five thresholds moved within the tolerance; 1e-4 4.79 s, but one
+/// threshold moved by 24 ms (default bounded-duration: RK4's outcome alternates near its switch, and the rougher
+/// bracket found another switch). 1e-6 is the loosest that keeps the searches' outcomes those of 1e-8.
+pub const BRACKETING_RTOL: f64 = 1e-6;
+
 /// The share of the scenario's RK4 evaluations to the same time a DP5 bracketing run may use (beyond
 /// [`HANDOVER_AT_START`]); past it, the run stops and the value is run with the scenario's RK4 instead. DP5 is cheap
 /// where a run converges and dear on the stiff way up to a blow-up: on the paper's 25 searches with RK4 at dt = 1e-3
 /// (60 000 evaluations over 15 s), converging DP5 runs took 3 425 evaluations at the median, 5 782 at the 90th
-/// percentile and 40 939 at most, diverging ones 49 970 at the median and up to 14.6 million. At a quarter of RK4's
-/// pace `resilient paper` took 7.0 s; with a fixed 15 000 evaluations 7.9 s; at a tenth 10.1 s (converging runs
+/// percentile and 40 939 at most, diverging ones 49 970 at the median and up to 14.6 million (DP5 at rtol 1e-8).
+/// At a quarter of RK4's pace `resilient paper` took 7.0 s (rtol 1e-8); with a fixed 15 000 evaluations 7.9 s; at a tenth 10.1 s (converging runs
 /// handed over too); without hand-over 85 s. The outcome of a handed-over run is RK4's, as the report says.
 pub const HANDOVER_SHARE: f64 = 0.25;
 

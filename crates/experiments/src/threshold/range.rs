@@ -3,7 +3,7 @@
 
 use resilient_simulation::IntegratorChoice;
 
-use super::{SearchRange, SearchSettings, ThresholdError, ThresholdProblem};
+use super::{SearchMethod, SearchRange, SearchSettings, ThresholdError, ThresholdProblem};
 use resilient_anomaly::{ScheduleParameter, Target};
 use resilient_text::number;
 
@@ -231,6 +231,14 @@ pub(super) fn check_settings(settings: &SearchSettings) -> Result<(), ThresholdE
         {
             return Err(ThresholdError::Setting { field, message: format!("must be a finite number, got {v}") });
         }
+    }
+    if let SearchMethod::Dp5Bracket { rtol, .. } = settings.method
+        && !(1e-14..1.0).contains(&rtol)
+    {
+        return Err(ThresholdError::Setting {
+            field: "bracket_rtol",
+            message: format!("must be a number from 1e-14 to below 1, got {rtol}"),
+        });
     }
     Ok(())
 }
