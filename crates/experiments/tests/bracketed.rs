@@ -98,14 +98,20 @@ fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
     assert!(converges <= exact + 1e-9 && exact - 1e-9 < fails, "[{converges}, {fails}] misses {exact}");
 }
 
-#[test]
-fn a_scenario_that_runs_dp5_itself_is_searched_directly_and_says_why() {
-    let dp5 = Overrides { integrator: Some(IntegratorKind::Dp5), horizon: Some(2.0), ..Default::default() };
-    let scenario = dp5.apply(&PaperScenario::BoundedDuration.scenario()).unwrap();
+/// A DP5-bracketed duration search of two points to 0.1 s on the bounded-duration schedule over T = 2 s, changed by
+/// `overrides`.
+fn two_point_search(overrides: Overrides) -> ThresholdReport {
+    let overrides = Overrides { horizon: Some(2.0), ..overrides };
+    let scenario = overrides.apply(&PaperScenario::BoundedDuration.scenario()).unwrap();
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
     let settings =
         SearchSettings { tolerance: 0.1, points: 2, method: SearchMethod::dp5_bracket(), ..Default::default() };
-    let report = problem.run(&settings, None).unwrap();
+    problem.run(&settings, None).unwrap()
+}
+
+#[test]
+fn a_scenario_that_runs_dp5_itself_is_searched_directly_and_says_why() {
+    let report = two_point_search(Overrides { integrator: Some(IntegratorKind::Dp5), ..Default::default() });
     assert_eq!(report.method.kind, "direct");
     assert!(report.search.confirmation.is_empty());
     assert_eq!(report.method.deciding_runs, report.runs);
@@ -121,12 +127,7 @@ fn a_scenario_that_runs_dp5_itself_is_searched_directly_and_says_why() {
 /// confirmed with the scenario's RK4 like any other.
 #[test]
 fn the_sign_law_is_bracketed_with_dp5_and_confirmed_with_rk4() {
-    let sign = Overrides { robust: Some(StandardRobustLaw::Sign), horizon: Some(2.0), ..Default::default() };
-    let scenario = sign.apply(&PaperScenario::BoundedDuration.scenario()).unwrap();
-    let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
-    let settings =
-        SearchSettings { tolerance: 0.1, points: 2, method: SearchMethod::dp5_bracket(), ..Default::default() };
-    let report = problem.run(&settings, None).unwrap();
+    let report = two_point_search(Overrides { robust: Some(StandardRobustLaw::Sign), ..Default::default() });
     assert_eq!(report.method.kind, "dp5_bracket", "{}", report.to_text());
     assert!(report.method.fallback.is_none());
     assert_eq!(report.method.deciding_runs, report.search.confirmation.len());

@@ -308,16 +308,14 @@ pub(crate) mod tests {
 
     use super::*;
 
+    /// A run at `value` that converged or not (no divergence time, no tail error).
+    fn probe(value: f64, converged: bool) -> Probe {
+        Probe { value, converged, diverged_at: None, tail_error: None, handed_over: false }
+    }
+
     /// A duration search of the bounded-duration schedule with a threshold at 0.1992 s, converging again at
     /// `converges_again_at`.
     pub(crate) fn duration_search(converges_again_at: Vec<f64>) -> ThresholdReport {
-        let probe = |value: f64, converged: bool| Probe {
-            value,
-            converged,
-            diverged_at: None,
-            tail_error: None,
-            handed_over: false,
-        };
         ThresholdReport {
             scenario: "paper:bounded-duration".into(),
             parameter: ScheduleParameter::Duration,
@@ -376,13 +374,6 @@ pub(crate) mod tests {
     /// converges again above the threshold: the mildest failure and the most severe convergence of both.
     #[test]
     fn the_band_spans_every_run_of_a_search_and_its_probe() {
-        let probe = |value: f64, converged: bool| Probe {
-            value,
-            converged,
-            diverged_at: None,
-            tail_error: None,
-            handed_over: false,
-        };
         let mut search = duration_search(vec![]);
         search.search.scan = vec![probe(0.15, true), probe(0.3, false)];
         search.search.bisection = vec![probe(0.2, true), probe(0.25, false), probe(0.22, true)];

@@ -59,9 +59,9 @@ impl MetricGrid {
 
     /// Adds the grid points before `until` (and at it when `include_end`).
     ///
-    /// The points strictly inside the last step and before the convergence window go by [`Self::add_inside`]: each
-    /// subsystem's polynomial of x_i1 taken once, all the points evaluated in one loop. The others (the step's ends,
-    /// the window, an extension too large to be sure of finite values) one by one.
+    /// The points strictly inside the last step go by [`Self::add_inside`]: each subsystem's polynomials (of x_i1;
+    /// in the convergence window of every component) taken once, all the points evaluated in one loop. The others
+    /// (the step's ends, an extension too large to be sure of finite values) one by one.
     pub(crate) fn sample<I: Integrator + Sync>(
         &mut self,
         closed_loop: &ClosedLoop<'_>,
@@ -86,7 +86,7 @@ impl MetricGrid {
                     || *bounded_all
                         .get_or_insert_with(|| bounded_components(integrator, 0..closed_loop.plant_dimension())))
             {
-                self.add_inside(closed_loop, integrator, until, include_end, window);
+                self.add_inside(closed_loop, integrator, until, include_end, window, s >= window);
                 continue;
             }
             let x = &mut self.x;
@@ -116,8 +116,9 @@ impl MetricGrid {
     }
 
     /// Adds the next grid points strictly inside the last step (up to [`INSIDE_CHUNK`] of them, at least the next
-    /// one): the same values, sums and tail maxima, in the same order per subsystem, as point by point. Before
-    /// `window` only x_i1 is evaluated; from it on every component of the subsystem, for its tail error.
+    /// one), all before `window` or, with `tail`, all in it: the same values, sums and tail maxima, in the same order
+    /// per subsystem, as point by point. Before `window` only x_i1 is evaluated; in it every component of the
+    /// subsystem, for its tail error.
     fn add_inside<I: Integrator + Sync>(
         &mut self,
         closed_loop: &ClosedLoop<'_>,
@@ -125,31 +126,23 @@ impl MetricGrid {
         until: f64,
         include_end: bool,
         window: f64,
+        tail: bool,
     ) {
         let network = closed_loop.system().network();
         let (start, end) = (integrator.previous_time(), integrator.time());
         let step = end - start;
         let mut thetas = [0.0; INSIDE_CHUNK];
         let mut count = 0;
-        // The first of the points in the convergence window (the points increase).
-        let mut tail_from = INSIDE_CHUNK;
         while count < INSIDE_CHUNK {
             match due(self.next + count as u64, self.interval, until, include_end) {
-                Some(s) if s > start && s < end => {
-                    if s >= window && tail_from == INSIDE_CHUNK {
-                        tail_from = count;
-                    }
+                Some(s) if s > start && s < end && (s >= window) == tail => {
                     thetas[count] = (s - start) / step;
                     count += 1;
                 }
                 _ => break,
             }
         }
-        let points = InsidePoints {
-            thetas: &thetas[..count],
-            tail_from: tail_from.min(count),
-            coefficients: integrator.history_coefficients(),
-        };
+        let points = InsidePoints { thetas: &thetas[..count], tail, coefficients: integrator.history_coefficients() };
         let out = InsideSums { sums: &mut self.squared_sum, tails: &mut self.tail_error, x: &mut self.x };
         let subsystems = 0..network.len();
         if network.len() >= METRIC_PARALLEL_MIN && rayon::current_num_threads() > 1 {
@@ -157,8 +150,7 @@ impl MetricGrid {
         } else {
             add_inside_range(closed_loop, integrator, &points, subsystems, out);
         }
-        let tail_from = points.tail_from;
-        if tail_from < count {
+        if tail {
             self.reached_tail = true;
         }
         self.next += count as u64;
@@ -213,11 +205,11 @@ const METRIC_PARALLEL_GRAIN: usize = 2048;
 /// Subsystem orders up to this keep their extension polynomials on the stack for the tail error's points.
 const ORDER_ON_STACK: usize = 8;
 
-/// The grid points inside a step: their local coordinates θ, the first in the convergence window, and the number of
-/// extension coefficients.
+/// The grid points inside a step: their local coordinates θ, whether they lie in the convergence window, and the
+/// number of extension coefficients.
 struct InsidePoints<'a> {
     thetas: &'a [f64],
-    tail_from: usize,
+    tail: bool,
     coefficients: usize,
 }
 
@@ -258,8 +250,8 @@ fn add_inside_parallel<I: Integrator + Sync>(
     );
 }
 
-/// The grid points inside the step for subsystems `range`: Σ x_i1² over every point, and from `points.tail_from`
-/// on the tail error's maximum.
+/// The grid points inside the step for subsystems `range`: Σ x_i1² over every point and, in the convergence window,
+/// the tail error's maximum.
 fn add_inside_range<I: Integrator>(
     closed_loop: &ClosedLoop<'_>,
     integrator: &I,
@@ -269,17 +261,18 @@ fn add_inside_range<I: Integrator>(
 ) {
     let offsets = closed_loop.system().network().state_offsets();
     let controllers = closed_loop.system().controllers();
-    let (thetas, tail_from, count) = (points.thetas, points.tail_from, points.coefficients);
+    let (thetas, count) = (points.thetas, points.coefficients);
     let base = offsets[range.start];
     for (k, i) in range.enumerate() {
         let first = offsets[i];
-        let c = integrator.extension_coefficients(first);
         let mut total = out.sums[k];
-        for &theta in &thetas[..tail_from] {
-            let value = extension_value(&c, count, theta);
-            total += value * value;
-        }
-        if tail_from < thetas.len() {
+        if !points.tail {
+            let c = integrator.extension_coefficients(first);
+            for &theta in thetas {
+                let value = extension_value(&c, count, theta);
+                total += value * value;
+            }
+        } else {
             let block = first..offsets[i + 1];
             let x = &mut out.x[block.start - base..block.end - base];
             let design = controllers[i].design();
@@ -293,7 +286,7 @@ fn add_inside_range<I: Integrator>(
                     *polynomial = integrator.extension_coefficients(component);
                 }
             }
-            for &theta in &thetas[tail_from..] {
+            for &theta in thetas {
                 for (j, (value, component)) in x.iter_mut().zip(block.clone()).enumerate() {
                     *value = if on_stack {
                         extension_value(&polynomials[j], count, theta)

@@ -3,9 +3,11 @@
 
 use resilient_simulation::{DelaySystem, Dp5, History, IntegrationError, Integrator, Mode, StepOutcome, SwitchedDp5};
 
-/// ẋ = −s + a(t), σ = x, s = sgn(x) unless an integrator holds it.
+/// ẋ = −s + a(t), σ = x, s = sgn(x) unless an integrator holds it. `switched` names the components the switching
+/// factor enters (`[0]`; none for a system that hides it).
 struct SignSystem {
     drive: fn(f64) -> f64,
+    switched: &'static [usize],
 }
 
 impl DelaySystem for SignSystem {
@@ -39,7 +41,7 @@ impl DelaySystem for SignSystem {
     }
 
     fn switched_components(&self, _surface: usize) -> &[usize] {
-        &[0]
+        self.switched
     }
 
     fn switching_argument(&self, _surface: usize, _t: f64, y: &[f64], _past: &History, _: &mut Option<f64>) -> f64 {
@@ -71,7 +73,7 @@ fn run(system: &SignSystem, x0: f64, stops: &[f64]) -> Result<(Vec<(f64, Mode)>,
 /// equivalent factor s_eq = a keeps ẋ = 0. One located crossing, then a handful of long steps.
 #[test]
 fn reaches_the_surface_at_the_hand_derived_time_and_slides_on_it() {
-    let system = SignSystem { drive: |_| 0.4 };
+    let system = SignSystem { drive: |_| 0.4, switched: &[0] };
     let (states, integrator) = run(&system, 0.9, &[1.2, 1.5 - 1e-3, 1.5 + 1e-3, 10.0]).unwrap();
     assert!((states[0].0 - (0.9 - 0.6 * 1.2)).abs() < 1e-12, "{states:?}");
     assert!((states[1].0 - 0.6e-3).abs() < 1e-12, "{states:?}");
@@ -89,7 +91,7 @@ fn reaches_the_surface_at_the_hand_derived_time_and_slides_on_it() {
 /// a < 1 (s_eq = a ∈ [−1, 1]) and leaves upward where s_eq = 1, at t = 0.5, after which x = (t − 0.5)²/2.
 #[test]
 fn leaves_the_sliding_mode_where_the_equivalent_factor_reaches_one() {
-    let system = SignSystem { drive: |t| 0.5 + t };
+    let system = SignSystem { drive: |t| 0.5 + t, switched: &[0] };
     let reach = (1.0 - 0.2f64.sqrt()) / 2.0;
     let stops = [reach - 1e-3, 0.45, 0.55, 1.0];
     let (states, integrator) = run(&system, 0.1, &stops).unwrap();
@@ -105,7 +107,7 @@ fn leaves_the_sliding_mode_where_the_equivalent_factor_reaches_one() {
 /// rate 1 + 2 = 3 on the negative side, reaches 0 at t = 1/6, then rises at rate 1 on the positive side).
 #[test]
 fn a_transversal_crossing_flips_the_mode_once() {
-    let system = SignSystem { drive: |_| 2.0 };
+    let system = SignSystem { drive: |_| 2.0, switched: &[0] };
     let (states, integrator) = run(&system, -0.5, &[1.0]).unwrap();
     assert!((states[0].0 - (1.0 - 1.0 / 6.0)).abs() < 1e-10, "{states:?}");
     assert_eq!(states[0].1, Mode::Positive);
@@ -117,45 +119,8 @@ fn a_transversal_crossing_flips_the_mode_once() {
 /// surface instead of grinding on.
 #[test]
 fn unresolvable_chattering_stops_with_an_error_at_the_surface() {
-    struct Hidden(SignSystem);
-    impl DelaySystem for Hidden {
-        type Scratch = Option<f64>;
-        fn dimension(&self) -> usize {
-            1
-        }
-        fn recorded_components(&self) -> &[usize] {
-            &[]
-        }
-        fn scratch(&self) -> Option<f64> {
-            None
-        }
-        fn rhs(&self, t: f64, y: &[f64], past: &History, held: &mut Option<f64>, dydt: &mut [f64]) {
-            self.0.rhs(t, y, past, held, dydt);
-        }
-        fn switching_surfaces(&self) -> usize {
-            1
-        }
-        fn switching_argument(&self, _: usize, _: f64, y: &[f64], _: &History, _: &mut Option<f64>) -> f64 {
-            y[0]
-        }
-        fn hold_switching(&self, held: &mut Option<f64>, _: usize, switching: Option<f64>) {
-            *held = switching;
-        }
-    }
-    let system = Hidden(SignSystem { drive: |_| 0.4 });
-    let mut integrator = SwitchedDp5::new(Dp5::new(1e-8, 1e-10, 1e-12, &[]));
-    let mut history = History::new(0.0, Vec::new(), 5, 0.0, 4);
-    let mut scratch = None;
-    integrator.reset(0.0, vec![0.9]);
-    integrator.set_stop_time(10.0);
-    integrator.restart(&system, &history, &mut scratch);
-    let error = loop {
-        match integrator.step(&system, &mut history, &mut scratch) {
-            Ok(StepOutcome::StopReached) => panic!("ran through the chattering"),
-            Ok(StepOutcome::Internal) => {}
-            Err(error) => break error,
-        }
-    };
+    let system = SignSystem { drive: |_| 0.4, switched: &[] };
+    let Err(error) = run(&system, 0.9, &[10.0]) else { panic!("ran through the chattering") };
     match error {
         IntegrationError::SwitchingChatter { time, surface } => {
             assert!((time - 1.5).abs() < 1e-6, "{time}");

@@ -107,24 +107,7 @@ pub fn confirm_bracket<E>(
 mod tests {
     use super::*;
 
-    fn range(low: f64, high: f64) -> SearchRange {
-        SearchRange { low, high, low_reason: String::new(), high_reason: String::new() }
-    }
-
-    fn oracle(converged: impl Fn(f64) -> bool) -> impl FnMut(&[f64]) -> Result<Vec<Probe>, ()> {
-        move |values| {
-            Ok(values
-                .iter()
-                .map(|&value| Probe {
-                    value,
-                    converged: converged(value),
-                    diverged_at: None,
-                    tail_error: None,
-                    handed_over: false,
-                })
-                .collect())
-        }
-    }
+    use crate::threshold::oracle::{oracle, range};
 
     fn found(outcome: ThresholdOutcome) -> (f64, f64) {
         match outcome {

@@ -19,6 +19,8 @@
 
 mod confirm;
 mod magnitude;
+#[cfg(test)]
+mod oracle;
 mod problem;
 mod range;
 mod report;

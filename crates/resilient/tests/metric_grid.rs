@@ -1,0 +1,76 @@
+//! The metric grid (docs/model.md §6) against the trajectory: sampled at the grid's own interval δ, the trajectory
+//! holds x_i(t_k) at every grid point, interpolated by another code path (the output sampler), so the MSE of x_i1
+//! and the tail error max_{t_k ∈ [T − 1, T]} Σ_j |z_ij| recomputed from it must match the metrics. Steps longer than
+//! δ (RK4 at dt = 0.01 and DP5) put many grid points inside each step, in and out of the convergence window and
+//! across its start; orders 1, 2 and 3, native and file-defined, one subsystem to a ring of 4 100 (which takes the
+//! parallel path of the grid on two threads).
+
+use std::path::PathBuf;
+
+use resilient::cases::PaperScenario;
+use resilient::cases::networks::NetworkSpec;
+use resilient::simulation::{IntegratorChoice, Scenario, simulate};
+
+fn file(name: &str) -> Scenario {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name);
+    resilient::scenario::named(path.to_str().unwrap()).unwrap().scenario
+}
+
+/// Runs `scenario` over `horizon` with `integrator`, the trajectory sampled at the metric interval, and checks the
+/// metrics of the subsystems it records (the first, the last and the two either side of the middle of a large
+/// network, whose halves the parallel grid evaluates on different threads; all of a small one) against it.
+fn check(name: &str, scenario: &Scenario, horizon: f64, integrator: IntegratorChoice) {
+    let m = scenario.system().network().len();
+    let recorded: Vec<usize> = if m > 8 { vec![0, m / 2 - 1, m / 2, m - 1] } else { (0..m).collect() };
+    let scenario = scenario
+        .modified(|p| {
+            p.settings.horizon = horizon;
+            p.settings.integrator = integrator;
+            p.settings.sample_interval = p.settings.metric_interval;
+            p.settings.recorded_subsystems = Some(recorded.clone());
+        })
+        .unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let result = pool.install(|| simulate(&scenario).unwrap());
+    assert!(result.metrics.divergence.is_none(), "{name}: the check needs a run that does not diverge");
+    let settings = scenario.settings();
+    let times = result.trajectory.column("t").unwrap();
+    assert_eq!(times.len(), result.metrics.metric_points, "{name}: one sample per grid point");
+    let window_start = settings.horizon - settings.convergence_window;
+    let network = scenario.system().network();
+    let mut largest_mse_error: f64 = 0.0;
+    let mut largest_tail_error: f64 = 0.0;
+    for &i in &recorded {
+        let controller = &scenario.system().controllers()[i];
+        let columns: Vec<Vec<f64>> =
+            (1..=network.order(i)).map(|k| result.trajectory.column(&format!("x{}_{k}", i + 1)).unwrap()).collect();
+        let mse = columns[0].iter().map(|x| x * x).sum::<f64>() / times.len() as f64;
+        let relative = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-300);
+        largest_mse_error = largest_mse_error.max(relative(result.metrics.mse[i], mse));
+        let tail = (0..times.len())
+            .filter(|&k| times[k] >= window_start - 1e-9 * settings.metric_interval)
+            .map(|k| controller.design().error_norm1(&columns.iter().map(|c| c[k]).collect::<Vec<_>>()))
+            .fold(0.0, f64::max);
+        let grid_tail = result.metrics.tail_error.as_ref().expect("the run reached the window")[i];
+        largest_tail_error = largest_tail_error.max(relative(grid_tail, tail));
+    }
+    assert!(largest_mse_error < 1e-12, "{name}: MSE off by {largest_mse_error:e} relative");
+    assert!(largest_tail_error < 1e-12, "{name}: tail error off by {largest_tail_error:e} relative");
+}
+
+#[test]
+fn the_metric_grid_matches_the_trajectory_at_its_own_points() {
+    let dp5 = IntegratorChoice::Dp5 { rtol: 1e-8, atol: 1e-10 };
+    let coarse = IntegratorChoice::Rk4 { dt: 0.01 };
+    let cases = [
+        ("paper baseline", PaperScenario::Baseline.scenario(), 4.0),
+        ("paper bounded-duration (replay)", PaperScenario::BoundedDuration.scenario(), 2.5),
+        ("file: first-order chain", file("examples/first-order-chain.toml"), 3.0),
+        ("file: third-order arm", file("examples/third-order-arm.toml"), 3.0),
+        ("ring of 4100 (parallel grid)", NetworkSpec::parse("ring:4100:attacked=0.1").unwrap().scenario(), 2.3),
+    ];
+    for (name, scenario, horizon) in &cases {
+        check(&format!("{name}, RK4 dt = 0.01"), scenario, *horizon, coarse);
+        check(&format!("{name}, DP5"), scenario, *horizon, dp5);
+    }
+}
