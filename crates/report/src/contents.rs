@@ -298,8 +298,8 @@ fn thresholds_section(doc: &mut Document, report: &PaperReport) {
         return;
     };
     doc.push(Block::Paragraph(format!(
-        "Bracketing (a scan of {} points, run in parallel) and bisection to {} s, as `resilient threshold --bracket {}` \
-         does. {} \
+        "Bracketing (a scan of {} points, run in parallel) and bisection to {} s, as `resilient threshold \
+         --bracket {}` does. {} \
          The ratio: empirical / bound for durations (how much longer than t_d* an anomaly may last), bound / \
          empirical for resting times (how much longer than needed t_r* makes the system rest). It measures the \
          bound's conservativeness only where every assumption of its theorem holds; where one fails (the bounds \

@@ -25,10 +25,11 @@ pub const BRACKETING_RTOL: f64 = 1e-6;
 /// The share of the scenario's RK4 evaluations to the same time a DP5 bracketing run may use (beyond
 /// [`HANDOVER_AT_START`]); past it, the run stops and the value is run with the scenario's RK4 instead. DP5 is cheap
 /// where a run converges and dear on the stiff way up to a blow-up: on the paper's 25 searches with RK4 at dt = 1e-3
-/// (60 000 evaluations over 15 s), converging DP5 runs took 3 425 evaluations at the median, 5 782 at the 90th
-/// percentile and 40 939 at most, diverging ones 49 970 at the median and up to 14.6 million (DP5 at rtol 1e-8).
-/// At a quarter of RK4's pace `resilient paper` took 7.0 s (rtol 1e-8); with a fixed 15 000 evaluations 7.9 s; at a tenth 10.1 s (converging runs
-/// handed over too); without hand-over 85 s. The outcome of a handed-over run is RK4's, as the report says.
+/// (60 000 evaluations over 15 s), DP5 at rtol 1e-8 took 3 425 evaluations at the median on converging runs (5 782
+/// at the 90th percentile, 40 939 at most) and 49 970 on diverging ones (up to 14.6 million). At rtol 1e-8
+/// `resilient paper` took 7.0 s with a quarter, 7.9 s with a fixed 15 000 evaluations, 10.1 s with a tenth
+/// (converging runs handed over too) and 85 s without hand-over; at [`BRACKETING_RTOL`] the share matters little
+/// (0.15 to 1: 5.91 to 5.94 s). The outcome of a handed-over run is RK4's, as the report says.
 pub const HANDOVER_SHARE: f64 = 0.25;
 
 /// The evaluations a DP5 bracketing run may use before [`HANDOVER_SHARE`] applies (its start-up, the first steps
