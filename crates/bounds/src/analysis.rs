@@ -2,7 +2,7 @@
 //! their assumptions against the scenario's own run.
 
 use resilient_anomaly::AnomalySchedule;
-use resilient_simulation::Scenario;
+use resilient_simulation::{Scenario, ScenarioParameters};
 
 use crate::checks::assumption_checks;
 use crate::error::{BoundsError, input};
@@ -26,6 +26,13 @@ pub struct LipschitzOverrides {
     pub pi: Option<f64>,
     /// L_Ω.
     pub omega: Option<f64>,
+}
+
+impl LipschitzOverrides {
+    /// Whether all four are given (then no box is needed).
+    pub fn all_given(&self) -> bool {
+        self.alpha.is_some() && self.beta.is_some() && self.pi.is_some() && self.omega.is_some()
+    }
 }
 
 /// The box over which the Lipschitz constants are estimated.
@@ -178,6 +185,56 @@ pub fn analyse_reporting(
     options: &AnalysisOptions,
     progress: &dyn AnalysisProgress,
 ) -> Result<BoundsReport, BoundsError> {
+    analyse_with(scenario, options, progress, None)
+}
+
+/// [`analyse`] for many scenarios at once, in parallel, with one baseline run for every group of scenarios that
+/// differ only in their anomaly schedule, name and description (the baseline run is the scenario without anomaly,
+/// so it is the same for all of them): the paper's four anomaly scenarios under one reading share one. The results
+/// are those of [`analyse`] on each scenario, in order.
+///
+/// Scenarios are grouped by the `Debug` form of their closed-loop system and simulation settings, which prints
+/// every parameter of the built-in types; a custom subsystem, basis or bounding function whose `Debug` omits a
+/// parameter that changes its run must not be analysed here with another scenario that differs only in it.
+pub fn analyse_all(scenarios: &[Scenario], options: &AnalysisOptions) -> Vec<Result<BoundsReport, BoundsError>> {
+    use rayon::prelude::*;
+    let keys: Vec<String> = scenarios.iter().map(baseline_key).collect();
+    let firsts: Vec<usize> = (0..keys.len()).filter(|&k| !keys[..k].contains(&keys[k])).collect();
+    let group: Vec<usize> =
+        keys.iter().map(|key| firsts.iter().position(|&f| keys[f] == *key).expect("every key has a first")).collect();
+    let baselines: Vec<Option<Result<RunCheck, BoundsError>>> =
+        firsts.par_iter().map(|&k| needs_baseline(options).then(|| baseline_run(&scenarios[k], &Silent))).collect();
+    scenarios
+        .par_iter()
+        .zip(&group)
+        .map(|(scenario, &g)| analyse_with(scenario, options, &Silent, baselines[g].as_ref()))
+        .collect()
+}
+
+/// What identifies a scenario's baseline run: its system and settings, not its schedule, name or description.
+fn baseline_key(scenario: &Scenario) -> String {
+    format!("{:?}\n{:?}", scenario.system(), scenario.settings())
+}
+
+/// Whether the analysis reads the baseline run: for the default box (unless every Lipschitz constant is given) or
+/// for θ̄ and λ̄ from it.
+fn needs_baseline(options: &AnalysisOptions) -> bool {
+    matches!(options.state_box, BoxChoice::Baseline { .. }) && !options.lipschitz.all_given()
+        || matches!(options.parameter_bounds, ParameterBounds::BaselineRun { .. })
+}
+
+/// [`analyse_reporting`] with the baseline run's check already made (by [`analyse_all`]) or `None` (run it here
+/// when needed).
+fn analyse_with(
+    scenario: &Scenario,
+    options: &AnalysisOptions,
+    progress: &dyn AnalysisProgress,
+    shared_baseline: Option<&Result<RunCheck, BoundsError>>,
+) -> Result<BoundsReport, BoundsError> {
+    let baseline_run = |scenario: &Scenario, progress: &dyn AnalysisProgress| match shared_baseline {
+        Some(shared) => shared.clone(),
+        None => baseline_run(scenario, progress),
+    };
     let network = scenario.system().network();
     let m = network.len();
     let overrides = &options.lipschitz;
@@ -197,9 +254,8 @@ pub fn analyse_reporting(
             format!("must be between 1 and {}, got {samples}", SamplingSettings::MAX_SAMPLES),
         ));
     }
-    let everything_given =
-        overrides.alpha.is_some() && overrides.beta.is_some() && overrides.pi.is_some() && overrides.omega.is_some();
-    let mut baseline_result = None;
+    let everything_given = overrides.all_given();
+    let mut baseline_check = None;
     let state_box = match &options.state_box {
         BoxChoice::Given(boxes) => {
             if boxes.len() != m {
@@ -227,10 +283,10 @@ pub fn analyse_reporting(
                     return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
                 }
             }
-            let (result, check) = baseline_run(scenario, progress)?;
+            let check = baseline_run(scenario, progress)?;
             let boxes = check.visited.iter().map(|b| b.enlarged(relative_margin, absolute_margin)).collect();
-            let divergence = result.metrics.divergence.clone();
-            baseline_result = Some((result, check));
+            let divergence = check.divergence.clone();
+            baseline_check = Some(check);
             BoxReport { source: BoxSource::Baseline { relative_margin, absolute_margin, divergence }, boxes }
         }
     };
@@ -257,10 +313,10 @@ pub fn analyse_reporting(
                     return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
                 }
             }
-            if baseline_result.is_none() {
-                baseline_result = Some(baseline_run(scenario, progress)?);
+            if baseline_check.is_none() {
+                baseline_check = Some(baseline_run(scenario, progress)?);
             }
-            let check = &baseline_result.as_ref().expect("just run").1;
+            let check = baseline_check.as_ref().expect("just run");
             let sup = |values: &[f64]| values.iter().copied().fold(0.0, f64::max);
             let widen = |field: &str, value: f64| {
                 let bound = value * (1.0 + relative_margin) + absolute_margin;
@@ -315,18 +371,16 @@ pub fn analyse_reporting(
         })
         .collect();
     let run = if options.check_run {
-        let check = match baseline_result {
+        let check = match baseline_check {
             // The baseline stays inside the box grown from it, unless it diverged.
-            Some((result, check)) if schedule.is_empty() => {
-                RunCheck { left_box: divergence_exit(network, &result, &state_box.boxes), ..check }
+            Some(check) if schedule.is_empty() => {
+                RunCheck { left_box: divergence_exit(network, check.divergence.as_ref(), &state_box.boxes), ..check }
             }
             _ => {
                 let simulation = |source| BoundsError::Simulation { run: "anomalous", source };
-                let run = scenario
-                    .modified(|p| p.settings.sample_interval = dense_sampling(scenario.settings()))
-                    .map_err(|e| simulation(e.into()))?;
+                let run = scenario.modified(watched).map_err(|e| simulation(e.into()))?;
                 progress.begin(AnalysisStage::AnomalousRun, horizon_ms(&run));
-                run_and_check(&run, Some(&state_box.boxes), progress).map_err(simulation)?.1
+                run_and_check(&run, Some(&state_box.boxes), progress).map_err(simulation)?
             }
         };
         Some(check)
@@ -386,16 +440,13 @@ fn horizon_ms(scenario: &Scenario) -> u64 {
     (scenario.settings().horizon * 1e3).round() as u64
 }
 
-/// The scenario without anomaly, densely sampled, and what it does.
-fn baseline_run(
-    scenario: &Scenario,
-    progress: &dyn AnalysisProgress,
-) -> Result<(resilient_simulation::SimulationResult, RunCheck), BoundsError> {
+/// What the scenario without anomaly, densely sampled, does.
+fn baseline_run(scenario: &Scenario, progress: &dyn AnalysisProgress) -> Result<RunCheck, BoundsError> {
     let simulation = |source| BoundsError::Simulation { run: "baseline", source };
     let baseline = scenario
         .modified(|p| {
             p.schedule = AnomalySchedule::none();
-            p.settings.sample_interval = dense_sampling(scenario.settings());
+            watched(p);
         })
         .map_err(|e| simulation(e.into()))?;
     progress.begin(AnalysisStage::BaselineRun, horizon_ms(&baseline));
@@ -417,9 +468,13 @@ fn projection_bounds(scenario: &Scenario) -> Result<(f64, f64), BoundsError> {
     Ok(bounds)
 }
 
-/// The output sample interval of the runs behind the box and the checks: the scenario's, but at least 10⁴
-/// samples over the horizon (1.5 ms for the paper's 15 s), so that an excursion between two of the scenario's own
-/// samples is not missed (memory stays bounded by the 10⁴ rows).
-fn dense_sampling(settings: &resilient_simulation::SimulationSettings) -> f64 {
-    settings.sample_interval.min(settings.horizon / 1e4)
+/// The settings of the runs behind the box and the checks, which only a [`run_and_check`] watch reads: sampled at
+/// least 10⁴ times over the horizon (1.5 ms for the paper's 15 s) so that an excursion between two of the
+/// scenario's own samples is not missed, and recording no subsystem (the watch sees every subsystem's state and
+/// estimates at every sample whatever the trajectory holds, so the samples skip the trajectory's controls and rows;
+/// memory stays bounded).
+fn watched(parameters: &mut ScenarioParameters) {
+    let settings = &mut parameters.settings;
+    settings.sample_interval = settings.sample_interval.min(settings.horizon / 1e4);
+    settings.recorded_subsystems = Some(Vec::new());
 }

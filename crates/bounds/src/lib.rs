@@ -51,7 +51,9 @@ mod theorem_bound;
 mod theorems;
 mod variants;
 
-pub use analysis::{AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, analyse, analyse_reporting};
+pub use analysis::{
+    AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, analyse, analyse_all, analyse_reporting,
+};
 pub use error::BoundsError;
 pub use lipschitz::{SamplingSettings, StateBox};
 pub use magnitude::{Bound, Magnitude};

@@ -5,7 +5,7 @@
 use std::ops::ControlFlow;
 
 use resilient_model::Network;
-use resilient_simulation::{Sample, SampleObserver, Scenario, SimulationError, SimulationResult, simulate_observed};
+use resilient_simulation::{Divergence, Sample, SampleObserver, Scenario, SimulationError, simulate_observed};
 
 use crate::lipschitz::StateBox;
 use crate::progress::AnalysisProgress;
@@ -96,26 +96,32 @@ pub(crate) fn run_and_check(
     scenario: &Scenario,
     limits: Option<&[StateBox]>,
     progress: &dyn AnalysisProgress,
-) -> Result<(SimulationResult, RunCheck), SimulationError> {
+) -> Result<RunCheck, SimulationError> {
     let network = scenario.system().network();
     let mut watch = RunWatch::new(network, scenario.system().initial_state(), limits, progress);
     let result = simulate_observed(scenario, &mut watch)?;
-    let left_box = watch.exit.take().or_else(|| divergence_exit(network, &result, watch.limits.unwrap_or(&[])));
+    let divergence = result.metrics.divergence;
+    let left_box =
+        watch.exit.take().or_else(|| divergence_exit(network, divergence.as_ref(), watch.limits.unwrap_or(&[])));
     let check = RunCheck {
-        divergence: result.metrics.divergence.clone(),
+        divergence,
         visited: watch.visited(),
         left_box,
         max_weight_norm: watch.max_weight_norm,
         max_bounding_parameter: watch.max_bounding_parameter,
     };
-    Ok((result, check))
+    Ok(check)
 }
 
 /// A run that diverged left every box, even when no output sample shows it: the exit is at the divergence, through
 /// the plant state it names; a divergence of another signal (an estimate, a derivative, the step size) names the
 /// largest plant state just before, which is the one that left the box. `None` without a divergence or a box.
-pub(crate) fn divergence_exit(network: &Network, result: &SimulationResult, limits: &[StateBox]) -> Option<BoxExit> {
-    let d = result.metrics.divergence.as_ref()?;
+pub(crate) fn divergence_exit(
+    network: &Network,
+    divergence: Option<&Divergence>,
+    limits: &[StateBox],
+) -> Option<BoxExit> {
+    let d = divergence?;
     if limits.is_empty() {
         return None;
     }

@@ -4,7 +4,8 @@ use std::sync::Arc;
 
 use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode};
 use resilient_bounds::{
-    AnalysisOptions, Bound, BoxChoice, BoxSource, CheckStatus, LipschitzMethod, LipschitzOverrides, StateBox, analyse,
+    AnalysisOptions, Bound, BoxChoice, BoxSource, CheckStatus, LipschitzMethod, LipschitzOverrides, ParameterBounds,
+    StateBox, analyse,
 };
 use resilient_cases::PaperScenario;
 use resilient_controller::{ControllerSettings, Projection};
@@ -572,4 +573,43 @@ fn the_analysis_reports_its_stages_and_their_progress() {
     for (stage, total, done) in &stages {
         assert_eq!(done, total, "{stage} reaches its total");
     }
+}
+
+/// `analyse_all` shares one baseline run between scenarios that differ only in their schedule and gives what
+/// `analyse` gives on each, in order; a scenario with another system (other gains) is not given their baseline,
+/// whose box would differ from its own.
+#[test]
+fn analysing_many_at_once_is_analysing_each() {
+    let schedule = |start: f64, channels: Vec<usize>| {
+        AnomalySchedule::new(vec![AnomalyWindow::replay(start, 0.3, 0.1, channels)], ReplayMode::Measurements, 2)
+            .unwrap()
+    };
+    let plain = [PlainCoupling::CosineOfExponential, PlainCoupling::Linear];
+    let scenarios = vec![
+        plain_scenario(schedule(0.2, vec![0])),
+        plain_scenario_with(schedule(0.2, vec![0]), [2.5, 3.0], plain, false),
+        plain_scenario(schedule(0.5, vec![0, 1])),
+        plain_scenario(AnomalySchedule::none()),
+    ];
+    for options in [
+        AnalysisOptions::default(),
+        AnalysisOptions {
+            parameter_bounds: ParameterBounds::BaselineRun { relative_margin: 0.5, absolute_margin: 0.1 },
+            ..AnalysisOptions::default()
+        },
+    ] {
+        let each: Vec<_> = scenarios.iter().map(|s| analyse(s, &options)).collect();
+        let all = resilient_bounds::analyse_all(&scenarios, &options);
+        assert_eq!(all, each);
+        let boxes = |k: usize| all[k].as_ref().unwrap().state_box.boxes.clone();
+        assert_eq!(boxes(0), boxes(2), "one system, one baseline box");
+        assert_ne!(boxes(0), boxes(1), "another system, another baseline");
+    }
+    // An error of the options is each analysis's own.
+    let bad = AnalysisOptions {
+        state_box: BoxChoice::Baseline { relative_margin: -1.0, absolute_margin: 0.1 },
+        ..AnalysisOptions::default()
+    };
+    let all = resilient_bounds::analyse_all(&scenarios, &bad);
+    assert!(all.iter().all(|r| r.as_ref().unwrap_err().to_string().contains("relative_margin")));
 }

@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use rayon::prelude::*;
-use resilient_bounds::{AnalysisOptions, BoundsReport, analyse};
+use resilient_bounds::{AnalysisOptions, BoundsReport, analyse_all};
 use resilient_cases::PaperScenario;
 use resilient_experiments::ScheduleParameter;
 use resilient_output::RunSummary;
@@ -114,12 +114,15 @@ impl Evidence {
         ));
         let clock = Instant::now();
         let options = AnalysisOptions::default();
+        // Under one reading the four anomaly scenarios differ only in their schedules: one baseline run serves them.
+        let analysed: Vec<Scenario> = anomalous.iter().map(|&k| scenarios[k].clone()).collect();
         let bounds: Vec<BoundsEntry> = anomalous
-            .par_iter()
-            .map(|&k| BoundsEntry {
+            .iter()
+            .zip(analyse_all(&analysed, &options))
+            .map(|(&k, report)| BoundsEntry {
                 reading: pairs[k].0,
                 paper: pairs[k].1,
-                report: analyse(&scenarios[k], &options).map_err(|e| e.to_string()),
+                report: report.map_err(|e| e.to_string()),
             })
             .collect();
         timings.push(Timing { stage: "bounds".into(), seconds: clock.elapsed().as_secs_f64() });
