@@ -148,9 +148,19 @@ impl Evidence {
             ));
             let clock = Instant::now();
             let done = std::sync::atomic::AtomicUsize::new(0);
-            thresholds = jobs
+            // The searches under a switching robust law start first: their bracket confirmations are the longest
+            // chains of runs one after the other (DP5 is a poor guide to RK4's chattering), and started last they
+            // would leave a core idle at the end of the stage. The results keep the jobs' order.
+            let switching = |&(reading, spec): &(Reading, ThresholdSpec)| {
+                let k = pairs.iter().position(|&p| p == (reading, spec.paper)).expect("every pair runs");
+                scenarios[k].system().controllers().iter().any(|c| c.robust_law().switches())
+            };
+            let mut order: Vec<usize> = (0..jobs.len()).collect();
+            order.sort_by_key(|&j| !switching(&jobs[j]));
+            let mut started: Vec<(usize, ThresholdEntry)> = order
                 .par_iter()
-                .map(|&(reading, spec)| {
+                .map(|&j| (j, jobs[j]))
+                .map(|(j, (reading, spec))| {
                     let k = pairs.iter().position(|&p| p == (reading, spec.paper)).expect("every pair runs");
                     let analysis =
                         bounds.iter().find(|b| b.paper == spec.paper && b.reading == reading).map(|b| &b.report);
@@ -165,9 +175,11 @@ impl Evidence {
                         spec.parameter.keyword(),
                         entry.threshold_text()
                     ));
-                    entry
+                    (j, entry)
                 })
                 .collect();
+            started.sort_by_key(|&(j, _)| j);
+            thresholds = started.into_iter().map(|(_, entry)| entry).collect();
             timings.push(Timing { stage: "thresholds".into(), seconds: clock.elapsed().as_secs_f64() });
         }
         let mut reading_space = None;

@@ -318,15 +318,19 @@ impl ThresholdProblem<'_> {
         let decided: Vec<Probe> =
             search.scan.iter().chain(&search.bisection).filter(|p| p.handed_over).copied().collect();
         let mut reused = 0;
-        let confirmed = confirm_bracket(range, larger_is_worse, settings.tolerance, search.outcome, |values| {
-            let known = |v: f64| decided.iter().find(|p| p.value == v).copied();
-            let fresh: Vec<f64> = values.iter().copied().filter(|&v| known(v).is_none()).collect();
-            let mut ran = self.evaluate(&fresh)?.into_iter();
-            let probes: Vec<Probe> =
-                values.iter().map(|&v| known(v).or_else(|| ran.next()).expect("one probe per fresh value")).collect();
-            reused += values.len() - fresh.len();
-            Ok::<_, ThresholdError>(probes)
-        })?;
+        let scan_step = (range.high - range.low) / (settings.points.max(2) - 1) as f64;
+        let confirmed =
+            confirm_bracket(range, larger_is_worse, settings.tolerance, scan_step, search.outcome, |values| {
+                let known = |v: f64| decided.iter().find(|p| p.value == v).copied();
+                let fresh: Vec<f64> = values.iter().copied().filter(|&v| known(v).is_none()).collect();
+                let mut ran = self.evaluate(&fresh)?.into_iter();
+                let probes: Vec<Probe> = values
+                    .iter()
+                    .map(|&v| known(v).or_else(|| ran.next()).expect("one probe per fresh value"))
+                    .collect();
+                reused += values.len() - fresh.len();
+                Ok::<_, ThresholdError>(probes)
+            })?;
         let handed_over = decided.len();
         search.outcome = confirmed.outcome;
         search.converges_again_at.extend(confirmed.converges_again_at);
