@@ -125,18 +125,22 @@ pub fn write_report(
         evidence.runs.len(),
         jobs.len()
     ));
-    let mut files = write_runs(evidence, dir, force)?;
-    // Figures, rendered in parallel.
-    let rendered: Vec<(String, RenderedFigure)> = jobs
-        .par_iter()
-        .map(|job| {
-            let svg = render_svg(&job.figure)?;
-            let png = render_png(&job.figure)?;
-            write_atomic(&dir.join(format!("{}.svg", job.stem)), svg.as_bytes())?;
-            write_atomic(&dir.join(format!("{}.png", job.stem)), &png)?;
-            Ok((job.stem.clone(), RenderedFigure { alt: job.alt(), caption: job.caption.clone(), png }))
-        })
-        .collect::<Result<_, ReportError>>()?;
+    // The run directories and the figures, each in parallel and both at once (neither waits for the other's tail).
+    let (files, rendered) = rayon::join(
+        || write_runs(evidence, dir, force),
+        || {
+            jobs.par_iter()
+                .map(|job| {
+                    let svg = render_svg(&job.figure)?;
+                    let png = render_png(&job.figure)?;
+                    write_atomic(&dir.join(format!("{}.svg", job.stem)), svg.as_bytes())?;
+                    write_atomic(&dir.join(format!("{}.png", job.stem)), &png)?;
+                    Ok((job.stem.clone(), RenderedFigure { alt: job.alt(), caption: job.caption.clone(), png }))
+                })
+                .collect::<Result<Vec<(String, RenderedFigure)>, ReportError>>()
+        },
+    );
+    let (mut files, rendered) = (files?, rendered?);
     let mut figures = BTreeMap::new();
     if let Some(results) = &evidence.reading_space {
         use resilient_experiments::readings::output;
