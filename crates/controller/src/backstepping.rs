@@ -150,15 +150,19 @@ impl BacksteppingDesign {
         self.feedforward_error.iter().fold(0.0, |m, b| m.max(b.abs()))
     }
 
-    /// The linear part of ū_i,1 (eq. 13) without α and β: `−γ z_n − z_n−1 + d · x`.
+    /// The linear part of ū_i,1 (eq. 13) without α and β, `−γ z_n − z_n−1 + d · x`, and `z_n`. The order is taken
+    /// from `x` (of length `n`), so a caller whose state has a length known at compile time gets a loop of a
+    /// constant count.
     #[inline(always)]
     pub fn linear_control(&self, x: &[f64]) -> (f64, f64) {
-        let n = self.order;
+        let n = x.len();
+        debug_assert_eq!(n, self.order);
         let last_row = &self.transform[(n - 1) * n..n * n];
+        let row = &self.control_row[..n];
         let (mut linear, mut z_last) = (0.0, 0.0);
-        for ((c, t), v) in self.control_row.iter().zip(last_row).zip(x) {
-            linear += c * v;
-            z_last += t * v;
+        for k in 0..n {
+            linear += row[k] * x[k];
+            z_last += last_row[k] * x[k];
         }
         (linear, z_last)
     }

@@ -163,9 +163,13 @@ impl Basis for GaussianRbf {
     /// constant factor `exp(−nΔ²/σ²)`. The recurrence starts at the centre nearest the peak `S/n` and walks
     /// outwards, where the values only decrease, so nothing overflows and an underflow to 0 is exact to the last
     /// bit that matters (tested against the direct formula to 1e-14 relative per unit of exponent).
+    ///
+    /// The dimension is taken from `x` (of length `n`), so a caller whose state has a length known at compile time
+    /// gets loops over it of a constant count.
     #[inline(always)]
     fn evaluate(&self, x: &[f64], out: &mut [f64]) {
-        let n = self.dimension;
+        let n = x.len();
+        debug_assert_eq!(n, self.dimension);
         if let Some(ladder) = self.ladder {
             let (c0, delta, factor) = (ladder.first, ladder.spacing, ladder.factor);
             let p = out.len();

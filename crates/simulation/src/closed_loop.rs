@@ -26,6 +26,9 @@ pub struct ClosedLoop<'a> {
     estimate_slot: Vec<u32>,
     mode: ReplayMode,
     max_weights: usize,
+    /// The order every subsystem has, when they all have the same one (0 otherwise): subsystem `i`'s block is then
+    /// `i n .. (i + 1) n`, and [`rates`](Self::rates) runs on blocks of a length known at compile time.
+    uniform_order: usize,
     /// Per subsystem, for the current segment: bit 0 — its own channel is attacked; bit 1 — a neighbour's is;
     /// bit 2 — its block is in `mirrored`. When neither of the first two, the controller's α and β equal the
     /// plant's and are evaluated once, on the truth.
@@ -85,6 +88,8 @@ impl<'a> ClosedLoop<'a> {
         }
         let layer = ChannelLayer::new(network.state_offsets().to_vec(), history_slot);
         let max_weights = system.controllers().iter().map(|c| c.weight_count()).max().unwrap_or(0);
+        let first_order = network.order(0);
+        let uniform_order = if (0..network.len()).all(|i| network.order(i) == first_order) { first_order } else { 0 };
         let switched = (0..network.len())
             .filter(|&i| system.controllers()[i].robust_law().switches())
             .map(|i| (i, [network.state_offsets()[i + 1] - 1, bound_start + i]))
@@ -101,6 +106,7 @@ impl<'a> ClosedLoop<'a> {
             estimate_slot,
             mode,
             max_weights,
+            uniform_order,
             attacked: vec![0; network.len()],
             marked: Vec::new(),
             mirrored: Vec::new(),
@@ -241,7 +247,7 @@ impl DelaySystem for ClosedLoop<'_> {
         if count >= PARALLEL_MIN_SUBSYSTEMS && rayon::current_num_threads() > 1 {
             self.rates_parallel(0..count, &inputs, out);
         } else {
-            self.rates(0..count, &inputs, &mut scratch.work, out);
+            self.rates_of_order(0..count, &inputs, &mut scratch.work, out);
         }
     }
 
@@ -319,7 +325,7 @@ impl ClosedLoop<'_> {
                 if work.len() < needed {
                     work.resize(needed, 0.0);
                 }
-                self.rates(range, inputs, &mut work, out);
+                self.rates_of_order(range, inputs, &mut work, out);
             });
             return;
         }
@@ -348,25 +354,54 @@ impl ClosedLoop<'_> {
         );
     }
 
+    /// [`rates`](Self::rates) for the network's order: monomorphised on orders 1–4 when every subsystem has the
+    /// same one, so the controller's loops over a state run a constant number of times.
+    fn rates_of_order(&self, range: std::ops::Range<usize>, inputs: &Inputs<'_>, work: &mut [f64], out: Rates<'_>) {
+        match self.uniform_order {
+            1 => self.rates::<1>(range, inputs, work, out),
+            2 => self.rates::<2>(range, inputs, work, out),
+            3 => self.rates::<3>(range, inputs, work, out),
+            4 => self.rates::<4>(range, inputs, work, out),
+            _ => self.rates::<0>(range, inputs, work, out),
+        }
+    }
+
+    /// Subsystem `i`'s block of the plant state: `i N .. (i + 1) N` when every subsystem has order `N > 0` (the
+    /// caller's promise, [`uniform_order`](Self::uniform_order)), else from the network's offsets.
+    #[inline(always)]
+    fn block<const N: usize>(&self, i: usize) -> std::ops::Range<usize> {
+        if N > 0 {
+            i * N..i * N + N
+        } else {
+            let offsets = self.system.network().state_offsets();
+            offsets[i]..offsets[i + 1]
+        }
+    }
+
     /// The rates of subsystems `range` (eq. 1, 13, 17): plant on the truth, controller on the received values.
-    /// `work` holds at least `2 p_max + 1` values.
-    fn rates(&self, range: std::ops::Range<usize>, inputs: &Inputs<'_>, work: &mut [f64], out: Rates<'_>) {
+    /// `work` holds at least `2 p_max + 1` values. `N > 0` only when every subsystem has order `N`.
+    fn rates<const N: usize>(
+        &self,
+        range: std::ops::Range<usize>,
+        inputs: &Inputs<'_>,
+        work: &mut [f64],
+        out: Rates<'_>,
+    ) {
         let network = self.system.network();
         let controllers = self.system.controllers();
-        let offsets = network.state_offsets();
         let (t, y) = (inputs.t, inputs.y);
         let x = &y[..self.plant_dimension];
-        let plant_base = offsets[range.start];
+        let plant_base = self.block::<N>(range.start).start;
         let weight_base = self.weight_offsets[range.start];
         for i in range.clone() {
             let weights_range = self.weight_range(i);
             let weights = &y[weights_range.clone()];
             let bound = y[self.bound_start + i];
             let p = weights.len();
-            let (output, nominal, interconnection) = self.subsystem_control::<true>(i, inputs, weights, bound, work);
+            let (output, nominal, interconnection) = self.subsystem_control::<true, N>(i, inputs, weights, bound, work);
             let local = i - range.start;
             out.controls[local] = output.control;
-            let block = offsets[i]..offsets[i + 1];
+            let block = self.block::<N>(i);
             let state = &x[block.clone()];
             let rate = &mut out.plant[block.start - plant_base..block.end - plant_base];
             let (last, shifted) = rate.split_last_mut().expect("a subsystem has order at least 1");
@@ -388,7 +423,7 @@ impl ClosedLoop<'_> {
     /// `TRUTH = false` (output samples, which read only the control) skips the plant's own α_i, β_i where they
     /// differ from the received ones, and returns the received ones in their place.
     #[inline]
-    fn subsystem_control<const TRUTH: bool>(
+    fn subsystem_control<const TRUTH: bool, const N: usize>(
         &self,
         i: usize,
         inputs: &Inputs<'_>,
@@ -399,10 +434,9 @@ impl ClosedLoop<'_> {
         let network = self.system.network();
         let controller = &self.system.controllers()[i];
         let dynamics = network.subsystem(i);
-        let offsets = network.state_offsets();
         let (t, received_all, past) = (inputs.t, inputs.received, inputs.past);
         let x = &inputs.y[..self.plant_dimension];
-        let block = offsets[i]..offsets[i + 1];
+        let block = self.block::<N>(i);
         let state = &x[block.clone()];
         let attacked = self.attacked[i];
         let received = if attacked & 1 != 0 { &received_all[block] } else { state };
@@ -482,7 +516,7 @@ impl ClosedLoop<'_> {
             let p = self.weight_range(i).len();
             let (weights, bound) = (&estimates[at..at + p], estimates[at + p]);
             at += p + 1;
-            let (output, _, _) = self.subsystem_control::<false>(i, &inputs, weights, bound, &mut scratch.work);
+            let (output, _, _) = self.subsystem_control::<false, 0>(i, &inputs, weights, bound, &mut scratch.work);
             scratch.controls[i] = output.control;
         }
     }

@@ -84,8 +84,21 @@ impl DivergenceWatch {
         let t = integrator.time();
         let t_previous = integrator.previous_time();
         let plant = closed_loop.plant_dimension();
-        // Divergence: the first component above the threshold (plant) or non-finite (anything).
         let state = integrator.state();
+        // The usual step: one pass without an early exit over everything, which finds nothing to report.
+        let limit = self.threshold.min(f64::MAX);
+        let (mut clean, mut largest) = (true, self.max_abs_state);
+        for value in &state[..plant] {
+            let magnitude = value.abs();
+            clean &= magnitude <= limit;
+            largest = largest.max(magnitude);
+        }
+        clean &= state[plant..].iter().chain(integrator.derivative()).fold(true, |finite, v| finite & v.is_finite());
+        if clean {
+            self.max_abs_state = largest;
+            return (t, last);
+        }
+        // Divergence: the first component above the threshold (plant) or non-finite (anything).
         let mut offending = None;
         for (index, value) in state.iter().enumerate() {
             if !value.is_finite() {
