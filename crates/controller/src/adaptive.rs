@@ -48,6 +48,18 @@ pub struct ControlOutput {
     pub switching: f64,
 }
 
+/// What the control law (eq. 13) takes from the received state alone, besides π_i
+/// ([`AdaptiveController::received_terms`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReceivedTerms {
+    /// `−γ z_n − z_n−1 + Σ_k (∂α_n−1/∂x_k) x_k+1`: ū_i,1 without α_i and β_i.
+    pub linear: f64,
+    /// z_i,n_i.
+    pub last_error: f64,
+    /// Ω_i.
+    pub bounding_value: f64,
+}
+
 /// The adaptive backstepping controller of one subsystem (eq. 13, 17), validated from
 /// [`ControllerSettings`](crate::ControllerSettings).
 #[derive(Debug, Clone)]
@@ -136,7 +148,8 @@ impl AdaptiveController {
     /// s the robust law's switching function (s = 1 as printed; [`RobustLaw`]),
     /// all evaluated at the state the controller received (`received`, with `nominal` = α(received) and
     /// `interconnection` = β of the received neighbour states). `basis_values` (length `p_i`) receives π(received)
-    /// for [`update_laws`](Self::update_laws).
+    /// for [`update_laws`](Self::update_laws). The same as [`received_terms`](Self::received_terms) followed by
+    /// [`control_from_terms`](Self::control_from_terms).
     #[inline(always)]
     pub fn control(
         &self,
@@ -147,16 +160,42 @@ impl AdaptiveController {
         bounding_parameter: f64,
         basis_values: &mut [f64],
     ) -> ControlOutput {
+        let terms = self.received_terms(received, basis_values);
+        self.control_from_terms(&terms, nominal, interconnection, weights, bounding_parameter, basis_values)
+    }
+
+    /// The part of the control law (eq. 13) that depends on the received state alone: the linear part of ū_1,
+    /// z_n, Ω(received), and π(received) into `basis_values` (length `p_i`). A caller evaluating many subsystems
+    /// can take these for several before [`control_from_terms`](Self::control_from_terms), so that the basis of
+    /// one and the weighted sum of another overlap.
+    #[inline(always)]
+    pub fn received_terms(&self, received: &[f64], basis_values: &mut [f64]) -> ReceivedTerms {
         let (linear, last_error) = self.design.linear_control(received);
         match &self.gaussian {
             Some(gaussian) => gaussian.evaluate(received, basis_values),
             None => self.basis.evaluate(received, basis_values),
         }
-        let approximation: f64 = weights.iter().zip(basis_values.iter()).map(|(w, p)| w * p).sum();
         let bounding_value = match self.standard_bound {
             Some(bound) => bound.evaluate(received),
             None => self.bounding.evaluate(received),
         };
+        ReceivedTerms { linear, last_error, bounding_value }
+    }
+
+    /// The control input of eq. 13/17 (see [`control`](Self::control)) from the terms of the received state and
+    /// `basis_values` = π(received), with the estimates `weights`, `bounding_parameter`.
+    #[inline(always)]
+    pub fn control_from_terms(
+        &self,
+        terms: &ReceivedTerms,
+        nominal: f64,
+        interconnection: f64,
+        weights: &[f64],
+        bounding_parameter: f64,
+        basis_values: &[f64],
+    ) -> ControlOutput {
+        let ReceivedTerms { linear, last_error, bounding_value } = *terms;
+        let approximation: f64 = weights.iter().zip(basis_values.iter()).map(|(w, p)| w * p).sum();
         let switching = self.switching(last_error, bounding_value);
         let control =
             linear - nominal - interconnection - approximation - bounding_parameter * bounding_value * switching;

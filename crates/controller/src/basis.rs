@@ -175,9 +175,11 @@ impl Basis for GaussianRbf {
             let p = out.len();
             let sum: f64 = x.iter().sum();
             let nf = n as f64;
-            // Nearest centre to the peak S/n; the cast truncates a non-negative value (no libm `round` call).
-            let peak = (sum * ladder.inverse_dimension_spacing - ladder.offset).clamp(0.0, (p - 1) as f64) as usize;
-            let centre = c0 + peak as f64 * delta;
+            // Nearest centre to the peak S/n: the cast truncates (no libm `round` call), saturating, with NaN to 0;
+            // the clamp then keeps it on a centre. Through i64, whose conversions are one instruction each way.
+            let position = (sum * ladder.inverse_dimension_spacing - ladder.offset) as i64;
+            let peak = position.clamp(0, p as i64 - 1) as usize;
+            let centre = c0 + peak as i64 as f64 * delta;
             let squared: f64 = x.iter().map(|v| (v - centre) * (v - centre)).sum();
             let value = (-squared * self.inverse_two_width_squared).exp();
             out[peak] = value;

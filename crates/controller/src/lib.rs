@@ -19,7 +19,7 @@ mod bounding;
 mod robust;
 mod settings;
 
-pub use adaptive::{AdaptiveController, ControlOutput, Projection, take_projection_acted};
+pub use adaptive::{AdaptiveController, ControlOutput, Projection, ReceivedTerms, take_projection_acted};
 pub use backstepping::BacksteppingDesign;
 pub use basis::{Basis, CentreLayout, GaussianRbf};
 pub use bounding::{BoundingFunction, StandardBound};

@@ -5,7 +5,7 @@
 //! straight from `y` and received ones from one buffer of the same layout.
 
 use resilient_anomaly::{AnomalySchedule, ChannelLayer, PastValues, ReplayMode, SegmentPlan};
-use resilient_controller::ControlOutput;
+use resilient_controller::{ControlOutput, ReceivedTerms};
 
 use crate::history::History;
 use crate::layout::Column;
@@ -226,7 +226,7 @@ impl DelaySystem for ClosedLoop<'_> {
         ClosedLoopScratch {
             received: vec![0.0; self.plant_dimension],
             controls: vec![0.0; self.system.controllers().len()],
-            work: vec![0.0; 2 * self.max_weights + 1],
+            work: vec![0.0; self.work_len()],
             held: if self.switched.is_empty() { Vec::new() } else { vec![f64::NAN; self.system.controllers().len()] },
         }
     }
@@ -319,7 +319,7 @@ impl ClosedLoop<'_> {
     /// Splits `range` in halves until chunks are small, evaluating the halves with `rayon::join`.
     fn rates_parallel(&self, range: std::ops::Range<usize>, inputs: &Inputs<'_>, out: Rates<'_>) {
         if range.len() <= PARALLEL_GRAIN {
-            let needed = 2 * self.max_weights + 1;
+            let needed = self.work_len();
             WORK.with(|work| {
                 let mut work = work.borrow_mut();
                 if work.len() < needed {
@@ -378,8 +378,19 @@ impl ClosedLoop<'_> {
         }
     }
 
+    /// The length of the per-evaluation work buffer: π_i of [`RATE_BLOCK`] subsystems, then one subsystem's delayed
+    /// estimates.
+    fn work_len(&self) -> usize {
+        (RATE_BLOCK + 1) * self.max_weights + 1
+    }
+
     /// The rates of subsystems `range` (eq. 1, 13, 17): plant on the truth, controller on the received values.
-    /// `work` holds at least `2 p_max + 1` values. `N > 0` only when every subsystem has order `N`.
+    /// `work` holds at least [`work_len`](Self::work_len) values. `N > 0` only when every subsystem has order `N`.
+    ///
+    /// The subsystems go in blocks of [`RATE_BLOCK`]: first what each controller takes from its received state
+    /// (α_i, β_i, π_i, Ω_i), then, for each, the weighted sum θ̂ᵀπ, the control and the rates. Each subsystem's
+    /// arithmetic is the same as one at a time; the two passes let the processor overlap the dependent chains of
+    /// the basis recurrence and of the weighted sum of different subsystems.
     fn rates<const N: usize>(
         &self,
         range: std::ops::Range<usize>,
@@ -393,103 +404,149 @@ impl ClosedLoop<'_> {
         let x = &y[..self.plant_dimension];
         let plant_base = self.block::<N>(range.start).start;
         let weight_base = self.weight_offsets[range.start];
-        for i in range.clone() {
-            let weights_range = self.weight_range(i);
-            let weights = &y[weights_range.clone()];
-            let bound = y[self.bound_start + i];
-            let p = weights.len();
-            let (output, nominal, interconnection) = self.subsystem_control::<true, N>(i, inputs, weights, bound, work);
-            let local = i - range.start;
-            out.controls[local] = output.control;
-            let block = self.block::<N>(i);
-            let state = &x[block.clone()];
-            let rate = &mut out.plant[block.start - plant_base..block.end - plant_base];
-            let (last, shifted) = rate.split_last_mut().expect("a subsystem has order at least 1");
-            // x_ij' = x_i,j+1 (eq. 1), element by element: a block is a few values, not worth a `memcpy` call.
-            for (rate, value) in shifted.iter_mut().zip(&state[1..]) {
-                *rate = *value;
+        let stride = self.max_weights;
+        let (basis_block, delayed_estimates) = work.split_at_mut(RATE_BLOCK * stride);
+        let mut first = range.start;
+        while first < range.end {
+            let last = range.end.min(first + RATE_BLOCK);
+            let mut received = [Received::default(); RATE_BLOCK];
+            for (i, (received, basis_values)) in
+                (first..last).zip(received.iter_mut().zip(basis_block.chunks_mut(stride)))
+            {
+                let p = self.weight_range(i).len();
+                *received = self.received::<true, N>(i, inputs, &mut basis_values[..p]);
             }
-            let dynamics = network.subsystem(i);
-            *last = nominal + output.control + dynamics.model_uncertainty(state, t) + interconnection;
-            let weight_block = &mut out.weights[weights_range.start - weight_base..][..p];
-            out.bounds[local] = controllers[i].update_laws(&output, &work[..p], weights, bound, weight_block);
+            for (i, (received, basis_values)) in (first..last).zip(received.iter().zip(basis_block.chunks(stride))) {
+                let weights_range = self.weight_range(i);
+                let weights = &y[weights_range.clone()];
+                let bound = y[self.bound_start + i];
+                let p = weights.len();
+                let basis_values = &basis_values[..p];
+                let output =
+                    self.subsystem_output(i, inputs, received, weights, bound, basis_values, delayed_estimates);
+                let local = i - range.start;
+                out.controls[local] = output.control;
+                let block = self.block::<N>(i);
+                let state = &x[block.clone()];
+                let rate = &mut out.plant[block.start - plant_base..block.end - plant_base];
+                let (last, shifted) = rate.split_last_mut().expect("a subsystem has order at least 1");
+                // x_ij' = x_i,j+1 (eq. 1), element by element: a block is a few values, not worth a `memcpy` call.
+                for (rate, value) in shifted.iter_mut().zip(&state[1..]) {
+                    *rate = *value;
+                }
+                let dynamics = network.subsystem(i);
+                *last = received.nominal_true
+                    + output.control
+                    + dynamics.model_uncertainty(state, t)
+                    + received.interconnection_true;
+                let weight_block = &mut out.weights[weights_range.start - weight_base..][..p];
+                out.bounds[local] = controllers[i].update_laws(&output, basis_values, weights, bound, weight_block);
+            }
+            first = last;
         }
     }
 
-    /// Subsystem `i`'s control (eq. 13, 17) from what it received (eq. 25, 27), with its current estimates
-    /// `weights`, `bound` (or, in `controller` replay mode while replayed, those of τ ago from the history).
-    /// Returns the control output and the plant's own α_i(x_i), β_i(x̄_i) on the truth (computed once when nothing
-    /// it reads is attacked). Leaves π_i(received) in `work[..p_i]`.
+    /// What subsystem `i`'s control takes from what it received (eq. 25, 27): α_i, β_i and the terms of
+    /// [`ReceivedTerms`], with π_i(received) into `basis_values` (length `p_i`); and the plant's own α_i(x_i),
+    /// β_i(x̄_i) on the truth (computed once when nothing it reads is attacked).
     /// `TRUTH = false` (output samples, which read only the control) skips the plant's own α_i, β_i where they
     /// differ from the received ones, and returns the received ones in their place.
     #[inline]
-    fn subsystem_control<const TRUTH: bool, const N: usize>(
+    fn received<const TRUTH: bool, const N: usize>(
         &self,
         i: usize,
         inputs: &Inputs<'_>,
-        weights: &[f64],
-        bound: f64,
-        work: &mut [f64],
-    ) -> (ControlOutput, f64, f64) {
+        basis_values: &mut [f64],
+    ) -> Received {
         let network = self.system.network();
-        let controller = &self.system.controllers()[i];
         let dynamics = network.subsystem(i);
-        let (t, received_all, past) = (inputs.t, inputs.received, inputs.past);
+        let received_all = inputs.received;
         let x = &inputs.y[..self.plant_dimension];
         let block = self.block::<N>(i);
         let state = &x[block.clone()];
         let attacked = self.attacked[i];
         let received = if attacked & 1 != 0 { &received_all[block] } else { state };
-        let (nominal_true, nominal_received) = if attacked & 1 == 0 {
+        let (nominal_true, nominal) = if attacked & 1 == 0 {
             let nominal = dynamics.nominal_dynamics(state);
             (nominal, nominal)
         } else {
             let received = dynamics.nominal_dynamics(received);
             (if TRUTH { dynamics.nominal_dynamics(state) } else { received }, received)
         };
-        let (interconnection_true, interconnection_received) = if attacked & 2 == 0 {
+        let (interconnection_true, interconnection) = if attacked & 2 == 0 {
             let interconnection = dynamics.interconnection(&network.neighbour_states(x, i));
             (interconnection, interconnection)
         } else {
             let received = dynamics.interconnection(&network.neighbour_states(received_all, i));
             (if TRUTH { dynamics.interconnection(&network.neighbour_states(x, i)) } else { received }, received)
         };
+        let terms = self.system.controllers()[i].received_terms(received, basis_values);
+        Received { terms, nominal, interconnection, nominal_true, interconnection_true }
+    }
+
+    /// Subsystem `i`'s control (eq. 13, 17) from what it received (`received`, `basis_values` = π_i), with its
+    /// current estimates `weights`, `bound` (or, in `controller` replay mode while replayed, those of τ ago from
+    /// the history, read into `delayed_estimates`, of at least `p_i + 1` values).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn subsystem_output(
+        &self,
+        i: usize,
+        inputs: &Inputs<'_>,
+        received: &Received,
+        weights: &[f64],
+        bound: f64,
+        basis_values: &[f64],
+        delayed_estimates: &mut [f64],
+    ) -> ControlOutput {
+        let controller = &self.system.controllers()[i];
         let p = weights.len();
-        let (basis_values, delayed_estimates) = work.split_at_mut(self.max_weights);
-        let basis_values = &mut basis_values[..p];
         let slot = self.estimate_slot[i];
         let delayed = match self.mode {
             ReplayMode::Controller if slot != u32::MAX => {
-                self.layer.replay_time(self.schedule, i, t).map(|s| (slot as usize, s))
+                self.layer.replay_time(self.schedule, i, inputs.t).map(|s| (slot as usize, s))
             }
             _ => None,
         };
+        let (nominal, interconnection) = (received.nominal, received.interconnection);
         let (output, bound_used) = if let Some((slot, s)) = delayed {
             // Eq. 25 read literally: ū_i(t − τ) uses θ̂_i(t − τ), λ̂_i(t − τ).
             let estimates = &mut delayed_estimates[..p + 1];
-            past.past(slot, s, estimates);
+            inputs.past.past(slot, s, estimates);
             let (delayed_weights, delayed_bound) = estimates.split_at(p);
-            let output = controller.control(
-                received,
-                nominal_received,
-                interconnection_received,
+            let output = controller.control_from_terms(
+                &received.terms,
+                nominal,
+                interconnection,
                 delayed_weights,
                 delayed_bound[0],
                 basis_values,
             );
             (output, delayed_bound[0])
         } else {
-            (
-                controller.control(received, nominal_received, interconnection_received, weights, bound, basis_values),
-                bound,
-            )
+            let terms = &received.terms;
+            (controller.control_from_terms(terms, nominal, interconnection, weights, bound, basis_values), bound)
         };
-        let output = match inputs.held.get(i) {
+        match inputs.held.get(i) {
             Some(&held) if !held.is_nan() => output.with_switching(held, bound_used),
             _ => output,
-        };
-        (output, nominal_true, interconnection_true)
+        }
     }
+}
+
+/// Subsystems per block of [`ClosedLoop::rates`]'s two passes.
+const RATE_BLOCK: usize = 8;
+
+/// What subsystem `i`'s control takes from the received state, from the first pass of [`ClosedLoop::rates`].
+#[derive(Debug, Clone, Copy, Default)]
+struct Received {
+    terms: ReceivedTerms,
+    /// α_i and β_i at the received states.
+    nominal: f64,
+    interconnection: f64,
+    /// α_i and β_i at the true states (the plant's).
+    nominal_true: f64,
+    interconnection_true: f64,
 }
 
 impl ClosedLoop<'_> {
@@ -516,7 +573,10 @@ impl ClosedLoop<'_> {
             let p = self.weight_range(i).len();
             let (weights, bound) = (&estimates[at..at + p], estimates[at + p]);
             at += p + 1;
-            let (output, _, _) = self.subsystem_control::<false, 0>(i, &inputs, weights, bound, &mut scratch.work);
+            let (basis_values, delayed_estimates) = scratch.work.split_at_mut(self.max_weights);
+            let basis_values = &mut basis_values[..p];
+            let received = self.received::<false, 0>(i, &inputs, basis_values);
+            let output = self.subsystem_output(i, &inputs, &received, weights, bound, basis_values, delayed_estimates);
             scratch.controls[i] = output.control;
         }
     }
