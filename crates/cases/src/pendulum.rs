@@ -117,30 +117,69 @@ impl PendulumUncertainty {
 /// order of the subsystem's neighbour list).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pendulum {
-    /// Mass m_i.
-    pub mass: f64,
-    /// Length l_i.
-    pub length: f64,
-    /// g (10 in the paper).
-    pub gravity: f64,
-    /// G (9.81 in the paper).
-    pub reference_gravity: f64,
-    /// The damping constant the paper calls M (2), here M_p to keep M for the number of subsystems.
-    pub damping: f64,
-    /// η_i.
-    pub uncertainty: PendulumUncertainty,
-    /// χ_ij, one per neighbour.
-    pub couplings: Vec<Coupling>,
+    mass: f64,
+    length: f64,
+    gravity: f64,
+    reference_gravity: f64,
+    damping: f64,
+    uncertainty: PendulumUncertainty,
+    couplings: Vec<Coupling>,
+    /// m g l / G, the coefficient of −sin x_1 in α_i.
+    stiffness: f64,
+    /// M_p / G, the coefficient of −x_2 in α_i.
+    damping_rate: f64,
 }
 
 impl Pendulum {
     /// The paper's constants g = 10, G = 9.81, M_p = 2 with mass `mass` and length `length`.
     pub fn paper(mass: f64, length: f64, uncertainty: PendulumUncertainty, couplings: Vec<Coupling>) -> Self {
-        Self { mass, length, gravity: 10.0, reference_gravity: 9.81, damping: 2.0, uncertainty, couplings }
+        let (gravity, reference_gravity, damping) = (10.0, 9.81, 2.0);
+        Self {
+            mass,
+            length,
+            gravity,
+            reference_gravity,
+            damping,
+            uncertainty,
+            couplings,
+            stiffness: mass * gravity * length / reference_gravity,
+            damping_rate: damping / reference_gravity,
+        }
     }
 
-    fn stiffness(&self) -> f64 {
-        self.mass * self.gravity * self.length / self.reference_gravity
+    /// Mass m_i.
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// Length l_i.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// g (10 in the paper).
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+
+    /// G (9.81 in the paper).
+    pub fn reference_gravity(&self) -> f64 {
+        self.reference_gravity
+    }
+
+    /// The damping constant the paper calls M (2), here M_p to keep M for the number of subsystems.
+    pub fn damping(&self) -> f64 {
+        self.damping
+    }
+
+    /// η_i.
+    pub fn uncertainty(&self) -> PendulumUncertainty {
+        self.uncertainty
+    }
+
+    /// χ_ij, one per neighbour.
+    pub fn couplings(&self) -> &[Coupling] {
+        &self.couplings
     }
 }
 
@@ -151,7 +190,7 @@ impl SubsystemDynamics for Pendulum {
 
     #[inline]
     fn nominal_dynamics(&self, x: &[f64]) -> f64 {
-        -self.stiffness() * x[0].sin() - self.damping / self.reference_gravity * x[1]
+        -self.stiffness * x[0].sin() - self.damping_rate * x[1]
     }
 
     #[inline]
@@ -165,8 +204,8 @@ impl SubsystemDynamics for Pendulum {
     }
 
     fn nominal_gradient(&self, x: &[f64], gradient: &mut [f64]) -> bool {
-        gradient[0] = -self.stiffness() * x[0].cos();
-        gradient[1] = -self.damping / self.reference_gravity;
+        gradient[0] = -self.stiffness * x[0].cos();
+        gradient[1] = -self.damping_rate;
         true
     }
 

@@ -214,8 +214,11 @@ impl AdaptiveController {
         weight_rate: &mut [f64],
     ) -> f64 {
         let z = output.last_error;
-        for ((rate, gain), value) in weight_rate.iter_mut().zip(self.weight_adaptation_gain.iter()).zip(basis_values) {
-            *rate = gain * z * value;
+        // Indexed over one length: no minimum of three lengths to take, and a loop short enough to run unvectorised.
+        let p = weight_rate.len();
+        let (gains, values) = (&self.weight_adaptation_gain[..p], &basis_values[..p]);
+        for k in 0..p {
+            weight_rate[k] = gains[k] * z * values[k];
         }
         let mut bounding_rate = self.bounding_adaptation_gain * z * output.bounding_value * output.switching;
         if let Some(projection) = self.projection {

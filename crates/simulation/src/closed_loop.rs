@@ -410,18 +410,18 @@ impl ClosedLoop<'_> {
         while first < range.end {
             let last = range.end.min(first + RATE_BLOCK);
             let mut received = [Received::default(); RATE_BLOCK];
-            for (i, (received, basis_values)) in
-                (first..last).zip(received.iter_mut().zip(basis_block.chunks_mut(stride)))
-            {
+            for i in first..last {
                 let p = self.weight_range(i).len();
-                *received = self.received::<true, N>(i, inputs, &mut basis_values[..p]);
+                let basis_values = &mut basis_block[(i - first) * stride..][..p];
+                received[i - first] = self.received::<true, N>(i, inputs, basis_values);
             }
-            for (i, (received, basis_values)) in (first..last).zip(received.iter().zip(basis_block.chunks(stride))) {
+            for i in first..last {
                 let weights_range = self.weight_range(i);
                 let weights = &y[weights_range.clone()];
                 let bound = y[self.bound_start + i];
                 let p = weights.len();
-                let basis_values = &basis_values[..p];
+                let basis_values = &basis_block[(i - first) * stride..][..p];
+                let received = &received[i - first];
                 let output =
                     self.subsystem_output(i, inputs, received, weights, bound, basis_values, delayed_estimates);
                 let local = i - range.start;
