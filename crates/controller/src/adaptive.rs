@@ -195,7 +195,7 @@ impl AdaptiveController {
         basis_values: &[f64],
     ) -> ControlOutput {
         let ReceivedTerms { linear, last_error, bounding_value } = *terms;
-        let approximation: f64 = weights.iter().zip(basis_values.iter()).map(|(w, p)| w * p).sum();
+        let approximation = weighted_sum(weights, basis_values);
         let switching = self.switching(last_error, bounding_value);
         let control =
             linear - nominal - interconnection - approximation - bounding_parameter * bounding_value * switching;
@@ -246,6 +246,27 @@ impl AdaptiveController {
         }
         bounding_rate
     }
+}
+
+/// θ̂ᵀπ = Σ_k θ̂_k π_k, summed in the order k = 0, 1, …, p − 1 from the neutral element of `f64`'s
+/// [`Sum`](std::iter::Sum), exactly as `weights.iter().zip(basis_values).map(|(w, p)| w * p).sum()`; the products
+/// are taken two at a time (one vector instruction), the additions one after the other. `basis_values` holds at
+/// least `weights.len()` values.
+#[inline(always)]
+fn weighted_sum(weights: &[f64], basis_values: &[f64]) -> f64 {
+    let basis_values = &basis_values[..weights.len()];
+    let mut sum = std::iter::empty::<f64>().sum::<f64>();
+    let pairs = weights.chunks_exact(2);
+    let rest = pairs.remainder();
+    for (w, b) in pairs.zip(basis_values.chunks_exact(2)) {
+        let (first, second) = (w[0] * b[0], w[1] * b[1]);
+        sum += first;
+        sum += second;
+    }
+    if let [w] = rest {
+        sum += w * basis_values[basis_values.len() - 1];
+    }
+    sum
 }
 
 /// Whether ‖θ̂‖² ≥ θ̄², decided exactly as the sum `Σ_k θ̂_k²` taken in order decides it. A four-lane sum (no
@@ -350,6 +371,24 @@ mod tests {
         let out = c.control(&x, 0.7, -0.4, &weights, 1.5, &mut pi);
         let lambda_rate = c.update_laws(&out, &pi, &weights, 1.5, &mut [0.0; 3]);
         assert_abs_diff_eq!(lambda_rate, 0.1 * omega, epsilon = 1e-15);
+    }
+
+    /// The pairwise products summed in order are the iterator's sum bit for bit, signed zeros included.
+    #[test]
+    fn the_weighted_sum_is_the_ordered_sum() {
+        let ordered = |w: &[f64], b: &[f64]| w.iter().zip(b).map(|(w, p)| w * p).sum::<f64>();
+        for p in 0..13 {
+            for k in 0..300 {
+                let value = |j: usize, scale: f64| scale * ((k * 37 + j * 11) as f64 * 0.618).sin().powi(3) * 1e3;
+                let w: Vec<f64> = (0..p).map(|j| value(j, 1.0)).collect();
+                let b: Vec<f64> = (0..p).map(|j| value(j + 5, 1e-3)).collect();
+                assert_eq!(weighted_sum(&w, &b).to_bits(), ordered(&w, &b).to_bits(), "p = {p}, k = {k}");
+            }
+            for zero in [0.0, -0.0] {
+                let (w, b) = (vec![zero; p], vec![1.0; p]);
+                assert_eq!(weighted_sum(&w, &b).to_bits(), ordered(&w, &b).to_bits(), "zeros, p = {p}");
+            }
+        }
     }
 
     #[test]
