@@ -5,8 +5,7 @@
 //! straight from `y` and received ones from one buffer of the same layout.
 
 use resilient_anomaly::{AnomalySchedule, ChannelLayer, PastValues, ReplayMode, SegmentPlan};
-use resilient_controller::{AdaptiveController, ControlOutput, ReceivedTerms};
-use resilient_model::{NeighbourStates, SubsystemDynamics};
+use resilient_controller::{ControlOutput, ReceivedTerms};
 
 use crate::history::History;
 use crate::layout::Column;
@@ -17,8 +16,6 @@ use crate::system::DelaySystem;
 #[derive(Debug)]
 pub struct ClosedLoop<'a> {
     system: &'a ClosedLoopSystem,
-    /// Per subsystem, what every evaluation reads of it, gathered once.
-    subsystems: Vec<SubsystemParts<'a>>,
     schedule: &'a AnomalySchedule,
     plan: SegmentPlan,
     layer: ChannelLayer,
@@ -97,16 +94,8 @@ impl<'a> ClosedLoop<'a> {
             .filter(|&i| system.controllers()[i].robust_law().switches())
             .map(|i| (i, [network.state_offsets()[i + 1] - 1, bound_start + i]))
             .collect();
-        let subsystems = (0..network.len())
-            .map(|i| SubsystemParts {
-                dynamics: network.subsystem(i),
-                controller: &system.controllers()[i],
-                neighbours: network.neighbours(i),
-            })
-            .collect();
         Self {
             system,
-            subsystems,
             schedule,
             plan: SegmentPlan::new(schedule, horizon),
             layer,
@@ -409,6 +398,8 @@ impl ClosedLoop<'_> {
         work: &mut [f64],
         out: Rates<'_>,
     ) {
+        let network = self.system.network();
+        let controllers = self.system.controllers();
         let (t, y) = (inputs.t, inputs.y);
         let x = &y[..self.plant_dimension];
         let plant_base = self.block::<N>(range.start).start;
@@ -443,13 +434,13 @@ impl ClosedLoop<'_> {
                 for (rate, value) in shifted.iter_mut().zip(&state[1..]) {
                     *rate = *value;
                 }
-                let parts = &self.subsystems[i];
+                let dynamics = network.subsystem(i);
                 *last = received.nominal_true
                     + output.control
-                    + parts.dynamics.model_uncertainty(state, t)
+                    + dynamics.model_uncertainty(state, t)
                     + received.interconnection_true;
                 let weight_block = &mut out.weights[weights_range.start - weight_base..][..p];
-                out.bounds[local] = parts.controller.update_laws(&output, basis_values, weights, bound, weight_block);
+                out.bounds[local] = controllers[i].update_laws(&output, basis_values, weights, bound, weight_block);
             }
             first = last;
         }
@@ -467,9 +458,8 @@ impl ClosedLoop<'_> {
         inputs: &Inputs<'_>,
         basis_values: &mut [f64],
     ) -> Received {
-        let parts = &self.subsystems[i];
-        let (dynamics, offsets) = (parts.dynamics, self.system.network().state_offsets());
-        let neighbours = |states| NeighbourStates::new(states, offsets, parts.neighbours);
+        let network = self.system.network();
+        let dynamics = network.subsystem(i);
         let received_all = inputs.received;
         let x = &inputs.y[..self.plant_dimension];
         let block = self.block::<N>(i);
@@ -484,13 +474,13 @@ impl ClosedLoop<'_> {
             (if TRUTH { dynamics.nominal_dynamics(state) } else { received }, received)
         };
         let (interconnection_true, interconnection) = if attacked & 2 == 0 {
-            let interconnection = dynamics.interconnection(&neighbours(x));
+            let interconnection = dynamics.interconnection(&network.neighbour_states(x, i));
             (interconnection, interconnection)
         } else {
-            let received = dynamics.interconnection(&neighbours(received_all));
-            (if TRUTH { dynamics.interconnection(&neighbours(x)) } else { received }, received)
+            let received = dynamics.interconnection(&network.neighbour_states(received_all, i));
+            (if TRUTH { dynamics.interconnection(&network.neighbour_states(x, i)) } else { received }, received)
         };
-        let terms = parts.controller.received_terms(received, basis_values);
+        let terms = self.system.controllers()[i].received_terms(received, basis_values);
         Received { terms, nominal, interconnection, nominal_true, interconnection_true }
     }
 
@@ -509,7 +499,7 @@ impl ClosedLoop<'_> {
         basis_values: &[f64],
         delayed_estimates: &mut [f64],
     ) -> ControlOutput {
-        let controller = self.subsystems[i].controller;
+        let controller = &self.system.controllers()[i];
         let p = weights.len();
         let slot = self.estimate_slot[i];
         let delayed = match self.mode {
@@ -542,14 +532,6 @@ impl ClosedLoop<'_> {
             _ => output,
         }
     }
-}
-
-/// What an evaluation reads of one subsystem: its dynamics, its controller and its neighbour list.
-#[derive(Debug, Clone, Copy)]
-struct SubsystemParts<'a> {
-    dynamics: &'a dyn SubsystemDynamics,
-    controller: &'a AdaptiveController,
-    neighbours: &'a [u32],
 }
 
 /// Subsystems per block of [`ClosedLoop::rates`]'s two passes.
