@@ -48,6 +48,18 @@ pub struct ControlOutput {
     pub switching: f64,
 }
 
+/// What the control law (eq. 13) takes from the received state alone, besides π_i
+/// ([`AdaptiveController::received_terms`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReceivedTerms {
+    /// `−γ z_n − z_n−1 + Σ_k (∂α_n−1/∂x_k) x_k+1`: ū_i,1 without α_i and β_i.
+    pub linear: f64,
+    /// z_i,n_i.
+    pub last_error: f64,
+    /// Ω_i.
+    pub bounding_value: f64,
+}
+
 /// The adaptive backstepping controller of one subsystem (eq. 13, 17), validated from
 /// [`ControllerSettings`](crate::ControllerSettings).
 #[derive(Debug, Clone)]
@@ -136,7 +148,8 @@ impl AdaptiveController {
     /// s the robust law's switching function (s = 1 as printed; [`RobustLaw`]),
     /// all evaluated at the state the controller received (`received`, with `nominal` = α(received) and
     /// `interconnection` = β of the received neighbour states). `basis_values` (length `p_i`) receives π(received)
-    /// for [`update_laws`](Self::update_laws).
+    /// for [`update_laws`](Self::update_laws). The same as [`received_terms`](Self::received_terms) followed by
+    /// [`control_from_terms`](Self::control_from_terms).
     #[inline(always)]
     pub fn control(
         &self,
@@ -147,16 +160,42 @@ impl AdaptiveController {
         bounding_parameter: f64,
         basis_values: &mut [f64],
     ) -> ControlOutput {
+        let terms = self.received_terms(received, basis_values);
+        self.control_from_terms(&terms, nominal, interconnection, weights, bounding_parameter, basis_values)
+    }
+
+    /// The part of the control law (eq. 13) that depends on the received state alone: the linear part of ū_1,
+    /// z_n, Ω(received), and π(received) into `basis_values` (length `p_i`). A caller evaluating many subsystems
+    /// can take these for several before [`control_from_terms`](Self::control_from_terms), so that the basis of
+    /// one and the weighted sum of another overlap.
+    #[inline(always)]
+    pub fn received_terms(&self, received: &[f64], basis_values: &mut [f64]) -> ReceivedTerms {
         let (linear, last_error) = self.design.linear_control(received);
         match &self.gaussian {
             Some(gaussian) => gaussian.evaluate(received, basis_values),
             None => self.basis.evaluate(received, basis_values),
         }
-        let approximation: f64 = weights.iter().zip(basis_values.iter()).map(|(w, p)| w * p).sum();
         let bounding_value = match self.standard_bound {
             Some(bound) => bound.evaluate(received),
             None => self.bounding.evaluate(received),
         };
+        ReceivedTerms { linear, last_error, bounding_value }
+    }
+
+    /// The control input of eq. 13/17 (see [`control`](Self::control)) from the terms of the received state and
+    /// `basis_values` = π(received), with the estimates `weights`, `bounding_parameter`.
+    #[inline(always)]
+    pub fn control_from_terms(
+        &self,
+        terms: &ReceivedTerms,
+        nominal: f64,
+        interconnection: f64,
+        weights: &[f64],
+        bounding_parameter: f64,
+        basis_values: &[f64],
+    ) -> ControlOutput {
+        let ReceivedTerms { linear, last_error, bounding_value } = *terms;
+        let approximation = weighted_sum(weights, basis_values);
         let switching = self.switching(last_error, bounding_value);
         let control =
             linear - nominal - interconnection - approximation - bounding_parameter * bounding_value * switching;
@@ -175,8 +214,11 @@ impl AdaptiveController {
         weight_rate: &mut [f64],
     ) -> f64 {
         let z = output.last_error;
-        for ((rate, gain), value) in weight_rate.iter_mut().zip(self.weight_adaptation_gain.iter()).zip(basis_values) {
-            *rate = gain * z * value;
+        // Indexed over one length: no minimum of three lengths to take, and a loop short enough to run unvectorised.
+        let p = weight_rate.len();
+        let (gains, values) = (&self.weight_adaptation_gain[..p], &basis_values[..p]);
+        for k in 0..p {
+            weight_rate[k] = gains[k] * z * values[k];
         }
         let mut bounding_rate = self.bounding_adaptation_gain * z * output.bounding_value * output.switching;
         if let Some(projection) = self.projection {
@@ -204,6 +246,27 @@ impl AdaptiveController {
         }
         bounding_rate
     }
+}
+
+/// θ̂ᵀπ = Σ_k θ̂_k π_k, summed in the order k = 0, 1, …, p − 1 from the neutral element of `f64`'s
+/// [`Sum`](std::iter::Sum), exactly as `weights.iter().zip(basis_values).map(|(w, p)| w * p).sum()`; the products
+/// are taken two at a time (one vector instruction), the additions one after the other. `basis_values` holds at
+/// least `weights.len()` values.
+#[inline(always)]
+fn weighted_sum(weights: &[f64], basis_values: &[f64]) -> f64 {
+    let basis_values = &basis_values[..weights.len()];
+    let mut sum = std::iter::empty::<f64>().sum::<f64>();
+    let pairs = weights.chunks_exact(2);
+    let rest = pairs.remainder();
+    for (w, b) in pairs.zip(basis_values.chunks_exact(2)) {
+        let (first, second) = (w[0] * b[0], w[1] * b[1]);
+        sum += first;
+        sum += second;
+    }
+    if let [w] = rest {
+        sum += w * basis_values[basis_values.len() - 1];
+    }
+    sum
 }
 
 /// Whether ‖θ̂‖² ≥ θ̄², decided exactly as the sum `Σ_k θ̂_k²` taken in order decides it. A four-lane sum (no
@@ -308,6 +371,24 @@ mod tests {
         let out = c.control(&x, 0.7, -0.4, &weights, 1.5, &mut pi);
         let lambda_rate = c.update_laws(&out, &pi, &weights, 1.5, &mut [0.0; 3]);
         assert_abs_diff_eq!(lambda_rate, 0.1 * omega, epsilon = 1e-15);
+    }
+
+    /// The pairwise products summed in order are the iterator's sum bit for bit, signed zeros included.
+    #[test]
+    fn the_weighted_sum_is_the_ordered_sum() {
+        let ordered = |w: &[f64], b: &[f64]| w.iter().zip(b).map(|(w, p)| w * p).sum::<f64>();
+        for p in 0..13 {
+            for k in 0..300 {
+                let value = |j: usize, scale: f64| scale * ((k * 37 + j * 11) as f64 * 0.618).sin().powi(3) * 1e3;
+                let w: Vec<f64> = (0..p).map(|j| value(j, 1.0)).collect();
+                let b: Vec<f64> = (0..p).map(|j| value(j + 5, 1e-3)).collect();
+                assert_eq!(weighted_sum(&w, &b).to_bits(), ordered(&w, &b).to_bits(), "p = {p}, k = {k}");
+            }
+            for zero in [0.0, -0.0] {
+                let (w, b) = (vec![zero; p], vec![1.0; p]);
+                assert_eq!(weighted_sum(&w, &b).to_bits(), ordered(&w, &b).to_bits(), "zeros, p = {p}");
+            }
+        }
     }
 
     #[test]

@@ -163,17 +163,23 @@ impl Basis for GaussianRbf {
     /// constant factor `exp(−nΔ²/σ²)`. The recurrence starts at the centre nearest the peak `S/n` and walks
     /// outwards, where the values only decrease, so nothing overflows and an underflow to 0 is exact to the last
     /// bit that matters (tested against the direct formula to 1e-14 relative per unit of exponent).
+    ///
+    /// The dimension is taken from `x` (of length `n`), so a caller whose state has a length known at compile time
+    /// gets loops over it of a constant count.
     #[inline(always)]
     fn evaluate(&self, x: &[f64], out: &mut [f64]) {
-        let n = self.dimension;
+        let n = x.len();
+        debug_assert_eq!(n, self.dimension);
         if let Some(ladder) = self.ladder {
             let (c0, delta, factor) = (ladder.first, ladder.spacing, ladder.factor);
             let p = out.len();
             let sum: f64 = x.iter().sum();
             let nf = n as f64;
-            // Nearest centre to the peak S/n; the cast truncates a non-negative value (no libm `round` call).
-            let peak = (sum * ladder.inverse_dimension_spacing - ladder.offset).clamp(0.0, (p - 1) as f64) as usize;
-            let centre = c0 + peak as f64 * delta;
+            // Nearest centre to the peak S/n: the cast truncates (no libm `round` call), saturating, with NaN to 0;
+            // the clamp then keeps it on a centre. Through i64, whose conversions are one instruction each way.
+            let position = (sum * ladder.inverse_dimension_spacing - ladder.offset) as i64;
+            let peak = position.clamp(0, p as i64 - 1) as usize;
+            let centre = c0 + peak as i64 as f64 * delta;
             let squared: f64 = x.iter().map(|v| (v - centre) * (v - centre)).sum();
             let value = (-squared * self.inverse_two_width_squared).exp();
             out[peak] = value;
