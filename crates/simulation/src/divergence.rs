@@ -93,7 +93,7 @@ impl DivergenceWatch {
             clean &= magnitude <= limit;
             largest = largest.max(magnitude);
         }
-        clean &= state[plant..].iter().chain(integrator.derivative()).fold(true, |finite, v| finite & v.is_finite());
+        clean &= all_finite(&state[plant..]) & all_finite(integrator.derivative());
         if clean {
             self.max_abs_state = largest;
             return (t, last);
@@ -183,6 +183,21 @@ impl DivergenceWatch {
     }
 }
 
+/// Whether every value is finite: v·0 is ±0 for a finite v and NaN otherwise, and a NaN survives every sum. Four
+/// independent sums, so the loop runs on vector instructions.
+fn all_finite(values: &[f64]) -> bool {
+    let mut lanes = [0.0f64; 4];
+    let chunks = values.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, value) in lanes.iter_mut().zip(chunk) {
+            *lane += value * 0.0;
+        }
+    }
+    let tail: f64 = rest.iter().map(|value| value * 0.0).sum();
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail == 0.0
+}
+
 /// The first time in `[a, b]` where |component| exceeds `threshold`, by bisection on the continuous extension.
 fn crossing_time<I: Integrator>(integrator: &I, component: usize, a: f64, b: f64, threshold: f64) -> f64 {
     let (mut low, mut high) = (a, b);
@@ -201,4 +216,25 @@ fn crossing_time<I: Integrator>(integrator: &I, component: usize, a: f64, b: f64
         }
     }
     high
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn all_finite_finds_any_non_finite_value_at_any_position() {
+        for length in 0..11 {
+            let mut values: Vec<f64> = (0..length).map(|k| 1e300 * (k as f64 - 4.5)).collect();
+            assert!(all_finite(&values), "length {length}");
+            for position in 0..length {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let kept = std::mem::replace(&mut values[position], bad);
+                    assert!(!all_finite(&values), "{bad} at {position} of {length}");
+                    values[position] = kept;
+                }
+            }
+        }
+        assert!(all_finite(&[f64::MAX, -f64::MAX, -0.0, f64::MIN_POSITIVE]));
+    }
 }
