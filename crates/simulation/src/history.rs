@@ -7,6 +7,8 @@
 //! `τ_max / h` segments per recorded component. Written by hand because the replay semantics (a constant initial
 //! past, exact segment boundaries at breakpoints, pruning at `t − τ_max`) are the heart of this project.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use resilient_anomaly::PastValues;
 
 /// The maximum number of power-basis coefficients per component and segment (degree 4).
@@ -25,6 +27,21 @@ pub struct History {
     data: Vec<f64>,
     head: usize,
     len: usize,
+    /// The logical index of the segment the last read found: reads come in time order, a few per step, so the
+    /// next read is almost always in that segment or the one after it (checked, so a stale hint only costs the
+    /// binary search).
+    hint: SegmentHint,
+}
+
+/// [`History`]'s search hint: an atomic so that the parallel right-hand side of a large network may read the
+/// history from several threads (relaxed: any value is correct, it only decides where the search starts).
+#[derive(Debug, Default)]
+struct SegmentHint(AtomicUsize);
+
+impl Clone for SegmentHint {
+    fn clone(&self) -> Self {
+        Self(AtomicUsize::new(self.0.load(Ordering::Relaxed)))
+    }
 }
 
 impl History {
@@ -46,6 +63,7 @@ impl History {
             data: vec![0.0; capacity * width * coefficients],
             head: 0,
             len: 0,
+            hint: SegmentHint::default(),
         }
     }
 
@@ -174,7 +192,19 @@ impl History {
     /// The logical index of the segment containing `t` (the nearest one when outside).
     #[inline]
     fn find(&self, t: f64) -> usize {
-        // Binary search on segment starts: the last segment whose start is ≤ t.
+        // The last segment whose start is ≤ t: the hinted one or the next when it holds t, else by binary search.
+        let holds = |logical: usize| {
+            logical < self.len
+                && self.starts[self.physical(logical)] <= t
+                && (logical + 1 == self.len || self.starts[self.physical(logical + 1)] > t)
+        };
+        let hint = self.hint.0.load(Ordering::Relaxed);
+        for candidate in [hint, hint + 1] {
+            if holds(candidate) {
+                self.hint.0.store(candidate, Ordering::Relaxed);
+                return candidate;
+            }
+        }
         let (mut low, mut high) = (0usize, self.len);
         while high - low > 1 {
             let middle = (low + high) / 2;
@@ -184,6 +214,7 @@ impl History {
                 high = middle;
             }
         }
+        self.hint.0.store(low, Ordering::Relaxed);
         low
     }
 
@@ -270,5 +301,40 @@ mod tests {
         }
         assert_eq!(history.value(0, -1.0), 1.0);
         assert_eq!(history.value(0, 0.0), 1.0);
+    }
+
+    /// The hinted search finds what the binary search finds, whatever the order of the reads: each segment holds
+    /// a constant equal to its index (so the value read names the segment found), steps of uneven length, reads
+    /// forwards, backwards, on segment starts and at random over the kept segments, and after a reset.
+    #[test]
+    fn the_hinted_search_finds_the_segment_a_binary_search_finds() {
+        let mut history = History::new(0.0, vec![-1.0], 1, 1.0, 4);
+        let (mut start, mut starts) = (0.0, Vec::new());
+        for k in 0..40 {
+            let step = 0.01 + 0.02 * ((k * 7 % 5) as f64);
+            history.push_segment(start, step, |c| c[0] = k as f64);
+            starts.push(start);
+            start += step;
+            history.prune(start);
+        }
+        let expected = |t: f64| {
+            if t <= 0.0 {
+                return -1.0;
+            }
+            // The last kept segment starting at or before t.
+            let first = starts.len() - history.len();
+            (first + starts[first..].iter().rposition(|&s| s <= t).expect("t within the kept segments")) as f64
+        };
+        let (oldest, newest) = (starts[starts.len() - history.len()], start);
+        let span = newest - oldest;
+        let mut times: Vec<f64> = (0..200).map(|k| oldest + span * k as f64 / 199.0).collect();
+        times.extend(times.clone().into_iter().rev());
+        times.extend(starts.iter().rev().take(history.len()));
+        times.extend((0..200).map(|k| oldest + span * ((k * 37 % 101) as f64 / 100.0)));
+        for &t in &times {
+            assert_eq!(history.value(0, t), expected(t), "t = {t}");
+        }
+        history.reset(0.0, &[-1.0]);
+        assert_eq!(history.value(0, 0.5), -1.0);
     }
 }
