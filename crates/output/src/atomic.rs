@@ -70,8 +70,11 @@ pub fn prepare_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
     // The levels that do not exist yet, innermost first.
     let missing: Vec<PathBuf> =
         dir.ancestors().take_while(|p| !p.as_os_str().is_empty() && !p.exists()).map(Path::to_path_buf).collect();
+    // Registered and created under the lock: a signal handler that takes it sees every directory this process made
+    // (a directory created before its registration would outlive an interrupt between the two, empty).
+    let mut registered = created();
+    registered.extend(missing);
     std::fs::create_dir_all(dir).map_err(io(dir))?;
-    created().extend(missing);
     Ok(())
 }
 
@@ -121,11 +124,14 @@ pub fn remove_temporaries() -> usize {
         }
     }
     // Directories this process created and left empty go too (`remove_dir` refuses a non-empty one).
-    for dir in created().iter() {
+    let directories = created();
+    for dir in directories.iter() {
         let _ = std::fs::remove_dir(dir);
     }
-    // Keep the lock: a writer blocked on it never creates its temporary. The process is about to exit.
+    // Keep both locks: a writer blocked on them never creates its temporary or its directory. The process is about
+    // to exit.
     std::mem::forget(temporaries);
+    std::mem::forget(directories);
     removed
 }
 

@@ -1,6 +1,6 @@
 //! What the signal handler does when a write is in progress: `remove_temporaries` removes the temporary, the final
-//! file never appears, and no new temporary can be created. Alone in its test binary: after the call the registry
-//! stays locked for good, as the process is meant to exit.
+//! file never appears, and no new temporary or output directory can be created. Alone in its test binary: after the
+//! call the registries stay locked for good, as the process is meant to exit.
 
 use std::sync::mpsc;
 
@@ -46,9 +46,19 @@ fn an_interruption_during_a_write_leaves_neither_the_file_nor_its_temporary() {
     assert_eq!(remove_temporaries(), 1);
     assert_eq!(names(&dir), ["done.csv"], "the temporary and the empty directories are gone");
     resume.send(()).unwrap();
+    // An output directory prepared after the call is never created: its registration waits for the lock the call
+    // keeps, and the directory is made only under it.
+    let late = dir.join("late/run");
+    let (prepared, wait_prepared) = mpsc::channel();
+    let target = late.clone();
+    std::thread::spawn(move || {
+        let _ = resilient_output::prepare_directory(&target, false);
+        let _ = prepared.send(());
+    });
     // The writer's rename finds no temporary; nothing else appears.
     std::thread::sleep(std::time::Duration::from_millis(200));
     assert!(wait_finished.try_recv().is_err(), "the writer is held at the registry");
+    assert!(wait_prepared.try_recv().is_err() && !late.exists(), "the late directory is held at its registration");
     assert_eq!(names(&dir), ["done.csv"]);
     assert!(!path.exists());
     assert_eq!(std::fs::read(&done).unwrap(), b"complete\n");
