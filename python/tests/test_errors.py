@@ -172,9 +172,10 @@ def test_shards_of_different_sweeps_do_not_merge():
 
 
 def test_a_run_that_cannot_be_carried_out_is_a_simulation_error():
-    # The scenario's own trajectory fits the limit; the bounds' baseline run, sampled 10⁴ times, does not.
+    # The scenario's own trajectory (16 samples of 1 s) fits the limit; the bounds' baseline run, sampled 10⁴ times,
+    # does not, although it records no subsystem (its time columns alone take 160 kB).
     with pytest.raises(resilient.SimulationError, match=r"^the baseline run failed: ") as raised:
-        resilient.bounds("paper:baseline", max_memory=1_000_000)
+        resilient.bounds("paper:baseline", sample=1.0, max_memory=20_000)
     assert isinstance(raised.value, RuntimeError) and not isinstance(raised.value, ValueError)
 
 

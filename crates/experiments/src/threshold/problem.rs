@@ -8,10 +8,15 @@ use super::{
     ThresholdOutcome, ThresholdReport, bracket_and_bisect, confirm_bracket,
 };
 
-/// The divergence threshold of the bracketing runs of a DP5-bracketed search: lower than the default 10⁶, because
-/// DP5's error control takes ever smaller steps on the way up from here (the paper's long-duration run: 5 175 RHS
-/// evaluations to |x| = 10³, 1.3 million to 10⁶). The confirming runs keep the scenario's own threshold.
-pub const BRACKETING_DIVERGENCE_THRESHOLD: f64 = 1e3;
+/// The divergence threshold of the bracketing runs of a DP5-bracketed search: far lower than the default 10⁶,
+/// because DP5's error control takes ever smaller steps on the way up (the paper's long-duration run: 5 175 RHS
+/// evaluations to |x| = 10³, 1.3 million to 10⁶), and a run still below it once DP5 has spent a quarter of RK4's
+/// evaluations is handed over to RK4. The paper's converging runs stay below |x| = 10 (x(0) = (3, 2); the 25 runs of
+/// `resilient paper` peak at 4.9–9.0), so 10² leaves them a factor of 10. On `resilient paper`, 10³ handed 163 runs
+/// over (264 of the 1237 runs RK4 runs), 10² 107 (208), every search's outcome the same. A bracketing run's verdict
+/// only guides the search: the reported bracket's ends are runs of the scenario's own integrator, which keep the
+/// scenario's threshold.
+pub const BRACKETING_DIVERGENCE_THRESHOLD: f64 = 1e2;
 
 /// DP5's relative tolerance in the bracketing runs (`--bracket-rtol`). A bracketing run only says whether a value
 /// converges; the reported bracket's ends are the scenario's RK4 runs whatever it is. On the paper's 25 searches
