@@ -231,7 +231,7 @@ fn analyse_with(
     progress: &dyn AnalysisProgress,
     shared_baseline: Option<&Result<RunCheck, BoundsError>>,
 ) -> Result<BoundsReport, BoundsError> {
-    let baseline_run = |scenario: &Scenario, progress: &dyn AnalysisProgress| match shared_baseline {
+    let baseline = |scenario: &Scenario, progress: &dyn AnalysisProgress| match shared_baseline {
         Some(shared) => shared.clone(),
         None => baseline_run(scenario, progress),
     };
@@ -283,7 +283,7 @@ fn analyse_with(
                     return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
                 }
             }
-            let check = baseline_run(scenario, progress)?;
+            let check = baseline(scenario, progress)?;
             let boxes = check.visited.iter().map(|b| b.enlarged(relative_margin, absolute_margin)).collect();
             let divergence = check.divergence.clone();
             baseline_check = Some(check);
@@ -314,7 +314,7 @@ fn analyse_with(
                 }
             }
             if baseline_check.is_none() {
-                baseline_check = Some(baseline_run(scenario, progress)?);
+                baseline_check = Some(baseline(scenario, progress)?);
             }
             let check = baseline_check.as_ref().expect("just run");
             let sup = |values: &[f64]| values.iter().copied().fold(0.0, f64::max);

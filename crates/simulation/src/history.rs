@@ -199,11 +199,14 @@ impl History {
                 && (logical + 1 == self.len || self.starts[self.physical(logical + 1)] > t)
         };
         let hint = self.hint.0.load(Ordering::Relaxed);
-        for candidate in [hint, hint + 1] {
-            if holds(candidate) {
-                self.hint.0.store(candidate, Ordering::Relaxed);
-                return candidate;
-            }
+        if holds(hint) {
+            return hint;
+        }
+        // Stored only when it changes: threads of a large network's parallel right-hand side that read the same
+        // segment leave the hint's cache line shared.
+        if holds(hint + 1) {
+            self.hint.0.store(hint + 1, Ordering::Relaxed);
+            return hint + 1;
         }
         let (mut low, mut high) = (0usize, self.len);
         while high - low > 1 {
