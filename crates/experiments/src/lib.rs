@@ -19,8 +19,8 @@ pub mod variation;
 pub use resilient_anomaly::{ScheduleParameter, Target};
 pub use resilient_bounds::{Theorem, TheoremBound};
 pub use threshold::{
-    BRACKETING_DIVERGENCE_THRESHOLD, BRACKETING_RTOL, BenignFailure, Comparison, MethodReport, Probe, Search,
-    SearchMethod, SearchRange, SearchSettings, ThresholdError, ThresholdOutcome, ThresholdProblem, ThresholdReport,
-    bracket_and_bisect, confirm_bracket,
+    BRACKETING_DIVERGENCE_THRESHOLD, BRACKETING_PEAK_FACTOR, BRACKETING_RTOL, BenignFailure, Comparison, MethodReport,
+    Probe, Search, SearchMethod, SearchRange, SearchSettings, ThresholdError, ThresholdOutcome, ThresholdProblem,
+    ThresholdReport, bracket_and_bisect, confirm_bracket,
 };
 pub use variation::{ScheduleChange, VariationError};

@@ -98,6 +98,28 @@ fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
     assert!(converges <= exact + 1e-9 && exact - 1e-9 < fails, "[{converges}, {fails}] misses {exact}");
 }
 
+/// The made-up system with x(0) and its divergence threshold 100 times larger (|x| up to 10³; a linear system, so the
+/// same threshold): the bracketing runs diverge at 10 times the run without anomaly's largest |x| = 100, not at the
+/// fixed 10², so DP5 brackets where RK4 does and RK4 confirms both ends at once. At the fixed 10², every run that
+/// rises above 100 would count as failing and RK4 would contradict the bracket.
+#[test]
+fn a_scenario_with_large_states_brackets_at_a_threshold_scaled_to_them() {
+    let settings = SearchSettings { tolerance: 1e-3, points: 16, maximum: Some(3.0), ..Default::default() };
+    let exact = common::duration_threshold(0.5);
+    for (scale, threshold) in [(1.0, "|x| > 10 ("), (100.0, "|x| > 1000 (")] {
+        let scenario = common::scaled_scenario(scale, &[(0.5, 1.0)], 4.0, 8.0);
+        let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
+        let direct = problem.run(&settings, None).unwrap();
+        let method = SearchMethod::dp5_bracket();
+        let bracketed = problem.run(&SearchSettings { method, ..settings }, None).unwrap();
+        assert!(bracketed.method.text.contains(threshold), "{}", bracketed.method.text);
+        assert_eq!(bracketed.search.confirmation.len(), 2, "RK4 contradicted the bracket:\n{}", bracketed.to_text());
+        assert_agree(&direct, &bracketed);
+        let (converges, fails) = bracket(&bracketed);
+        assert!(converges <= exact + 1e-9 && exact - 1e-9 < fails, "[{converges}, {fails}] misses {exact}");
+    }
+}
+
 /// A DP5-bracketed duration search of two points to 0.1 s on the bounded-duration schedule over T = 2 s, changed by
 /// `overrides`.
 fn two_point_search(overrides: Overrides) -> ThresholdReport {

@@ -47,14 +47,23 @@ impl SubsystemDynamics for Unstable {
 
 /// The scenario with replay windows `(start, duration)` of delay `delay`, over `horizon` seconds.
 pub fn scenario(windows: &[(f64, f64)], delay: f64, horizon: f64) -> Scenario {
+    scaled_scenario(1.0, windows, delay, horizon)
+}
+
+/// [`scenario`] with x(0), the divergence threshold and the convergence tolerance multiplied by `scale`: the system and its controller are
+/// linear, so every state scales with x(0) and the thresholds of [`duration_threshold`] and
+/// [`resting_threshold`] stay the same.
+pub fn scaled_scenario(scale: f64, windows: &[(f64, f64)], delay: f64, horizon: f64) -> Scenario {
     let mut builder = NetworkBuilder::new();
     builder.add_subsystem("unstable", Arc::new(Unstable), vec![]);
     let network = builder.build().unwrap();
-    let system = ClosedLoopSystem::new(network, vec![plain_controller(GAIN)], vec![INITIAL]).unwrap();
+    let system = ClosedLoopSystem::new(network, vec![plain_controller(GAIN)], vec![scale * INITIAL]).unwrap();
     let windows =
         windows.iter().map(|&(start, duration)| AnomalyWindow::replay(start, duration, delay, vec![0])).collect();
     let schedule = AnomalySchedule::new(windows, ReplayMode::Measurements, 1).unwrap();
-    let settings = SimulationSettings { horizon, divergence_threshold: DIVERGENCE, ..SimulationSettings::default() };
+    let defaults = SimulationSettings::default();
+    let (divergence_threshold, convergence_tolerance) = (scale * DIVERGENCE, scale * defaults.convergence_tolerance);
+    let settings = SimulationSettings { horizon, divergence_threshold, convergence_tolerance, ..defaults };
     ScenarioParameters {
         name: "made-up".into(),
         description: "x' = x + u under replay".into(),

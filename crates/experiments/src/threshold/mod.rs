@@ -37,7 +37,8 @@ use resilient_bounds::TheoremBound;
 
 pub use confirm::confirm_bracket;
 pub use problem::{
-    BRACKETING_DIVERGENCE_THRESHOLD, BRACKETING_RTOL, HANDOVER_AT_START, HANDOVER_SHARE, ThresholdProblem,
+    BRACKETING_DIVERGENCE_THRESHOLD, BRACKETING_PEAK_FACTOR, BRACKETING_RTOL, HANDOVER_AT_START, HANDOVER_SHARE,
+    ThresholdProblem,
 };
 pub use search::bracket_and_bisect;
 
@@ -98,7 +99,8 @@ pub enum SearchMethod {
     #[default]
     Direct,
     /// The scan and the bisection with DP5 at these tolerances (a run counts as diverged at
-    /// |x| > [`BRACKETING_DIVERGENCE_THRESHOLD`]), then both ends of the final bracket run again with
+    /// |x| > [`BRACKETING_DIVERGENCE_THRESHOLD`], or [`BRACKETING_PEAK_FACTOR`] times the largest |x| of the scenario's
+    /// run without anomaly where that is larger), then both ends of the final bracket run again with
     /// the scenario's own integrator; where it disagrees, the bracket is widened and bisected again with that
     /// integrator until a converging and a failing run of it lie within the tolerance ([`confirm_bracket`]). A
     /// scenario that DP5 cannot run or that already runs DP5 is searched directly.

@@ -18,6 +18,12 @@ use super::{
 /// scenario's threshold.
 pub const BRACKETING_DIVERGENCE_THRESHOLD: f64 = 1e2;
 
+/// A scenario whose run without any anomaly reaches |x| = P brackets with the divergence threshold
+/// `max(BRACKETING_DIVERGENCE_THRESHOLD, BRACKETING_PEAK_FACTOR · P)` (never above its own): the factor of 10 the
+/// fixed threshold leaves the paper's runs, kept for scenarios whose states are larger. The paper's runs without
+/// anomaly stay below |x| = 10, so theirs is 10².
+pub const BRACKETING_PEAK_FACTOR: f64 = 10.0;
+
 /// DP5's relative tolerance in the bracketing runs (`--bracket-rtol`). A bracketing run only says whether a value
 /// converges; the reported bracket's ends are the scenario's RK4 runs whatever it is. On the paper's 25 searches
 /// (`resilient paper`, quiet, 2 threads): rtol 1e-8 (DP5's own default, as accurate as RK4 at dt = 1e-3) 6.96 s,
@@ -41,7 +47,7 @@ pub const HANDOVER_SHARE: f64 = 0.25;
 /// after each breakpoint).
 pub const HANDOVER_AT_START: f64 = 2000.0;
 use crate::variation::{ScheduleChange, VariationError};
-use resilient_anomaly::{ScheduleParameter, Target};
+use resilient_anomaly::{AnomalySchedule, ScheduleParameter, Target};
 use resilient_bounds::TheoremBound;
 use resilient_text::{list, number};
 
@@ -217,6 +223,28 @@ impl<'a> ThresholdProblem<'a> {
             .collect()
     }
 
+    /// The divergence threshold of the bracketing runs: [`BRACKETING_DIVERGENCE_THRESHOLD`], or
+    /// [`BRACKETING_PEAK_FACTOR`] times the largest |x| of the scenario's run without any anomaly (x(0) and the step
+    /// ends of a run with the bracketing integrator, within `limit`) where that is larger, and never above the scenario's own threshold. A
+    /// scenario whose converging states reach the hundreds keeps its converging runs below the bracketing threshold.
+    /// When the run without anomaly diverges or exhausts `limit`, its states say nothing about the converging
+    /// ones' scale, and the fixed threshold stands.
+    fn bracketing_divergence(&self, integrator: IntegratorChoice, limit: EvaluationLimit) -> f64 {
+        let own = self.base.settings().divergence_threshold;
+        let nominal = self.probes.modified(|p| {
+            p.schedule = AnomalySchedule::none();
+            p.settings.integrator = integrator;
+        });
+        let peak = match nominal.map(|scenario| simulate_within(&scenario, limit)) {
+            Ok(Ok(result)) if result.metrics.divergence.is_none() => {
+                let initial = self.base.system().initial_state().iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+                result.metrics.max_abs_state.max(initial)
+            }
+            _ => 0.0,
+        };
+        own.min(BRACKETING_DIVERGENCE_THRESHOLD.max(BRACKETING_PEAK_FACTOR * peak))
+    }
+
     /// When a DP5 bracketing run is handed over: once it has used more than `share` of what the scenario's RK4
     /// spends to reach the same time (4 evaluations per step), beyond `at_start`.
     fn handover_limit(&self, share: f64, at_start: f64) -> EvaluationLimit {
@@ -305,7 +333,8 @@ impl ThresholdProblem<'_> {
             return direct(Some("the scenario runs DP5 itself".into()));
         }
         let integrator = IntegratorChoice::Dp5 { rtol, atol };
-        let divergence = self.base.settings().divergence_threshold.min(BRACKETING_DIVERGENCE_THRESHOLD);
+        let handover = self.handover_limit(handover_share, handover_at_start);
+        let divergence = self.bracketing_divergence(integrator, handover);
         let bracketing_base = match self.probes.modified(|p| {
             p.settings.integrator = integrator;
             p.settings.divergence_threshold = divergence;
@@ -314,7 +343,6 @@ impl ThresholdProblem<'_> {
             Err(refusal) => return direct(Some(refusal.to_string())),
         };
         let larger_is_worse = self.larger_is_worse();
-        let handover = self.handover_limit(handover_share, handover_at_start);
         let mut search = bracket_and_bisect(range, larger_is_worse, settings.tolerance, settings.points, |values| {
             self.evaluate_handing_over(&bracketing_base, handover, values)
         })?;
