@@ -74,3 +74,37 @@ fn the_metric_grid_matches_the_trajectory_at_its_own_points() {
         check(&format!("{name}, DP5"), scenario, *horizon, dp5);
     }
 }
+
+/// A run that computes no MSE (`mean_square_error = false`, the runs of a threshold search) starts its grid at the
+/// convergence window: the same convergence, tail errors, final errors, divergence and integration as the full run,
+/// an empty MSE, and only the window's points, (T − (T − 1 s))/δ + 1 = 1001 of them with δ = 1e-3 s, or none when
+/// the run diverges before the window.
+#[test]
+fn a_run_without_mse_has_the_same_convergence_and_only_the_windows_points() {
+    let dp5 = IntegratorChoice::Dp5 { rtol: 1e-8, atol: 1e-10 };
+    let rk4 = IntegratorChoice::Rk4 { dt: 1e-3 };
+    let cases = [
+        ("paper baseline", PaperScenario::Baseline.scenario(), Some(1001)),
+        ("paper sufficient-resting", PaperScenario::SufficientResting.scenario(), Some(1001)),
+        ("paper bounded-duration (diverges at 2.9 s)", PaperScenario::BoundedDuration.scenario(), Some(0)),
+        ("file: third-order arm", file("examples/third-order-arm.toml"), None),
+    ];
+    for (name, scenario, window_points) in &cases {
+        for integrator in [rk4, dp5] {
+            let with = scenario.modified(|p| p.settings.integrator = integrator).unwrap();
+            let without = with.modified(|p| p.settings.mean_square_error = false).unwrap();
+            let (full, short) = (simulate(&with).unwrap(), simulate(&without).unwrap());
+            let (a, b) = (&full.metrics, &short.metrics);
+            assert_eq!(a.mse.len(), scenario.system().network().len(), "{name}");
+            assert!(b.mse.is_empty(), "{name}");
+            assert_eq!((a.converged, &a.tail_error, &a.final_error), (b.converged, &b.tail_error, &b.final_error));
+            assert_eq!((&a.divergence, a.max_abs_state), (&b.divergence, b.max_abs_state), "{name}");
+            assert_eq!(full.statistics, short.statistics, "{name}");
+            assert_eq!(full.trajectory.rows().count(), short.trajectory.rows().count(), "{name}");
+            assert!(b.metric_points < a.metric_points, "{name}");
+            if let Some(points) = window_points {
+                assert_eq!(b.metric_points, *points, "{name} with {integrator:?}");
+            }
+        }
+    }
+}

@@ -9,7 +9,9 @@ use crate::settings::SimulationSettings;
 /// The metrics of one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Metrics {
-    /// MSE_i: the mean of x_i1(t_k)² over the grid `t_k = k·δ` (docs/model.md §6), up to the divergence time if any.
+    /// MSE_i: the mean of x_i1(t_k)² over the grid `t_k = k·δ` (docs/model.md §6), up to the divergence time if any;
+    /// empty when the run was asked not to compute it
+    /// ([`SimulationSettings::mean_square_error`](crate::SimulationSettings::mean_square_error)).
     pub mse: Vec<f64>,
     /// Σ_k |z_ik| at the end of the run (the horizon, or the last finite state before divergence).
     pub final_error: Vec<f64>,
@@ -37,6 +39,8 @@ pub(crate) struct MetricGrid {
     squared_sum: Vec<f64>,
     tail_error: Vec<f64>,
     reached_tail: bool,
+    /// Whether MSE_i is computed; without it the grid starts at the convergence window.
+    mean_square_error: bool,
     /// The plant state at a grid point (only the blocks in use are written).
     x: Vec<f64>,
 }
@@ -44,15 +48,17 @@ pub(crate) struct MetricGrid {
 impl MetricGrid {
     pub(crate) fn new(closed_loop: &ClosedLoop<'_>, settings: &SimulationSettings) -> Self {
         let m = closed_loop.system().network().len();
+        let (interval, window_start) = (settings.metric_interval, settings.horizon - settings.convergence_window);
         Self {
-            interval: settings.metric_interval,
-            window_start: settings.horizon - settings.convergence_window,
+            interval,
+            window_start,
             tolerance: settings.convergence_tolerance,
-            next: 0,
+            next: if settings.mean_square_error { 0 } else { first_in_window(interval, window_start) },
             points: 0,
             squared_sum: vec![0.0; m],
             tail_error: vec![0.0; m],
             reached_tail: false,
+            mean_square_error: settings.mean_square_error,
             x: vec![0.0; closed_loop.plant_dimension()],
         }
     }
@@ -178,7 +184,8 @@ impl MetricGrid {
             })
             .collect();
         let count = self.points.max(1) as f64;
-        let mse = self.squared_sum.iter().map(|s| s / count).collect();
+        let mse =
+            if self.mean_square_error { self.squared_sum.iter().map(|s| s / count).collect() } else { Vec::new() };
         let diverged = divergence.divergence.is_some();
         let converged = !diverged && self.reached_tail && self.tail_error.iter().all(|e| *e < self.tolerance);
         Metrics {
@@ -314,10 +321,44 @@ fn bounded_components<I: Integrator>(integrator: &I, mut components: impl Iterat
     components.all(|c| integrator.extension_coefficients(c).iter().all(|v| v.abs() < 1e300))
 }
 
+/// The index of the first grid point in the convergence window (`s ≥ window_start − 10⁻⁹ δ`, as
+/// [`MetricGrid::sample`] decides it).
+fn first_in_window(interval: f64, window_start: f64) -> u64 {
+    let window = window_start - 1e-9 * interval;
+    if window <= 0.0 {
+        return 0;
+    }
+    let mut index = (window / interval).floor() as u64;
+    while index > 0 && (index - 1) as f64 * interval >= window {
+        index -= 1;
+    }
+    while (index as f64 * interval) < window {
+        index += 1;
+    }
+    index
+}
+
 /// The time of grid point `index` on a grid of `interval`, when it is due before `until` (at `until` too when
 /// `include_end`), clamped to `until` (within a billionth of the interval).
 pub(crate) fn due(index: u64, interval: f64, until: f64, include_end: bool) -> Option<f64> {
     let s = index as f64 * interval;
     let slack = 1e-9 * interval;
     if s < until - slack || (include_end && s <= until + slack) { Some(s.min(until)) } else { None }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `first_in_window` is the first index [`due`]'s points put in the window, against a walk over every index.
+    #[test]
+    fn the_first_point_in_the_window_is_the_first_one_the_grid_puts_there() {
+        for interval in [1e-3, 1e-2, 0.1, 0.3, 1.0 / 3.0, 0.7] {
+            for window_start in [-1.0, 0.0, 1e-12, 0.5, 1.0, 2.0 / 3.0, 7.0, 13.999_999_999_9, 14.0, 14.3] {
+                let window = window_start - 1e-9 * interval;
+                let walked = (0u64..).find(|&k| k as f64 * interval >= window).unwrap();
+                assert_eq!(first_in_window(interval, window_start), walked, "δ = {interval}, window at {window_start}");
+            }
+        }
+    }
 }

@@ -75,6 +75,10 @@ pub struct SimulationSettings {
     pub record_weights: bool,
     /// The subsystems (0-based) whose signals the trajectory holds; `None` = all. Metrics always cover all.
     pub recorded_subsystems: Option<Vec<usize>>,
+    /// Compute MSE_i (docs/model.md §6; default `true`). A run asked only whether it converges (the runs of a
+    /// threshold search) sets it to `false`: the metric grid then skips its points before the convergence window,
+    /// and [`Metrics::mse`](crate::Metrics::mse) is empty.
+    pub mean_square_error: bool,
     /// A run whose trajectory table (samples × columns × 8 bytes, see [`crate::Scenario::trajectory_shape`]) or
     /// whose replay history (RK4: the steps within τ_max, each holding every replayed component) would be larger
     /// than this is refused before it starts (default [`DEFAULT_MAX_MEMORY_BYTES`]).
@@ -92,7 +96,8 @@ pub const MAX_STEPS: f64 = 1e10;
 
 impl Default for SimulationSettings {
     /// The defaults of docs/model.md §5–6: RK4 at dt = 1e-3 s, T = 15 s, samples every 0.01 s, δ = 1e-3 s,
-    /// divergence at |x| > 1e6, convergence below 0.05 over the last 1 s, every subsystem recorded, 4 GiB.
+    /// divergence at |x| > 1e6, convergence below 0.05 over the last 1 s, every subsystem recorded, MSE computed,
+    /// 4 GiB.
     fn default() -> Self {
         Self {
             integrator: IntegratorChoice::rk4(),
@@ -104,6 +109,7 @@ impl Default for SimulationSettings {
             convergence_window: 1.0,
             record_weights: false,
             recorded_subsystems: None,
+            mean_square_error: true,
             max_memory_bytes: DEFAULT_MAX_MEMORY_BYTES,
         }
     }

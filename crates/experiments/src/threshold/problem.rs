@@ -55,8 +55,9 @@ use resilient_text::{list, number};
 #[derive(Debug, Clone)]
 pub struct ThresholdProblem<'a> {
     pub(super) base: &'a Scenario,
-    /// `base` recording no subsystem: a probe needs the run's metrics only, so its runs skip the trajectory's
-    /// interpolation and control evaluations at every output sample (the integration is the same).
+    /// `base` recording no subsystem and computing no MSE: a probe needs only whether and when the run converges or
+    /// diverges, so its runs skip the trajectory's interpolation and control evaluations at every output sample and
+    /// the metric grid before the convergence window (the integration is the same).
     probes: Scenario,
     pub(super) parameter: ScheduleParameter,
     pub(super) target: Target,
@@ -83,6 +84,7 @@ impl<'a> ThresholdProblem<'a> {
             .modified(|p| {
                 p.settings.recorded_subsystems = Some(Vec::new());
                 p.settings.record_weights = false;
+                p.settings.mean_square_error = false;
             })
             .map_err(VariationError::from)?;
         let problem = Self { base, probes, parameter, target: target.unwrap_or(parameter.default_target()) };
