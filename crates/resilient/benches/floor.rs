@@ -6,7 +6,11 @@
 //! * `file / native`: the bounded-duration scenario from its TOML file against the native model (a whole run);
 //! * the cost per right-hand-side evaluation on the bounded-duration scenario with Ω = 1: RK4 (time over
 //!   evaluations at dt = 1e-3, and the slope between dt = 1e-3 and 2e-3) and DP5 (the slope of time over
-//!   evaluations between rtol 1e-6 and 1e-10).
+//!   evaluations between rtol 1e-6 and 1e-10);
+//! * DP5's fixed cost on the same scenario: the intercept of the straight line through rtol 1e-6 and 1e-10 (time
+//!   against evaluations), for `simulate`'s run (1501 output samples, each with its four controls, and the MSE
+//!   grid) and for a threshold search's run (no subsystem recorded, no MSE: what a probe computes);
+//! * DP5 at rtol 1e-8 (each of those two runs) against the floor's time in the same round.
 //!
 //! Every time is the calling thread's CPU time (these runs are single-threaded), which the other processes of a
 //! loaded machine do not inflate by taking the core away; medians and the fastest round are printed.
@@ -66,8 +70,17 @@ fn main() {
     let rk4 = |dt| with_integrator(&omega_one, IntegratorChoice::Rk4 { dt });
     let dp5 = |rtol: f64| with_integrator(&omega_one, IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 });
     let (rk4_fine, rk4_coarse, dp5_loose, dp5_tight) = (rk4(1e-3), rk4(2e-3), dp5(1e-6), dp5(1e-10));
+    let probe = |scenario: &Scenario| {
+        let change = |p: &mut resilient::simulation::ScenarioParameters| {
+            p.settings.recorded_subsystems = Some(Vec::new());
+            p.settings.mean_square_error = false;
+        };
+        scenario.modified(change).expect("valid settings")
+    };
+    let (probe_loose, probe_tight) = (probe(&dp5_loose), probe(&dp5_tight));
+    let (dp5_default, probe_default) = (dp5(1e-8), probe(&dp5(1e-8)));
 
-    let mut columns: [Vec<f64>; 10] = Default::default();
+    let mut columns: [Vec<f64>; 14] = Default::default();
     for _ in 0..rounds {
         let engine_time = timed(|| drop(std::hint::black_box(simulate(std::hint::black_box(&engine)))));
         let floor_time = timed(|| {
@@ -82,6 +95,13 @@ fn main() {
         let rk4_each = fine / fine_evaluations;
         let rk4_slope = (fine - coarse) / (fine_evaluations - coarse_evaluations);
         let dp5_slope = (tight - loose) / (tight_evaluations - loose_evaluations);
+        let dp5_fixed = loose - dp5_slope * loose_evaluations;
+        let (probe_loose_time, probe_loose_evaluations) = inside(&probe_loose);
+        let (probe_tight_time, probe_tight_evaluations) = inside(&probe_tight);
+        let probe_slope = (probe_tight_time - probe_loose_time) / (probe_tight_evaluations - probe_loose_evaluations);
+        let probe_fixed = probe_loose_time - probe_slope * probe_loose_evaluations;
+        let (default_time, _) = inside(&dp5_default);
+        let (probe_default_time, _) = inside(&probe_default);
         let row = [
             engine_time,
             floor_time,
@@ -93,14 +113,32 @@ fn main() {
             rk4_slope,
             dp5_slope,
             dp5_slope / rk4_each,
+            dp5_fixed,
+            probe_fixed,
+            default_time / floor_time,
+            probe_default_time / floor_time,
         ];
         for (column, value) in columns.iter_mut().zip(row) {
             column.push(value);
         }
     }
     let fastest = columns.clone().map(|c| c.into_iter().fold(f64::INFINITY, f64::min));
-    let [engine, floor, ratio, native, file, file_ratio, rk4_each, rk4_slope, dp5_slope, dp5_ratio] =
-        columns.map(|mut c| median(&mut c));
+    let [
+        engine,
+        floor,
+        ratio,
+        native,
+        file,
+        file_ratio,
+        rk4_each,
+        rk4_slope,
+        dp5_slope,
+        dp5_ratio,
+        fixed,
+        probe_fixed,
+        default_ratio,
+        probe_default_ratio,
+    ] = columns.map(|mut c| median(&mut c));
     println!(
         "fastest rounds: engine {:.2} ms, floor {:.2} ms, native {:.2} ms, file {:.2} ms, RK4 {:.3} µs, DP5 {:.3} µs",
         fastest[0] * 1e3,
@@ -120,4 +158,8 @@ fn main() {
     println!("RK4 per evaluation (Ω = 1)       {:8.3} µs (slope {:.3} µs)", rk4_each * 1e6, rk4_slope * 1e6);
     println!("DP5 per evaluation (slope)       {:8.3} µs", dp5_slope * 1e6);
     println!("DP5 slope / RK4 per evaluation   {dp5_ratio:8.3}");
+    println!("DP5 fixed cost, simulate         {:8.3} ms", fixed * 1e3);
+    println!("DP5 fixed cost, a search's run   {:8.3} ms", probe_fixed * 1e3);
+    println!("DP5 rtol 1e-8 / floor, simulate  {default_ratio:8.3}");
+    println!("DP5 rtol 1e-8 / floor, search    {probe_default_ratio:8.3}");
 }
