@@ -218,7 +218,8 @@ pub fn threshold(error: ThresholdError) -> Failure {
                 "points" => keyword("points"),
                 "minimum" => keyword("min"),
                 "maximum" => keyword("max"),
-                _ => "the searched range".to_string(),
+                // `the searched range is empty: …`
+                _ => return input(format!("the searched range {message}")),
             };
             input(format!("{name}: {message}"))
         }

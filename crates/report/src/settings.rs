@@ -58,7 +58,7 @@ impl ReportSettings {
             // The same checks the searches make, before anything runs (a bad value would fail every search).
             search.validate().map_err(|error| match error {
                 ThresholdError::Setting { field, message } => {
-                    ReportError::Settings(format!("{} {message}", SearchSettings::flag(field)))
+                    ReportError::Settings(SearchSettings::flagged(field, &message))
                 }
                 other => ReportError::Settings(other.to_string()),
             })?;

@@ -132,7 +132,7 @@ pub fn run(args: BoundsScalingArgs) -> Result<ExitCode, Failure> {
     }
     SearchSettings { tolerance: args.tol, points: args.points, ..SearchSettings::default() }
         .validate()
-        .map_err(|e| input(format!("--tol/--points: {e}")))?;
+        .map_err(super::threshold::setting_failure)?;
     println!(
         "t_d* (Theorem 1) of each variant on generated networks; Lipschitz constants over [−{h}, {h}]^n per \
          subsystem, {} samples; log10 of seconds; exponent: d log t_d* / d log N from the row above",

@@ -36,14 +36,21 @@ fn request_failure(error: RequestError) -> Failure {
     input(error.describe(&|field| format!("--{field}")))
 }
 
+/// A search's bad setting named by its flag (`--tol must be …`); any other error as it is.
+pub fn setting_failure(error: ThresholdError) -> Failure {
+    match error {
+        ThresholdError::Setting { field, message } => input(SearchSettings::flagged(field, &message)),
+        other => input(other),
+    }
+}
+
 pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
     let varied = Varied::parse(&args.vary).map_err(request_failure)?;
     let target = window(args.window)?;
     let scenario = args.overrides.apply(&scenarios::load(&args.scenario)?)?;
     let flag = |e: ThresholdError| match e {
-        ThresholdError::Setting { field, message } => input(format!("{}: {message}", SearchSettings::flag(field))),
         ThresholdError::Simulation { .. } => run_failure(e),
-        other => input(other),
+        other => setting_failure(other),
     };
     let problem = varied.problem(&scenario, target).map_err(|e| match e {
         VariedError::Request(e) => request_failure(e),

@@ -46,13 +46,13 @@ fn threshold_reports_the_empirical_value_beside_the_theorem_bound() {
 fn threshold_refuses_bad_input_with_code_2() {
     for (extra, fragment) in [
         (vec!["--vary", "channels"], "--vary must be duration, resting, delay"),
-        (vec!["--vary", "duration", "--max", "3"], "--max: t_d = 3 s is beyond 1.44 s, where window 2 would grow"),
+        (vec!["--vary", "duration", "--max", "3"], "--max gives t_d = 3 s, beyond 1.44 s, where window 2 would grow"),
         (vec!["--vary", "duration", "--window", "9"], "window 9 does not exist"),
         (vec!["--vary", "resting", "--window", "6"], "window 6 is the last window"),
-        (vec!["--vary", "delay", "--tol", "0"], "--tol: must be a finite number > 0"),
-        (vec!["--vary", "duration", "--min", "0"], "--min: t_d = 0 s is below the smallest possible value"),
-        (vec!["--vary", "duration", "--bracket", "dp5", "--bracket-rtol", "0"], "--bracket-rtol: must be a number"),
-        (vec!["--vary", "duration", "--bracket", "dp5", "--bracket-rtol", "NaN"], "--bracket-rtol: must be a number"),
+        (vec!["--vary", "delay", "--tol", "0"], "--tol must be a finite number > 0"),
+        (vec!["--vary", "duration", "--min", "0"], "--min gives t_d = 0 s, below the smallest possible value"),
+        (vec!["--vary", "duration", "--bracket", "dp5", "--bracket-rtol", "0"], "--bracket-rtol must be a number"),
+        (vec!["--vary", "duration", "--bracket", "dp5", "--bracket-rtol", "NaN"], "--bracket-rtol must be a number"),
     ] {
         let mut args = vec!["threshold", "paper:bounded-duration"];
         args.extend(extra.iter().copied());

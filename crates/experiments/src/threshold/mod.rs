@@ -176,6 +176,12 @@ impl SearchSettings {
         range::check_settings(self)
     }
 
+    /// A [`ThresholdError::Setting`] as a command line spells it: its field's flag, then the message
+    /// (`--tol must be a finite number > 0, got 0`; `the searched range is empty: …`).
+    pub fn flagged(field: &str, message: &str) -> String {
+        format!("{} {message}", Self::flag(field))
+    }
+
     /// The command-line flag of a field a [`ThresholdError::Setting`] names (`tolerance` → `--tol`).
     pub fn flag(field: &str) -> &'static str {
         match field {

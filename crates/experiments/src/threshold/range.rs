@@ -155,7 +155,7 @@ impl ThresholdProblem<'_> {
                     return Err(ThresholdError::Setting {
                         field: "minimum",
                         message: format!(
-                            "{symbol} = {minimum}{unit} is below the smallest possible value {}{unit} ({})",
+                            "gives {symbol} = {minimum}{unit}, below the smallest possible value {}{unit} ({})",
                             number::short(limits.hard_low.0),
                             limits.hard_low.1
                         ),
@@ -171,7 +171,7 @@ impl ThresholdProblem<'_> {
                     return Err(ThresholdError::Setting {
                         field: "maximum",
                         message: format!(
-                            "{symbol} = {maximum}{unit} is beyond {}{unit}, {}",
+                            "gives {symbol} = {maximum}{unit}, beyond {}{unit}, {}",
                             number::short(limits.hard_high.0),
                             limits.hard_high.1
                         ),
