@@ -4,8 +4,8 @@
 use pyo3::prelude::*;
 
 use resilient_bounds::{AnalysisOptions, BoxChoice, LipschitzOverrides, SamplingSettings, StateBox, analyse};
-use resilient_experiments::SearchSettings;
 use resilient_experiments::threshold_request::{self, Varied};
+use resilient_experiments::{BRACKETING_RTOL, SearchMethod, SearchSettings};
 use resilient_simulation::{OverrideWords, Scenario};
 
 use crate::errors::{self, Failure, guarded, input, keyword, warn};
@@ -182,7 +182,7 @@ pub fn bounds(
 #[pyfunction]
 #[pyo3(signature = (
     scenario, vary = "duration".to_string(), *, window = None, tol = None, points = None, min = None, max = None,
-    threads = None,
+    bracket = None, bracket_rtol = None, threads = None,
     omega = None, replay = None, integrator = None, dt = None, rtol = None, atol = None, horizon = None,
     sample = None, sigma = None, max_memory = None, robust = None
 ))]
@@ -195,6 +195,8 @@ pub fn threshold(
     points: Option<usize>,
     min: Option<f64>,
     max: Option<f64>,
+    bracket: Option<String>,
+    bracket_rtol: Option<f64>,
     threads: Option<i64>,
     omega: Option<String>,
     replay: Option<String>,
@@ -228,12 +230,15 @@ pub fn threshold(
             let (_, scenario, warnings) = keywords.prepare(&scenario)?;
             let problem = varied.problem(&scenario, target).map_err(errors::varied)?;
             let defaults = SearchSettings::default();
+            let rtol = bracket_rtol.unwrap_or(BRACKETING_RTOL);
+            let method = SearchMethod::from_keyword(bracket.as_deref().unwrap_or(defaults.method.keyword()), rtol)
+                .map_err(errors::threshold)?;
             let settings = SearchSettings {
                 tolerance: tol.unwrap_or(defaults.tolerance),
                 points: points.unwrap_or(defaults.points),
                 minimum: min,
                 maximum: max,
-                ..defaults
+                method,
             };
             problem.range(&settings).map_err(errors::threshold)?;
             let pool = pool(threads)?;

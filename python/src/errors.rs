@@ -213,15 +213,17 @@ pub fn request(error: RequestError) -> Failure {
 pub fn threshold(error: ThresholdError) -> Failure {
     match error {
         ThresholdError::Setting { field, message } => {
+            // `tol= must be …` as `threads= must be …`; `the searched range is empty: …`.
             let name = match field {
                 "tolerance" => keyword("tol"),
                 "points" => keyword("points"),
                 "minimum" => keyword("min"),
                 "maximum" => keyword("max"),
-                // `the searched range is empty: …`
-                _ => return input(format!("the searched range {message}")),
+                "bracket" => keyword("bracket"),
+                "bracket_rtol" => keyword("bracket_rtol"),
+                _ => "the searched range".to_string(),
             };
-            input(format!("{name}: {message}"))
+            input(format!("{name} {message}"))
         }
         ThresholdError::Simulation { .. } => Failure::Run(error.to_string()),
         other => input(other),

@@ -127,6 +127,11 @@ def test_bounds_are_the_commands_json(cli, options, flags):
          ["--horizon", "4", "--tol", "0.02", "--points", "4", "--window", "2", "--threads", "1", "--robust", "smooth"]),
         (str(SCENARIOS / "examples" / "kind-bias.toml"), "bias", {"tol": 0.05, "points": 4, "horizon": 6},
          ["--tol", "0.05", "--points", "4", "--horizon", "6"]),
+        ("paper:bounded-duration", "duration", {"horizon": 4, "tol": 0.01, "points": 6, "bracket": "dp5"},
+         ["--horizon", "4", "--tol", "0.01", "--points", "6", "--bracket", "dp5"]),
+        ("paper:bounded-duration", "delay", {"horizon": 4, "tol": 0.02, "points": 4, "bracket": "dp5",
+                                             "bracket_rtol": 1e-7},
+         ["--horizon", "4", "--tol", "0.02", "--points", "4", "--bracket", "dp5", "--bracket-rtol", "1e-7"]),
     ],
 )
 def test_thresholds_are_the_commands_json(cli, scenario, vary, options, flags):

@@ -196,3 +196,21 @@ fn a_resting_time_not_needed_at_all_is_unbounded_in_words() {
     let json = report.to_json();
     assert!(!json.contains("inf") && !json.contains("NaN"), "{json}");
 }
+
+/// `direct` and `dp5` name the two methods; anything else is a setting error of `bracket`, which a command line
+/// spells by its flag.
+#[test]
+fn a_search_method_is_named_by_its_keyword() {
+    use resilient_experiments::SearchMethod;
+    assert_eq!(SearchMethod::from_keyword("direct", 1e-6).unwrap(), SearchMethod::Direct);
+    assert_eq!(SearchMethod::from_keyword("dp5", 1e-7).unwrap(), SearchMethod::dp5_bracket_at(1e-7));
+    for method in [SearchMethod::Direct, SearchMethod::dp5_bracket()] {
+        assert_eq!(SearchMethod::from_keyword(method.keyword(), 1e-6).unwrap().keyword(), method.keyword());
+    }
+    match SearchMethod::from_keyword("rk4", 1e-6).unwrap_err() {
+        ThresholdError::Setting { field, message } => {
+            assert_eq!(SearchSettings::flagged(field, &message), "--bracket must be direct or dp5, got `rk4`")
+        }
+        other => panic!("{other}"),
+    }
+}

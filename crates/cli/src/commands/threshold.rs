@@ -23,12 +23,9 @@ pub fn window(window: Option<usize>) -> Result<Option<Target>, Failure> {
     threshold_request::target(window).map_err(request_failure)
 }
 
-/// The search method of `--bracket` (`direct` or `dp5`, checked by the parser) and `--bracket-rtol`.
-pub fn method(keyword: &str, rtol: f64) -> SearchMethod {
-    match keyword {
-        "dp5" => SearchMethod::dp5_bracket_at(rtol),
-        _ => SearchMethod::Direct,
-    }
+/// The search method of `--bracket` (`direct` or `dp5`) and `--bracket-rtol`.
+pub fn method(keyword: &str, rtol: f64) -> Result<SearchMethod, Failure> {
+    SearchMethod::from_keyword(keyword, rtol).map_err(setting_failure)
 }
 
 /// A search named wrongly, in the command line's words.
@@ -61,7 +58,7 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
         points: args.search.points,
         minimum: args.min,
         maximum: args.max,
-        method: method(&args.bracket, args.bracket_rtol),
+        method: method(&args.bracket, args.bracket_rtol)?,
     };
     // Check the range before starting the workers, so bad input fails fast.
     problem.range(&settings).map_err(flag)?;

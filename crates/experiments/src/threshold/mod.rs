@@ -137,6 +137,20 @@ impl SearchMethod {
         }
     }
 
+    /// The method named `keyword` (`direct`, or `dp5` bracketing at relative tolerance `rtol`, checked with the
+    /// other settings by [`SearchSettings::validate`]); any other keyword is a [`ThresholdError::Setting`] of
+    /// `bracket`.
+    pub fn from_keyword(keyword: &str, rtol: f64) -> Result<Self, ThresholdError> {
+        match keyword {
+            "direct" => Ok(SearchMethod::Direct),
+            "dp5" => Ok(Self::dp5_bracket_at(rtol)),
+            other => Err(ThresholdError::Setting {
+                field: "bracket",
+                message: format!("must be direct or dp5, got `{other}`"),
+            }),
+        }
+    }
+
     /// `direct` or `dp5`: the keyword of `--bracket`.
     pub fn keyword(&self) -> &'static str {
         match self {
@@ -189,6 +203,7 @@ impl SearchSettings {
             "points" => "--points",
             "minimum" => "--min",
             "maximum" => "--max",
+            "bracket" => "--bracket",
             "bracket_rtol" => "--bracket-rtol",
             _ => "the searched range",
         }
