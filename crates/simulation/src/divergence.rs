@@ -53,7 +53,7 @@ impl std::fmt::Display for Divergence {
 #[derive(Debug)]
 pub(crate) struct DivergenceWatch {
     threshold: f64,
-    /// The largest |x_ik| seen at the step ends.
+    /// The largest |x_ik| of x(0) (set by the driver) and the step ends.
     pub(crate) max_abs_state: f64,
     /// The divergence, once found.
     pub(crate) divergence: Option<Divergence>,

@@ -21,7 +21,7 @@ pub struct Metrics {
     pub converged: bool,
     /// The divergence, if any.
     pub divergence: Option<Divergence>,
-    /// The largest |x_ik| seen at the step ends.
+    /// The largest |x_ik| of x(0) and the step ends.
     pub max_abs_state: f64,
     /// Number of points of the metric grid used.
     pub metric_points: usize,

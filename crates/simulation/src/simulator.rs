@@ -196,6 +196,8 @@ fn run<I: Integrator + Sync>(
     );
     let mut scratch = closed_loop.scratch();
     let mut divergence = DivergenceWatch::new(settings.divergence_threshold);
+    // The largest |x| of the run includes x(0) (a decaying run's largest state is its initial one).
+    divergence.max_abs_state = scenario.system().initial_state().iter().fold(0.0, |m: f64, x| m.max(x.abs()));
     let mut metrics = MetricGrid::new(closed_loop, settings);
     let mut sampling = Sampling::new(closed_loop, scenario.schedule(), settings, scenario.trajectory_layout());
     let segment_count = closed_loop.plan().len();

@@ -376,3 +376,23 @@ fn an_evaluation_limit_stops_a_run_at_the_first_step_past_it() {
     let none = simulate_within(&scenario, EvaluationLimit::NONE).unwrap();
     assert_eq!(none.metrics, free.metrics);
 }
+
+/// The largest |x| of a run counts x(0): the made-up system without anomaly decays as x0 e^{−γt}, so its largest
+/// state is x0 itself, with either integrator (and at a scale of 100, 100 x0); a growing run's is a later one.
+#[test]
+fn the_largest_state_of_a_decaying_run_is_its_initial_one() {
+    use resilient_test_support::made_up;
+    for integrator in [IntegratorChoice::Rk4 { dt: 1e-3 }, IntegratorChoice::dp5()] {
+        for scale in [1.0, 100.0] {
+            let scenario = made_up::scaled_scenario(scale, &[], 1.0, 4.0)
+                .modified(|p| p.settings.integrator = integrator)
+                .unwrap();
+            let result = simulate(&scenario).unwrap();
+            assert_eq!(result.metrics.max_abs_state, scale * made_up::INITIAL, "{integrator:?}");
+        }
+        // With a replay window of 1 s from t = 0.5 s the state climbs towards x* = 3 x0 before it decays again.
+        let climbing = made_up::scenario(&[(0.5, 1.0)], 4.0, 8.0).modified(|p| p.settings.integrator = integrator);
+        let result = simulate(&climbing.unwrap()).unwrap();
+        assert!(result.metrics.max_abs_state > made_up::INITIAL, "{integrator:?}: {}", result.metrics.max_abs_state);
+    }
+}

@@ -227,7 +227,7 @@ impl<'a> ThresholdProblem<'a> {
 
     /// The divergence threshold of the bracketing runs: [`BRACKETING_DIVERGENCE_THRESHOLD`], or
     /// [`BRACKETING_PEAK_FACTOR`] times the largest |x| of the scenario's run without any anomaly (x(0) and the step
-    /// ends of a run with the bracketing integrator, within `limit`) where that is larger, and never above the scenario's own threshold. A
+    /// ends, with the bracketing integrator, within `limit`) where that is larger, and never above the scenario's own threshold. A
     /// scenario whose converging states reach the hundreds keeps its converging runs below the bracketing threshold.
     /// When the run without anomaly diverges or exhausts `limit`, its states say nothing about the converging
     /// ones' scale, and the fixed threshold stands.
@@ -238,10 +238,7 @@ impl<'a> ThresholdProblem<'a> {
             p.settings.integrator = integrator;
         });
         let peak = match nominal.map(|scenario| simulate_within(&scenario, limit)) {
-            Ok(Ok(result)) if result.metrics.divergence.is_none() => {
-                let initial = self.base.system().initial_state().iter().fold(0.0, |m: f64, x| m.max(x.abs()));
-                result.metrics.max_abs_state.max(initial)
-            }
+            Ok(Ok(result)) if result.metrics.divergence.is_none() => result.metrics.max_abs_state,
             _ => 0.0,
         };
         own.min(BRACKETING_DIVERGENCE_THRESHOLD.max(BRACKETING_PEAK_FACTOR * peak))
