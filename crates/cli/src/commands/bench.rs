@@ -55,6 +55,9 @@ pub struct ScaleArgs {
     /// Fraction of attacked channels.
     #[arg(long, default_value_t = 0.1)]
     pub attacked: f64,
+    /// Runs per size; the wall time is their median.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    pub repeat: u64,
 }
 
 /// `resilient bench precision`.
@@ -95,6 +98,9 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
         100.0 * args.attacked,
         rayon::current_num_threads()
     );
+    if args.repeat > 1 {
+        println!("median wall time of {} per size", resilient_text::list::count(args.repeat as usize, "run", "runs"));
+    }
     println!(
         "{:>8} {:>8} {:>10} {:>12} {:>18} {:>14} {:>12} {:>14}",
         "N", "steps", "wall s", "RHS evals", "ns/step/subsystem", "peak heap MB", "bytes/subsys", "scenario B/sub"
@@ -124,9 +130,7 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
             .map_err(scenario_failure)?;
         let n = scenario.system().network().len();
         let built = memory::current_bytes() - before;
-        let start = Instant::now();
-        let result = simulate(&scenario).map_err(simulation_failure)?;
-        let wall = start.elapsed().as_secs_f64();
+        let (result, wall) = timed(&scenario, args.repeat as usize)?;
         let peak = memory::peak_bytes() - before;
         let per_step = 1e9 * wall / (result.statistics.steps as f64 * n as f64);
         println!(

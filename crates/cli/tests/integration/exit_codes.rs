@@ -93,6 +93,11 @@ fn every_command_exits_0_on_success() {
             "ns/step/subsystem",
         ),
         (
+            "bench scale --repeat",
+            ["bench", "scale", "--sizes", "10,20", "--horizon", "0.05", "--repeat", "3"].map(String::from).to_vec(),
+            "median wall time of 3 runs per size",
+        ),
+        (
             "bench precision",
             ["bench", "precision", "--horizon", "0.05", "--repeat", "1"].map(String::from).to_vec(),
             "reference DP5 rtol 1e-13",
