@@ -77,19 +77,23 @@ fn the_metric_grid_matches_the_trajectory_at_its_own_points() {
 
 /// A run that computes no MSE (`mean_square_error = false`, the runs of a threshold search) starts its grid at the
 /// convergence window: the same convergence, tail errors, final errors, divergence and integration as the full run,
-/// an empty MSE, and only the window's points, (T − (T − 1 s))/δ + 1 = 1001 of them with δ = 1e-3 s, or none when
-/// the run diverges before the window.
+/// an empty MSE, and only the window's points: (T − (T − 1 s))/δ + 1 = 1001 of them with δ = 1e-3 s for a run that
+/// reaches T, none for one that diverges before T − 1. Paper scenarios, files of orders 1 and 3 (and 2), a generated
+/// ring; RK4 and DP5.
 #[test]
 fn a_run_without_mse_has_the_same_convergence_and_only_the_windows_points() {
     let dp5 = IntegratorChoice::Dp5 { rtol: 1e-8, atol: 1e-10 };
     let rk4 = IntegratorChoice::Rk4 { dt: 1e-3 };
     let cases = [
-        ("paper baseline", PaperScenario::Baseline.scenario(), Some(1001)),
-        ("paper sufficient-resting", PaperScenario::SufficientResting.scenario(), Some(1001)),
-        ("paper bounded-duration (diverges at 2.9 s)", PaperScenario::BoundedDuration.scenario(), Some(0)),
-        ("file: third-order arm", file("examples/third-order-arm.toml"), None),
+        ("paper baseline", PaperScenario::Baseline.scenario()),
+        ("paper sufficient-resting", PaperScenario::SufficientResting.scenario()),
+        ("paper bounded-duration (diverges at 2.9 s)", PaperScenario::BoundedDuration.scenario()),
+        ("file: first-order chain", file("examples/first-order-chain.toml")),
+        ("file: third-order arm", file("examples/third-order-arm.toml")),
+        ("ring of 8", NetworkSpec::parse("ring:8:attacked=0.25").unwrap().scenario()),
     ];
-    for (name, scenario, window_points) in &cases {
+    let mut diverged_early = 0;
+    for (name, scenario) in &cases {
         for integrator in [rk4, dp5] {
             let with = scenario.modified(|p| p.settings.integrator = integrator).unwrap();
             let without = with.modified(|p| p.settings.mean_square_error = false).unwrap();
@@ -101,10 +105,18 @@ fn a_run_without_mse_has_the_same_convergence_and_only_the_windows_points() {
             assert_eq!((&a.divergence, a.max_abs_state), (&b.divergence, b.max_abs_state), "{name}");
             assert_eq!(full.statistics, short.statistics, "{name}");
             assert_eq!(full.trajectory.rows().count(), short.trajectory.rows().count(), "{name}");
+            let horizon = with.settings().horizon;
+            let expected = match &a.divergence {
+                None => 1001,
+                Some(divergence) if divergence.time < horizon - 1.0 => {
+                    diverged_early += 1;
+                    0
+                }
+                Some(divergence) => panic!("{name}: diverged inside the window at {}", divergence.time),
+            };
+            assert_eq!(b.metric_points, expected, "{name} with {integrator:?}");
             assert!(b.metric_points < a.metric_points, "{name}");
-            if let Some(points) = window_points {
-                assert_eq!(b.metric_points, *points, "{name} with {integrator:?}");
-            }
         }
     }
+    assert_eq!(diverged_early, 2, "bounded-duration diverges before the window with both integrators");
 }

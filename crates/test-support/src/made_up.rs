@@ -50,8 +50,8 @@ pub fn scenario(windows: &[(f64, f64)], delay: f64, horizon: f64) -> Scenario {
     scaled_scenario(1.0, windows, delay, horizon)
 }
 
-/// [`scenario`] with x(0), the divergence threshold and the convergence tolerance multiplied by `scale`: the system and its controller are
-/// linear, so every state scales with x(0) and the thresholds of [`duration_threshold`] and
+/// [`scenario`] with x(0), the divergence threshold and the convergence tolerance multiplied by `scale`: the system
+/// and its controller are linear, so every state scales with x(0) and the thresholds of [`duration_threshold`] and
 /// [`resting_threshold`] stay the same.
 pub fn scaled_scenario(scale: f64, windows: &[(f64, f64)], delay: f64, horizon: f64) -> Scenario {
     let mut builder = NetworkBuilder::new();

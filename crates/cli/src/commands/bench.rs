@@ -157,6 +157,8 @@ fn timed(scenario: &Scenario, repeat: usize) -> Result<(SimulationResult, f64), 
     let mut walls = Vec::with_capacity(repeat);
     let mut last = None;
     for _ in 0..repeat.max(1) {
+        // The previous run's result goes first, so that a peak-memory reading sees one run at a time.
+        drop(last.take());
         let start = Instant::now();
         let result = simulate(scenario).map_err(simulation_failure)?;
         walls.push(start.elapsed().as_secs_f64());

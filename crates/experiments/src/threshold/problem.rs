@@ -61,6 +61,10 @@ pub struct ThresholdProblem<'a> {
     probes: Scenario,
     pub(super) parameter: ScheduleParameter,
     pub(super) target: Target,
+    /// The bracketing threshold of the first DP5-bracketed search, with the integrator and limit of its run without
+    /// anomaly: a later search of the same problem with the same method (`resilient paper`'s finer probe of a
+    /// found duration) reuses it instead of running that run again.
+    bracketing: std::sync::OnceLock<(IntegratorChoice, EvaluationLimit, f64)>,
 }
 
 impl<'a> ThresholdProblem<'a> {
@@ -87,7 +91,8 @@ impl<'a> ThresholdProblem<'a> {
                 p.settings.mean_square_error = false;
             })
             .map_err(VariationError::from)?;
-        let problem = Self { base, probes, parameter, target: target.unwrap_or(parameter.default_target()) };
+        let target = target.unwrap_or(parameter.default_target());
+        let problem = Self { base, probes, parameter, target, bracketing: std::sync::OnceLock::new() };
         // The base values themselves must be a valid change (window numbers, replay windows, enough windows).
         let current = problem.current_value()?;
         problem.scenario_at(current)?;
@@ -227,11 +232,16 @@ impl<'a> ThresholdProblem<'a> {
 
     /// The divergence threshold of the bracketing runs: [`BRACKETING_DIVERGENCE_THRESHOLD`], or
     /// [`BRACKETING_PEAK_FACTOR`] times the largest |x| of the scenario's run without any anomaly (x(0) and the step
-    /// ends, with the bracketing integrator, within `limit`) where that is larger, and never above the scenario's own threshold. A
-    /// scenario whose converging states reach the hundreds keeps its converging runs below the bracketing threshold.
-    /// When the run without anomaly diverges or exhausts `limit`, its states say nothing about the converging
-    /// ones' scale, and the fixed threshold stands.
+    /// ends, with the bracketing integrator, within `limit`) where that is larger, and never above the scenario's
+    /// own threshold. A scenario whose converging states reach the hundreds keeps its converging runs below the
+    /// bracketing threshold. When the run without anomaly diverges or exhausts `limit`, its states say nothing about
+    /// the converging ones' scale, and the fixed threshold stands.
     fn bracketing_divergence(&self, integrator: IntegratorChoice, limit: EvaluationLimit) -> f64 {
+        if let Some(&(used, used_limit, threshold)) = self.bracketing.get()
+            && (used, used_limit) == (integrator, limit)
+        {
+            return threshold;
+        }
         let own = self.base.settings().divergence_threshold;
         let nominal = self.probes.modified(|p| {
             p.schedule = AnomalySchedule::none();
@@ -241,7 +251,10 @@ impl<'a> ThresholdProblem<'a> {
             Ok(Ok(result)) if result.metrics.divergence.is_none() => result.metrics.max_abs_state,
             _ => 0.0,
         };
-        own.min(BRACKETING_DIVERGENCE_THRESHOLD.max(BRACKETING_PEAK_FACTOR * peak))
+        let threshold = own.min(BRACKETING_DIVERGENCE_THRESHOLD.max(BRACKETING_PEAK_FACTOR * peak));
+        // Only the first search's is kept; another method's search computes its own.
+        let _ = self.bracketing.set((integrator, limit, threshold));
+        threshold
     }
 
     /// When a DP5 bracketing run is handed over: once it has used more than `share` of what the scenario's RK4
