@@ -27,6 +27,19 @@ pub trait SubsystemDynamics: Send + Sync + Debug {
     /// neighbour list in the [`Network`](crate::Network).
     fn interconnection(&self, neighbours: &NeighbourStates<'_>) -> f64;
 
+    /// α_i(x_i), β_i(x̄_i) and η_i(x_i, t) in one call (eq. 1–2), for a subsystem whose controller receives the
+    /// truth (neither its own channel nor a neighbour's is attacked): the simulator's right-hand side then makes one
+    /// call per subsystem instead of three. An override must return exactly what the three methods return, bit for
+    /// bit (the default calls them); a model overrides it only to let the compiler inline the three into one body.
+    #[inline]
+    fn plant_terms(&self, x: &[f64], neighbours: &NeighbourStates<'_>, t: f64) -> PlantTerms {
+        PlantTerms {
+            nominal: self.nominal_dynamics(x),
+            interconnection: self.interconnection(neighbours),
+            uncertainty: self.model_uncertainty(x, t),
+        }
+    }
+
     /// Writes ∂α_i/∂x_ik into `gradient` (length `n_i`) and returns `true`, or returns `false` when the model does
     /// not provide its gradient.
     fn nominal_gradient(&self, _x: &[f64], _gradient: &mut [f64]) -> bool {
@@ -38,6 +51,17 @@ pub trait SubsystemDynamics: Send + Sync + Debug {
     fn interconnection_gradient(&self, _neighbours: &NeighbourStates<'_>, _gradient: &mut [f64]) -> bool {
         false
     }
+}
+
+/// What [`SubsystemDynamics::plant_terms`] returns: the three terms of x_i,n_i' besides the control (eq. 1–2).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlantTerms {
+    /// α_i(x_i).
+    pub nominal: f64,
+    /// β_i(x̄_i).
+    pub interconnection: f64,
+    /// η_i(x_i, t).
+    pub uncertainty: f64,
 }
 
 /// The states of a subsystem's neighbours, read from a flat network-wide plant-state vector without copying.

@@ -6,6 +6,7 @@
 
 use resilient_anomaly::{AnomalySchedule, ChannelLayer, PastValues, ReplayMode, SegmentPlan};
 use resilient_controller::{ControlOutput, ReceivedTerms};
+use resilient_model::PlantTerms;
 
 use crate::history::History;
 use crate::layout::Column;
@@ -398,9 +399,8 @@ impl ClosedLoop<'_> {
         work: &mut [f64],
         out: Rates<'_>,
     ) {
-        let network = self.system.network();
         let controllers = self.system.controllers();
-        let (t, y) = (inputs.t, inputs.y);
+        let y = inputs.y;
         let x = &y[..self.plant_dimension];
         let plant_base = self.block::<N>(range.start).start;
         let weight_base = self.weight_offsets[range.start];
@@ -434,11 +434,7 @@ impl ClosedLoop<'_> {
                 for (rate, value) in shifted.iter_mut().zip(&state[1..]) {
                     *rate = *value;
                 }
-                let dynamics = network.subsystem(i);
-                *last = received.nominal_true
-                    + output.control
-                    + dynamics.model_uncertainty(state, t)
-                    + received.interconnection_true;
+                *last = received.nominal_true + output.control + received.uncertainty + received.interconnection_true;
                 let weight_block = &mut out.weights[weights_range.start - weight_base..][..p];
                 out.bounds[local] = controllers[i].update_laws(&output, basis_values, weights, bound, weight_block);
             }
@@ -448,9 +444,10 @@ impl ClosedLoop<'_> {
 
     /// What subsystem `i`'s control takes from what it received (eq. 25, 27): α_i, β_i and the terms of
     /// [`ReceivedTerms`], with π_i(received) into `basis_values` (length `p_i`); and the plant's own α_i(x_i),
-    /// β_i(x̄_i) on the truth (computed once when nothing it reads is attacked).
+    /// β_i(x̄_i), η_i(x_i, t) on the truth. When nothing it reads is attacked, the controller's α_i, β_i are the
+    /// plant's and all three come from one [`plant_terms`](resilient_model::SubsystemDynamics::plant_terms) call.
     /// `TRUTH = false` (output samples, which read only the control) skips the plant's own α_i, β_i where they
-    /// differ from the received ones, and returns the received ones in their place.
+    /// differ from the received ones, and returns the received ones in their place, and η_i.
     #[inline]
     fn received<const TRUTH: bool, const N: usize>(
         &self,
@@ -466,6 +463,20 @@ impl ClosedLoop<'_> {
         let state = &x[block.clone()];
         let attacked = self.attacked[i];
         let received = if attacked & 1 != 0 { &received_all[block] } else { state };
+        if TRUTH && attacked & 3 == 0 {
+            // Nothing it reads is attacked: the plant's terms and the controller's α_i, β_i are one evaluation.
+            let PlantTerms { nominal, interconnection, uncertainty } =
+                dynamics.plant_terms(state, &network.neighbour_states(x, i), inputs.t);
+            let terms = self.system.controllers()[i].received_terms(state, basis_values);
+            return Received {
+                terms,
+                nominal,
+                interconnection,
+                nominal_true: nominal,
+                interconnection_true: interconnection,
+                uncertainty,
+            };
+        }
         let (nominal_true, nominal) = if attacked & 1 == 0 {
             let nominal = dynamics.nominal_dynamics(state);
             (nominal, nominal)
@@ -481,7 +492,8 @@ impl ClosedLoop<'_> {
             (if TRUTH { dynamics.interconnection(&network.neighbour_states(x, i)) } else { received }, received)
         };
         let terms = self.system.controllers()[i].received_terms(received, basis_values);
-        Received { terms, nominal, interconnection, nominal_true, interconnection_true }
+        let uncertainty = if TRUTH { dynamics.model_uncertainty(state, inputs.t) } else { 0.0 };
+        Received { terms, nominal, interconnection, nominal_true, interconnection_true, uncertainty }
     }
 
     /// Subsystem `i`'s control (eq. 13, 17) from what it received (`received`, `basis_values` = π_i), with its
@@ -547,6 +559,8 @@ struct Received {
     /// α_i and β_i at the true states (the plant's).
     nominal_true: f64,
     interconnection_true: f64,
+    /// η_i at the true state (0 for output samples, which do not read it).
+    uncertainty: f64,
 }
 
 impl ClosedLoop<'_> {
