@@ -109,10 +109,13 @@ impl BacksteppingDesign {
         &self.feedforward_error
     }
 
-    /// `z_j+1 = (row j of T) · x` (0-based `j`; `T` is lower-triangular, so only `x_1 … x_j+1` enter).
+    /// `z_j+1 = (row j of T) · x` (0-based `j`; `T` is lower-triangular, so only `x_1 … x_j+1` enter). The order
+    /// is taken from `x` (of length `n`), so a caller whose state has a length known at compile time gets loops of
+    /// a constant count.
     #[inline]
     fn error(&self, j: usize, x: &[f64]) -> f64 {
-        let n = self.order;
+        let n = x.len();
+        debug_assert_eq!(n, self.order);
         self.transform[j * n..=j * n + j].iter().zip(x).map(|(a, b)| a * b).sum()
     }
 
@@ -129,9 +132,10 @@ impl BacksteppingDesign {
         self.error(self.order - 1, x)
     }
 
-    /// `Σ_k |z_k|` from the state `x` (the `z_i` of eq. 32).
+    /// `Σ_k |z_k|` from the state `x` (the `z_i` of eq. 32), of length `n_i`.
+    #[inline]
     pub fn error_norm1(&self, x: &[f64]) -> f64 {
-        (0..self.order).map(|j| self.error(j, x).abs()).sum()
+        (0..x.len()).map(|j| self.error(j, x).abs()).sum()
     }
 
     /// `c̄_i,k = Σ_j |c_i,j,k|`, the column sums of `|C|` (eq. 24).

@@ -116,6 +116,11 @@ impl<'a> ClosedLoop<'a> {
         }
     }
 
+    /// The order every subsystem has, when they all have the same one; 0 otherwise.
+    pub(crate) fn uniform_order(&self) -> usize {
+        self.uniform_order
+    }
+
     /// The closed-loop system.
     pub fn system(&self) -> &ClosedLoopSystem {
         self.system
@@ -447,7 +452,7 @@ impl ClosedLoop<'_> {
     /// β_i(x̄_i), η_i(x_i, t) on the truth. When nothing it reads is attacked, the controller's α_i, β_i are the
     /// plant's and all three come from one [`plant_terms`](resilient_model::SubsystemDynamics::plant_terms) call.
     /// `TRUTH = false` (output samples, which read only the control) skips the plant's own α_i, β_i where they
-    /// differ from the received ones, and returns the received ones in their place, and η_i.
+    /// differ from the received ones, returning the received ones in their place, and skips η_i (0).
     #[inline]
     fn received<const TRUTH: bool, const N: usize>(
         &self,

@@ -258,8 +258,27 @@ fn add_inside_parallel<I: Integrator + Sync>(
 }
 
 /// The grid points inside the step for subsystems `range`: Σ x_i1² over every point and, in the convergence window,
-/// the tail error's maximum.
+/// the tail error's maximum. Monomorphised on orders 1–4 when every subsystem has the same one, so that a point's
+/// block of the state and its Σ_k |z_ik| are loops of a constant count (the window's points evaluate them for every
+/// subsystem).
 fn add_inside_range<I: Integrator>(
+    closed_loop: &ClosedLoop<'_>,
+    integrator: &I,
+    points: &InsidePoints<'_>,
+    range: std::ops::Range<usize>,
+    out: InsideSums<'_>,
+) {
+    match closed_loop.uniform_order() {
+        1 => add_inside_of_order::<I, 1>(closed_loop, integrator, points, range, out),
+        2 => add_inside_of_order::<I, 2>(closed_loop, integrator, points, range, out),
+        3 => add_inside_of_order::<I, 3>(closed_loop, integrator, points, range, out),
+        4 => add_inside_of_order::<I, 4>(closed_loop, integrator, points, range, out),
+        _ => add_inside_of_order::<I, 0>(closed_loop, integrator, points, range, out),
+    }
+}
+
+/// [`add_inside_range`] for subsystems of order `N` (`N = 0`: any orders, from the network's offsets).
+fn add_inside_of_order<I: Integrator, const N: usize>(
     closed_loop: &ClosedLoop<'_>,
     integrator: &I,
     points: &InsidePoints<'_>,
@@ -280,7 +299,7 @@ fn add_inside_range<I: Integrator>(
                 total += value * value;
             }
         } else {
-            let block = first..offsets[i + 1];
+            let block = if N > 0 { first..first + N } else { first..offsets[i + 1] };
             let x = &mut out.x[block.start - base..block.end - base];
             let design = controllers[i].design();
             let mut tail = out.tails[k];
