@@ -86,7 +86,7 @@ th, td { border: 1px solid #bbb; padding: 0.25rem 0.55rem; text-align: left; ver
 th { background: #f0f0f0; }
 code, pre { font-family: 'DejaVu Sans Mono', Menlo, Consolas, monospace; font-size: 0.88em; }
 pre { background: #f6f6f6; padding: 0.6rem; overflow-x: auto; }
-figure { margin: 1rem 0 1.6rem; }
+figure { margin: 1rem 0 1.6rem; overflow-x: auto; }
 figure img { max-width: 40rem; width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: 0.9rem; color: #333; max-width: 40rem; }
 details { margin: 0.8rem 0; }
@@ -97,6 +97,8 @@ summary { cursor: pointer; font-weight: bold; }
   h2 { font-size: 1.2rem; }
   table { font-size: 0.8rem; }
   th, td { padding: 0.2rem 0.35rem; min-width: 6rem; }
+  /* A figure keeps a legible width (its labels are drawn in the image) and scrolls sideways instead. */
+  figure img { min-width: 36rem; }
 }
 </style>
 ";
