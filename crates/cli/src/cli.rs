@@ -318,11 +318,13 @@ pub struct ThresholdArgs {
     /// Worker threads.
     #[command(flatten)]
     pub threads: Threads,
-    /// Which integrator brackets the threshold: `direct` (the default: every run with the scenario's integrator)
-    /// or `dp5` (scan and bisection with DP5 at --bracket-rtol, a run that costs DP5 a quarter of RK4's evaluations
-    /// handed to the scenario's integrator, then both ends of the bracket confirmed, and repaired where they
-    /// disagree, with it; a scenario that already runs DP5 is searched directly).
-    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "direct")]
+    /// Which integrator brackets the threshold: `dp5` (the default: scan and bisection with DP5 at
+    /// --bracket-rtol, a run that costs DP5 a quarter of RK4's evaluations handed to the scenario's integrator,
+    /// then both ends of the bracket confirmed, and repaired where they disagree, with it; a scenario that already
+    /// runs DP5 is searched directly) or `direct` (every run with the scenario's integrator; 1.5–9× slower, the
+    /// same threshold within --tol).
+    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"],
+          default_value = resilient_experiments::SearchSettings::default().method.keyword())]
     pub bracket: String,
     /// DP5's relative tolerance in the bracketing runs of `--bracket dp5` (the reported ends are runs of the
     /// scenario's integrator whatever it is).

@@ -85,7 +85,13 @@ fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
     let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
     let exact = common::duration_threshold(0.5);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
-    let settings = SearchSettings { tolerance: 1e-3, points: 16, maximum: Some(3.0), ..Default::default() };
+    let settings = SearchSettings {
+        tolerance: 1e-3,
+        points: 16,
+        maximum: Some(3.0),
+        method: SearchMethod::Direct,
+        ..Default::default()
+    };
     let direct = problem.run(&settings, None).unwrap();
     let SearchMethod::Dp5Bracket { handover_share, handover_at_start, .. } = SearchMethod::dp5_bracket() else {
         unreachable!()
@@ -104,7 +110,13 @@ fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
 /// rises above 100 would count as failing and RK4 would contradict the bracket.
 #[test]
 fn a_scenario_with_large_states_brackets_at_a_threshold_scaled_to_them() {
-    let settings = SearchSettings { tolerance: 1e-3, points: 16, maximum: Some(3.0), ..Default::default() };
+    let settings = SearchSettings {
+        tolerance: 1e-3,
+        points: 16,
+        maximum: Some(3.0),
+        method: SearchMethod::Direct,
+        ..Default::default()
+    };
     let exact = common::duration_threshold(0.5);
     for (scale, threshold) in [(1.0, "|x| > 10 ("), (100.0, "|x| > 1000 (")] {
         let scenario = common::scaled_scenario(scale, &[(0.5, 1.0)], 4.0, 8.0);

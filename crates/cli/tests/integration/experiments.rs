@@ -42,6 +42,37 @@ fn threshold_reports_the_empirical_value_beside_the_theorem_bound() {
     assert_eq!(json["empirical"].as_f64().unwrap(), converges);
 }
 
+/// The default search brackets with DP5 and decides with the scenario's RK4; `--bracket direct` runs every point
+/// with RK4. Both end on a converging and a failing RK4 run within the tolerance, and the two brackets overlap: the
+/// same threshold within `--tol`.
+#[test]
+fn threshold_brackets_with_dp5_by_default_and_agrees_with_the_direct_search() {
+    let args =
+        ["threshold", "paper:bounded-duration", "--vary", "duration", "--points", "8", "--tol", "0.01", "--json"];
+    let search = |extra: &[&str]| {
+        let out = resilient(&[&args[..], extra].concat());
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let json: serde_json::Value = serde_json::from_str(&text(&out.stdout)).unwrap();
+        let outcome = &json["search"]["outcome"];
+        assert_eq!(outcome["kind"], "found", "{json}");
+        let bracket = (outcome["converges"].as_f64().unwrap(), outcome["fails"].as_f64().unwrap());
+        (json["method"].clone(), bracket)
+    };
+    let (default, (converges, fails)) = search(&[]);
+    assert_eq!(default["kind"], "dp5_bracket", "{default}");
+    assert_eq!(default["deciding"], "RK4 dt = 0.001 s", "{default}");
+    assert!(default["text"].as_str().unwrap().contains("bracket confirmed with RK4 dt = 0.001 s"), "{default}");
+    let (direct, (direct_converges, direct_fails)) = search(&["--bracket", "direct"]);
+    assert_eq!(direct["kind"], "direct", "{direct}");
+    for (low, high) in [(converges, fails), (direct_converges, direct_fails)] {
+        assert!(low < high && high - low <= 0.01, "[{low}, {high}]");
+    }
+    assert!(
+        converges < direct_fails && direct_converges < fails,
+        "[{converges}, {fails}] against the direct search's [{direct_converges}, {direct_fails}]"
+    );
+}
+
 #[test]
 fn threshold_refuses_bad_input_with_code_2() {
     for (extra, fragment) in [

@@ -82,21 +82,20 @@ pub struct SearchSettings {
     pub minimum: Option<f64>,
     /// Upper end of the searched range.
     pub maximum: Option<f64>,
-    /// Which integrator brackets the threshold (default: the scenario's own, every run).
+    /// Which integrator brackets the threshold (default: [`SearchMethod::dp5_bracket`]).
     pub method: SearchMethod,
 }
 
 impl Default for SearchSettings {
     fn default() -> Self {
-        Self { tolerance: 1e-3, points: 32, minimum: None, maximum: None, method: SearchMethod::Direct }
+        Self { tolerance: 1e-3, points: 32, minimum: None, maximum: None, method: SearchMethod::default() }
     }
 }
 
 /// Which integrator runs the scan and the bisection of a search.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SearchMethod {
     /// Every run with the scenario's own integrator (for the paper's scenarios RK4 at dt = 1e-3).
-    #[default]
     Direct,
     /// The scan and the bisection with DP5 at these tolerances (a run counts as diverged at
     /// |x| > [`BRACKETING_DIVERGENCE_THRESHOLD`], or [`BRACKETING_PEAK_FACTOR`] times the largest |x| of the scenario's
@@ -115,6 +114,15 @@ pub enum SearchMethod {
         /// The evaluations a DP5 run may use before the share applies (default [`HANDOVER_AT_START`]).
         handover_at_start: f64,
     },
+}
+
+/// DP5 bracketing ([`SearchMethod::dp5_bracket`]): the same threshold as [`SearchMethod::Direct`] within the
+/// tolerance, both ends decided by the scenario's own integrator, at a fraction of the cost (1.5–9× faster on the
+/// shipped scenarios; README, "Empirical thresholds").
+impl Default for SearchMethod {
+    fn default() -> Self {
+        Self::dp5_bracket()
+    }
 }
 
 impl SearchMethod {
