@@ -185,9 +185,10 @@ def threshold(scenario: ScenarioLike, vary: str = "duration", **options: Any) ->
 
     ``vary``: ``"duration"``, ``"resting"``, ``"delay"``, ``"magnitude"`` or a kind's magnitude (``"bias"``,
     ``"ramp"``, ``"scale"``, ``"noise"``, ``"drop"``). Options: ``window`` (1-based), ``tol``, ``points``, ``min``,
-    ``max``, ``bracket`` (``"dp5"``, the default: scan and bisection with DP5, both ends of the bracket confirmed
-    with the scenario's integrator, as ``--bracket dp5``; or ``"direct"``: every run with the scenario's
-    integrator, the same threshold within ``tol`` at 1.5–9 times the cost), ``bracket_rtol`` (DP5's relative tolerance there, default 1e-6), ``threads``, and the run keywords of
+    ``max``, ``bracket`` (``"dp5"``, the default: scan and bisection with DP5, both ends of the bracket
+    confirmed with the scenario's integrator, as ``--bracket dp5``; or ``"direct"``: every run with the
+    scenario's integrator, at 1.5–9 times the cost), ``bracket_rtol`` (DP5's relative tolerance there, default
+    1e-6), ``threads``, and the run keywords of
     :func:`simulate` (``omega`` … ``max_memory``).
     """
     return json.loads(_native.threshold(scenario, vary, **options))

@@ -5,7 +5,7 @@
 //! x_2' = −(m g l / G) sin x_1 − (M_p / G) x_2 + u + η(x) + Σ_k χ_k(x_{j_k})
 //! ```
 
-use resilient_model::{NeighbourStates, PlantTerms, SubsystemDynamics};
+use resilient_model::{NeighbourStates, SubsystemDynamics};
 
 /// An interconnection term χ_ij(x_j) of the paper's case study.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -201,16 +201,6 @@ impl SubsystemDynamics for Pendulum {
     #[inline]
     fn interconnection(&self, neighbours: &NeighbourStates<'_>) -> f64 {
         self.couplings.iter().enumerate().map(|(k, coupling)| coupling.value(neighbours.state(k))).sum()
-    }
-
-    /// The three methods above inlined into one body (one call per subsystem and evaluation).
-    #[inline]
-    fn plant_terms(&self, x: &[f64], neighbours: &NeighbourStates<'_>, t: f64) -> PlantTerms {
-        PlantTerms {
-            nominal: self.nominal_dynamics(x),
-            interconnection: self.interconnection(neighbours),
-            uncertainty: self.model_uncertainty(x, t),
-        }
     }
 
     fn nominal_gradient(&self, x: &[f64], gradient: &mut [f64]) -> bool {

@@ -166,8 +166,9 @@ pub struct PaperArgs {
     /// Which integrator brackets each threshold: `dp5` (the default: scan and bisection with DP5 at
     /// --bracket-rtol, a run that costs DP5 a quarter of RK4's evaluations handed to RK4, then both ends of the
     /// bracket confirmed, and repaired where they disagree, with the paper's RK4) or `direct` (every run with the
-    /// paper's RK4; 3× slower).
-    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"], default_value = "dp5")]
+    /// paper's RK4; 4× slower here).
+    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"],
+          default_value = resilient_experiments::SearchSettings::default().method.keyword())]
     pub bracket: String,
     /// DP5's relative tolerance in the bracketing runs of `--bracket dp5` (the reported ends are RK4 runs whatever
     /// it is).
@@ -321,8 +322,8 @@ pub struct ThresholdArgs {
     /// Which integrator brackets the threshold: `dp5` (the default: scan and bisection with DP5 at
     /// --bracket-rtol, a run that costs DP5 a quarter of RK4's evaluations handed to the scenario's integrator,
     /// then both ends of the bracket confirmed, and repaired where they disagree, with it; a scenario that already
-    /// runs DP5 is searched directly) or `direct` (every run with the scenario's integrator; 1.5–9× slower, the
-    /// same threshold within --tol).
+    /// runs DP5 is searched directly) or `direct` (every run with the scenario's integrator, 1.5–9× slower; both
+    /// end on a converging and a failing run of it within --tol).
     #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"],
           default_value = resilient_experiments::SearchSettings::default().method.keyword())]
     pub bracket: String,

@@ -119,14 +119,14 @@ impl BacksteppingDesign {
         self.transform[j * n..=j * n + j].iter().zip(x).map(|(a, b)| a * b).sum()
     }
 
-    /// The error coordinates `z = T x` (eq. 3).
+    /// The error coordinates `z = T x` (eq. 3); `x` holds the subsystem's n_i states.
     pub fn error_coordinates(&self, x: &[f64], z: &mut [f64]) {
         for (j, z) in z.iter_mut().enumerate().take(self.order) {
             *z = self.error(j, x);
         }
     }
 
-    /// `z_n` alone (row `n` of `T`).
+    /// `z_n` alone (row `n` of `T`); `x` holds the subsystem's n_i states.
     #[inline]
     pub fn last_error(&self, x: &[f64]) -> f64 {
         self.error(self.order - 1, x)

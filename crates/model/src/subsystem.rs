@@ -9,7 +9,8 @@ use std::fmt::Debug;
 ///
 /// * [`nominal_dynamics`](Self::nominal_dynamics) — α_i(x_i), known to the controller;
 /// * [`model_uncertainty`](Self::model_uncertainty) — η_i(x_i, t), used by the plant only;
-/// * [`interconnection`](Self::interconnection) — β_i(x̄_i) = Σ_j χ_ij(x_j), known to the controller.
+/// * [`interconnection`](Self::interconnection) — β_i(x̄_i) = Σ_j χ_ij(x_j), known to the controller;
+/// * [`plant_terms`](Self::plant_terms) — the three at once, for a subsystem that nothing attacked reaches.
 ///
 /// The gradient methods feed the Lipschitz estimates of the resilience bounds (Assumption 1). They are optional:
 /// the default returns `false` ("not provided") and callers fall back to another method.
@@ -29,8 +30,9 @@ pub trait SubsystemDynamics: Send + Sync + Debug {
 
     /// α_i(x_i), β_i(x̄_i) and η_i(x_i, t) in one call (eq. 1–2), for a subsystem whose controller receives the
     /// truth (neither its own channel nor a neighbour's is attacked): the simulator's right-hand side then makes one
-    /// call per subsystem instead of three. An override must return exactly what the three methods return, bit for
-    /// bit (the default calls them); a model overrides it only to let the compiler inline the three into one body.
+    /// virtual call per subsystem instead of three. The default calls the three methods (compiled for each model,
+    /// so they inline into it); an override, say to share a term between α_i and β_i, must return exactly what the
+    /// three return, bit for bit.
     #[inline]
     fn plant_terms(&self, x: &[f64], neighbours: &NeighbourStates<'_>, t: f64) -> PlantTerms {
         PlantTerms {

@@ -2,8 +2,8 @@
 //! holds x_i(t_k) at every grid point, interpolated by another code path (the output sampler), so the MSE of x_i1
 //! and the tail error max_{t_k ∈ [T − 1, T]} Σ_j |z_ij| recomputed from it must match the metrics. Steps longer than
 //! δ (RK4 at dt = 0.01 and DP5) put many grid points inside each step, in and out of the convergence window and
-//! across its start; orders 1, 2 and 3, native and file-defined, one subsystem to a ring of 4 100 (which takes the
-//! parallel path of the grid on two threads).
+//! across its start; orders 1, 2, 3 and 4 (each order alone, and 3 beside 2), native and file-defined, one subsystem
+//! to a ring of 4 100 (which takes the parallel path of the grid on two threads).
 
 use std::path::PathBuf;
 
@@ -14,6 +14,74 @@ use resilient::simulation::{IntegratorChoice, Scenario, simulate};
 fn file(name: &str) -> Scenario {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name);
     resilient::scenario::named(path.to_str().unwrap()).unwrap().scenario
+}
+
+/// Two third-order arms (every subsystem of order 3, so the grid takes its order-3 path), one replay window.
+const ORDER_THREE: &str = r#"
+description = "two third-order arms, each replayed once"
+
+[[subsystem]]
+name = "left"
+order = 3
+initial_state = [0.8, 0, 0]
+gain = 2
+nominal = "-2.5*sin(x1) - 0.6*x2 - 4*x3"
+uncertainty = "0.2*x1*x2"
+interconnection = "0.3*sin(right.x1)"
+
+[[subsystem]]
+name = "right"
+order = 3
+initial_state = [-0.5, 0.2, 0]
+gain = 2
+nominal = "-2*sin(x1) - 0.5*x2 - 3*x3"
+uncertainty = "0.1*x1*cos(t)"
+interconnection = "0.2*left.x1*left.x2"
+
+[[anomaly]]
+start = 1
+duration = 0.3
+delay = 0.1
+channels = ["left"]
+
+[simulation]
+horizon = 3
+"#;
+
+/// The same pair with a fourth integrator in each chain (the order-4 path).
+const ORDER_FOUR: &str = r#"
+description = "two fourth-order arms, each replayed once"
+
+[[subsystem]]
+name = "left"
+order = 4
+initial_state = [0.8, 0, 0, 0]
+gain = 2
+nominal = "-2.5*sin(x1) - 0.6*x2 - 4*x3 - x4"
+uncertainty = "0.2*x1*x2"
+interconnection = "0.3*sin(right.x1)"
+
+[[subsystem]]
+name = "right"
+order = 4
+initial_state = [-0.5, 0.2, 0, 0]
+gain = 2
+nominal = "-2*sin(x1) - 0.5*x2 - 3*x3 - x4"
+uncertainty = "0.1*x1*cos(t)"
+interconnection = "0.2*left.x1*left.x2"
+
+[[anomaly]]
+start = 1
+duration = 0.3
+delay = 0.1
+channels = ["left"]
+
+[simulation]
+horizon = 3
+"#;
+
+fn text(toml: &str, name: &str) -> Scenario {
+    resilient::scenario::load_str(toml, name).unwrap().scenario
 }
 
 /// Runs `scenario` over `horizon` with `integrator`, the trajectory sampled at the metric interval, and checks the
@@ -67,6 +135,8 @@ fn the_metric_grid_matches_the_trajectory_at_its_own_points() {
         ("paper bounded-duration (replay)", PaperScenario::BoundedDuration.scenario(), 2.5),
         ("file: first-order chain", file("examples/first-order-chain.toml"), 3.0),
         ("file: third-order arm", file("examples/third-order-arm.toml"), 3.0),
+        ("two arms, order 3", text(ORDER_THREE, "order-three.toml"), 3.0),
+        ("two chains, order 4", text(ORDER_FOUR, "order-four.toml"), 3.0),
         ("ring of 4100 (parallel grid)", NetworkSpec::parse("ring:4100:attacked=0.1").unwrap().scenario(), 2.3),
     ];
     for (name, scenario, horizon) in &cases {

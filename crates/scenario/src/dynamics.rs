@@ -1,7 +1,7 @@
 //! Subsystems and bounding functions defined by expressions: the same engine interfaces as native Rust models.
 
 use resilient_controller::BoundingFunction;
-use resilient_model::{NeighbourStates, PlantTerms, SubsystemDynamics};
+use resilient_model::{NeighbourStates, SubsystemDynamics};
 
 use crate::expression::{Expression, Input, Inputs};
 
@@ -103,16 +103,6 @@ impl SubsystemDynamics for ExpressionSubsystem {
         match terms.next() {
             None => 0.0,
             Some(first) => terms.fold(first.evaluate(&context), |sum, term| sum + term.evaluate(&context)),
-        }
-    }
-
-    /// The three methods above inlined into one body (one call per subsystem and evaluation).
-    #[inline]
-    fn plant_terms(&self, x: &[f64], neighbours: &NeighbourStates<'_>, t: f64) -> PlantTerms {
-        PlantTerms {
-            nominal: self.nominal_dynamics(x),
-            interconnection: self.interconnection(neighbours),
-            uncertainty: self.model_uncertainty(x, t),
         }
     }
 

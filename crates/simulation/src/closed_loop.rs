@@ -412,9 +412,10 @@ impl ClosedLoop<'_> {
         let stride = self.max_weights;
         let (basis_block, delayed_estimates) = work.split_at_mut(RATE_BLOCK * stride);
         let mut first = range.start;
+        // Each block writes the entries it reads before reading them: initialised once, not once per block.
+        let mut received = [Received::default(); RATE_BLOCK];
         while first < range.end {
             let last = range.end.min(first + RATE_BLOCK);
-            let mut received = [Received::default(); RATE_BLOCK];
             for i in first..last {
                 let p = self.weight_range(i).len();
                 let basis_values = &mut basis_block[(i - first) * stride..][..p];
@@ -554,7 +555,8 @@ impl ClosedLoop<'_> {
 /// Subsystems per block of [`ClosedLoop::rates`]'s two passes.
 const RATE_BLOCK: usize = 8;
 
-/// What subsystem `i`'s control takes from the received state, from the first pass of [`ClosedLoop::rates`].
+/// What subsystem `i`'s control takes from the received state, and the plant's own terms at the truth, from the
+/// first pass of [`ClosedLoop::rates`].
 #[derive(Debug, Clone, Copy, Default)]
 struct Received {
     terms: ReceivedTerms,

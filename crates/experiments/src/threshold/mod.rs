@@ -116,9 +116,9 @@ pub enum SearchMethod {
     },
 }
 
-/// DP5 bracketing ([`SearchMethod::dp5_bracket`]): the same threshold as [`SearchMethod::Direct`] within the
-/// tolerance, both ends decided by the scenario's own integrator, at a fraction of the cost (1.5–9× faster on the
-/// shipped scenarios; README, "Empirical thresholds").
+/// DP5 bracketing ([`SearchMethod::dp5_bracket`]): the same guarantee as [`SearchMethod::Direct`], a converging and
+/// a failing run of the scenario's own integrator within the tolerance, at a fraction of the cost (1.5–9× faster on
+/// the shipped scenarios; README, "Empirical thresholds").
 impl Default for SearchMethod {
     fn default() -> Self {
         Self::dp5_bracket()
