@@ -33,6 +33,11 @@ fn confirming(report: &ThresholdReport, value: f64) -> Probe {
     *report.search.confirmation.iter().rev().find(|p| p.value == value).unwrap_or_else(|| panic!("{value} not run"))
 }
 
+/// The all-RK4 search of the made-up system's duration threshold (16 points up to 3 s, tolerance 1e-3 s).
+fn direct_on_made_up() -> SearchSettings {
+    SearchSettings { tolerance: 1e-3, points: 16, minimum: None, maximum: Some(3.0), method: SearchMethod::Direct }
+}
+
 /// Both searches of `parameter`: direct, and DP5-bracketed with `method`.
 fn both(parameter: ScheduleParameter, settings: SearchSettings, method: SearchMethod) -> [ThresholdReport; 2] {
     let scenario = short_bounded_duration();
@@ -85,13 +90,7 @@ fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
     let scenario = common::scenario(&[(0.5, 1.0)], 4.0, 8.0);
     let exact = common::duration_threshold(0.5);
     let problem = ThresholdProblem::new(&scenario, ScheduleParameter::Duration, None).unwrap();
-    let settings = SearchSettings {
-        tolerance: 1e-3,
-        points: 16,
-        maximum: Some(3.0),
-        method: SearchMethod::Direct,
-        ..Default::default()
-    };
+    let settings = direct_on_made_up();
     let direct = problem.run(&settings, None).unwrap();
     let SearchMethod::Dp5Bracket { handover_share, handover_at_start, .. } = SearchMethod::dp5_bracket() else {
         unreachable!()
@@ -110,13 +109,7 @@ fn a_bracket_that_rk4_contradicts_is_repaired_with_rk4() {
 /// rises above 100 would count as failing and RK4 would contradict the bracket.
 #[test]
 fn a_scenario_with_large_states_brackets_at_a_threshold_scaled_to_them() {
-    let settings = SearchSettings {
-        tolerance: 1e-3,
-        points: 16,
-        maximum: Some(3.0),
-        method: SearchMethod::Direct,
-        ..Default::default()
-    };
+    let settings = direct_on_made_up();
     let exact = common::duration_threshold(0.5);
     for (scale, threshold) in [(1.0, "|x| > 10 ("), (100.0, "|x| > 1000 (")] {
         let scenario = common::scaled_scenario(scale, &[(0.5, 1.0)], 4.0, 8.0);

@@ -16,25 +16,30 @@ fn file(name: &str) -> Scenario {
     resilient::scenario::named(path.to_str().unwrap()).unwrap().scenario
 }
 
-/// Two third-order arms (every subsystem of order 3, so the grid takes its order-3 path), one replay window.
-const ORDER_THREE: &str = r#"
-description = "two third-order arms, each replayed once"
+/// Two coupled chains of order `order` ≥ 3 (a third-order arm with a motor lag, and for order 4 a fourth integrator
+/// in each chain), one replay window: every subsystem has that order, so the grid takes its monomorphised path.
+fn chains(order: usize) -> Scenario {
+    let zeros = |n: usize| vec!["0"; n].join(", ");
+    let extra = if order > 3 { " - x4" } else { "" };
+    let toml = format!(
+        r#"
+description = "two chains of order {order}, one replayed once"
 
 [[subsystem]]
 name = "left"
-order = 3
-initial_state = [0.8, 0, 0]
+order = {order}
+initial_state = [0.8, {left}]
 gain = 2
-nominal = "-2.5*sin(x1) - 0.6*x2 - 4*x3"
+nominal = "-2.5*sin(x1) - 0.6*x2 - 4*x3{extra}"
 uncertainty = "0.2*x1*x2"
 interconnection = "0.3*sin(right.x1)"
 
 [[subsystem]]
 name = "right"
-order = 3
-initial_state = [-0.5, 0.2, 0]
+order = {order}
+initial_state = [-0.5, 0.2, {right}]
 gain = 2
-nominal = "-2*sin(x1) - 0.5*x2 - 3*x3"
+nominal = "-2*sin(x1) - 0.5*x2 - 3*x3{extra}"
 uncertainty = "0.1*x1*cos(t)"
 interconnection = "0.2*left.x1*left.x2"
 
@@ -46,42 +51,11 @@ channels = ["left"]
 
 [simulation]
 horizon = 3
-"#;
-
-/// The same pair with a fourth integrator in each chain (the order-4 path).
-const ORDER_FOUR: &str = r#"
-description = "two fourth-order arms, each replayed once"
-
-[[subsystem]]
-name = "left"
-order = 4
-initial_state = [0.8, 0, 0, 0]
-gain = 2
-nominal = "-2.5*sin(x1) - 0.6*x2 - 4*x3 - x4"
-uncertainty = "0.2*x1*x2"
-interconnection = "0.3*sin(right.x1)"
-
-[[subsystem]]
-name = "right"
-order = 4
-initial_state = [-0.5, 0.2, 0, 0]
-gain = 2
-nominal = "-2*sin(x1) - 0.5*x2 - 3*x3 - x4"
-uncertainty = "0.1*x1*cos(t)"
-interconnection = "0.2*left.x1*left.x2"
-
-[[anomaly]]
-start = 1
-duration = 0.3
-delay = 0.1
-channels = ["left"]
-
-[simulation]
-horizon = 3
-"#;
-
-fn text(toml: &str, name: &str) -> Scenario {
-    resilient::scenario::load_str(toml, name).unwrap().scenario
+"#,
+        left = zeros(order - 1),
+        right = zeros(order - 2),
+    );
+    resilient::scenario::load_str(&toml, &format!("order-{order}.toml")).unwrap().scenario
 }
 
 /// Runs `scenario` over `horizon` with `integrator`, the trajectory sampled at the metric interval, and checks the
@@ -135,8 +109,8 @@ fn the_metric_grid_matches_the_trajectory_at_its_own_points() {
         ("paper bounded-duration (replay)", PaperScenario::BoundedDuration.scenario(), 2.5),
         ("file: first-order chain", file("examples/first-order-chain.toml"), 3.0),
         ("file: third-order arm", file("examples/third-order-arm.toml"), 3.0),
-        ("two arms, order 3", text(ORDER_THREE, "order-three.toml"), 3.0),
-        ("two chains, order 4", text(ORDER_FOUR, "order-four.toml"), 3.0),
+        ("two chains, order 3", chains(3), 3.0),
+        ("two chains, order 4", chains(4), 3.0),
         ("ring of 4100 (parallel grid)", NetworkSpec::parse("ring:4100:attacked=0.1").unwrap().scenario(), 2.3),
     ];
     for (name, scenario, horizon) in &cases {
