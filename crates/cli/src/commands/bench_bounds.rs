@@ -43,6 +43,14 @@ pub struct BoundsScalingArgs {
     /// The threshold search's bisection tolerance (seconds).
     #[arg(long, default_value_t = 0.01)]
     pub tol: f64,
+    /// Which integrator brackets the threshold, as `resilient threshold --bracket`: `dp5` (the default: DP5 scans
+    /// and bisects, RK4 decides both ends) or `direct` (every run with RK4).
+    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"],
+          default_value = resilient_experiments::SearchSettings::default().method.keyword())]
+    pub bracket: String,
+    /// DP5's relative tolerance in the bracketing runs of `--bracket dp5`.
+    #[arg(long, value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
+    pub bracket_rtol: f64,
     /// Write the figure (`bounds_scaling.svg`, `.png`) and the table (`bounds_scaling.csv`) into DIR.
     #[arg(long, value_name = "DIR", conflicts_with = "plot")]
     pub out: Option<PathBuf>,
@@ -92,9 +100,14 @@ fn threshold(
             resilient_experiments::threshold_request::VariedError::Threshold(e) => e.to_string(),
         })
     })?;
-    let settings = SearchSettings { tolerance: args.tol, points: args.points, ..SearchSettings::default() };
-    let search = problem.run(&settings, None).map_err(crate::failure::run)?;
+    let search = problem.run(&search_settings(args)?, None).map_err(crate::failure::run)?;
     Ok((search.search.outcome, report))
+}
+
+/// The threshold search of `--tol`, `--points`, `--bracket` and `--bracket-rtol`.
+fn search_settings(args: &BoundsScalingArgs) -> Result<SearchSettings, Failure> {
+    let method = super::threshold::method(&args.bracket, args.bracket_rtol)?;
+    Ok(SearchSettings { tolerance: args.tol, points: args.points, minimum: None, maximum: None, method })
 }
 
 /// The generated network's name for a family and size.
@@ -130,9 +143,7 @@ pub fn run(args: BoundsScalingArgs) -> Result<ExitCode, Failure> {
     {
         return Err(input(format!("--plot {}: the file must end in .png or .svg", plot.display())));
     }
-    SearchSettings { tolerance: args.tol, points: args.points, ..SearchSettings::default() }
-        .validate()
-        .map_err(super::threshold::setting_failure)?;
+    search_settings(&args)?.validate().map_err(super::threshold::setting_failure)?;
     println!(
         "t_d* (Theorem 1) of each variant on generated networks; Lipschitz constants over [−{h}, {h}]^n per \
          subsystem, {} samples; log10 of seconds; exponent: d log t_d* / d log N from the row above",
@@ -141,10 +152,10 @@ pub fn run(args: BoundsScalingArgs) -> Result<ExitCode, Failure> {
     );
     if args.threshold_max > 0 {
         println!(
-            "threshold: the empirical duration threshold (resilient threshold --vary duration) on rings of N ≤ {}, \
-             runs of {horizon} s, {} scan points, tolerance {} s; `>` never failed up to it; ratio: \
+            "threshold: the empirical duration threshold (resilient threshold --vary duration --bracket {}) on rings \
+             of N ≤ {}, runs of {horizon} s, {} scan points, tolerance {} s; `>` never failed up to it; ratio: \
              log10(threshold / t_d*)",
-            args.threshold_max, args.points, args.tol
+            args.bracket, args.threshold_max, args.points, args.tol
         );
     }
     println!(

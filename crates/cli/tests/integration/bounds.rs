@@ -264,7 +264,11 @@ fn bench_bounds_writes_its_figure_and_finite_data_with_the_thresholds_of_rings()
     }
     let stdout = text(&out.stdout);
     assert!(stdout.contains("ratio paper (f): the formula's value, not a guarantee"), "{stdout}");
+    assert!(stdout.contains("(resilient threshold --vary duration --bracket dp5)"), "the default search: {stdout}");
     let bad = resilient(&["bench", "bounds", "--sizes", "16", "--threshold-max", "0", "--plot", "figure.pdf"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(text(&bad.stderr).starts_with("error: --plot figure.pdf"), "{}", text(&bad.stderr));
+    let bad = resilient(&["bench", "bounds", "--sizes", "16", "--threshold-max", "0", "--bracket-rtol", "0"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(text(&bad.stderr).starts_with("error: --bracket-rtol must be"), "{}", text(&bad.stderr));
 }
