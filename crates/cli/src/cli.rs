@@ -131,6 +131,23 @@ pub struct SearchFlags {
     pub points: usize,
 }
 
+/// `--bracket direct|dp5` and `--bracket-rtol R`: which integrator scans and bisects a threshold search.
+#[derive(Debug, Clone, Args)]
+pub struct BracketFlags {
+    /// Which integrator brackets the threshold: `dp5` (the default: scan and bisection with DP5 at --bracket-rtol,
+    /// a run that costs DP5 a quarter of RK4's evaluations handed to the scenario's integrator, then both ends of
+    /// the bracket confirmed, and repaired where they disagree, with it, RK4 for the paper; a scenario that already
+    /// runs DP5 is searched directly) or `direct` (every run with the scenario's integrator, 1.5–9× slower on the
+    /// shipped scenarios; both end on a converging and a failing run of it within --tol).
+    #[arg(long = "bracket", value_name = "direct|dp5", value_parser = ["direct", "dp5"],
+          default_value = resilient_experiments::SearchSettings::default().method.keyword())]
+    pub keyword: String,
+    /// DP5's relative tolerance in the bracketing runs of `--bracket dp5` (the reported ends are runs of the
+    /// scenario's integrator whatever it is).
+    #[arg(long = "bracket-rtol", value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
+    pub rtol: f64,
+}
+
 /// `--horizon T` and `--dt DT`: a shorter run, another RK4 step.
 #[derive(Debug, Clone, Copy, Default, Args)]
 pub struct HorizonAndStep {
@@ -163,17 +180,9 @@ pub struct PaperArgs {
     /// How the threshold searches bracket and bisect.
     #[command(flatten)]
     pub search: SearchFlags,
-    /// Which integrator brackets each threshold: `dp5` (the default: scan and bisection with DP5 at
-    /// --bracket-rtol, a run that costs DP5 a quarter of RK4's evaluations handed to RK4, then both ends of the
-    /// bracket confirmed, and repaired where they disagree, with the paper's RK4) or `direct` (every run with the
-    /// paper's RK4; 4× slower here).
-    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"],
-          default_value = resilient_experiments::SearchSettings::default().method.keyword())]
-    pub bracket: String,
-    /// DP5's relative tolerance in the bracketing runs of `--bracket dp5` (the reported ends are RK4 runs whatever
-    /// it is).
-    #[arg(long, value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
-    pub bracket_rtol: f64,
+    /// Which integrator brackets each threshold search.
+    #[command(flatten)]
+    pub bracket: BracketFlags,
     /// Skip the threshold searches.
     #[arg(long)]
     pub no_thresholds: bool,
@@ -319,18 +328,9 @@ pub struct ThresholdArgs {
     /// Worker threads.
     #[command(flatten)]
     pub threads: Threads,
-    /// Which integrator brackets the threshold: `dp5` (the default: scan and bisection with DP5 at
-    /// --bracket-rtol, a run that costs DP5 a quarter of RK4's evaluations handed to the scenario's integrator,
-    /// then both ends of the bracket confirmed, and repaired where they disagree, with it; a scenario that already
-    /// runs DP5 is searched directly) or `direct` (every run with the scenario's integrator, 1.5–9× slower; both
-    /// end on a converging and a failing run of it within --tol).
-    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"],
-          default_value = resilient_experiments::SearchSettings::default().method.keyword())]
-    pub bracket: String,
-    /// DP5's relative tolerance in the bracketing runs of `--bracket dp5` (the reported ends are runs of the
-    /// scenario's integrator whatever it is).
-    #[arg(long, value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
-    pub bracket_rtol: f64,
+    /// Which integrator brackets the threshold.
+    #[command(flatten)]
+    pub bracket: BracketFlags,
     /// Print the report as JSON instead of text.
     #[arg(long)]
     pub json: bool,

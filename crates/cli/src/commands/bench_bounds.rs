@@ -12,6 +12,7 @@ use resilient_experiments::threshold_request::Varied;
 use resilient_experiments::{SearchSettings, ThresholdOutcome};
 use resilient_simulation::Overrides;
 
+use crate::cli::BracketFlags;
 use crate::failure::{Failure, input};
 
 /// `resilient bench bounds`.
@@ -43,14 +44,9 @@ pub struct BoundsScalingArgs {
     /// The threshold search's bisection tolerance (seconds).
     #[arg(long, default_value_t = 0.01)]
     pub tol: f64,
-    /// Which integrator brackets the threshold, as `resilient threshold --bracket`: `dp5` (the default: DP5 scans
-    /// and bisects, RK4 decides both ends) or `direct` (every run with RK4).
-    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"],
-          default_value = resilient_experiments::SearchSettings::default().method.keyword())]
-    pub bracket: String,
-    /// DP5's relative tolerance in the bracketing runs of `--bracket dp5`.
-    #[arg(long, value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
-    pub bracket_rtol: f64,
+    /// Which integrator brackets the threshold, as `resilient threshold --bracket`.
+    #[command(flatten)]
+    pub bracket: BracketFlags,
     /// Write the figure (`bounds_scaling.svg`, `.png`) and the table (`bounds_scaling.csv`) into DIR.
     #[arg(long, value_name = "DIR", conflicts_with = "plot")]
     pub out: Option<PathBuf>,
@@ -106,7 +102,7 @@ fn threshold(
 
 /// The threshold search of `--tol`, `--points`, `--bracket` and `--bracket-rtol`.
 fn search_settings(args: &BoundsScalingArgs) -> Result<SearchSettings, Failure> {
-    let method = super::threshold::method(&args.bracket, args.bracket_rtol)?;
+    let method = super::threshold::method(&args.bracket)?;
     Ok(SearchSettings { tolerance: args.tol, points: args.points, minimum: None, maximum: None, method })
 }
 
@@ -155,7 +151,7 @@ pub fn run(args: BoundsScalingArgs) -> Result<ExitCode, Failure> {
             "threshold: the empirical duration threshold (resilient threshold --vary duration --bracket {}) on rings \
              of N ≤ {}, runs of {horizon} s, {} scan points, tolerance {} s; `>` never failed up to it; ratio: \
              log10(threshold / t_d*)",
-            args.bracket, args.threshold_max, args.points, args.tol
+            args.bracket.keyword, args.threshold_max, args.points, args.tol
         );
     }
     println!(

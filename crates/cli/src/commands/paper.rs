@@ -46,7 +46,7 @@ pub fn run(args: PaperArgs) -> Result<ExitCode, Failure> {
             points: args.search.points,
             minimum: None,
             maximum: None,
-            method: super::threshold::method(&args.bracket, args.bracket_rtol)?,
+            method: super::threshold::method(&args.bracket)?,
         }),
         command: super::command_line(),
         explore: args.explore,

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use resilient_experiments::threshold_request::{self, RequestError, Varied, VariedError};
 use resilient_experiments::{ScheduleParameter, SearchMethod, SearchSettings, Target, ThresholdError};
 
-use crate::cli::ThresholdArgs;
+use crate::cli::{BracketFlags, ThresholdArgs};
 use crate::commands::parallel::pool;
 use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
@@ -24,8 +24,8 @@ pub fn window(window: Option<usize>) -> Result<Option<Target>, Failure> {
 }
 
 /// The search method of `--bracket` (`direct` or `dp5`) and `--bracket-rtol`.
-pub fn method(keyword: &str, rtol: f64) -> Result<SearchMethod, Failure> {
-    SearchMethod::from_keyword(keyword, rtol).map_err(setting_failure)
+pub fn method(flags: &BracketFlags) -> Result<SearchMethod, Failure> {
+    SearchMethod::from_keyword(&flags.keyword, flags.rtol).map_err(setting_failure)
 }
 
 /// A search named wrongly, in the command line's words.
@@ -58,7 +58,7 @@ pub fn run(args: ThresholdArgs) -> Result<ExitCode, Failure> {
         points: args.search.points,
         minimum: args.min,
         maximum: args.max,
-        method: method(&args.bracket, args.bracket_rtol)?,
+        method: method(&args.bracket)?,
     };
     // Check the range before starting the workers, so bad input fails fast.
     problem.range(&settings).map_err(flag)?;
