@@ -139,13 +139,13 @@ pub struct BracketFlags {
     /// the bracket confirmed, and repaired where they disagree, with it, RK4 for the paper; a scenario that already
     /// runs DP5 is searched directly) or `direct` (every run with the scenario's integrator, 1.5–9× slower on the
     /// shipped scenarios; both end on a converging and a failing run of it within --tol).
-    #[arg(long = "bracket", value_name = "direct|dp5", value_parser = ["direct", "dp5"],
+    #[arg(long, value_name = "direct|dp5", value_parser = ["direct", "dp5"],
           default_value = resilient_experiments::SearchSettings::default().method.keyword())]
-    pub keyword: String,
+    pub bracket: String,
     /// DP5's relative tolerance in the bracketing runs of `--bracket dp5` (the reported ends are runs of the
     /// scenario's integrator whatever it is).
-    #[arg(long = "bracket-rtol", value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
-    pub rtol: f64,
+    #[arg(long, value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
+    pub bracket_rtol: f64,
 }
 
 /// `--horizon T` and `--dt DT`: a shorter run, another RK4 step.
@@ -424,4 +424,18 @@ pub struct BenchSweepArgs {
     /// The horizon (default: the scenario's) and the RK4 step of the runs.
     #[command(flatten)]
     pub run: HorizonAndStep,
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    /// clap's own consistency checks of every command (unique argument ids, valid defaults, conflicts that name real
+    /// arguments), run here without starting the binary. clap makes them only with debug assertions, as in the test
+    /// profile CI uses: two flattened groups that both name a field `rtol` passed every release-profile test, where
+    /// the two values share one id.
+    #[test]
+    fn every_command_line_is_well_formed() {
+        super::Cli::command().debug_assert();
+    }
 }

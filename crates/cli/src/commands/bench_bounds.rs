@@ -151,7 +151,7 @@ pub fn run(args: BoundsScalingArgs) -> Result<ExitCode, Failure> {
             "threshold: the empirical duration threshold (resilient threshold --vary duration --bracket {}) on rings \
              of N ≤ {}, runs of {horizon} s, {} scan points, tolerance {} s; `>` never failed up to it; ratio: \
              log10(threshold / t_d*)",
-            args.bracket.keyword, args.threshold_max, args.points, args.tol
+            args.bracket.bracket, args.threshold_max, args.points, args.tol
         );
     }
     println!(

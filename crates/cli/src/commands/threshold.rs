@@ -25,7 +25,7 @@ pub fn window(window: Option<usize>) -> Result<Option<Target>, Failure> {
 
 /// The search method of `--bracket` (`direct` or `dp5`) and `--bracket-rtol`.
 pub fn method(flags: &BracketFlags) -> Result<SearchMethod, Failure> {
-    SearchMethod::from_keyword(&flags.keyword, flags.rtol).map_err(setting_failure)
+    SearchMethod::from_keyword(&flags.bracket, flags.bracket_rtol).map_err(setting_failure)
 }
 
 /// A search named wrongly, in the command line's words.
