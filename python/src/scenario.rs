@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 
 use resilient_scenario::NamedScenario;
 use resilient_simulation::Scenario as EngineScenario;
+use resilient_text::listing::Listing;
 
 use crate::errors::{Failure, guarded, input};
 
@@ -84,9 +85,13 @@ impl Scenario {
         guarded(|| py.detach(|| Resolved::text(&text, &name)).map(|resolved| Self { resolved }))
     }
 
-    /// What `resilient check` prints for the scenario: what it defines, then whether it is valid.
-    fn check(&self) -> PyResult<String> {
-        guarded(|| Ok(self.resolved.named.check_report(&self.resolved.spelled)))
+    /// What `resilient check` prints for the scenario: what it defines, then whether it is valid. A network of
+    /// more than 12 subsystems lists the first 8 and the last 2 of each per-subsystem listing unless `all`
+    /// (`resilient check --all`).
+    #[pyo3(signature = (all = false))]
+    fn check(&self, all: bool) -> PyResult<String> {
+        let listing = if all { Listing::All } else { Listing::Shortened };
+        guarded(|| Ok(self.resolved.named.check_report_with(&self.resolved.spelled, listing)))
     }
 
     /// The scenario's name (a file's is its path as given).

@@ -98,6 +98,15 @@ def test_check_prints_what_the_command_prints(cli, spec):
         assert resilient.Scenario.builtin(spec).check() == expected
 
 
+def test_check_of_a_large_network_is_shortened_unless_all_as_the_command_does(cli):
+    ring = resilient.Scenario.builtin("network:ring:40")
+    shortened, every = ring.check(), ring.check(all=True)
+    assert shortened == cli.run("check", "network:ring:40").stdout
+    assert every == cli.run("check", "network:ring:40", "--all").stdout
+    assert "… 30 subsystems left out (9–38)" in shortened and " p20 " not in shortened
+    assert " p20 " in every and "left out" not in every
+
+
 @pytest.mark.parametrize(
     "options, flags",
     [

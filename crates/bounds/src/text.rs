@@ -3,13 +3,15 @@
 use std::fmt::Write as _;
 
 use resilient_anomaly::kinds::replay;
+use resilient_text::listing::{Entry, Listing, left_out, omitted};
 use resilient_text::number;
 
 use crate::magnitude::Bound;
 use crate::report::{BoundsReport, BoxSource};
 use crate::variants::VariantBounds;
 
-fn list(values: &[f64]) -> String {
+/// The components of one subsystem's vector, all of them.
+fn components(values: &[f64]) -> String {
     values.iter().map(|v| number::significant(*v)).collect::<Vec<_>>().join(", ")
 }
 
@@ -23,9 +25,17 @@ fn verdict(holds: Option<bool>) -> &'static str {
 
 impl BoundsReport {
     /// The report as text: the constants, the Lipschitz estimates and their box, both theorems, the windows and the
-    /// assumption checks (`resilient bounds`).
+    /// assumption checks (`resilient bounds`), with the per-subsystem listings of a large network shortened
+    /// ([`Listing::Shortened`]; the JSON has every value).
     pub fn to_text(&self) -> String {
+        self.to_text_with(Listing::default())
+    }
+
+    /// [`to_text`](Self::to_text) with the per-subsystem listings as `listing` says (`resilient bounds --all`: every
+    /// one).
+    pub fn to_text_with(&self, listing: Listing) -> String {
         let report = self;
+        let list = |values: &[f64]| listing.numbers(values, number::significant);
         let mut text = String::new();
         // One line of the report (writing to a String cannot fail).
         macro_rules! out {
@@ -59,8 +69,8 @@ impl BoundsReport {
             number::significant(inputs.lambda_bar),
             list(&inputs.vartheta)
         );
-        let z0: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", list(z))).collect();
-        out!("  z_i(0) = T_i x_i(0): {}", z0.join(", "));
+        let z0: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", components(z))).collect();
+        out!("  z_i(0) = T_i x_i(0): {}", listing.line(&z0, "subsystems"));
         out!();
         out!("Lipschitz constants (eq. 22: L_* = max_i L_*i)");
         out!(
@@ -121,8 +131,11 @@ impl BoundsReport {
             BoxSource::Given => out!("  Box (--box):"),
             BoxSource::Unused => out!("  Box: none (every constant was given)."),
         }
-        for (i, b) in report.state_box.boxes.iter().enumerate() {
-            out!("    subsystem {}: {b}", i + 1);
+        for entry in listing.entries(report.state_box.boxes.len()) {
+            match entry {
+                Entry::Item(i) => out!("    subsystem {}: {}", i + 1, report.state_box.boxes[i]),
+                Entry::Omitted(range) => out!("    {}", omitted(&range, "subsystems")),
+            }
         }
         out!();
         let duration = &report.duration;
@@ -213,10 +226,14 @@ impl BoundsReport {
         out!();
         out!("Assumptions");
         for check in &report.checks {
-            let mut parts = check.detail.split("; ");
-            out!("  {:<10} {}: {}", check.status.keyword(), check.assumption, parts.next().unwrap_or_default());
-            for part in parts {
-                out!("  {:<10}   {part}", "");
+            // The first part states the check; the others (one per subsystem, usually) go on lines of their own.
+            let parts: Vec<&str> = check.detail.split("; ").collect();
+            out!("  {:<10} {}: {}", check.status.keyword(), check.assumption, parts[0]);
+            for entry in listing.entries(parts.len() - 1) {
+                match entry {
+                    Entry::Item(k) => out!("  {:<10}   {}", "", parts[k + 1]),
+                    Entry::Omitted(range) => out!("  {:<10}   {}", "", left_out(range.len(), "more")),
+                }
             }
         }
         text

@@ -148,6 +148,22 @@ pub struct BracketFlags {
     pub bracket_rtol: f64,
 }
 
+/// `--all`: every subsystem in a text report's per-subsystem listings.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct ListingFlag {
+    /// List every subsystem. Without it, a listing of more than 12 subsystems shows the first 8 and the last 2 and
+    /// says which were left out (a list of values also gives their range).
+    #[arg(long)]
+    pub all: bool,
+}
+
+impl ListingFlag {
+    /// The listing the flag asks for.
+    pub fn listing(self) -> resilient_text::listing::Listing {
+        if self.all { resilient_text::listing::Listing::All } else { resilient_text::listing::Listing::Shortened }
+    }
+}
+
 /// `--horizon T` and `--dt DT`: a shorter run, another RK4 step.
 #[derive(Debug, Clone, Copy, Default, Args)]
 pub struct HorizonAndStep {
@@ -211,6 +227,9 @@ pub struct PlotArgs {
 pub struct CheckArgs {
     /// A scenario file (`FILE.toml`) or a built-in scenario (`paper:bounded-duration`).
     pub scenario: String,
+    /// Every subsystem in the report's listings.
+    #[command(flatten)]
+    pub listing: ListingFlag,
 }
 
 /// `resilient simulate`.
@@ -281,9 +300,12 @@ pub struct BoundsArgs {
     /// Low-discrepancy samples per constant and subsystem (default 4096), before local refinement.
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
-    /// Print the report as JSON (fields named as the paper names them).
+    /// Print the report as JSON (fields named as the paper names them; every subsystem's values).
     #[arg(long)]
     pub json: bool,
+    /// Every subsystem in the text report's listings.
+    #[command(flatten)]
+    pub listing: ListingFlag,
     /// Changes to the scenario's settings (they change the runs behind the box and the checks).
     #[command(flatten)]
     pub overrides: RunFlags,

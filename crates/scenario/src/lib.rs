@@ -58,6 +58,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use resilient_simulation::Scenario;
+use resilient_text::listing::Listing;
 
 pub use build::{MAX_GENERATED_WINDOWS, MAX_ORDER, MAX_SUBSYSTEMS, MAX_WINDOW_CHANNELS};
 pub use dynamics::{ExpressionBound, ExpressionSubsystem};
@@ -86,9 +87,14 @@ pub struct SubsystemExpressions {
 }
 
 impl ScenarioFile {
-    /// What `resilient check` prints.
+    /// What `resilient check` prints, with the listings of a large network shortened ([`Listing::Shortened`]).
     pub fn report(&self) -> String {
-        report(&self.scenario, Some(&self.expressions))
+        self.report_with(Listing::default())
+    }
+
+    /// What `resilient check` prints, with the per-subsystem listings as `listing` says.
+    pub fn report_with(&self, listing: Listing) -> String {
+        report(&self.scenario, Some(&self.expressions), listing)
     }
 
     /// The warnings (valid, but outside what Theorems 1–2 cover, or cut short by the horizon).

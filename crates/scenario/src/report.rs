@@ -4,6 +4,7 @@
 use std::fmt::Write;
 
 use resilient_simulation::{IntegratorChoice, Scenario};
+use resilient_text::listing::{Entry, Listing, left_out, omitted};
 
 use crate::SubsystemExpressions;
 
@@ -86,8 +87,10 @@ pub fn warnings(scenario: &Scenario) -> Vec<String> {
     warnings
 }
 
-/// The report of `resilient check` for a scenario; `expressions` adds the expressions of a scenario file.
-pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>) -> String {
+/// The report of `resilient check` for a scenario; `expressions` adds the expressions of a scenario file; `listing`
+/// says how much of each per-subsystem listing (the subsystems, the graph, the expressions, the constants, the
+/// attacked channels, the warnings) to print.
+pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>, listing: Listing) -> String {
     let mut out = String::new();
     let network = scenario.system().network();
     let controllers = scenario.system().controllers();
@@ -105,16 +108,24 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
         network.edge_count()
     );
     let width = network.names().map(|n| n.chars().count()).max().unwrap_or(4).max(4);
+    let number_width = m.to_string().len().max(3);
     let _ = writeln!(
         out,
-        "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<11}  {:<32}  x_i(0)",
+        "  {:>number_width$}  {:width$}  {:>5}  {:>6}  {:<22}  {:<11}  {:<32}  x_i(0)",
         "#", "name", "order", "γ", "Ω", "robust law", "basis π"
     );
-    for i in 0..m {
+    for entry in listing.entries(m) {
+        let i = match entry {
+            Entry::Item(i) => i,
+            Entry::Omitted(range) => {
+                let _ = writeln!(out, "  {}", omitted(&range, "subsystems"));
+                continue;
+            }
+        };
         let c = &controllers[i];
         let _ = writeln!(
             out,
-            "  {:>3}  {:width$}  {:>5}  {:>6}  {:<22}  {:<11}  {:<32}  {}",
+            "  {:>number_width$}  {:width$}  {:>5}  {:>6}  {:<22}  {:<11}  {:<32}  {}",
             i + 1,
             network.name(i),
             network.order(i),
@@ -127,7 +138,14 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
     }
     let _ = writeln!(out);
     let _ = writeln!(out, "neighbour graph (N_i: the channels subsystem i's controller reads besides its own):");
-    for i in 0..m {
+    for entry in listing.entries(m) {
+        let i = match entry {
+            Entry::Item(i) => i,
+            Entry::Omitted(range) => {
+                let _ = writeln!(out, "  {}", omitted(&range, "subsystems"));
+                continue;
+            }
+        };
         let neighbours: Vec<&str> = network.neighbours(i).iter().map(|&j| network.name(j as usize)).collect();
         let readers: Vec<&str> = network.readers(i).iter().map(|&j| network.name(j as usize)).collect();
         let _ = writeln!(
@@ -141,7 +159,15 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
     if let Some(expressions) = expressions {
         let _ = writeln!(out);
         let _ = writeln!(out, "dynamics, as understood (every operation parenthesised, parameters replaced):");
-        for (i, e) in expressions.iter().enumerate() {
+        for entry in listing.entries(expressions.len()) {
+            let i = match entry {
+                Entry::Item(i) => i,
+                Entry::Omitted(range) => {
+                    let _ = writeln!(out, "  {}", omitted(&range, "subsystems"));
+                    continue;
+                }
+            };
+            let e = &expressions[i];
             let pad = " ".repeat(width);
             let _ = writeln!(out, "  {:width$}  α = {}", network.name(i), e.dynamics.nominal().understood());
             let _ = writeln!(out, "  {pad}  η = {}", e.dynamics.uncertainty().understood());
@@ -164,11 +190,20 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
     let _ = writeln!(out);
     let _ = writeln!(out, "backstepping constants (z = T x, x = C z; eq. 19, 23–24):");
     let (mut c_m, mut b_m) = (0.0f64, 0.0f64);
-    for (i, c) in controllers.iter().enumerate() {
-        let design = c.design();
+    for c in controllers {
+        c_m = c_m.max(c.design().c_max());
+        b_m = b_m.max(c.design().b_max());
+    }
+    for entry in listing.entries(m) {
+        let i = match entry {
+            Entry::Item(i) => i,
+            Entry::Omitted(range) => {
+                let _ = writeln!(out, "  {}", omitted(&range, "subsystems"));
+                continue;
+            }
+        };
+        let design = controllers[i].design();
         let n = design.order();
-        c_m = c_m.max(design.c_max());
-        b_m = b_m.max(design.b_max());
         let _ = writeln!(
             out,
             "  {:width$}  C_i = {}  b_i = {}  c̄_i = {}  c_i,m = {}  b_i,m = {}",
@@ -214,6 +249,9 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
                 None => w.kind.name().to_string(),
             };
             let channels: Vec<String> = w.channels.iter().map(|&c| format!("{}", c + 1)).collect();
+            // Channels separated by spaces, or, when the listing leaves some out, as its shortened line.
+            let shortened = listing.entries(channels.len()).len() < channels.len();
+            let channels = if shortened { listing.line(&channels, "channels") } else { channels.join(" ") };
             let rest = resting.get(k).map_or(String::new(), |r| {
                 if *r < 0.0 {
                     format!("{} (the next starts before this ends, on other channels)", time(*r))
@@ -229,7 +267,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
                 time(w.end()),
                 time(w.duration),
                 kind,
-                channels.join(" "),
+                channels,
                 rest
             );
         }
@@ -252,8 +290,12 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>)
     if warnings.is_empty() {
         let _ = writeln!(out, "no warnings");
     } else {
-        for warning in warnings {
-            let _ = writeln!(out, "warning: {warning}");
+        for entry in listing.entries(warnings.len()) {
+            match entry {
+                Entry::Item(k) => writeln!(out, "warning: {}", warnings[k]),
+                Entry::Omitted(range) => writeln!(out, "warning: {}", left_out(range.len(), "more warnings")),
+            }
+            .expect("writing to a String");
         }
     }
     out

@@ -7,6 +7,7 @@ use std::path::Path;
 use resilient_cases::{BUILTIN_SCENARIOS, builtin};
 use resilient_output::{ScenarioSource, sha256_hex};
 use resilient_simulation::Scenario;
+use resilient_text::listing::Listing;
 
 use crate::{ScenarioFile, ScenarioFileError, load_file, load_str, report};
 
@@ -113,10 +114,16 @@ pub fn named_builtin(name: &str) -> Result<NamedScenario, NameError> {
 impl NamedScenario {
     /// What `resilient check NAME` prints: the report of what the scenario defines (with a file's expressions),
     /// then `NAME is valid`, with the number of warnings.
+    /// The listings of a large network are shortened ([`Listing::Shortened`]).
     pub fn check_report(&self, name: &str) -> String {
+        self.check_report_with(name, Listing::default())
+    }
+
+    /// [`check_report`](Self::check_report) with the per-subsystem listings as `listing` says.
+    pub fn check_report_with(&self, name: &str, listing: Listing) -> String {
         let report = match &self.file {
-            Some(file) => file.report(),
-            None => report(&self.scenario, None),
+            Some(file) => file.report_with(listing),
+            None => report(&self.scenario, None, listing),
         };
         let warnings = match crate::warnings(&self.scenario).len() {
             0 => String::new(),

@@ -9,12 +9,14 @@
 //!   [`number::ratio`] and [`number::percent`];
 //! * [`duration`] — elapsed times (`40 ms`, `45.0 s`, `3 min 20 s`) and byte counts;
 //! * [`list`] — counts with their noun in the singular or plural, numbered items, `1–3` ranges;
+//! * [`listing`] — per-subsystem listings of a text report, shortened for a large network;
 //! * [`Relation`] — whether a value is stated exactly (`=`) or approximately (`≈`), so that no caller inspects text;
 //! * [`suggest`] — "did you mean": the closest valid word to a typo;
 //! * [`table`] — tables described once (columns of typed cells) and rendered as CSV and as Markdown.
 
 pub mod duration;
 pub mod list;
+pub mod listing;
 pub mod number;
 mod relation;
 pub mod suggest;

@@ -27,7 +27,7 @@ pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
         text.push('\n');
         text
     } else {
-        report.to_text()
+        report.to_text_with(args.listing.listing())
     };
     emit(&text)
 }

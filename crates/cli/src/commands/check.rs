@@ -7,6 +7,6 @@ use crate::failure::{Failure, input};
 
 pub fn run(args: CheckArgs) -> Result<ExitCode, Failure> {
     let named = resilient_scenario::named(&args.scenario).map_err(input)?;
-    print!("{}", named.check_report(&args.scenario));
+    print!("{}", named.check_report_with(&args.scenario, args.listing.listing()));
     Ok(ExitCode::SUCCESS)
 }

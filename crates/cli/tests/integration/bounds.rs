@@ -272,3 +272,25 @@ fn bench_bounds_writes_its_figure_and_finite_data_with_the_thresholds_of_rings()
     assert_eq!(bad.status.code(), Some(2));
     assert!(text(&bad.stderr).starts_with("error: --bracket-rtol must be"), "{}", text(&bad.stderr));
 }
+
+/// A large network's text report lists the first 8 and the last 2 subsystems of each per-subsystem listing and says
+/// which were left out; `--all` lists every one, and the two agree on the rows both print.
+#[test]
+fn a_large_network_is_listed_shortened_unless_all() {
+    let args = ["bounds", "network:ring:40", "--samples", "64", "--horizon", "2"];
+    let shortened = resilient(&args);
+    assert!(shortened.status.success(), "{}", text(&shortened.stderr));
+    let every = resilient(&[&args[..], &["--all"]].concat());
+    assert!(every.status.success(), "{}", text(&every.stderr));
+    let (shortened, every) = (text(&shortened.stdout), text(&every.stdout));
+    assert!(shortened.contains("    … 30 subsystems left out (9–38)\n"), "{shortened}");
+    assert!(shortened.contains(" (40 values in [1.500, 2.000])"), "{shortened}");
+    assert!(!shortened.contains("subsystem 20:") && every.contains("subsystem 20:"), "{shortened}");
+    assert!(!every.contains("left out"), "{every}");
+    for row in ["    subsystem 8: ", "    subsystem 39: ", "    subsystem 40: "] {
+        let line = |report: &str| report.lines().find(|l| l.starts_with(row)).map(str::to_string);
+        assert_eq!(line(&shortened), line(&every), "{row}");
+        assert!(line(&shortened).is_some(), "{row} in\n{shortened}");
+    }
+    assert!(shortened.lines().count() + 60 < every.lines().count(), "{shortened}");
+}

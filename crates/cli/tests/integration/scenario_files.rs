@@ -118,3 +118,63 @@ fn a_missing_file_is_bad_input() {
     let run = resilient(&["check", "nothing.toml"]);
     assert_eq!(run.status.code(), Some(2));
 }
+
+/// `check` of a file-defined chain of 20 weak subsystems (γ = 0.9, one warning each): every per-subsystem listing
+/// (the table, the graph, the expressions, the constants, the warnings) shows the first 8 and the last 2 and says
+/// which were left out; `--all` lists all 20 of each, and the rows both print are the same.
+#[test]
+fn check_shortens_the_listings_of_a_large_network_unless_all() {
+    let dir = TempDir::new("twenty");
+    std::fs::create_dir_all(dir.path()).unwrap();
+    let mut toml = String::from(
+        "[defaults]\norder = 1\ninitial_state = [0.5]\ngain = 0.9\nnominal = \"-x1\"\nbasis = { count = 3 }\n\n",
+    );
+    for k in 1..=20 {
+        let coupling = if k == 1 {
+            String::new()
+        } else {
+            format!("interconnection = {{ s{} = \"0.1*s{}.x1\" }}\n", k - 1, k - 1)
+        };
+        toml.push_str(&format!("[[subsystem]]\nname = \"s{k}\"\n{coupling}\n"));
+    }
+    let scenario = dir.path().join("twenty.toml");
+    std::fs::write(&scenario, toml).unwrap();
+    let scenario = scenario.to_str().unwrap();
+    let (shortened, every) = (resilient(&["check", scenario]), resilient(&["check", scenario, "--all"]));
+    assert!(shortened.status.success() && every.status.success(), "{}", text(&shortened.stderr));
+    let (shortened, every) = (text(&shortened.stdout), text(&every.stdout));
+    // The subsystem table, the graph, the expressions and the constants.
+    assert_eq!(shortened.matches("\n  … 10 subsystems left out (9–18)\n").count(), 4, "{shortened}");
+    assert!(shortened.contains("\nwarning: … 10 more warnings left out\n"), "{shortened}");
+    assert!(shortened.ends_with("is valid (20 warnings)\n"), "{shortened}");
+    assert!(!every.contains("left out"), "{every}");
+    for (name, count) in [("s12", 0), ("s8", 4), ("s20", 4)] {
+        // A subsystem's name starts its rows in the graph, the expressions (α) and the constants, and is quoted in
+        // its warning.
+        let rows = |report: &str| {
+            report
+                .lines()
+                .filter(|l| l.contains(&format!("`{name}`")) || l.trim_start().starts_with(&format!("{name} ")))
+                .count()
+        };
+        assert_eq!(rows(&shortened), count, "{name}:\n{shortened}");
+        assert_eq!(rows(&every), 4, "{name}:\n{every}");
+    }
+    let warnings = |report: &str| report.lines().filter(|l| l.starts_with("warning: subsystem")).count();
+    assert_eq!((warnings(&shortened), warnings(&every)), (10, 20));
+}
+
+/// `check` of a ring of 1000: the table's number column widens to the count, and 100 attacked channels read as a
+/// shortened line.
+#[test]
+fn check_of_a_ring_of_a_thousand_reads_as_a_page() {
+    let run = resilient(&["check", "network:ring:1000"]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let stdout = text(&run.stdout);
+    assert!(stdout.lines().count() < 80, "{stdout}");
+    assert!(stdout.contains("\n  1000  p1000 "), "{stdout}");
+    assert!(stdout.contains("\n     1  p1 "), "{stdout}");
+    assert!(stdout.contains(", …, ") && stdout.contains(" (100 channels)"), "{stdout}");
+    let every = text(&resilient(&["check", "network:ring:1000", "--all"]).stdout);
+    assert!(every.contains("\n   500  p500 ") && every.lines().count() > 3000, "{}", every.lines().count());
+}
