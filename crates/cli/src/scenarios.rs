@@ -4,16 +4,29 @@
 use resilient_output::ScenarioSource;
 use resilient_scenario::NamedScenario;
 use resilient_simulation::Scenario;
+use resilient_text::listing::{Entry, Listing, left_out};
 
 use crate::failure::{Failure, input};
 
 /// The scenario `spec` names, with its warnings printed to stderr.
 pub fn named(spec: &str) -> Result<NamedScenario, Failure> {
     let named = resilient_scenario::named(spec).map_err(input)?;
-    for warning in &named.warnings {
-        eprintln!("warning: {warning}");
-    }
+    print_warnings(&named.warnings);
     Ok(named)
+}
+
+/// Prints a scenario's warnings to stderr; more than 12 (one per subsystem of a large network, say) are shortened as
+/// a text report's listings are, and `resilient check --all` lists every one.
+pub fn print_warnings(warnings: &[String]) {
+    for entry in Listing::Shortened.entries(warnings.len()) {
+        match entry {
+            Entry::Item(k) => eprintln!("warning: {}", warnings[k]),
+            Entry::Omitted(range) => eprintln!(
+                "warning: {} (`resilient check --all` lists every one)",
+                left_out(range.len(), "more warnings")
+            ),
+        }
+    }
 }
 
 /// Loads a built-in scenario by name, or a scenario file (printing its warnings to stderr).

@@ -162,6 +162,15 @@ fn check_shortens_the_listings_of_a_large_network_unless_all() {
     }
     let warnings = |report: &str| report.lines().filter(|l| l.starts_with("warning: subsystem")).count();
     assert_eq!((warnings(&shortened), warnings(&every)), (10, 20));
+    // A run prints the file's warnings to stderr, shortened the same way.
+    let run = resilient(&["simulate", scenario, "--horizon", "0.1"]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let stderr = text(&run.stderr);
+    assert_eq!(warnings(&stderr), 10, "{stderr}");
+    assert!(
+        stderr.contains("warning: … 10 more warnings left out (`resilient check --all` lists every one)\n"),
+        "{stderr}"
+    );
 }
 
 /// `check` of a ring of 1000: the table's number column widens to the count, and 100 attacked channels read as a
