@@ -5,7 +5,7 @@
 //! directory).
 
 use resilient::output::trajectory_csv;
-use resilient::scenario::{load_file, report};
+use resilient::scenario::load_file;
 use resilient::simulation::simulate;
 
 fn main() {
@@ -17,7 +17,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    print!("{}", report(&file.scenario, Some(&file.expressions)));
+    print!("{}", file.report());
     let result = simulate(&file.scenario).expect("the run can be carried out");
     println!("MSE per subsystem: {:?}", result.metrics.mse);
     println!("converged: {}", result.metrics.converged);
