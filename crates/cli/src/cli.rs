@@ -255,6 +255,9 @@ pub struct SimulateArgs {
     /// List the built-in scenarios.
     #[arg(long)]
     pub list: bool,
+    /// Every subsystem in the table printed after the run.
+    #[command(flatten)]
+    pub listing: ListingFlag,
     /// Changes to the scenario's settings.
     #[command(flatten)]
     pub overrides: RunFlags,

@@ -12,6 +12,7 @@ use crate::commands::progress::RunProgress;
 use crate::failure::{Failure, input, output, run as run_failure};
 use crate::overrides::{scenario_failure, simulation_failure};
 use crate::scenarios;
+use resilient_text::listing::{Entry, Listing, omitted};
 use resilient_text::number;
 
 pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
@@ -54,7 +55,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
     let result = simulate_observed(&scenario, &mut progress);
     progress.finish();
     let result = result.map_err(simulation_failure)?;
-    print_table(&scenario, &result);
+    print_table(&scenario, &result, args.listing.listing());
     if let Some(dir) = &args.output.out {
         let command = command_line();
         let run = RunDirectory { scenario: &scenario, result: &result, source: &source, command: &command };
@@ -67,8 +68,9 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode, Failure> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The terminal table: per subsystem MSE and final Σ|z|, then the verdict.
-pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
+/// The terminal table: per subsystem MSE and final Σ|z| (a large network's shortened as `listing` says, with the
+/// largest of each), then the verdict.
+pub fn print_table(scenario: &Scenario, result: &SimulationResult, listing: Listing) {
     let settings = &scenario.settings();
     let controller = &scenario.system().controllers()[0];
     println!("{} — {}", scenario.name(), scenario.description());
@@ -99,14 +101,19 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult) {
     println!("{:>9}  {:>15}  {:>14}", "subsystem", mse_header, error_header);
     let rows: Vec<(usize, (&f64, &f64))> =
         result.metrics.mse.iter().zip(&result.metrics.final_error).enumerate().collect();
-    const SHOWN: usize = 12;
-    for (i, (mse, error)) in rows.iter().take(SHOWN) {
-        println!("{:>9}  {:>15}  {:>14}", i + 1, number::significant(**mse), number::significant(**error));
+    let entries = listing.entries(rows.len());
+    for entry in &entries {
+        match entry {
+            Entry::Item(i) => {
+                let (mse, error) = rows[*i].1;
+                println!("{:>9}  {:>15}  {:>14}", i + 1, number::significant(*mse), number::significant(*error));
+            }
+            Entry::Omitted(range) => println!("  {}; --all lists every one", omitted(range, "subsystems")),
+        }
     }
-    if rows.len() > SHOWN {
+    if entries.len() < rows.len() {
         let worst_mse = rows.iter().max_by(|a, b| a.1.0.total_cmp(b.1.0)).expect("non-empty");
         let worst_error = rows.iter().max_by(|a, b| a.1.1.total_cmp(b.1.1)).expect("non-empty");
-        println!("{:>9}  ({} more; the summary has them all)", "…", rows.len() - SHOWN);
         println!(
             "{:>9}  {:>15}  {:>14}   largest MSE: subsystem {}",
             "max",

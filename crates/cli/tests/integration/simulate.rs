@@ -221,3 +221,25 @@ fn force_removes_the_outputs_of_the_earlier_run() {
     names.sort();
     assert_eq!(names, ["manifest.json", "notes.txt", "summary.json", "trajectory.csv"]);
 }
+
+/// The table after a run of a network of 13: subsystems 1–8, a line for 9–11, then 12 and 13 and the largest MSE and
+/// final Σ|z| with their subsystems; `--all` prints all 13 rows and no such line, and both print the same rows.
+#[test]
+fn the_table_of_a_large_network_is_shortened_unless_all() {
+    let args = ["simulate", "network:ring:13", "--horizon", "1", "--dt", "0.01"];
+    let (shortened, every) = (resilient(&args), resilient(&[&args[..], &["--all"]].concat()));
+    assert!(shortened.status.success() && every.status.success(), "{}", text(&shortened.stderr));
+    let (shortened, every) = (text(&shortened.stdout), text(&every.stdout));
+    let row = |report: &str, i: usize| {
+        report.lines().find(|l| l.split_whitespace().next() == Some(&i.to_string())).map(str::to_string)
+    };
+    for i in [1, 8, 12, 13] {
+        assert_eq!(row(&shortened, i), row(&every, i), "row {i}");
+        assert!(row(&shortened, i).is_some(), "row {i} in\n{shortened}");
+    }
+    for i in 9..=11 {
+        assert!(row(&shortened, i).is_none() && row(&every, i).is_some(), "row {i} in\n{shortened}");
+    }
+    assert!(shortened.contains("\n  … 3 subsystems left out (9–11); --all lists every one\n"), "{shortened}");
+    assert!(shortened.contains("largest MSE: subsystem ") && !every.contains("left out"), "{shortened}");
+}
