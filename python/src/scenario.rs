@@ -88,10 +88,9 @@ impl Scenario {
     /// What `resilient check` prints for the scenario: what it defines, then whether it is valid. A network of
     /// more than 12 subsystems lists the first 8 and the last 2 of each per-subsystem listing unless `all`
     /// (`resilient check --all`).
-    #[pyo3(signature = (all = false))]
+    #[pyo3(signature = (*, all = false))]
     fn check(&self, all: bool) -> PyResult<String> {
-        let listing = if all { Listing::All } else { Listing::Shortened };
-        guarded(|| Ok(self.resolved.named.check_report_with(&self.resolved.spelled, listing)))
+        guarded(|| Ok(self.resolved.named.check_report_with(&self.resolved.spelled, Listing::all_when(all))))
     }
 
     /// The scenario's name (a file's is its path as given).

@@ -21,17 +21,19 @@ pub(crate) fn assumption_checks(
     not_applicable: Option<&str>,
 ) -> Vec<AssumptionCheck> {
     let mut checks = Vec::new();
-    let mut check = |assumption: &str, status: CheckStatus, detail: String| {
-        checks.push(AssumptionCheck { assumption: assumption.to_string(), status, detail });
+    // `subsystems`: the check's findings per subsystem, each naming its subsystem (empty for most checks).
+    let mut check = |assumption: &str, status: CheckStatus, detail: String, subsystems: Vec<String>| {
+        checks.push(AssumptionCheck { assumption: assumption.to_string(), status, detail, subsystems });
     };
     let gamma = inputs.gain;
     check(
         "γ > 1 (Theorems 1–2)",
         if gamma > 1.0 { CheckStatus::Holds } else { CheckStatus::Fails },
         format!("γ = min_i γ_i = {gamma}"),
+        Vec::new(),
     );
     match not_applicable {
-        Some(reason) => check("replay anomalies (Section II.B)", CheckStatus::Fails, reason.to_string()),
+        Some(reason) => check("replay anomalies (Section II.B)", CheckStatus::Fails, reason.to_string(), Vec::new()),
         None => check(
             "replay anomalies (Section II.B)",
             CheckStatus::Holds,
@@ -40,6 +42,7 @@ pub(crate) fn assumption_checks(
             } else {
                 format!("{} replay windows", scenario.schedule().windows().len())
             },
+            Vec::new(),
         ),
     }
     // Eq. 25 has one anomaly at a time (an interval and its channel set B_h): windows that overlap in time on
@@ -58,6 +61,7 @@ pub(crate) fn assumption_checks(
                  evaluated between them; to treat them as one anomaly, write one window on the union of their channels",
                 overlaps.join(", ")
             ),
+            Vec::new(),
         );
     }
     // ‖θ̂_i‖ < θ̄ and |λ̂_i| < λ̄ (after eq. 13): by projection, or else only as far as the run shows.
@@ -121,34 +125,37 @@ pub(crate) fn assumption_checks(
     }
     let estimates = "‖θ̂_i‖ < θ̄, |λ̂_i| < λ̄ (after eq. 13)";
     if !failures.is_empty() {
-        check(estimates, CheckStatus::Fails, format!("θ̄ = {theta_bar}, λ̄ = {lambda_bar}; {}", failures.join("; ")));
+        check(estimates, CheckStatus::Fails, format!("θ̄ = {theta_bar}, λ̄ = {lambda_bar}"), failures);
     } else if !unchecked.is_empty() {
         check(
             estimates,
             CheckStatus::Unverified,
             format!("projection off and no run checked (subsystems {unchecked:?})"),
+            Vec::new(),
         );
     } else {
-        check(estimates, CheckStatus::Holds, format!("θ̄ = {theta_bar}, λ̄ = {lambda_bar}"));
+        check(estimates, CheckStatus::Holds, format!("θ̄ = {theta_bar}, λ̄ = {lambda_bar}"), Vec::new());
     }
     check(
         "‖θ*_i‖ < θ̄, |λ*_i| < λ̄ (Section II.C)",
         CheckStatus::Unverified,
         "θ*_i and λ*_i are the unknown optimal parameters; θ̄ and λ̄ are taken as given".into(),
+        Vec::new(),
     );
     if let BoxSource::Baseline { divergence: Some(d), .. } = &state_box.source {
         check(
             "the baseline run stays bounded (default box)",
             CheckStatus::Fails,
             format!("the baseline run {}; the box holds its path up to there", divergence_clause(d)),
+            Vec::new(),
         );
     }
     let region = "the run stays in the box (Assumptions 1, 2, 4 hold on it)";
     match (&state_box.source, run) {
         (BoxSource::Unused, _) => {
-            check(region, CheckStatus::Unverified, "every Lipschitz constant was given; no box".into())
+            check(region, CheckStatus::Unverified, "every Lipschitz constant was given; no box".into(), Vec::new())
         }
-        (_, None) => check(region, CheckStatus::Unverified, "the run was not checked".into()),
+        (_, None) => check(region, CheckStatus::Unverified, "the run was not checked".into(), Vec::new()),
         (_, Some(run)) => match &run.left_box {
             Some(exit) => {
                 let value = exit.value.map_or("a non-finite value".to_string(), |v| format!("{v:.4}"));
@@ -161,12 +168,14 @@ pub(crate) fn assumption_checks(
                         "at t = {:.3} s {} = {value} is outside [{:.4}, {:.4}]{divergence}",
                         exit.time, exit.state, exit.range.0, exit.range.1
                     ),
+                    Vec::new(),
                 )
             }
             None => check(
                 region,
                 CheckStatus::Holds,
-                format!("visited {}", run.visited.iter().map(|b| b.to_string()).collect::<Vec<_>>().join("; ")),
+                "the boxes it visited".to_string(),
+                run.visited.iter().enumerate().map(|(i, b)| format!("subsystem {}: {b}", i + 1)).collect(),
             ),
         },
     }

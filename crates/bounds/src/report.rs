@@ -200,8 +200,21 @@ pub struct AssumptionCheck {
     pub assumption: String,
     /// Whether it holds.
     pub status: CheckStatus,
-    /// Why.
+    /// Why, for the network as a whole (the per-subsystem findings follow in `subsystems`).
     pub detail: String,
+    /// The findings per subsystem that the check lists, each naming its subsystem (`subsystem 3: …`), in order.
+    pub subsystems: Vec<String>,
+}
+
+impl AssumptionCheck {
+    /// The whole explanation on one line: the detail, then each subsystem's finding, separated by `; ` (the JSON's
+    /// `detail`).
+    pub fn explanation(&self) -> String {
+        std::iter::once(self.detail.as_str())
+            .chain(self.subsystems.iter().map(String::as_str))
+            .collect::<Vec<_>>()
+            .join("; ")
+    }
 }
 
 /// One anomaly window and the two theorems' verdicts on it.
@@ -459,7 +472,7 @@ impl BoundsReport {
         let checks: Vec<Value> = self
             .checks
             .iter()
-            .map(|c| json!({ "assumption": c.assumption, "status": c.status.keyword().to_lowercase(), "detail": c.detail }))
+            .map(|c| json!({ "assumption": c.assumption, "status": c.status.keyword().to_lowercase(), "detail": c.explanation() }))
             .collect();
         let mut report = json!({
             "scenario": self.scenario,

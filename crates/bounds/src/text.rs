@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use resilient_anomaly::kinds::replay;
-use resilient_text::listing::{Entry, Listing, left_out, omitted};
+use resilient_text::listing::{Entry, Listing, left_out};
 use resilient_text::number;
 
 use crate::magnitude::Bound;
@@ -35,6 +35,7 @@ impl BoundsReport {
     /// one).
     pub fn to_text_with(&self, listing: Listing) -> String {
         let report = self;
+        let listing = listing.for_network(report.inputs.subsystem_count());
         let list = |values: &[f64]| listing.numbers(values, number::significant);
         let mut text = String::new();
         // One line of the report (writing to a String cannot fail).
@@ -70,7 +71,7 @@ impl BoundsReport {
             list(&inputs.vartheta)
         );
         let z0: Vec<String> = inputs.initial_errors.iter().map(|z| format!("({})", components(z))).collect();
-        out!("  z_i(0) = T_i x_i(0): {}", listing.line(&z0, "subsystems"));
+        out!("  z_i(0) = T_i x_i(0): {}", listing.line(&z0, ", ", "subsystems"));
         out!();
         out!("Lipschitz constants (eq. 22: L_* = max_i L_*i)");
         out!(
@@ -131,12 +132,9 @@ impl BoundsReport {
             BoxSource::Given => out!("  Box (--box):"),
             BoxSource::Unused => out!("  Box: none (every constant was given)."),
         }
-        for entry in listing.entries(report.state_box.boxes.len()) {
-            match entry {
-                Entry::Item(i) => out!("    subsystem {}: {}", i + 1, report.state_box.boxes[i]),
-                Entry::Omitted(range) => out!("    {}", omitted(&range, "subsystems")),
-            }
-        }
+        listing.write_rows(&mut text, report.state_box.boxes.len(), "    ", |text, i| {
+            writeln!(text, "    subsystem {}: {}", i + 1, report.state_box.boxes[i]).expect("writing to a String")
+        });
         out!();
         let duration = &report.duration;
         out!("Theorem 1 (eq. 20–21)");
@@ -226,13 +224,21 @@ impl BoundsReport {
         out!();
         out!("Assumptions");
         for check in &report.checks {
-            // The first part states the check; the others (one per subsystem, usually) go on lines of their own.
-            let parts: Vec<&str> = check.detail.split("; ").collect();
-            out!("  {:<10} {}: {}", check.status.keyword(), check.assumption, parts[0]);
-            for entry in listing.entries(parts.len() - 1) {
+            // A check on one line, each `; `-separated clause of its detail and of each subsystem's finding on a line
+            // of its own, the findings listed as the other per-subsystem listings are.
+            let mut parts = check.detail.split("; ");
+            out!("  {:<10} {}: {}", check.status.keyword(), check.assumption, parts.next().unwrap_or_default());
+            for part in parts {
+                out!("  {:<10}   {part}", "");
+            }
+            for entry in listing.entries(check.subsystems.len()) {
                 match entry {
-                    Entry::Item(k) => out!("  {:<10}   {}", "", parts[k + 1]),
-                    Entry::Omitted(range) => out!("  {:<10}   {}", "", left_out(range.len(), "more")),
+                    Entry::Item(i) => {
+                        for part in check.subsystems[i].split("; ") {
+                            out!("  {:<10}   {part}", "");
+                        }
+                    }
+                    Entry::Omitted(range) => out!("  {:<10}   {}", "", left_out(range.len(), "subsystems")),
                 }
             }
         }

@@ -36,13 +36,13 @@ fn close(estimate: f64, truth: f64, what: &str) {
 /// Every `; `-separated part of every check's detail has balanced parentheses and brackets.
 fn assert_parts_balanced(report: &resilient_bounds::BoundsReport) {
     for check in &report.checks {
-        for part in check.detail.split("; ") {
+        for part in check.explanation().split("; ") {
             for (open, close) in [('(', ')'), ('[', ']')] {
                 let depth = part.chars().try_fold(0i32, |depth, c| {
                     let depth = depth + (c == open) as i32 - (c == close) as i32;
                     (depth >= 0).then_some(depth)
                 });
-                assert_eq!(depth, Some(0), "`{part}` in {}: {}", check.assumption, check.detail);
+                assert_eq!(depth, Some(0), "`{part}` in {}: {}", check.assumption, check.explanation());
             }
         }
     }
@@ -142,7 +142,7 @@ fn the_paper_case_bounded_duration() {
     // well-formed clause, the divergence's parenthesis closed on its own line.
     assert_parts_balanced(&report);
     let region = report.checks.iter().find(|c| c.assumption.contains("stays in the box")).unwrap();
-    assert!(region.detail.contains("; the run diverged at t = "), "{}", region.detail);
+    assert!(region.explanation().contains("; the run diverged at t = "), "{}", region.explanation());
     assert!((run.max_weight_norm[0] - 10f64.sqrt()).abs() < 0.5);
 
     // JSON: the paper's names, and finite numbers.
@@ -183,7 +183,7 @@ fn the_baseline_stays_in_its_own_box_and_a_given_box_can_be_left() {
     let report = analyse(&baseline, &AnalysisOptions::default()).unwrap();
     assert!(report.windows.is_empty());
     let check = report.checks.iter().find(|c| c.assumption.contains("stays in the box")).unwrap();
-    assert_eq!(check.status, CheckStatus::Holds, "{}", check.detail);
+    assert_eq!(check.status, CheckStatus::Holds, "{}", check.explanation());
 
     // A given box [−4, 4]²: L_β_2 = max(4, 4, sup u|sin u| over u ∈ [0.5e^{−4}, 0.5e^4]).
     let scenario = PaperScenario::SufficientResting.scenario();
@@ -349,8 +349,8 @@ fn windows_overlapping_in_time_fail_the_one_anomaly_check() {
     let split = vec![AnomalyWindow::replay(0.2, 0.3, 0.1, vec![0]), AnomalyWindow::replay(0.2, 0.3, 0.1, vec![1])];
     let check = check_of(split).expect("the overlap is reported");
     assert_eq!(check.status, CheckStatus::Fails);
-    assert!(check.detail.contains("windows 1 and 2 overlap in time"), "{}", check.detail);
-    assert!(check.detail.contains("one window on the union of their channels"), "{}", check.detail);
+    assert!(check.explanation().contains("windows 1 and 2 overlap in time"), "{}", check.explanation());
+    assert!(check.explanation().contains("one window on the union of their channels"), "{}", check.explanation());
     let sequential = vec![AnomalyWindow::replay(0.2, 0.3, 0.1, vec![0]), AnomalyWindow::replay(0.6, 0.3, 0.1, vec![1])];
     assert!(check_of(sequential).is_none());
 }
@@ -415,11 +415,11 @@ fn projection_decides_the_estimate_check() {
     let report = analyse(&scenario, &options).unwrap();
     let check = report.checks.iter().find(|c| c.assumption.contains("‖θ̂_i‖")).unwrap();
     assert_eq!(check.status, CheckStatus::Fails);
-    assert!(check.detail.contains("projection keeps ‖θ̂‖ ≤ 5"), "{}", check.detail);
+    assert!(check.explanation().contains("projection keeps ‖θ̂‖ ≤ 5"), "{}", check.explanation());
     let options = AnalysisOptions { theta_bar: 10.0, lambda_bar: 10.0, lipschitz: given, ..AnalysisOptions::default() };
     let report = analyse(&scenario, &options).unwrap();
     let check = report.checks.iter().find(|c| c.assumption.contains("‖θ̂_i‖")).unwrap();
-    assert_eq!(check.status, CheckStatus::Holds, "{}", check.detail);
+    assert_eq!(check.status, CheckStatus::Holds, "{}", check.explanation());
 }
 
 /// A projection keeps inside estimates that start inside; the paper's θ̂_i(0) = (1, …, 1) (norm √10) starts outside
@@ -445,9 +445,9 @@ fn estimates_that_start_outside_the_projection_fail_the_check() {
     let options = AnalysisOptions { lipschitz: given, ..AnalysisOptions::default() };
     let report = analyse(&scenario, &options).unwrap();
     let check = report.checks.iter().find(|c| c.assumption.contains("‖θ̂_i‖")).unwrap();
-    assert_eq!(check.status, CheckStatus::Fails, "{}", check.detail);
-    assert!(check.detail.contains("‖θ̂_i(0)‖ = 3.1623"), "{}", check.detail);
-    assert!(check.detail.contains("never brings an estimate inside"), "{}", check.detail);
+    assert_eq!(check.status, CheckStatus::Fails, "{}", check.explanation());
+    assert!(check.explanation().contains("‖θ̂_i(0)‖ = 3.1623"), "{}", check.explanation());
+    assert!(check.explanation().contains("never brings an estimate inside"), "{}", check.explanation());
     // Starting inside (θ̂_i(0) = 0.1·1, norm 0.316; λ̂_i(0) = 0.5), the projection keeps the run inside.
     let scenario = scenario
         .modified(|p| {
@@ -461,7 +461,7 @@ fn estimates_that_start_outside_the_projection_fail_the_check() {
         .unwrap();
     let report = analyse(&scenario, &options).unwrap();
     let check = report.checks.iter().find(|c| c.assumption.contains("‖θ̂_i‖")).unwrap();
-    assert_eq!(check.status, CheckStatus::Holds, "{}", check.detail);
+    assert_eq!(check.status, CheckStatus::Holds, "{}", check.explanation());
 }
 
 #[test]
@@ -513,7 +513,7 @@ fn a_gain_at_most_one_and_a_diverging_baseline_are_flagged() {
     let report = analyse(&scenario, &AnalysisOptions::default()).unwrap();
     let check = report.checks.iter().find(|c| c.assumption.contains("γ > 1")).unwrap();
     assert_eq!(check.status, CheckStatus::Fails);
-    assert!(check.detail.contains("0.8"), "{}", check.detail);
+    assert!(check.explanation().contains("0.8"), "{}", check.explanation());
     assert!(report.duration.t_d_bound.value().is_some());
 
     // η = 10 x1² x2² from x(0) = (3, 2) escapes within milliseconds: the default box then holds a diverging path.

@@ -160,7 +160,7 @@ pub struct ListingFlag {
 impl ListingFlag {
     /// The listing the flag asks for.
     pub fn listing(self) -> resilient_text::listing::Listing {
-        if self.all { resilient_text::listing::Listing::All } else { resilient_text::listing::Listing::Shortened }
+        resilient_text::listing::Listing::all_when(self.all)
     }
 }
 
@@ -304,7 +304,7 @@ pub struct BoundsArgs {
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
     /// Print the report as JSON (fields named as the paper names them; every subsystem's values).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "all")]
     pub json: bool,
     /// Every subsystem in the text report's listings.
     #[command(flatten)]

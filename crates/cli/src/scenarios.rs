@@ -11,14 +11,14 @@ use crate::failure::{Failure, input};
 /// The scenario `spec` names, with its warnings printed to stderr.
 pub fn named(spec: &str) -> Result<NamedScenario, Failure> {
     let named = resilient_scenario::named(spec).map_err(input)?;
-    print_warnings(&named.warnings);
+    print_warnings(&named.warnings, named.scenario.system().network().len());
     Ok(named)
 }
 
-/// Prints a scenario's warnings to stderr; more than 12 (one per subsystem of a large network, say) are shortened as
+/// Prints the warnings of a scenario of `subsystems` to stderr; those of a network of more than 12 are shortened as
 /// a text report's listings are, and `resilient check --all` lists every one.
-pub fn print_warnings(warnings: &[String]) {
-    for entry in Listing::Shortened.entries(warnings.len()) {
+pub fn print_warnings(warnings: &[String], subsystems: usize) {
+    for entry in Listing::Shortened.for_network(subsystems).entries(warnings.len()) {
         match entry {
             Entry::Item(k) => eprintln!("warning: {}", warnings[k]),
             Entry::Omitted(range) => eprintln!(

@@ -128,7 +128,7 @@ pub fn failing_assumptions(evidence: &Evidence) -> Vec<String> {
                 match groups.iter_mut().find(|g| g.0 == c.assumption) {
                     Some(group) => group.1.push(run),
                     None => {
-                        let detail = c.detail.split("; ").take(2).collect::<Vec<_>>().join("; ");
+                        let detail = c.explanation().split("; ").take(2).collect::<Vec<_>>().join("; ");
                         groups.push((c.assumption.clone(), vec![run], detail));
                     }
                 }

@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use resilient_simulation::{IntegratorChoice, Scenario};
-use resilient_text::listing::{Entry, Listing, left_out, omitted};
+use resilient_text::listing::{Entry, Listing, left_out};
 
 use crate::SubsystemExpressions;
 
@@ -95,6 +95,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
     let network = scenario.system().network();
     let controllers = scenario.system().controllers();
     let m = network.len();
+    let listing = listing.for_network(m);
     let _ = writeln!(out, "scenario {}", scenario.name());
     if !scenario.description().is_empty() {
         let _ = writeln!(out, "  {}", scenario.description());
@@ -114,14 +115,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
         "  {:>number_width$}  {:width$}  {:>5}  {:>6}  {:<22}  {:<11}  {:<32}  x_i(0)",
         "#", "name", "order", "γ", "Ω", "robust law", "basis π"
     );
-    for entry in listing.entries(m) {
-        let i = match entry {
-            Entry::Item(i) => i,
-            Entry::Omitted(range) => {
-                let _ = writeln!(out, "  {}", omitted(&range, "subsystems"));
-                continue;
-            }
-        };
+    listing.write_rows(&mut out, m, "  ", |out, i| {
         let c = &controllers[i];
         let _ = writeln!(
             out,
@@ -135,47 +129,37 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
             c.basis().describe(),
             list(network.block(scenario.system().initial_state(), i))
         );
-    }
+    });
     let _ = writeln!(out);
     let _ = writeln!(out, "neighbour graph (N_i: the channels subsystem i's controller reads besides its own):");
-    for entry in listing.entries(m) {
-        let i = match entry {
-            Entry::Item(i) => i,
-            Entry::Omitted(range) => {
-                let _ = writeln!(out, "  {}", omitted(&range, "subsystems"));
-                continue;
-            }
-        };
-        let neighbours: Vec<&str> = network.neighbours(i).iter().map(|&j| network.name(j as usize)).collect();
-        let readers: Vec<&str> = network.readers(i).iter().map(|&j| network.name(j as usize)).collect();
-        let _ = writeln!(
-            out,
-            "  {:width$}  reads {:<40}  read by {}",
-            network.name(i),
-            if neighbours.is_empty() { "—".to_string() } else { neighbours.join(", ") },
-            if readers.is_empty() { "—".to_string() } else { readers.join(", ") }
-        );
-    }
+    // Names joined by commas; a hub's many neighbours as a shortened line.
+    let names = |subsystems: &[u32]| {
+        let names: Vec<String> = subsystems.iter().map(|&j| network.name(j as usize).to_string()).collect();
+        if names.is_empty() { "—".to_string() } else { listing.line(&names, ", ", "subsystems") }
+    };
+    listing.write_rows(&mut out, m, "  ", |out, i| {
+        let (neighbours, readers) = (names(network.neighbours(i)), names(network.readers(i)));
+        let _ = writeln!(out, "  {:width$}  reads {neighbours:<40}  read by {readers}", network.name(i));
+    });
     if let Some(expressions) = expressions {
         let _ = writeln!(out);
         let _ = writeln!(out, "dynamics, as understood (every operation parenthesised, parameters replaced):");
-        for entry in listing.entries(expressions.len()) {
-            let i = match entry {
-                Entry::Item(i) => i,
-                Entry::Omitted(range) => {
-                    let _ = writeln!(out, "  {}", omitted(&range, "subsystems"));
-                    continue;
-                }
-            };
+        let pad = " ".repeat(width);
+        listing.write_rows(&mut out, expressions.len(), "  ", |out, i| {
             let e = &expressions[i];
-            let pad = " ".repeat(width);
             let _ = writeln!(out, "  {:width$}  α = {}", network.name(i), e.dynamics.nominal().understood());
             let _ = writeln!(out, "  {pad}  η = {}", e.dynamics.uncertainty().understood());
             let terms = e.dynamics.interconnection_terms();
             if e.per_neighbour {
-                for (k, term) in terms.iter().enumerate() {
-                    let neighbour = network.name(network.neighbours(i)[k] as usize);
-                    let _ = writeln!(out, "  {pad}  χ from {neighbour} = {}", term.understood());
+                // A hub's terms, one per neighbour, listed as the subsystems are.
+                for entry in listing.entries(terms.len()) {
+                    let _ = match entry {
+                        Entry::Item(k) => {
+                            let neighbour = network.name(network.neighbours(i)[k] as usize);
+                            writeln!(out, "  {pad}  χ from {neighbour} = {}", terms[k].understood())
+                        }
+                        Entry::Omitted(range) => writeln!(out, "  {pad}  {}", left_out(range.len(), "terms χ")),
+                    };
                 }
             } else if let Some(term) = terms.first() {
                 let _ = writeln!(out, "  {pad}  β = {}", term.understood());
@@ -185,7 +169,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
             if let Some(bound) = &e.bound {
                 let _ = writeln!(out, "  {pad}  Ω = {}", bound.expression().understood());
             }
-        }
+        });
     }
     let _ = writeln!(out);
     let _ = writeln!(out, "backstepping constants (z = T x, x = C z; eq. 19, 23–24):");
@@ -194,14 +178,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
         c_m = c_m.max(c.design().c_max());
         b_m = b_m.max(c.design().b_max());
     }
-    for entry in listing.entries(m) {
-        let i = match entry {
-            Entry::Item(i) => i,
-            Entry::Omitted(range) => {
-                let _ = writeln!(out, "  {}", omitted(&range, "subsystems"));
-                continue;
-            }
-        };
+    listing.write_rows(&mut out, m, "  ", |out, i| {
         let design = controllers[i].design();
         let n = design.order();
         let _ = writeln!(
@@ -214,7 +191,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
             number(design.c_max()),
             number(design.b_max())
         );
-    }
+    });
     let gamma = controllers.iter().map(|c| c.design().gain()).fold(f64::INFINITY, f64::min);
     let _ = writeln!(
         out,
@@ -249,9 +226,7 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
                 None => w.kind.name().to_string(),
             };
             let channels: Vec<String> = w.channels.iter().map(|&c| format!("{}", c + 1)).collect();
-            // Channels separated by spaces, or, when the listing leaves some out, as its shortened line.
-            let shortened = listing.entries(channels.len()).len() < channels.len();
-            let channels = if shortened { listing.line(&channels, "channels") } else { channels.join(" ") };
+            let channels = listing.line(&channels, " ", "channels");
             let rest = resting.get(k).map_or(String::new(), |r| {
                 if *r < 0.0 {
                     format!("{} (the next starts before this ends, on other channels)", time(*r))
@@ -291,11 +266,10 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
         let _ = writeln!(out, "no warnings");
     } else {
         for entry in listing.entries(warnings.len()) {
-            match entry {
+            let _ = match entry {
                 Entry::Item(k) => writeln!(out, "warning: {}", warnings[k]),
                 Entry::Omitted(range) => writeln!(out, "warning: {}", left_out(range.len(), "more warnings")),
-            }
-            .expect("writing to a String");
+            };
         }
     }
     out

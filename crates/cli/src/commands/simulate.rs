@@ -101,17 +101,16 @@ pub fn print_table(scenario: &Scenario, result: &SimulationResult, listing: List
     println!("{:>9}  {:>15}  {:>14}", "subsystem", mse_header, error_header);
     let rows: Vec<(usize, (&f64, &f64))> =
         result.metrics.mse.iter().zip(&result.metrics.final_error).enumerate().collect();
-    let entries = listing.entries(rows.len());
-    for entry in &entries {
+    for entry in listing.entries(rows.len()) {
         match entry {
             Entry::Item(i) => {
-                let (mse, error) = rows[*i].1;
+                let (mse, error) = rows[i].1;
                 println!("{:>9}  {:>15}  {:>14}", i + 1, number::significant(*mse), number::significant(*error));
             }
-            Entry::Omitted(range) => println!("  {}; --all lists every one", omitted(range, "subsystems")),
+            Entry::Omitted(range) => println!("  {}; --all lists every one", omitted(&range, "subsystems")),
         }
     }
-    if entries.len() < rows.len() {
+    if listing.shortens(rows.len()) {
         let worst_mse = rows.iter().max_by(|a, b| a.1.0.total_cmp(b.1.0)).expect("non-empty");
         let worst_error = rows.iter().max_by(|a, b| a.1.1.total_cmp(b.1.1)).expect("non-empty");
         println!(

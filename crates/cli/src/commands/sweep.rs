@@ -71,7 +71,7 @@ fn to_parquet(_table: &SweepTable) -> Result<Vec<u8>, Failure> {
 /// warnings. Also returns the file's bytes and where the base scenario came from.
 pub fn load_plan(path: &Path) -> Result<(SweepPlan, Vec<u8>, ScenarioSource), Failure> {
     let loaded = resilient_experiments::sweep::load(path).map_err(input)?;
-    crate::scenarios::print_warnings(&loaded.warnings);
+    crate::scenarios::print_warnings(&loaded.warnings, loaded.plan.base().system().network().len());
     Ok((loaded.plan, loaded.bytes, loaded.base))
 }
 

@@ -293,4 +293,14 @@ fn a_large_network_is_listed_shortened_unless_all() {
         assert!(line(&shortened).is_some(), "{row} in\n{shortened}");
     }
     assert!(shortened.lines().count() + 60 < every.lines().count(), "{shortened}");
+    // The assumption checks list their findings per subsystem as the other listings are: the failing θ̂ bound and
+    // the boxes the run visited, each finding naming its subsystem.
+    assert_eq!(shortened.matches("\n               … 30 subsystems left out\n").count(), 2, "{shortened}");
+    for finding in ["subsystem 20: projection off", "subsystem 20: ["] {
+        assert!(every.contains(finding) && !shortened.contains(finding), "{finding}");
+    }
+    assert!(shortened.contains("z_i(0) = T_i x_i(0): (3.000, 8.000), ") && shortened.contains(" (40 subsystems)\n"));
+    // --json has every subsystem whatever the listing, so the two do not go together.
+    let both = resilient(&[&args[..], &["--json", "--all"]].concat());
+    assert_eq!(both.status.code(), Some(2), "{}", text(&both.stderr));
 }

@@ -173,6 +173,53 @@ fn check_shortens_the_listings_of_a_large_network_unless_all() {
     );
 }
 
+/// A small network lists everything however long a listing: five subsystems with two warnings each print all ten.
+#[test]
+fn check_of_a_small_network_lists_every_warning() {
+    let dir = TempDir::new("five");
+    std::fs::create_dir_all(dir.path()).unwrap();
+    let mut toml = String::from(
+        "[defaults]\norder = 1\ninitial_state = [0.5]\ngain = 0.9\nnominal = \"-x1\"\nbasis = { count = 3 }\n\n",
+    );
+    for k in 1..=5 {
+        toml.push_str(&format!("[[subsystem]]\nname = \"s{k}\"\nomega = \"x1 - 10\"\n\n"));
+    }
+    let scenario = dir.path().join("five.toml");
+    std::fs::write(&scenario, toml).unwrap();
+    let run = resilient(&["check", scenario.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let stdout = text(&run.stdout);
+    assert_eq!(stdout.lines().filter(|l| l.starts_with("warning: subsystem")).count(), 10, "{stdout}");
+    assert!(!stdout.contains("left out") && stdout.ends_with("is valid (10 warnings)\n"), "{stdout}");
+}
+
+/// A hub read by 19 others: its `reads` row and its per-neighbour terms χ are shortened as the listings are.
+#[test]
+fn check_shortens_a_hubs_neighbours_and_terms() {
+    let dir = TempDir::new("star");
+    std::fs::create_dir_all(dir.path()).unwrap();
+    let terms: Vec<String> = (2..=20).map(|k| format!("s{k} = \"0.01*s{k}.x1\"")).collect();
+    let mut toml = format!(
+        "[defaults]\norder = 1\ninitial_state = [0.5]\ngain = 2\nnominal = \"-x1\"\nbasis = {{ count = 3 }}\n\n\
+         [[subsystem]]\nname = \"s1\"\ninterconnection = {{ {} }}\n\n",
+        terms.join(", ")
+    );
+    for k in 2..=20 {
+        toml.push_str(&format!("[[subsystem]]\nname = \"s{k}\"\n\n"));
+    }
+    let scenario = dir.path().join("star.toml");
+    std::fs::write(&scenario, toml).unwrap();
+    let (shortened, every) =
+        (resilient(&["check", scenario.to_str().unwrap()]), resilient(&["check", scenario.to_str().unwrap(), "--all"]));
+    assert!(shortened.status.success(), "{}", text(&shortened.stderr));
+    let (shortened, every) = (text(&shortened.stdout), text(&every.stdout));
+    assert!(
+        shortened.contains("  s1    reads s2, s3, s4, s5, s6, s7, s8, s9, …, s19, s20 (19 subsystems)  read by —\n")
+    );
+    assert!(shortened.contains("\n        … 9 terms χ left out\n"), "{shortened}");
+    assert!(!shortened.contains("χ from s12 ") && every.contains("χ from s12 = 0.01 * s12.x1\n"), "{every}");
+}
+
 /// `check` of a ring of 1000: the table's number column widens to the count, and 100 attacked channels read as a
 /// shortened line.
 #[test]
@@ -183,7 +230,7 @@ fn check_of_a_ring_of_a_thousand_reads_as_a_page() {
     assert!(stdout.lines().count() < 80, "{stdout}");
     assert!(stdout.contains("\n  1000  p1000 "), "{stdout}");
     assert!(stdout.contains("\n     1  p1 "), "{stdout}");
-    assert!(stdout.contains(", …, ") && stdout.contains(" (100 channels)"), "{stdout}");
+    assert!(stdout.contains(" … ") && stdout.contains(" (100 channels)"), "{stdout}");
     let every = text(&resilient(&["check", "network:ring:1000", "--all"]).stdout);
     assert!(every.contains("\n   500  p500 ") && every.lines().count() > 3000, "{}", every.lines().count());
 }
