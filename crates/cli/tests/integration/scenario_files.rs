@@ -119,27 +119,36 @@ fn a_missing_file_is_bad_input() {
     assert_eq!(run.status.code(), Some(2));
 }
 
+/// A scenario file of first-order subsystems `s1`, `s2`, … in a fresh directory `name`: `[defaults]` with `gain`,
+/// then one `[[subsystem]]` per entry of `subsystems` (the lines after its name). Returns the directory, which
+/// removes itself when dropped, and the file's path.
+fn subsystems_file(name: &str, gain: f64, subsystems: &[String]) -> (TempDir, String) {
+    let dir = TempDir::new(name);
+    std::fs::create_dir_all(dir.path()).unwrap();
+    let mut toml = format!(
+        "[defaults]\norder = 1\ninitial_state = [0.5]\ngain = {gain}\nnominal = \"-x1\"\nbasis = {{ count = 3 }}\n\n"
+    );
+    for (k, lines) in subsystems.iter().enumerate() {
+        toml.push_str(&format!("[[subsystem]]\nname = \"s{}\"\n{lines}\n", k + 1));
+    }
+    let path = dir.path().join(format!("{name}.toml"));
+    std::fs::write(&path, toml).unwrap();
+    let path = path.to_str().unwrap().to_string();
+    (dir, path)
+}
+
 /// `check` of a file-defined chain of 20 weak subsystems (γ = 0.9, one warning each): every per-subsystem listing
 /// (the table, the graph, the expressions, the constants, the warnings) shows the first 8 and the last 2 and says
 /// which were left out; `--all` lists all 20 of each, and the rows both print are the same.
 #[test]
 fn check_shortens_the_listings_of_a_large_network_unless_all() {
-    let dir = TempDir::new("twenty");
-    std::fs::create_dir_all(dir.path()).unwrap();
-    let mut toml = String::from(
-        "[defaults]\norder = 1\ninitial_state = [0.5]\ngain = 0.9\nnominal = \"-x1\"\nbasis = { count = 3 }\n\n",
-    );
-    for k in 1..=20 {
-        let coupling = if k == 1 {
-            String::new()
-        } else {
-            format!("interconnection = {{ s{} = \"0.1*s{}.x1\" }}\n", k - 1, k - 1)
-        };
-        toml.push_str(&format!("[[subsystem]]\nname = \"s{k}\"\n{coupling}\n"));
-    }
-    let scenario = dir.path().join("twenty.toml");
-    std::fs::write(&scenario, toml).unwrap();
-    let scenario = scenario.to_str().unwrap();
+    let chain: Vec<String> = (1..=20)
+        .map(|k| {
+            if k == 1 { String::new() } else { format!("interconnection = {{ s{} = \"0.1*s{}.x1\" }}\n", k - 1, k - 1) }
+        })
+        .collect();
+    let (_dir, scenario) = subsystems_file("twenty", 0.9, &chain);
+    let scenario = scenario.as_str();
     let (shortened, every) = (resilient(&["check", scenario]), resilient(&["check", scenario, "--all"]));
     assert!(shortened.status.success() && every.status.success(), "{}", text(&shortened.stderr));
     let (shortened, every) = (text(&shortened.stdout), text(&every.stdout));
@@ -176,17 +185,8 @@ fn check_shortens_the_listings_of_a_large_network_unless_all() {
 /// A small network lists everything however long a listing: five subsystems with two warnings each print all ten.
 #[test]
 fn check_of_a_small_network_lists_every_warning() {
-    let dir = TempDir::new("five");
-    std::fs::create_dir_all(dir.path()).unwrap();
-    let mut toml = String::from(
-        "[defaults]\norder = 1\ninitial_state = [0.5]\ngain = 0.9\nnominal = \"-x1\"\nbasis = { count = 3 }\n\n",
-    );
-    for k in 1..=5 {
-        toml.push_str(&format!("[[subsystem]]\nname = \"s{k}\"\nomega = \"x1 - 10\"\n\n"));
-    }
-    let scenario = dir.path().join("five.toml");
-    std::fs::write(&scenario, toml).unwrap();
-    let run = resilient(&["check", scenario.to_str().unwrap()]);
+    let (_dir, scenario) = subsystems_file("five", 0.9, &[(); 5].map(|()| "omega = \"x1 - 10\"\n".to_string()));
+    let run = resilient(&["check", &scenario]);
     assert!(run.status.success(), "{}", text(&run.stderr));
     let stdout = text(&run.stdout);
     assert_eq!(stdout.lines().filter(|l| l.starts_with("warning: subsystem")).count(), 10, "{stdout}");
@@ -196,21 +196,11 @@ fn check_of_a_small_network_lists_every_warning() {
 /// A hub read by 19 others: its `reads` row and its per-neighbour terms χ are shortened as the listings are.
 #[test]
 fn check_shortens_a_hubs_neighbours_and_terms() {
-    let dir = TempDir::new("star");
-    std::fs::create_dir_all(dir.path()).unwrap();
     let terms: Vec<String> = (2..=20).map(|k| format!("s{k} = \"0.01*s{k}.x1\"")).collect();
-    let mut toml = format!(
-        "[defaults]\norder = 1\ninitial_state = [0.5]\ngain = 2\nnominal = \"-x1\"\nbasis = {{ count = 3 }}\n\n\
-         [[subsystem]]\nname = \"s1\"\ninterconnection = {{ {} }}\n\n",
-        terms.join(", ")
-    );
-    for k in 2..=20 {
-        toml.push_str(&format!("[[subsystem]]\nname = \"s{k}\"\n\n"));
-    }
-    let scenario = dir.path().join("star.toml");
-    std::fs::write(&scenario, toml).unwrap();
-    let (shortened, every) =
-        (resilient(&["check", scenario.to_str().unwrap()]), resilient(&["check", scenario.to_str().unwrap(), "--all"]));
+    let mut star = vec![format!("interconnection = {{ {} }}\n", terms.join(", "))];
+    star.extend(std::iter::repeat_n(String::new(), 19));
+    let (_dir, scenario) = subsystems_file("star", 2.0, &star);
+    let (shortened, every) = (resilient(&["check", &scenario]), resilient(&["check", &scenario, "--all"]));
     assert!(shortened.status.success(), "{}", text(&shortened.stderr));
     let (shortened, every) = (text(&shortened.stdout), text(&every.stdout));
     assert!(
