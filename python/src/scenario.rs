@@ -85,8 +85,8 @@ impl Scenario {
         guarded(|| py.detach(|| Resolved::text(&text, &name)).map(|resolved| Self { resolved }))
     }
 
-    /// What `resilient check` prints for the scenario: what it defines, then whether it is valid. A network of
-    /// more than 12 subsystems lists the first 8 and the last 2 of each per-subsystem listing unless `all`
+    /// What `resilient check` prints for the scenario: what it defines, then whether it is valid. In a network of
+    /// more than 12 subsystems, a listing of more than 12 rows shows the first 8 and the last 2 unless `all`
     /// (`resilient check --all`).
     #[pyo3(signature = (*, all = false))]
     fn check(&self, all: bool) -> PyResult<String> {

@@ -151,8 +151,8 @@ pub struct BracketFlags {
 /// `--all`: every subsystem in a text report's per-subsystem listings.
 #[derive(Debug, Clone, Copy, Args)]
 pub struct ListingFlag {
-    /// List every subsystem. Without it, a listing of more than 12 subsystems shows the first 8 and the last 2 and
-    /// says which were left out (a list of values also gives their range).
+    /// List every subsystem. Without it, in a network of more than 12 subsystems a listing of more than 12 rows
+    /// shows the first 8 and the last 2 and says which were left out (a list of values also gives their range).
     #[arg(long)]
     pub all: bool,
 }

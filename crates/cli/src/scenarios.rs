@@ -4,7 +4,7 @@
 use resilient_output::ScenarioSource;
 use resilient_scenario::NamedScenario;
 use resilient_simulation::Scenario;
-use resilient_text::listing::{Entry, Listing, left_out};
+use resilient_text::listing::Listing;
 
 use crate::failure::{Failure, input};
 
@@ -16,16 +16,11 @@ pub fn named(spec: &str) -> Result<NamedScenario, Failure> {
 }
 
 /// Prints the warnings of a scenario of `subsystems` to stderr; those of a network of more than 12 are shortened as
-/// a text report's listings are, and `resilient check --all` lists every one.
+/// `resilient check` shortens them, and `resilient check --all` lists every one.
 pub fn print_warnings(warnings: &[String], subsystems: usize) {
-    for entry in Listing::Shortened.for_network(subsystems).entries(warnings.len()) {
-        match entry {
-            Entry::Item(k) => eprintln!("warning: {}", warnings[k]),
-            Entry::Omitted(range) => eprintln!(
-                "warning: {} (`resilient check --all` lists every one)",
-                left_out(range.len(), "more warnings")
-            ),
-        }
+    let note = " (`resilient check --all` lists every one)";
+    for line in resilient_scenario::warning_lines(warnings, subsystems, Listing::Shortened, note) {
+        eprintln!("{line}");
     }
 }
 

@@ -63,7 +63,7 @@ use resilient_text::listing::Listing;
 pub use build::{MAX_GENERATED_WINDOWS, MAX_ORDER, MAX_SUBSYSTEMS, MAX_WINDOW_CHANNELS};
 pub use dynamics::{ExpressionBound, ExpressionSubsystem};
 pub use error::{Location, ScenarioFileError};
-pub use report::{report, warnings};
+pub use report::{report, warning_lines, warnings};
 pub use source::{NameError, NamedScenario, is_file, named, named_builtin, named_file, named_text};
 
 /// A validated scenario file: the scenario the engine runs, and the expressions it was built from.

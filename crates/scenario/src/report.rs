@@ -265,12 +265,23 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
     if warnings.is_empty() {
         let _ = writeln!(out, "no warnings");
     } else {
-        for entry in listing.entries(warnings.len()) {
-            let _ = match entry {
-                Entry::Item(k) => writeln!(out, "warning: {}", warnings[k]),
-                Entry::Omitted(range) => writeln!(out, "warning: {}", left_out(range.len(), "more warnings")),
-            };
+        for line in warning_lines(&warnings, m, listing, "") {
+            let _ = writeln!(out, "{line}");
         }
     }
     out
+}
+
+/// A scenario's warnings as the lines `warning: …`; those of a network of more than 12 `subsystems` shortened as
+/// `listing` says, with one line for those left out (`warning: … 990 more warnings left out`, then `note`).
+pub fn warning_lines(warnings: &[String], subsystems: usize, listing: Listing, note: &str) -> Vec<String> {
+    listing
+        .for_network(subsystems)
+        .entries(warnings.len())
+        .into_iter()
+        .map(|entry| match entry {
+            Entry::Item(k) => format!("warning: {}", warnings[k]),
+            Entry::Omitted(range) => format!("warning: {}{note}", left_out(range.len(), "more warnings")),
+        })
+        .collect()
 }
