@@ -47,6 +47,35 @@ fn parallel_and_sequential_stage_combinations_agree_bit_for_bit() {
     assert!(sequential.trajectory.column("J").unwrap().contains(&1.0), "the first window is active in the run");
 }
 
+/// The same ring with a divergence threshold its states cross before the run ends: one thread and two threads (where
+/// each step end's whole-state check and the metrics' extension checks run in parallel chunks) stop at the same
+/// divergence, with the same largest state on the way, and the same trajectory up to it.
+#[test]
+fn parallel_and_sequential_divergence_checks_agree_bit_for_bit() {
+    let run = |threads| {
+        let scenario = NetworkSpec::parse("ring:5100:attacked=0.1").unwrap().scenario();
+        let scenario = scenario
+            .modified(|p| {
+                p.settings.horizon = 2.2;
+                p.settings.integrator = IntegratorChoice::Rk4 { dt: 0.01 };
+                p.settings.sample_interval = 0.1;
+                p.settings.divergence_threshold = DIVERGENCE_THRESHOLD;
+            })
+            .expect("valid settings");
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| simulate(&scenario).unwrap())
+    };
+    let (sequential, parallel) = (run(1), run(2));
+    let divergence = sequential.metrics.divergence.as_ref().expect("the states cross the threshold");
+    assert!(divergence.time > 0.1 && divergence.time < 2.2, "{divergence}");
+    assert!(sequential.metrics.max_abs_state <= DIVERGENCE_THRESHOLD);
+    assert_eq!(sequential.trajectory, parallel.trajectory);
+    assert_eq!(sequential.metrics, parallel.metrics);
+}
+
+/// Crossed by the ring's states early in the run (x(0) = (3, 2) for the first pendulum; see the test above).
+const DIVERGENCE_THRESHOLD: f64 = 3.5;
+
 /// Every subsystem of a generated network gets its metrics; the trajectory holds only the recorded ones.
 #[test]
 fn generated_networks_record_a_few_subsystems_and_measure_all() {

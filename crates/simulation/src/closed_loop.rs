@@ -12,6 +12,7 @@ use crate::history::History;
 use crate::layout::Column;
 use crate::scenario::ClosedLoopSystem;
 use crate::system::DelaySystem;
+use crate::uniform_order::with_uniform_order;
 
 /// The closed loop of one scenario, ready to integrate.
 #[derive(Debug)]
@@ -363,13 +364,7 @@ impl ClosedLoop<'_> {
     /// [`rates`](Self::rates) for the network's order: monomorphised on orders 1–4 when every subsystem has the
     /// same one, so the controller's loops over a state run a constant number of times.
     fn rates_of_order(&self, range: std::ops::Range<usize>, inputs: &Inputs<'_>, work: &mut [f64], out: Rates<'_>) {
-        match self.uniform_order {
-            1 => self.rates::<1>(range, inputs, work, out),
-            2 => self.rates::<2>(range, inputs, work, out),
-            3 => self.rates::<3>(range, inputs, work, out),
-            4 => self.rates::<4>(range, inputs, work, out),
-            _ => self.rates::<0>(range, inputs, work, out),
-        }
+        with_uniform_order!(self.uniform_order, N => self.rates::<N>(range, inputs, work, out))
     }
 
     /// Subsystem `i`'s block of the plant state: `i N .. (i + 1) N` when every subsystem has order `N > 0` (the

@@ -3,6 +3,7 @@
 
 use crate::closed_loop::ClosedLoop;
 use crate::integrator::Integrator;
+use crate::parallel::fold;
 
 /// Where and why a run diverged (docs/model.md §5): the first time any |x| exceeded the threshold or any value became
 /// non-finite.
@@ -85,17 +86,23 @@ impl DivergenceWatch {
         let t_previous = integrator.previous_time();
         let plant = closed_loop.plant_dimension();
         let state = integrator.state();
-        // The usual step: one pass without an early exit over everything, which finds nothing to report.
+        // The usual step: one pass without an early exit over everything, which finds nothing to report (in
+        // parallel chunks on a large state: `&` and `max` give the same result in any order).
         let limit = self.threshold.min(f64::MAX);
-        let (mut clean, mut largest) = (true, self.max_abs_state);
-        for value in &state[..plant] {
-            let magnitude = value.abs();
-            clean &= magnitude <= limit;
-            largest = largest.max(magnitude);
-        }
-        clean &= all_finite(&state[plant..]) & all_finite(integrator.derivative());
+        let within = |values: &[f64]| {
+            let (mut clean, mut largest) = (true, 0.0f64);
+            for value in values {
+                let magnitude = value.abs();
+                clean &= magnitude <= limit;
+                largest = largest.max(magnitude);
+            }
+            (clean, largest)
+        };
+        let (clean, largest) = fold(&state[..plant], within, |(a, x), (b, y)| (a & b, x.max(y)));
+        let both = |a, b| a & b;
+        let clean = clean & fold(&state[plant..], all_finite, both) & fold(integrator.derivative(), all_finite, both);
         if clean {
-            self.max_abs_state = largest;
+            self.max_abs_state = self.max_abs_state.max(largest);
             return (t, last);
         }
         // Divergence: the first component above the threshold (plant) or non-finite (anything).

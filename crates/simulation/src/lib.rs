@@ -18,6 +18,7 @@ mod layout;
 mod metrics;
 mod override_words;
 mod overrides;
+mod parallel;
 mod rk4;
 mod sample;
 mod sampling;
@@ -26,6 +27,7 @@ mod settings;
 mod simulator;
 mod system;
 mod trajectory;
+mod uniform_order;
 
 pub use builder::{BuildError, ScenarioBuilder, Subsystem, Window};
 pub use closed_loop::{ClosedLoop, ClosedLoopScratch, PARALLEL_GRAIN, PARALLEL_MIN_SUBSYSTEMS};
@@ -37,7 +39,8 @@ pub use layout::{Column, TrajectoryLayout};
 pub use metrics::Metrics;
 pub use override_words::{OverrideWords, WordError};
 pub use overrides::{IntegratorKind, Override, OverrideError, Overrides};
-pub use rk4::{PARALLEL_MIN_COMPONENTS, Rk4};
+pub use parallel::PARALLEL_MIN_COMPONENTS;
+pub use rk4::Rk4;
 pub use sample::{Sample, SampleObserver};
 pub use scenario::{ClosedLoopSystem, Scenario, ScenarioError, ScenarioParameters};
 pub use settings::{

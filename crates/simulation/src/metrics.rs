@@ -4,7 +4,9 @@ use crate::closed_loop::ClosedLoop;
 use crate::divergence::{Divergence, DivergenceWatch};
 use crate::history::MAX_COEFFICIENTS;
 use crate::integrator::{Integrator, extension_value};
+use crate::parallel;
 use crate::settings::SimulationSettings;
+use crate::uniform_order::with_uniform_order;
 
 /// The metrics of one run.
 #[derive(Debug, Clone, PartialEq)]
@@ -268,13 +270,7 @@ fn add_inside_range<I: Integrator>(
     range: std::ops::Range<usize>,
     out: InsideSums<'_>,
 ) {
-    match closed_loop.uniform_order() {
-        1 => add_inside_of_order::<I, 1>(closed_loop, integrator, points, range, out),
-        2 => add_inside_of_order::<I, 2>(closed_loop, integrator, points, range, out),
-        3 => add_inside_of_order::<I, 3>(closed_loop, integrator, points, range, out),
-        4 => add_inside_of_order::<I, 4>(closed_loop, integrator, points, range, out),
-        _ => add_inside_of_order::<I, 0>(closed_loop, integrator, points, range, out),
-    }
+    with_uniform_order!(closed_loop.uniform_order(), N => add_inside_of_order::<I, N>(closed_loop, integrator, points, range, out))
 }
 
 /// [`add_inside_range`] for subsystems of order `N` (`N = 0`: any orders, from the network's offsets).
@@ -331,13 +327,18 @@ fn add_inside_of_order<I: Integrator, const N: usize>(
 
 /// Whether the x_i1 extensions of the last step are finite everywhere on it: every coefficient below 10³⁰⁰ in
 /// magnitude, so that with `θ ∈ (0, 1)` no value can overflow.
-fn bounded_extension<I: Integrator>(integrator: &I, offsets: &[usize], subsystems: usize) -> bool {
-    bounded_components(integrator, offsets[..subsystems].iter().copied())
+fn bounded_extension<I: Integrator + Sync>(integrator: &I, offsets: &[usize], subsystems: usize) -> bool {
+    parallel::all(0..subsystems, |i| bounded(integrator, offsets[i]))
 }
 
 /// Whether the extensions of `components` over the last step are finite everywhere on it (as above).
-fn bounded_components<I: Integrator>(integrator: &I, mut components: impl Iterator<Item = usize>) -> bool {
-    components.all(|c| integrator.extension_coefficients(c).iter().all(|v| v.abs() < 1e300))
+fn bounded_components<I: Integrator + Sync>(integrator: &I, components: std::ops::Range<usize>) -> bool {
+    parallel::all(components, |c| bounded(integrator, c))
+}
+
+/// Whether the extension of component `c` over the last step is finite everywhere on it (as above).
+fn bounded<I: Integrator>(integrator: &I, c: usize) -> bool {
+    integrator.extension_coefficients(c).iter().all(|v| v.abs() < 1e300)
 }
 
 /// The index of the first grid point in the convergence window (`s ≥ window_start − 10⁻⁹ δ`, as

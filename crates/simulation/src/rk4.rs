@@ -9,6 +9,7 @@
 
 use crate::history::{History, MAX_COEFFICIENTS, hermite, hermite_coefficients};
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
+use crate::parallel::{combine, for_each_item, in_parallel};
 use crate::system::DelaySystem;
 
 /// Classical RK4 with step `dt` and recorded components `recorded` (the system's).
@@ -67,35 +68,6 @@ impl Rk4 {
     }
 }
 
-/// States of at least this many components combine their stages in parallel (on rayon's pool, when the run is on
-/// one of its workers: see [`simulate_observed`](crate::simulate_observed)), in chunks of [`COMBINE_GRAIN`].
-/// Each component's arithmetic is the same on both paths, so results are bit-identical.
-pub const PARALLEL_MIN_COMPONENTS: usize = 1 << 16;
-
-/// Components per parallel chunk of a stage combination.
-const COMBINE_GRAIN: usize = 1 << 14;
-
-/// Runs `kernel` on the four equally long slices `(a, b, c, d)` at once, or on aligned chunks of them in parallel.
-fn combine(
-    parallel: bool,
-    a: &mut [f64],
-    b: &mut [f64],
-    c: &[f64],
-    d: &[f64],
-    kernel: impl Fn(&mut [f64], &mut [f64], &[f64], &[f64]) + Sync,
-) {
-    use rayon::prelude::*;
-    if parallel {
-        a.par_chunks_mut(COMBINE_GRAIN)
-            .zip(b.par_chunks_mut(COMBINE_GRAIN))
-            .zip(c.par_chunks(COMBINE_GRAIN))
-            .zip(d.par_chunks(COMBINE_GRAIN))
-            .for_each(|(((a, b), c), d)| kernel(a, b, c, d));
-    } else {
-        kernel(a, b, c, d);
-    }
-}
-
 impl Integrator for Rk4 {
     fn reset(&mut self, t: f64, y: Vec<f64>) {
         let n = y.len();
@@ -138,7 +110,7 @@ impl Integrator for Rk4 {
         let n = self.y.len();
         std::mem::swap(&mut self.y, &mut self.y_previous);
         std::mem::swap(&mut self.f, &mut self.f_previous);
-        let parallel = n >= PARALLEL_MIN_COMPONENTS && rayon::current_thread_index().is_some();
+        let parallel = in_parallel(n);
         let (y0, k1) = (&self.y_previous[..n], &self.f_previous[..n]);
         combine(parallel, &mut self.stage, &mut self.y, y0, k1, |stage, y, y0, k1| {
             for (((stage, y), y0), k1) in stage.iter_mut().zip(y.iter_mut()).zip(y0).zip(k1) {
@@ -171,9 +143,12 @@ impl Integrator for Rk4 {
         self.statistics.steps += 1;
         let (y0, y1, f0, f1, recorded) = (&self.y_previous, &self.y, &self.f_previous, &self.f, &self.recorded);
         history.push_segment(t, h, |coefficients| {
-            for (c, &component) in coefficients.chunks_exact_mut(4).zip(recorded) {
-                c.copy_from_slice(&hermite_coefficients(y0[component], y1[component], f0[component], f1[component], h));
-            }
+            for_each_item(coefficients, 4, recorded, |coefficients, recorded| {
+                for (c, &component) in coefficients.chunks_exact_mut(4).zip(recorded) {
+                    let (y0, y1, f0, f1) = (y0[component], y1[component], f0[component], f1[component]);
+                    c.copy_from_slice(&hermite_coefficients(y0, y1, f0, f1, h));
+                }
+            })
         });
         // Keep what the samples of this step still read (down to t − τ), not only what the next step reads.
         history.prune(t);

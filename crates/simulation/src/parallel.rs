@@ -1,0 +1,150 @@
+//! The passes of a step over the whole state on rayon's pool.
+//!
+//! A large network's right-hand side runs in parallel ([`PARALLEL_MIN_SUBSYSTEMS`](crate::PARALLEL_MIN_SUBSYSTEMS));
+//! so do the other passes of a step over every state component: RK4's stage combinations and the divergence check
+//! of each step end. Left on one thread they would keep the other cores idle for a twentieth of a run at 10⁵
+//! subsystems. Each chunk does the sequential pass's arithmetic on its part, and the only reductions (`&`, `max`)
+//! do not depend on the order, so the results are bit-identical on any number of threads.
+
+use rayon::prelude::*;
+
+/// States of at least this many components run their whole-state passes in parallel (on rayon's pool, when the run
+/// is on one of its workers: see [`simulate_observed`](crate::simulate_observed)), in chunks of [`CHUNK`].
+pub const PARALLEL_MIN_COMPONENTS: usize = 1 << 16;
+
+/// Components per parallel chunk.
+pub(crate) const CHUNK: usize = 1 << 14;
+
+/// Whether a pass over `components` values runs in parallel.
+pub(crate) fn in_parallel(components: usize) -> bool {
+    components >= PARALLEL_MIN_COMPONENTS && rayon::current_thread_index().is_some()
+}
+
+/// `pass` over `values`, or over its chunks with their results joined by `join` (which must be associative and
+/// commutative, and `join(pass(a), pass(b)) = pass(a ++ b)`), when `values` is long enough.
+pub(crate) fn fold<T: Send>(
+    values: &[f64],
+    pass: impl Fn(&[f64]) -> T + Sync + Send,
+    join: impl Fn(T, T) -> T + Sync + Send,
+) -> T {
+    if in_parallel(values.len()) {
+        values.par_chunks(CHUNK).map(&pass).reduce_with(&join).unwrap_or_else(|| pass(&[]))
+    } else {
+        pass(values)
+    }
+}
+
+/// Whether `predicate` holds for every index of `indices`, checked in parallel chunks when there are enough of them.
+pub(crate) fn all(indices: std::ops::Range<usize>, predicate: impl Fn(usize) -> bool + Sync + Send) -> bool {
+    if in_parallel(indices.len()) {
+        indices.into_par_iter().with_min_len(CHUNK).all(predicate)
+    } else {
+        indices.into_iter().all(predicate)
+    }
+}
+
+/// Runs `kernel` on `(out, items)`, or on matching chunks of them in parallel (`width` values of `out` per item)
+/// when the pass touches enough values (`width` per item).
+pub(crate) fn for_each_item(
+    out: &mut [f64],
+    width: usize,
+    items: &[usize],
+    kernel: impl Fn(&mut [f64], &[usize]) + Sync + Send,
+) {
+    let per_chunk = CHUNK / width;
+    if in_parallel(width * items.len()) {
+        out.par_chunks_mut(width * per_chunk)
+            .zip(items.par_chunks(per_chunk))
+            .for_each(|(out, items)| kernel(out, items));
+    } else {
+        kernel(out, items);
+    }
+}
+
+/// Runs `kernel` on the four equally long slices `(a, b, c, d)` at once, or on aligned chunks of them in parallel.
+pub(crate) fn combine(
+    parallel: bool,
+    a: &mut [f64],
+    b: &mut [f64],
+    c: &[f64],
+    d: &[f64],
+    kernel: impl Fn(&mut [f64], &mut [f64], &[f64], &[f64]) + Sync,
+) {
+    if parallel {
+        a.par_chunks_mut(CHUNK)
+            .zip(b.par_chunks_mut(CHUNK))
+            .zip(c.par_chunks(CHUNK))
+            .zip(d.par_chunks(CHUNK))
+            .for_each(|(((a, b), c), d)| kernel(a, b, c, d));
+    } else {
+        kernel(a, b, c, d);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On a worker of a pool of two, a long slice is folded chunk by chunk; the joined result is the whole pass's.
+    #[test]
+    fn a_chunked_fold_joins_to_the_whole_pass() {
+        let values: Vec<f64> = (0..PARALLEL_MIN_COMPONENTS + 12_345).map(|k| ((k * 7919) % 10_007) as f64).collect();
+        let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(*x));
+        let count = |v: &[f64]| v.len();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let (parallel_largest, chunks) = pool.install(|| {
+            assert!(in_parallel(values.len()));
+            (
+                fold(&values, largest, f64::max),
+                fold(
+                    &values,
+                    |v| vec![v.len()],
+                    |mut a, b| {
+                        a.extend(b);
+                        a
+                    },
+                ),
+            )
+        });
+        assert_eq!(parallel_largest, largest(&values));
+        assert_eq!(chunks.len(), values.len().div_ceil(CHUNK), "folded chunk by chunk");
+        assert_eq!(chunks.iter().sum::<usize>(), count(&values));
+        assert!(!in_parallel(values.len()), "outside the pool the pass is sequential");
+    }
+
+    /// `all` finds a failing index anywhere in a long range, on a worker as outside the pool.
+    #[test]
+    fn all_finds_a_failing_index_anywhere() {
+        let n = PARALLEL_MIN_COMPONENTS + 3;
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        for failing in [0, CHUNK - 1, CHUNK, n / 2, n - 1] {
+            let holds = |i: usize| i != failing;
+            assert!(!pool.install(|| all(0..n, holds)), "index {failing}, in the pool");
+            assert!(!all(0..n, holds), "index {failing}, sequential");
+        }
+        assert!(pool.install(|| all(0..n, |i| i < n)));
+    }
+
+    /// `for_each_item` hands each item its own `width` values, in parallel chunks as in one pass.
+    #[test]
+    fn each_item_gets_its_own_values() {
+        let items: Vec<usize> = (0..PARALLEL_MIN_COMPONENTS / 4 + 77).map(|k| 3 * k + 1).collect();
+        let fill = |out: &mut [f64], items: &[usize]| {
+            for (values, &item) in out.chunks_exact_mut(4).zip(items) {
+                for (j, value) in values.iter_mut().enumerate() {
+                    *value = (10 * item + j) as f64;
+                }
+            }
+        };
+        let mut sequential = vec![0.0; 4 * items.len()];
+        fill(&mut sequential, &items);
+        let mut parallel = vec![0.0; 4 * items.len()];
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        pool.install(|| {
+            assert!(in_parallel(4 * items.len()));
+            for_each_item(&mut parallel, 4, &items, fill);
+        });
+        assert_eq!(parallel, sequential);
+        assert_eq!(parallel[4 * 5 + 2], (10 * items[5] + 2) as f64);
+    }
+}
