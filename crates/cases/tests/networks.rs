@@ -33,12 +33,12 @@ fn parallel_and_sequential_right_hand_sides_agree_bit_for_bit() {
     assert!(sequential.trajectory.column("J").unwrap().contains(&1.0), "the windows are active in the run");
 }
 
-/// A ring of 5100 subsystems (66 300 state components, above RK4's threshold for combining its stages in parallel)
-/// through its first replay window: one thread and two threads agree bit for bit.
+/// A ring of 600 subsystems (7800 state components, above the threshold for the step's whole-state passes in
+/// parallel, in eight chunks) through its first replay window: one thread and two threads agree bit for bit.
 #[test]
 fn parallel_and_sequential_stage_combinations_agree_bit_for_bit() {
-    let name = "ring:5100:attacked=0.1";
-    let components = 5100 * (2 + 10 + 1);
+    let name = "ring:600:attacked=0.1";
+    let components = 600 * (2 + 10 + 1);
     assert!(components >= resilient_simulation::PARALLEL_MIN_COMPONENTS);
     let sequential = run_in_pool_until(1, name, 2.2);
     let parallel = run_in_pool_until(2, name, 2.2);
@@ -53,7 +53,7 @@ fn parallel_and_sequential_stage_combinations_agree_bit_for_bit() {
 #[test]
 fn parallel_and_sequential_divergence_checks_agree_bit_for_bit() {
     let run = |threads| {
-        let scenario = NetworkSpec::parse("ring:5100:attacked=0.1").unwrap().scenario();
+        let scenario = NetworkSpec::parse("ring:600:attacked=0.1").unwrap().scenario();
         let scenario = scenario
             .modified(|p| {
                 p.settings.horizon = 2.2;

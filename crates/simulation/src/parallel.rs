@@ -9,11 +9,21 @@
 use rayon::prelude::*;
 
 /// States of at least this many components run their whole-state passes in parallel (on rayon's pool, when the run
-/// is on one of its workers: see [`simulate_observed`](crate::simulate_observed)), in chunks of [`CHUNK`].
-pub const PARALLEL_MIN_COMPONENTS: usize = 1 << 16;
+/// is on one of its workers: see [`simulate_observed`](crate::simulate_observed)), in chunks of
+/// [`chunk_length`] values. A ring of 512 pendulums (6656 components) is past it: left sequential, the passes of
+/// such a mid-size state keep the other threads idle for a large part of each step (README, "Benchmarks").
+pub const PARALLEL_MIN_COMPONENTS: usize = 1 << 12;
 
-/// Components per parallel chunk.
-pub(crate) const CHUNK: usize = 1 << 14;
+/// The fewest and the most values a parallel chunk takes (a chunk of 2¹⁰ values is a few hundred nanoseconds of
+/// work, of the order of a task's hand-over).
+const SHORTEST_CHUNK: usize = 1 << 10;
+const LONGEST_CHUNK: usize = 1 << 14;
+
+/// The values per chunk of a pass over `values` values: about an eighth of them (so that two threads share a
+/// mid-size state evenly), from [`SHORTEST_CHUNK`] to [`LONGEST_CHUNK`].
+pub(crate) fn chunk_length(values: usize) -> usize {
+    (values / 8).clamp(SHORTEST_CHUNK, LONGEST_CHUNK)
+}
 
 /// Whether a pass over `components` values runs in parallel.
 pub(crate) fn in_parallel(components: usize) -> bool {
@@ -28,7 +38,7 @@ pub(crate) fn fold<T: Send>(
     join: impl Fn(T, T) -> T + Sync + Send,
 ) -> T {
     if in_parallel(values.len()) {
-        values.par_chunks(CHUNK).map(&pass).reduce_with(&join).unwrap_or_else(|| pass(&[]))
+        values.par_chunks(chunk_length(values.len())).map(&pass).reduce_with(&join).unwrap_or_else(|| pass(&[]))
     } else {
         pass(values)
     }
@@ -37,7 +47,8 @@ pub(crate) fn fold<T: Send>(
 /// Whether `predicate` holds for every index of `indices`, checked in parallel chunks when there are enough of them.
 pub(crate) fn all(indices: std::ops::Range<usize>, predicate: impl Fn(usize) -> bool + Sync + Send) -> bool {
     if in_parallel(indices.len()) {
-        indices.into_par_iter().with_min_len(CHUNK).all(predicate)
+        let chunk = chunk_length(indices.len());
+        indices.into_par_iter().with_min_len(chunk).all(predicate)
     } else {
         indices.into_iter().all(predicate)
     }
@@ -51,7 +62,7 @@ pub(crate) fn for_each_item(
     items: &[usize],
     kernel: impl Fn(&mut [f64], &[usize]) + Sync + Send,
 ) {
-    let per_chunk = CHUNK / width;
+    let per_chunk = (chunk_length(width * items.len()) / width).max(1);
     if in_parallel(width * items.len()) {
         out.par_chunks_mut(width * per_chunk)
             .zip(items.par_chunks(per_chunk))
@@ -71,10 +82,11 @@ pub(crate) fn combine(
     kernel: impl Fn(&mut [f64], &mut [f64], &[f64], &[f64]) + Sync,
 ) {
     if parallel {
-        a.par_chunks_mut(CHUNK)
-            .zip(b.par_chunks_mut(CHUNK))
-            .zip(c.par_chunks(CHUNK))
-            .zip(d.par_chunks(CHUNK))
+        let chunk = chunk_length(a.len());
+        a.par_chunks_mut(chunk)
+            .zip(b.par_chunks_mut(chunk))
+            .zip(c.par_chunks(chunk))
+            .zip(d.par_chunks(chunk))
             .for_each(|(((a, b), c), d)| kernel(a, b, c, d));
     } else {
         kernel(a, b, c, d);
@@ -107,7 +119,7 @@ mod tests {
             )
         });
         assert_eq!(parallel_largest, largest(&values));
-        assert_eq!(chunks.len(), values.len().div_ceil(CHUNK), "folded chunk by chunk");
+        assert_eq!(chunks.len(), values.len().div_ceil(chunk_length(values.len())), "folded chunk by chunk");
         assert_eq!(chunks.iter().sum::<usize>(), count(&values));
         assert!(!in_parallel(values.len()), "outside the pool the pass is sequential");
     }
@@ -117,7 +129,8 @@ mod tests {
     fn all_finds_a_failing_index_anywhere() {
         let n = PARALLEL_MIN_COMPONENTS + 3;
         let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-        for failing in [0, CHUNK - 1, CHUNK, n / 2, n - 1] {
+        let chunk = chunk_length(n);
+        for failing in [0, chunk - 1, chunk, n / 2, n - 1] {
             let holds = |i: usize| i != failing;
             assert!(!pool.install(|| all(0..n, holds)), "index {failing}, in the pool");
             assert!(!all(0..n, holds), "index {failing}, sequential");
