@@ -5,7 +5,7 @@
 //! x_2' = −(m g l / G) sin x_1 − (M_p / G) x_2 + u + η(x) + Σ_k χ_k(x_{j_k})
 //! ```
 
-use resilient_model::{NeighbourStates, SubsystemDynamics};
+use resilient_model::{NeighbourStates, PlantTerms, SubsystemDynamics};
 
 /// An interconnection term χ_ij(x_j) of the paper's case study.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,10 +19,11 @@ pub enum Coupling {
 }
 
 impl Coupling {
+    /// χ(x) for a neighbour of state `x` whose sin x_1 is `sine` when known (its broadcast).
     #[inline]
-    fn value(self, x: &[f64]) -> f64 {
+    fn value(self, x: &[f64], sine: Option<f64>) -> f64 {
         match self {
-            Coupling::Sine => x[0].sin(),
+            Coupling::Sine => sine.unwrap_or_else(|| x[0].sin()),
             Coupling::Product => x[0] * x[1],
             Coupling::CosineOfExponential => (0.5 * x[0].exp()).cos(),
         }
@@ -181,6 +182,12 @@ impl Pendulum {
     pub fn couplings(&self) -> &[Coupling] {
         &self.couplings
     }
+
+    /// α_i = −(m g l / G) sin x_1 − (M_p / G) x_2 with sin x_1 = `sine`.
+    #[inline]
+    fn nominal_from_sine(&self, sine: f64, x: &[f64]) -> f64 {
+        -self.stiffness * sine - self.damping_rate * x[1]
+    }
 }
 
 impl SubsystemDynamics for Pendulum {
@@ -190,7 +197,7 @@ impl SubsystemDynamics for Pendulum {
 
     #[inline]
     fn nominal_dynamics(&self, x: &[f64]) -> f64 {
-        -self.stiffness * x[0].sin() - self.damping_rate * x[1]
+        self.nominal_from_sine(x[0].sin(), x)
     }
 
     #[inline]
@@ -200,7 +207,25 @@ impl SubsystemDynamics for Pendulum {
 
     #[inline]
     fn interconnection(&self, neighbours: &NeighbourStates<'_>) -> f64 {
-        self.couplings.iter().enumerate().map(|(k, coupling)| coupling.value(neighbours.state(k))).sum()
+        let chi = |(k, coupling): (usize, &Coupling)| coupling.value(neighbours.state(k), neighbours.broadcast(k));
+        self.couplings.iter().enumerate().map(chi).sum()
+    }
+
+    /// sin x_1, shared by α_i and the sine couplings of its neighbours.
+    #[inline]
+    fn broadcast(&self, x: &[f64]) -> Option<f64> {
+        Some(x[0].sin())
+    }
+
+    /// The three terms, α_i from the broadcast sin x_1 when the view carries it.
+    #[inline]
+    fn plant_terms(&self, x: &[f64], neighbours: &NeighbourStates<'_>, t: f64) -> PlantTerms {
+        let sine = neighbours.own_broadcast().unwrap_or_else(|| x[0].sin());
+        PlantTerms {
+            nominal: self.nominal_from_sine(sine, x),
+            interconnection: self.interconnection(neighbours),
+            uncertainty: self.model_uncertainty(x, t),
+        }
     }
 
     fn nominal_gradient(&self, x: &[f64], gradient: &mut [f64]) -> bool {
@@ -236,7 +261,8 @@ mod tests {
                 let (mut a, mut b) = (x, x);
                 a[j] += h;
                 b[j] -= h;
-                assert_abs_diff_eq!(g[j], (coupling.value(&a) - coupling.value(&b)) / (2.0 * h), epsilon = 1e-8);
+                let difference = coupling.value(&a, None) - coupling.value(&b, None);
+                assert_abs_diff_eq!(g[j], difference / (2.0 * h), epsilon = 1e-8);
             }
         }
         let p = Pendulum::paper(15.0, 0.5, PendulumUncertainty::None, vec![]);
@@ -244,5 +270,47 @@ mod tests {
         assert!(p.nominal_gradient(&x, &mut g));
         assert_abs_diff_eq!(g[0], -(15.0 * 10.0 * 0.5 / 9.81) * 0.7f64.cos());
         assert_abs_diff_eq!(g[1], -2.0 / 9.81);
+    }
+
+    /// A view carrying the subsystems' broadcasts (sin x_j1) gives bit for bit the terms a pendulum computes
+    /// without them, for every coupling and uncertainty; a NaN broadcast (none) falls back to computing.
+    #[test]
+    fn broadcast_terms_are_the_computed_ones_bit_for_bit() {
+        let states = [0.7, -1.3, 2.9, 0.4, -3.1, 1.7, 1e-9, -0.2];
+        let offsets = [0, 2, 4, 6, 8];
+        let neighbours = [1u32, 2, 3];
+        let couplings = vec![Coupling::Sine, Coupling::Product, Coupling::Sine];
+        let uncertainties = [
+            PendulumUncertainty::None,
+            PendulumUncertainty::FirstTimesCosineOfSecondSquared,
+            PendulumUncertainty::HalfProduct,
+            PendulumUncertainty::Product,
+            PendulumUncertainty::FirstTimesSecondSquared,
+        ];
+        for uncertainty in uncertainties {
+            let pendulums: Vec<Pendulum> =
+                (0..4).map(|_| Pendulum::paper(2.0, 0.75, uncertainty, couplings.clone())).collect();
+            let broadcasts: Vec<f64> =
+                (0..4).map(|j| pendulums[j].broadcast(&states[2 * j..2 * j + 2]).unwrap()).collect();
+            let x = &states[0..2];
+            let plain = NeighbourStates::new(&states, &offsets, &neighbours);
+            let shared = plain.with_broadcasts(&broadcasts, 0);
+            let computed = PlantTerms {
+                nominal: pendulums[0].nominal_dynamics(x),
+                interconnection: pendulums[0].interconnection(&plain),
+                uncertainty: pendulums[0].model_uncertainty(x, 0.3),
+            };
+            for terms in [pendulums[0].plant_terms(x, &shared, 0.3), pendulums[0].plant_terms(x, &plain, 0.3)] {
+                assert_eq!(terms.nominal.to_bits(), computed.nominal.to_bits(), "{uncertainty:?}");
+                assert_eq!(terms.interconnection.to_bits(), computed.interconnection.to_bits(), "{uncertainty:?}");
+                assert_eq!(terms.uncertainty.to_bits(), computed.uncertainty.to_bits(), "{uncertainty:?}");
+            }
+            assert_eq!(shared.own_broadcast(), Some(0.7f64.sin()));
+            assert_eq!(plain.own_broadcast(), None);
+            let none = [f64::NAN; 4];
+            let absent = plain.with_broadcasts(&none, 0);
+            assert_eq!((absent.broadcast(1), absent.own_broadcast()), (None, None));
+            assert_eq!(pendulums[0].interconnection(&absent).to_bits(), computed.interconnection.to_bits());
+        }
     }
 }

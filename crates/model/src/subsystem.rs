@@ -10,7 +10,9 @@ use std::fmt::Debug;
 /// * [`nominal_dynamics`](Self::nominal_dynamics) — α_i(x_i), known to the controller;
 /// * [`model_uncertainty`](Self::model_uncertainty) — η_i(x_i, t), used by the plant only;
 /// * [`interconnection`](Self::interconnection) — β_i(x̄_i) = Σ_j χ_ij(x_j), known to the controller;
-/// * [`plant_terms`](Self::plant_terms) — the three at once, for a subsystem that nothing attacked reaches.
+/// * [`plant_terms`](Self::plant_terms) — the three at once, for a subsystem that nothing attacked reaches;
+/// * [`broadcast`](Self::broadcast) — optional: a term of the subsystem's own true state that its neighbours'
+///   couplings read, taken once per evaluation for all of them.
 ///
 /// The gradient methods feed the Lipschitz estimates of the resilience bounds (Assumption 1). They are optional:
 /// the default returns `false` ("not provided") and callers fall back to another method.
@@ -40,6 +42,18 @@ pub trait SubsystemDynamics: Send + Sync + Debug {
             interconnection: self.interconnection(neighbours),
             uncertainty: self.model_uncertainty(x, t),
         }
+    }
+
+    /// A term of this subsystem's true state `x` that its readers' couplings χ_ji(x_i) (eq. 2) and its own α_i may
+    /// share (for the pendulum, sin x_i1), or `None` (the default) when there is none. The simulator evaluates it
+    /// once per right-hand side for every subsystem, before the subsystems' terms, and hands the values to
+    /// [`plant_terms`](Self::plant_terms) and [`interconnection`](Self::interconnection) on the true states through
+    /// [`NeighbourStates::broadcast`] and [`NeighbourStates::own_broadcast`]; everywhere else (received values,
+    /// output samples, the bounds) they are absent and a model computes the term itself. Reading it must give
+    /// bit for bit what computing it gives.
+    #[inline]
+    fn broadcast(&self, _x: &[f64]) -> Option<f64> {
+        None
     }
 
     /// Writes ∂α_i/∂x_ik into `gradient` (length `n_i`) and returns `true`, or returns `false` when the model does
@@ -75,13 +89,35 @@ pub struct NeighbourStates<'a> {
     states: &'a [f64],
     offsets: &'a [usize],
     neighbours: &'a [u32],
+    /// Every subsystem's [`SubsystemDynamics::broadcast`] at `states` (NaN: none), or empty.
+    broadcasts: &'a [f64],
+    /// The subsystem whose neighbours these are (for [`Self::own_broadcast`]).
+    subsystem: usize,
 }
 
 impl<'a> NeighbourStates<'a> {
     /// A view of `neighbours` (subsystem indices) into `states`, a flat vector laid out by `offsets`
-    /// (`offsets[j]..offsets[j + 1]` is subsystem `j`'s block).
+    /// (`offsets[j]..offsets[j + 1]` is subsystem `j`'s block), without broadcast terms.
     pub fn new(states: &'a [f64], offsets: &'a [usize], neighbours: &'a [u32]) -> Self {
-        Self { states, offsets, neighbours }
+        Self { states, offsets, neighbours, broadcasts: &[], subsystem: usize::MAX }
+    }
+
+    /// The same view with every subsystem's [`SubsystemDynamics::broadcast`] at `states` (NaN where a subsystem
+    /// has none), `subsystem` being the one whose neighbours these are.
+    pub fn with_broadcasts(self, broadcasts: &'a [f64], subsystem: usize) -> Self {
+        Self { broadcasts, subsystem, ..self }
+    }
+
+    /// The [`SubsystemDynamics::broadcast`] of the `k`-th neighbour, when the view carries it.
+    #[inline]
+    pub fn broadcast(&self, k: usize) -> Option<f64> {
+        self.broadcasts.get(self.neighbours[k] as usize).copied().filter(|value| !value.is_nan())
+    }
+
+    /// The subsystem's own [`SubsystemDynamics::broadcast`], when the view carries it.
+    #[inline]
+    pub fn own_broadcast(&self) -> Option<f64> {
+        self.broadcasts.get(self.subsystem).copied().filter(|value| !value.is_nan())
     }
 
     /// Number of neighbours.

@@ -10,6 +10,7 @@ use resilient_model::PlantTerms;
 
 use crate::history::History;
 use crate::layout::Column;
+use crate::parallel;
 use crate::scenario::ClosedLoopSystem;
 use crate::system::DelaySystem;
 use crate::uniform_order::with_uniform_order;
@@ -41,6 +42,9 @@ pub struct ClosedLoop<'a> {
     /// while nothing else of the plant state is copied.
     mirrored: Vec<u32>,
     max_step: f64,
+    /// Whether some subsystem has a [`broadcast`](resilient_model::SubsystemDynamics::broadcast) term: each
+    /// evaluation then takes every subsystem's once, before the subsystems' terms.
+    broadcasting: bool,
     /// The subsystems whose robust law switches on z_in = 0 (one switching surface each), with the components
     /// x_i,n_i and λ̂_i their switching factor enters.
     switched: Vec<(usize, [usize; 2])>,
@@ -56,6 +60,8 @@ pub struct ClosedLoopScratch {
     /// The control inputs `u_i` of the last evaluation.
     pub controls: Vec<f64>,
     work: Vec<f64>,
+    /// Per subsystem (empty unless [`ClosedLoop`] broadcasts): its broadcast term at the true state, NaN for none.
+    broadcasts: Vec<f64>,
     /// Per subsystem (empty when no law switches): the switching factor an integrator holds, NaN where the law's
     /// own s applies ([`DelaySystem::hold_switching`]).
     held: Vec<f64>,
@@ -96,6 +102,10 @@ impl<'a> ClosedLoop<'a> {
             .filter(|&i| system.controllers()[i].robust_law().switches())
             .map(|i| (i, [network.state_offsets()[i + 1] - 1, bound_start + i]))
             .collect();
+        let initial = system.initial_state();
+        let offsets = network.state_offsets();
+        let broadcasting =
+            (0..network.len()).any(|i| network.subsystem(i).broadcast(&initial[offsets[i]..offsets[i + 1]]).is_some());
         Self {
             system,
             schedule,
@@ -113,6 +123,7 @@ impl<'a> ClosedLoop<'a> {
             marked: Vec::new(),
             mirrored: Vec::new(),
             max_step: f64::INFINITY,
+            broadcasting,
             switched,
         }
     }
@@ -234,6 +245,7 @@ impl DelaySystem for ClosedLoop<'_> {
             received: vec![0.0; self.plant_dimension],
             controls: vec![0.0; self.system.controllers().len()],
             work: vec![0.0; self.work_len()],
+            broadcasts: if self.broadcasting { vec![f64::NAN; self.system.controllers().len()] } else { Vec::new() },
             held: if self.switched.is_empty() { Vec::new() } else { vec![f64::NAN; self.system.controllers().len()] },
         }
     }
@@ -246,11 +258,18 @@ impl DelaySystem for ClosedLoop<'_> {
             let block = offsets[channel as usize]..offsets[channel as usize + 1];
             scratch.received[block.clone()].copy_from_slice(&x[block]);
         }
+        if self.broadcasting {
+            let network = self.system.network();
+            parallel::for_each_index(&mut scratch.broadcasts, |i, value| {
+                *value = network.subsystem(i).broadcast(&x[offsets[i]..offsets[i + 1]]).unwrap_or(f64::NAN);
+            });
+        }
         let (plant, estimate_rate) = dydt.split_at_mut(self.plant_dimension);
         let (weights, bounds) = estimate_rate.split_at_mut(self.bound_start - self.plant_dimension);
         let out = Rates { plant, weights, bounds, controls: &mut scratch.controls };
         let count = self.system.controllers().len();
-        let inputs = Inputs { t, y, received: &scratch.received, past, held: &scratch.held };
+        let (received, broadcasts, held) = (&scratch.received, &scratch.broadcasts, &scratch.held);
+        let inputs = Inputs { t, y, received, broadcasts, past, held };
         if count >= PARALLEL_MIN_SUBSYSTEMS && rayon::current_num_threads() > 1 {
             self.rates_parallel(0..count, &inputs, out);
         } else {
@@ -304,6 +323,8 @@ struct Inputs<'a> {
     t: f64,
     y: &'a [f64],
     received: &'a [f64],
+    /// Per subsystem, its broadcast term at the true state (NaN: none); empty when not taken.
+    broadcasts: &'a [f64],
     past: &'a History,
     /// Per subsystem, the held switching factor (NaN: the law's); empty when none is held.
     held: &'a [f64],
@@ -464,10 +485,11 @@ impl ClosedLoop<'_> {
         let state = &x[block.clone()];
         let attacked = self.attacked[i];
         let received = if attacked & 1 != 0 { &received_all[block] } else { state };
+        let true_neighbours = network.neighbour_states(x, i).with_broadcasts(inputs.broadcasts, i);
         if TRUTH && attacked & 3 == 0 {
             // Nothing it reads is attacked: the plant's terms and the controller's α_i, β_i are one evaluation.
             let PlantTerms { nominal, interconnection, uncertainty } =
-                dynamics.plant_terms(state, &network.neighbour_states(x, i), inputs.t);
+                dynamics.plant_terms(state, &true_neighbours, inputs.t);
             let terms = self.system.controllers()[i].received_terms(state, basis_values);
             return Received {
                 terms,
@@ -486,11 +508,11 @@ impl ClosedLoop<'_> {
             (if TRUTH { dynamics.nominal_dynamics(state) } else { received }, received)
         };
         let (interconnection_true, interconnection) = if attacked & 2 == 0 {
-            let interconnection = dynamics.interconnection(&network.neighbour_states(x, i));
+            let interconnection = dynamics.interconnection(&true_neighbours);
             (interconnection, interconnection)
         } else {
             let received = dynamics.interconnection(&network.neighbour_states(received_all, i));
-            (if TRUTH { dynamics.interconnection(&network.neighbour_states(x, i)) } else { received }, received)
+            (if TRUTH { dynamics.interconnection(&true_neighbours) } else { received }, received)
         };
         let terms = self.system.controllers()[i].received_terms(received, basis_values);
         let uncertainty = if TRUTH { dynamics.model_uncertainty(state, inputs.t) } else { 0.0 };
@@ -583,7 +605,7 @@ impl ClosedLoop<'_> {
         for &channel in channels {
             self.layer.receive_channel(self.schedule, t, channel, x, past, &mut scratch.received);
         }
-        let inputs = Inputs { t, y: x, received: &scratch.received, past, held: &[] };
+        let inputs = Inputs { t, y: x, received: &scratch.received, broadcasts: &[], past, held: &[] };
         let mut at = 0;
         for &i in subsystems {
             let p = self.weight_range(i).len();

@@ -54,6 +54,22 @@ pub(crate) fn all(indices: std::ops::Range<usize>, predicate: impl Fn(usize) -> 
     }
 }
 
+/// `write(index, value)` for every value of `out`, in parallel chunks when `out` is long enough.
+pub(crate) fn for_each_index(out: &mut [f64], write: impl Fn(usize, &mut f64) + Sync + Send) {
+    if in_parallel(out.len()) {
+        let chunk = chunk_length(out.len());
+        out.par_chunks_mut(chunk).enumerate().for_each(|(k, values)| {
+            for (j, value) in values.iter_mut().enumerate() {
+                write(k * chunk + j, value);
+            }
+        });
+    } else {
+        for (index, value) in out.iter_mut().enumerate() {
+            write(index, value);
+        }
+    }
+}
+
 /// Runs `kernel` on `(out, items)`, or on matching chunks of them in parallel (`width` values of `out` per item)
 /// when the pass touches enough values (`width` per item).
 pub(crate) fn for_each_item(
