@@ -128,6 +128,24 @@ impl<'a> ClosedLoop<'a> {
         }
     }
 
+    /// Scratch memory for [`observe`](Self::observe), which takes no broadcast terms (a vector of the network's
+    /// size less).
+    pub(crate) fn observation_scratch(&self) -> ClosedLoopScratch {
+        self.new_scratch(false)
+    }
+
+    /// Scratch memory, with room for the broadcast terms when `broadcasts`.
+    fn new_scratch(&self, broadcasts: bool) -> ClosedLoopScratch {
+        let m = self.system.controllers().len();
+        ClosedLoopScratch {
+            received: vec![0.0; self.plant_dimension],
+            controls: vec![0.0; m],
+            work: vec![0.0; self.work_len()],
+            broadcasts: if broadcasts { vec![f64::NAN; m] } else { Vec::new() },
+            held: if self.switched.is_empty() { Vec::new() } else { vec![f64::NAN; m] },
+        }
+    }
+
     /// The order every subsystem has, when they all have the same one; 0 otherwise.
     pub(crate) fn uniform_order(&self) -> usize {
         self.uniform_order
@@ -241,13 +259,7 @@ impl DelaySystem for ClosedLoop<'_> {
     }
 
     fn scratch(&self) -> ClosedLoopScratch {
-        ClosedLoopScratch {
-            received: vec![0.0; self.plant_dimension],
-            controls: vec![0.0; self.system.controllers().len()],
-            work: vec![0.0; self.work_len()],
-            broadcasts: if self.broadcasting { vec![f64::NAN; self.system.controllers().len()] } else { Vec::new() },
-            held: if self.switched.is_empty() { Vec::new() } else { vec![f64::NAN; self.system.controllers().len()] },
-        }
+        self.new_scratch(self.broadcasting)
     }
 
     fn rhs(&self, t: f64, y: &[f64], past: &History, scratch: &mut ClosedLoopScratch, dydt: &mut [f64]) {

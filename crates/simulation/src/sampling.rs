@@ -12,7 +12,6 @@ use crate::layout::TrajectoryLayout;
 use crate::metrics::due;
 use crate::sample::{Sample, SampleObserver};
 use crate::settings::SimulationSettings;
-use crate::system::DelaySystem;
 use crate::trajectory::Trajectory;
 
 /// Writes the trajectory's rows as the run goes.
@@ -72,7 +71,7 @@ impl<'s> Sampling<'s> {
             needed,
             channels,
             x: vec![0.0; closed_loop.plant_dimension()],
-            scratch: closed_loop.scratch(),
+            scratch: closed_loop.observation_scratch(),
             cancelled_at: None,
         }
     }
