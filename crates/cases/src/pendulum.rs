@@ -5,7 +5,7 @@
 //! x_2' = −(m g l / G) sin x_1 − (M_p / G) x_2 + u + η(x) + Σ_k χ_k(x_{j_k})
 //! ```
 
-use resilient_model::{NeighbourStates, PlantTerms, SubsystemDynamics};
+use resilient_model::{Broadcast, NeighbourStates, PlantTerms, SubsystemDynamics};
 
 /// An interconnection term χ_ij(x_j) of the paper's case study.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -212,9 +212,8 @@ impl SubsystemDynamics for Pendulum {
     }
 
     /// sin x_1, shared by α_i and the sine couplings of its neighbours.
-    #[inline]
-    fn broadcast(&self, x: &[f64]) -> Option<f64> {
-        Some(x[0].sin())
+    fn broadcast(&self) -> Option<Broadcast> {
+        Some(Broadcast { term: "sin x_1", value: |x| x[0].sin() })
     }
 
     /// The three terms, α_i from the broadcast sin x_1 when the view carries it.
@@ -273,7 +272,7 @@ mod tests {
     }
 
     /// A view carrying the subsystems' broadcasts (sin x_j1) gives bit for bit the terms a pendulum computes
-    /// without them, for every coupling and uncertainty; a NaN broadcast (none) falls back to computing.
+    /// without them, for every coupling and uncertainty.
     #[test]
     fn broadcast_terms_are_the_computed_ones_bit_for_bit() {
         let states = [0.7, -1.3, 2.9, 0.4, -3.1, 1.7, 1e-9, -0.2];
@@ -291,7 +290,7 @@ mod tests {
             let pendulums: Vec<Pendulum> =
                 (0..4).map(|_| Pendulum::paper(2.0, 0.75, uncertainty, couplings.clone())).collect();
             let broadcasts: Vec<f64> =
-                (0..4).map(|j| pendulums[j].broadcast(&states[2 * j..2 * j + 2]).unwrap()).collect();
+                (0..4).map(|j| (pendulums[j].broadcast().unwrap().value)(&states[2 * j..2 * j + 2])).collect();
             let x = &states[0..2];
             let plain = NeighbourStates::new(&states, &offsets, &neighbours);
             let shared = plain.with_broadcasts(&broadcasts, 0);
@@ -307,10 +306,7 @@ mod tests {
             }
             assert_eq!(shared.own_broadcast(), Some(0.7f64.sin()));
             assert_eq!(plain.own_broadcast(), None);
-            let none = [f64::NAN; 4];
-            let absent = plain.with_broadcasts(&none, 0);
-            assert_eq!((absent.broadcast(1), absent.own_broadcast()), (None, None));
-            assert_eq!(pendulums[0].interconnection(&absent).to_bits(), computed.interconnection.to_bits());
+            assert_eq!((plain.broadcast(1), shared.broadcast(1)), (None, Some((-3.1f64).sin())));
         }
     }
 }

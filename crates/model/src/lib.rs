@@ -16,4 +16,4 @@ mod network;
 mod subsystem;
 
 pub use network::{Network, NetworkBuilder, NetworkError, state_label};
-pub use subsystem::{NeighbourStates, PlantTerms, SubsystemDynamics};
+pub use subsystem::{Broadcast, NeighbourStates, PlantTerms, SubsystemDynamics};

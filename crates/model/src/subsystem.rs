@@ -44,15 +44,16 @@ pub trait SubsystemDynamics: Send + Sync + Debug {
         }
     }
 
-    /// A term of this subsystem's true state `x` that its readers' couplings χ_ji(x_i) (eq. 2) and its own α_i may
-    /// share (for the pendulum, sin x_i1), or `None` (the default) when there is none. The simulator evaluates it
-    /// once per right-hand side for every subsystem, before the subsystems' terms, and hands the values to
-    /// [`plant_terms`](Self::plant_terms) and [`interconnection`](Self::interconnection) on the true states through
-    /// [`NeighbourStates::broadcast`] and [`NeighbourStates::own_broadcast`]; everywhere else (received values,
-    /// output samples, the bounds) they are absent and a model computes the term itself. Reading it must give
-    /// bit for bit what computing it gives.
-    #[inline]
-    fn broadcast(&self, _x: &[f64]) -> Option<f64> {
+    /// A term of the subsystem's own true state that its readers' couplings χ_ji(x_i) (eq. 2) and its own α_i may
+    /// share (for the pendulum, sin x_i1), or `None` (the default) when there is none. When every subsystem of the
+    /// network names the same [`Broadcast::term`], the simulator evaluates it once per right-hand side for every
+    /// subsystem, before the subsystems' terms, and hands the values to [`plant_terms`](Self::plant_terms) and
+    /// [`interconnection`](Self::interconnection) on the true states through [`NeighbourStates::broadcast`] and
+    /// [`NeighbourStates::own_broadcast`]: a model may read its neighbours' values as its own term of their states.
+    /// Everywhere else (received values, output samples, the bounds, a network whose subsystems name different
+    /// terms) they are absent and a model computes the term itself. Reading it must give bit for bit what computing
+    /// it gives.
+    fn broadcast(&self) -> Option<Broadcast> {
         None
     }
 
@@ -67,6 +68,17 @@ pub trait SubsystemDynamics: Send + Sync + Debug {
     fn interconnection_gradient(&self, _neighbours: &NeighbourStates<'_>, _gradient: &mut [f64]) -> bool {
         false
     }
+}
+
+/// A term of a subsystem's own state that its neighbours' couplings and its own α_i share
+/// ([`SubsystemDynamics::broadcast`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Broadcast {
+    /// What the term is, in the subsystem's own states (`"sin x_1"`): subsystems that name the same term compute the
+    /// same function of their state.
+    pub term: &'static str,
+    /// The term at the subsystem's state `x`.
+    pub value: fn(&[f64]) -> f64,
 }
 
 /// What [`SubsystemDynamics::plant_terms`] returns: the three terms of x_i,n_i' besides the control (eq. 1–2).
@@ -89,7 +101,7 @@ pub struct NeighbourStates<'a> {
     states: &'a [f64],
     offsets: &'a [usize],
     neighbours: &'a [u32],
-    /// Every subsystem's [`SubsystemDynamics::broadcast`] at `states` (NaN: none), or empty.
+    /// Every subsystem's [`SubsystemDynamics::broadcast`] at `states` (all the same term), or empty.
     broadcasts: &'a [f64],
     /// The subsystem whose neighbours these are (for [`Self::own_broadcast`]).
     subsystem: usize,
@@ -102,8 +114,8 @@ impl<'a> NeighbourStates<'a> {
         Self { states, offsets, neighbours, broadcasts: &[], subsystem: usize::MAX }
     }
 
-    /// The same view with every subsystem's [`SubsystemDynamics::broadcast`] at `states` (NaN where a subsystem
-    /// has none), `subsystem` being the one whose neighbours these are.
+    /// The same view with every subsystem's [`SubsystemDynamics::broadcast`] at `states`, all of one term (or empty
+    /// for none), `subsystem` being the one whose neighbours these are.
     pub fn with_broadcasts(self, broadcasts: &'a [f64], subsystem: usize) -> Self {
         Self { broadcasts, subsystem, ..self }
     }
@@ -111,13 +123,13 @@ impl<'a> NeighbourStates<'a> {
     /// The [`SubsystemDynamics::broadcast`] of the `k`-th neighbour, when the view carries it.
     #[inline]
     pub fn broadcast(&self, k: usize) -> Option<f64> {
-        self.broadcasts.get(self.neighbours[k] as usize).copied().filter(|value| !value.is_nan())
+        self.broadcasts.get(self.neighbours[k] as usize).copied()
     }
 
     /// The subsystem's own [`SubsystemDynamics::broadcast`], when the view carries it.
     #[inline]
     pub fn own_broadcast(&self) -> Option<f64> {
-        self.broadcasts.get(self.subsystem).copied().filter(|value| !value.is_nan())
+        self.broadcasts.get(self.subsystem).copied()
     }
 
     /// Number of neighbours.

@@ -42,9 +42,9 @@ pub struct ClosedLoop<'a> {
     /// while nothing else of the plant state is copied.
     mirrored: Vec<u32>,
     max_step: f64,
-    /// Whether some subsystem has a [`broadcast`](resilient_model::SubsystemDynamics::broadcast) term: each
-    /// evaluation then takes every subsystem's once, before the subsystems' terms.
-    broadcasting: bool,
+    /// The [`broadcast`](resilient_model::SubsystemDynamics::broadcast) term's function when every subsystem names
+    /// the same term: each evaluation then takes every subsystem's once, before the subsystems' terms.
+    broadcast: Option<fn(&[f64]) -> f64>,
     /// The subsystems whose robust law switches on z_in = 0 (one switching surface each), with the components
     /// x_i,n_i and λ̂_i their switching factor enters.
     switched: Vec<(usize, [usize; 2])>,
@@ -60,7 +60,7 @@ pub struct ClosedLoopScratch {
     /// The control inputs `u_i` of the last evaluation.
     pub controls: Vec<f64>,
     work: Vec<f64>,
-    /// Per subsystem (empty unless [`ClosedLoop`] broadcasts): its broadcast term at the true state, NaN for none.
+    /// Per subsystem (empty unless [`ClosedLoop`] broadcasts): its broadcast term at the true state.
     broadcasts: Vec<f64>,
     /// Per subsystem (empty when no law switches): the switching factor an integrator holds, NaN where the law's
     /// own s applies ([`DelaySystem::hold_switching`]).
@@ -102,10 +102,9 @@ impl<'a> ClosedLoop<'a> {
             .filter(|&i| system.controllers()[i].robust_law().switches())
             .map(|i| (i, [network.state_offsets()[i + 1] - 1, bound_start + i]))
             .collect();
-        let initial = system.initial_state();
-        let offsets = network.state_offsets();
-        let broadcasting =
-            (0..network.len()).any(|i| network.subsystem(i).broadcast(&initial[offsets[i]..offsets[i + 1]]).is_some());
+        let first = network.subsystem(0).broadcast();
+        let same_term = |i: usize| network.subsystem(i).broadcast().map(|b| b.term) == first.map(|b| b.term);
+        let broadcast = first.filter(|_| (1..network.len()).all(same_term)).map(|b| b.value);
         Self {
             system,
             schedule,
@@ -123,7 +122,7 @@ impl<'a> ClosedLoop<'a> {
             marked: Vec::new(),
             mirrored: Vec::new(),
             max_step: f64::INFINITY,
-            broadcasting,
+            broadcast,
             switched,
         }
     }
@@ -141,7 +140,7 @@ impl<'a> ClosedLoop<'a> {
             received: vec![0.0; self.plant_dimension],
             controls: vec![0.0; m],
             work: vec![0.0; self.work_len()],
-            broadcasts: if broadcasts { vec![f64::NAN; m] } else { Vec::new() },
+            broadcasts: if broadcasts { vec![0.0; m] } else { Vec::new() },
             held: if self.switched.is_empty() { Vec::new() } else { vec![f64::NAN; m] },
         }
     }
@@ -259,7 +258,7 @@ impl DelaySystem for ClosedLoop<'_> {
     }
 
     fn scratch(&self) -> ClosedLoopScratch {
-        self.new_scratch(self.broadcasting)
+        self.new_scratch(self.broadcast.is_some())
     }
 
     fn rhs(&self, t: f64, y: &[f64], past: &History, scratch: &mut ClosedLoopScratch, dydt: &mut [f64]) {
@@ -270,11 +269,8 @@ impl DelaySystem for ClosedLoop<'_> {
             let block = offsets[channel as usize]..offsets[channel as usize + 1];
             scratch.received[block.clone()].copy_from_slice(&x[block]);
         }
-        if self.broadcasting {
-            let network = self.system.network();
-            parallel::for_each_index(&mut scratch.broadcasts, |i, value| {
-                *value = network.subsystem(i).broadcast(&x[offsets[i]..offsets[i + 1]]).unwrap_or(f64::NAN);
-            });
+        if let Some(term) = self.broadcast {
+            parallel::for_each_index(&mut scratch.broadcasts, |i, value| *value = term(&x[offsets[i]..offsets[i + 1]]));
         }
         let (plant, estimate_rate) = dydt.split_at_mut(self.plant_dimension);
         let (weights, bounds) = estimate_rate.split_at_mut(self.bound_start - self.plant_dimension);
@@ -335,7 +331,7 @@ struct Inputs<'a> {
     t: f64,
     y: &'a [f64],
     received: &'a [f64],
-    /// Per subsystem, its broadcast term at the true state (NaN: none); empty when not taken.
+    /// Per subsystem, its broadcast term at the true state; empty when not taken.
     broadcasts: &'a [f64],
     past: &'a History,
     /// Per subsystem, the held switching factor (NaN: the law's); empty when none is held.
