@@ -72,7 +72,9 @@ pub struct Dp5 {
     y_new: Vec<f64>,
     k: [Vec<f64>; 7],
     stage: Vec<f64>,
-    /// Power-form coefficients of the last step's continuous extension, `5 × dimension`, component-major.
+    /// Power-form coefficients of the last step's continuous extension, `5 × dimension`, coefficient-major:
+    /// coefficient `j` of component `i` at `j · dimension + i`, so that the loop that computes them runs on vector
+    /// instructions (component-major, its stores had a stride of five).
     dense: Vec<f64>,
     recorded: Vec<usize>,
     statistics: IntegratorStatistics,
@@ -100,6 +102,17 @@ impl Dp5 {
             recorded: recorded.to_vec(),
             statistics: IntegratorStatistics::default(),
         }
+    }
+
+    /// The continuous extension's five rows of coefficients (`dense`), each of the dimension's length.
+    #[inline]
+    fn rows(&self) -> [&[f64]; 5] {
+        let n = self.y.len();
+        let (c0, rest) = self.dense.split_at(n);
+        let (c1, rest) = rest.split_at(n);
+        let (c2, rest) = rest.split_at(n);
+        let (c3, rest) = rest.split_at(n);
+        [c0, c1, c2, c3, &rest[..n]]
     }
 
     /// The step size the next step will try.
@@ -222,11 +235,16 @@ impl Integrator for Dp5 {
             }
             system.rhs(t_end, y_new, history, scratch, k7);
             self.statistics.rhs_evaluations += 6;
-            let mut sum = 0.0;
+            // The scaled errors component by component (on vector instructions, into `stage`, which is free
+            // until the next step), then their squares summed in order.
             for i in 0..n {
                 let error = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
                 let scale = self.atol + self.rtol * y[i].abs().max(y_new[i].abs());
-                sum += (error / scale) * (error / scale);
+                stage[i] = error / scale;
+            }
+            let mut sum = 0.0;
+            for &scaled in stage.iter() {
+                sum += scaled * scaled;
             }
             let error = (sum / n.max(1) as f64).sqrt();
             if !error.is_finite() {
@@ -259,23 +277,29 @@ impl Integrator for Dp5 {
                 self.h = (h * factor).max(self.h.min(h * FACTOR_MAX));
             }
             // Dense output in power form: y(θ) = c0 + c1 θ + c2 θ² + c3 θ³ + c4 θ⁴.
-            let dense = &mut self.dense;
+            let dense = &mut self.dense[..5 * n];
+            let (c0, rest) = dense.split_at_mut(n);
+            let (c1, rest) = rest.split_at_mut(n);
+            let (c2, rest) = rest.split_at_mut(n);
+            let (c3, c4) = rest.split_at_mut(n);
             for i in 0..n {
                 let difference = y_new[i] - y[i];
                 let spline = h * k1[i] - difference;
                 let r4 = difference - h * k7[i] - spline;
                 let r5 = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-                let c = &mut dense[5 * i..5 * i + 5];
-                c[0] = y[i];
-                c[1] = difference + spline;
-                c[2] = -spline + r4 + r5;
-                c[3] = -r4 - 2.0 * r5;
-                c[4] = r5;
+                c0[i] = y[i];
+                c1[i] = difference + spline;
+                c2[i] = -spline + r4 + r5;
+                c3[i] = -r4 - 2.0 * r5;
+                c4[i] = r5;
             }
             let recorded = &self.recorded;
+            let rows = [&*c0, &*c1, &*c2, &*c3, &*c4];
             history.push_segment(t, h, |coefficients| {
                 for (c, &component) in coefficients.chunks_exact_mut(5).zip(recorded) {
-                    c.copy_from_slice(&dense[5 * component..5 * component + 5]);
+                    for (value, row) in c.iter_mut().zip(rows) {
+                        *value = row[component];
+                    }
                 }
             });
             history.prune(t);
@@ -316,10 +340,10 @@ impl Integrator for Dp5 {
             return self.y[i];
         }
         if t <= self.t_previous {
-            return self.dense[5 * i];
+            return self.dense[i];
         }
         let theta = (t - self.t_previous) / h;
-        let c = &self.dense[5 * i..5 * i + 5];
+        let c = self.extension_coefficients(i);
         c[0] + theta * (c[1] + theta * (c[2] + theta * (c[3] + theta * c[4])))
     }
 
@@ -328,19 +352,22 @@ impl Integrator for Dp5 {
         if h <= 0.0 || t >= self.t {
             components.for_each(|i| write(i, self.y[i]));
         } else if t <= self.t_previous {
-            components.for_each(|i| write(i, self.dense[5 * i]));
+            components.for_each(|i| write(i, self.dense[i]));
         } else {
             let theta = (t - self.t_previous) / h;
+            let rows = self.rows();
             for i in components {
-                let c = &self.dense[5 * i..5 * i + 5];
+                let c = rows.map(|row| row[i]);
                 write(i, c[0] + theta * (c[1] + theta * (c[2] + theta * (c[3] + theta * c[4]))));
             }
         }
     }
 
+    #[inline(always)]
     fn extension_coefficients(&self, i: usize) -> [f64; MAX_COEFFICIENTS] {
-        let c = &self.dense[5 * i..5 * i + 5];
-        [c[0], c[1], c[2], c[3], c[4]]
+        let n = self.y.len();
+        let c = &self.dense[i..=i + 4 * n];
+        [c[0], c[n], c[2 * n], c[3 * n], c[4 * n]]
     }
 
     fn statistics(&self) -> IntegratorStatistics {

@@ -432,12 +432,14 @@ impl SwitchedDp5 {
         let dp5 = &mut self.dp5;
         let step = t - dp5.t_previous;
         let ratio = step / (dp5.t - dp5.t_previous);
-        for coefficients in dp5.dense.chunks_exact_mut(5) {
-            let mut scale = 1.0;
-            for c in coefficients.iter_mut() {
+        // Coefficient j scales by ratio^j (the dense output is coefficient-major: row j holds every component's).
+        let n = dp5.y.len();
+        let mut scale = 1.0;
+        for row in dp5.dense.chunks_exact_mut(n.max(1)) {
+            for c in row.iter_mut() {
                 *c *= scale;
-                scale *= ratio;
             }
+            scale *= ratio;
         }
         dp5.y.copy_from_slice(&point);
         dp5.t = t;
