@@ -55,7 +55,7 @@ pub struct ScaleArgs {
     /// Fraction of attacked channels.
     #[arg(long, default_value_t = 0.1)]
     pub attacked: f64,
-    /// Runs per size; the wall time is their median.
+    /// Runs per size; the wall time is their median, with the fastest and slowest beside it when more than one.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1000))]
     pub repeat: u64,
 }
@@ -69,7 +69,7 @@ pub struct PrecisionArgs {
     /// Horizon in seconds (the default stops before the bounded-duration scenario's divergence at 2.92 s).
     #[arg(long, default_value_t = 2.5)]
     pub horizon: f64,
-    /// Repetitions per setting (the median is reported).
+    /// Repetitions per setting (the median is reported, with the fastest and slowest beside it).
     #[arg(long, default_value_t = 7)]
     pub repeat: usize,
     /// Also draw the work–precision diagram into DIR (precision.svg, precision.png, precision.csv): a new or empty
@@ -101,10 +101,12 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
     if args.repeat > 1 {
         println!("median wall time of {} per size", resilient_text::list::count(args.repeat as usize, "run", "runs"));
     }
-    println!(
+    let spread = args.repeat > 1;
+    print!(
         "{:>8} {:>8} {:>10} {:>12} {:>18} {:>14} {:>12} {:>14}",
         "N", "steps", "wall s", "RHS evals", "ns/step/subsystem", "peak heap MB", "bytes/subsys", "scenario B/sub"
     );
+    println!("{}", if spread { format!(" {:>17}", "fastest–slowest s") } else { String::new() });
     let mut previous: Option<(usize, f64)> = None;
     for &n in &args.sizes {
         let name = match args.topology.as_str() {
@@ -130,10 +132,11 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
             .map_err(scenario_failure)?;
         let n = scenario.system().network().len();
         let built = memory::current_bytes() - before;
-        let (result, wall) = timed(&scenario, args.repeat as usize)?;
+        let (result, timing) = timed(&scenario, args.repeat as usize)?;
+        let wall = timing.median;
         let peak = memory::peak_bytes() - before;
         let per_step = 1e9 * wall / (result.statistics.steps as f64 * n as f64);
-        println!(
+        print!(
             "{:>8} {:>8} {:>10.3} {:>12} {:>18.1} {:>14.2} {:>12.0} {:>14.0}",
             n,
             result.statistics.steps,
@@ -144,6 +147,8 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
             peak as f64 / n as f64,
             built as f64 / n as f64
         );
+        let range = format!("{:.3}–{:.3}", timing.fastest, timing.slowest);
+        println!("{}", if spread { format!(" {range:>17}") } else { String::new() });
         if let Some((m, w)) = previous {
             println!("{:>8} time ratio to N = {m}: {:.2} (×{:.0} subsystems)", "", wall / w, n as f64 / m as f64);
         }
@@ -153,7 +158,17 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn timed(scenario: &Scenario, repeat: usize) -> Result<(SimulationResult, f64), Failure> {
+/// The wall times in seconds of repeated runs of one scenario: their median (the upper one of an even count), the
+/// fastest and the slowest.
+#[derive(Debug, Clone, Copy)]
+struct Timing {
+    median: f64,
+    fastest: f64,
+    slowest: f64,
+}
+
+/// Runs `scenario` `repeat` times (at least once): the last run's result and the runs' [`Timing`].
+fn timed(scenario: &Scenario, repeat: usize) -> Result<(SimulationResult, Timing), Failure> {
     let mut walls = Vec::with_capacity(repeat);
     let mut last = None;
     for _ in 0..repeat.max(1) {
@@ -165,7 +180,8 @@ fn timed(scenario: &Scenario, repeat: usize) -> Result<(SimulationResult, f64), 
         last = Some(result);
     }
     walls.sort_by(f64::total_cmp);
-    Ok((last.expect("at least one run"), walls[walls.len() / 2]))
+    let timing = Timing { median: walls[walls.len() / 2], fastest: walls[0], slowest: walls[walls.len() - 1] };
+    Ok((last.expect("at least one run"), timing))
 }
 
 fn max_error(result: &SimulationResult, reference: &SimulationResult) -> f64 {
@@ -202,10 +218,13 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
         "{} over [0, {}] s; error = max over samples (every 0.01 s) and states of |x − x_ref|, reference DP5 rtol 1e-13",
         args.scenario, args.horizon
     );
-    println!("median wall time of {}", resilient_text::list::count(args.repeat, "run", "runs"));
     println!(
-        "{:>6} {:>10} {:>8} {:>10} {:>12} {:>12}",
-        "method", "setting", "steps", "RHS evals", "wall ms", "max error"
+        "median wall time of {}, with the fastest and slowest",
+        resilient_text::list::count(args.repeat, "run", "runs")
+    );
+    println!(
+        "{:>6} {:>10} {:>8} {:>10} {:>12} {:>12} {:>12} {:>12}",
+        "method", "setting", "steps", "RHS evals", "wall ms", "fastest ms", "slowest ms", "max error"
     );
     let mut settings: Vec<(String, IntegratorChoice)> = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
         .into_iter()
@@ -216,20 +235,23 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
             .into_iter()
             .map(|rtol| (format!("rtol={rtol:e}"), IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 })),
     );
-    let mut rows: Vec<(IntegratorChoice, String, f64, f64)> = Vec::new();
+    let mut rows: Vec<PrecisionRow> = Vec::new();
     for (label, integrator) in settings {
         let scenario = with(integrator)?;
-        let (result, wall) = timed(&scenario, args.repeat)?;
-        rows.push((integrator, label.clone(), 1e3 * wall, max_error(&result, &reference)));
+        let (result, timing) = timed(&scenario, args.repeat)?;
+        let error = max_error(&result, &reference);
         println!(
-            "{:>6} {:>10} {:>8} {:>10} {:>12.3} {:>12}",
+            "{:>6} {:>10} {:>8} {:>10} {:>12.3} {:>12.3} {:>12.3} {:>12}",
             integrator.keyword(),
             label,
             result.statistics.steps,
             result.statistics.rhs_evaluations,
-            1e3 * wall,
-            number::significant(max_error(&result, &reference))
+            1e3 * timing.median,
+            1e3 * timing.fastest,
+            1e3 * timing.slowest,
+            number::significant(error)
         );
+        rows.push(PrecisionRow { integrator, label, timing, error });
     }
     if let Some(dir) = &args.plot {
         draw_precision(dir, &args, &rows)?;
@@ -237,18 +259,24 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// One setting of `bench precision`: its integrator, its label (`dt=…`, `rtol=…`), wall times and error.
+struct PrecisionRow {
+    integrator: IntegratorChoice,
+    label: String,
+    timing: Timing,
+    /// max |x − x_ref| over the samples and states.
+    error: f64,
+}
+
 /// The work–precision diagram (error against median wall time, both logarithmic) and its table.
-fn draw_precision(
-    dir: &std::path::Path,
-    args: &PrecisionArgs,
-    rows: &[(IntegratorChoice, String, f64, f64)],
-) -> Result<(), Failure> {
+fn draw_precision(dir: &std::path::Path, args: &PrecisionArgs, rows: &[PrecisionRow]) -> Result<(), Failure> {
     use resilient_plot::{LogLogChart, RGBColor, Series};
-    let series = |keyword: &str, name: &str, colour: RGBColor| Series {
+    let of = |keyword: &'static str| rows.iter().filter(move |r| r.integrator.keyword() == keyword);
+    let series = |keyword: &'static str, name: &str, colour: RGBColor| Series {
         name: name.to_string(),
         colour,
-        points: rows.iter().filter(|r| r.0.keyword() == keyword).map(|r| (r.2, r.3.max(1e-16))).collect(),
-        labels: rows.iter().filter(|r| r.0.keyword() == keyword).map(|r| format!(" {}", r.1)).collect(),
+        points: of(keyword).map(|r| (1e3 * r.timing.median, r.error.max(1e-16))).collect(),
+        labels: of(keyword).map(|r| format!(" {}", r.label)).collect(),
     };
     let chart = LogLogChart {
         size: (1000, 720),
@@ -265,9 +293,13 @@ fn draw_precision(
         ],
         legend: resilient_plot::LegendCorner::UpperRight,
     };
-    let mut csv = String::from("method,setting,wall_ms,max_error\n");
-    for (integrator, label, wall, error) in rows {
-        csv.push_str(&format!("{},{label},{wall},{error}\n", integrator.keyword()));
+    let mut csv = String::from("method,setting,wall_ms,wall_ms_fastest,wall_ms_slowest,max_error\n");
+    for row in rows {
+        let Timing { median, fastest, slowest } = row.timing;
+        let (keyword, label, error) = (row.integrator.keyword(), &row.label, row.error);
+        // Milliseconds to the nanosecond the clock resolves, not the binary tail of the seconds' product.
+        let ms = |seconds: f64| format!("{:.6}", 1e3 * seconds);
+        csv.push_str(&format!("{keyword},{label},{},{},{},{error}\n", ms(median), ms(fastest), ms(slowest)));
     }
     resilient_output::write_atomic(&dir.join("precision.csv"), csv.as_bytes()).map_err(crate::failure::output)?;
     resilient_plot::write_figure(&chart, &dir.join("precision.svg"), &dir.join("precision.png"))

@@ -178,6 +178,41 @@ fn figure_writers_do_not_overwrite_other_files_without_force() {
     assert!(text(&out.stdout).is_empty(), "refused before any run: {}", text(&out.stdout));
 }
 
+/// `bench precision` reports each setting's median wall time with the fastest and slowest of its runs, in its table
+/// and its CSV, and `bench scale --repeat` the range beside the median: fastest ≤ median ≤ slowest for every row.
+#[test]
+fn benchmarks_report_the_spread_of_their_runs() {
+    let dir = TempDir::new("bench-spread");
+    let figures = dir.join("figures");
+    let out = resilient(&["bench", "precision", "--horizon", "0.2", "--repeat", "3", "--plot", path(&figures)]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("fastest ms"), "{}", text(&out.stdout));
+    let csv = std::fs::read_to_string(figures.join("precision.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("method,setting,wall_ms,wall_ms_fastest,wall_ms_slowest,max_error"));
+    let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
+    assert_eq!(rows.len(), 10, "five RK4 steps and five DP5 tolerances: {csv}");
+    for row in &rows {
+        let [median, fastest, slowest, error] = [2, 3, 4, 5].map(|k| row[k].parse::<f64>().expect("a number"));
+        assert!(0.0 < fastest && fastest <= median && median <= slowest, "{row:?}");
+        assert!(error.is_finite() && error >= 0.0, "{row:?}");
+    }
+    let out = resilient(&["bench", "scale", "--sizes", "10,20", "--horizon", "0.05", "--repeat", "3"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("fastest–slowest s"), "{stdout}");
+    let sizes: Vec<&str> =
+        stdout.lines().filter(|l| l.trim_start().starts_with("10 ") || l.trim_start().starts_with("20 ")).collect();
+    assert_eq!(sizes.len(), 2, "a row per size: {stdout}");
+    for line in sizes {
+        let range = line.split_whitespace().last().expect("the range column");
+        let (fastest, slowest) = range.split_once('–').expect("fastest–slowest");
+        let median: f64 = line.split_whitespace().nth(2).unwrap().parse().unwrap();
+        let (fastest, slowest): (f64, f64) = (fastest.parse().unwrap(), slowest.parse().unwrap());
+        assert!(fastest <= median && median <= slowest, "{line}");
+    }
+}
+
 /// A diverged run's headline is its divergence (docs/model.md §6), before any MSE, which covers only the time before it.
 #[test]
 fn a_diverged_run_leads_with_its_divergence() {
