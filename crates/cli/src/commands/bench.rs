@@ -179,9 +179,15 @@ fn timed(scenario: &Scenario, repeat: usize) -> Result<(SimulationResult, Timing
         walls.push(start.elapsed().as_secs_f64());
         last = Some(result);
     }
-    walls.sort_by(f64::total_cmp);
-    let timing = Timing { median: walls[walls.len() / 2], fastest: walls[0], slowest: walls[walls.len() - 1] };
-    Ok((last.expect("at least one run"), timing))
+    Ok((last.expect("at least one run"), Timing::of(walls)))
+}
+
+impl Timing {
+    /// The median, fastest and slowest of `walls` (at least one).
+    fn of(mut walls: Vec<f64>) -> Self {
+        walls.sort_by(f64::total_cmp);
+        Timing { median: walls[walls.len() / 2], fastest: walls[0], slowest: walls[walls.len() - 1] }
+    }
 }
 
 fn max_error(result: &SimulationResult, reference: &SimulationResult) -> f64 {
@@ -219,7 +225,7 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
         args.scenario, args.horizon
     );
     println!(
-        "median wall time of {}, with the fastest and slowest",
+        "median wall time of {}, with the fastest and slowest; the settings interleaved round by round",
         resilient_text::list::count(args.repeat, "run", "runs")
     );
     println!(
@@ -235,10 +241,23 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
             .into_iter()
             .map(|rtol| (format!("rtol={rtol:e}"), IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 })),
     );
+    let scenarios = settings.iter().map(|(_, integrator)| with(*integrator)).collect::<Result<Vec<_>, _>>()?;
+    // Each round runs every setting once: a machine whose speed drifts during the benchmark (a shared VM) moves
+    // every setting alike instead of the ones that happened to run while it was slow.
+    let mut walls = vec![Vec::with_capacity(args.repeat); scenarios.len()];
+    let mut results: Vec<Option<SimulationResult>> = scenarios.iter().map(|_| None).collect();
+    for _ in 0..args.repeat.max(1) {
+        for (k, scenario) in scenarios.iter().enumerate() {
+            drop(results[k].take());
+            let start = Instant::now();
+            let result = simulate(scenario).map_err(simulation_failure)?;
+            walls[k].push(start.elapsed().as_secs_f64());
+            results[k] = Some(result);
+        }
+    }
     let mut rows: Vec<PrecisionRow> = Vec::new();
-    for (label, integrator) in settings {
-        let scenario = with(integrator)?;
-        let (result, timing) = timed(&scenario, args.repeat)?;
+    for (((label, integrator), walls), result) in settings.into_iter().zip(walls).zip(results) {
+        let (result, timing) = (result.expect("every setting ran"), Timing::of(walls));
         let error = max_error(&result, &reference);
         println!(
             "{:>6} {:>10} {:>8} {:>10} {:>12.3} {:>12.3} {:>12.3} {:>12}",
@@ -282,7 +301,7 @@ fn draw_precision(dir: &std::path::Path, args: &PrecisionArgs, rows: &[Precision
         size: (1000, 720),
         title: format!("Work–precision: {} over [0, {}] s", args.scenario, args.horizon),
         subtitle: format!(
-            "max |x − x_ref| over the samples against the median wall time of {} runs; reference DP5 rtol 1e-13",
+            "max |x − x_ref| over the samples against the median wall time of {} interleaved rounds; reference DP5 rtol 1e-13",
             args.repeat
         ),
         x_label: "wall time (ms)".into(),
