@@ -7,6 +7,8 @@
 //! * the cost per right-hand-side evaluation on the bounded-duration scenario with Ω = 1: RK4 (time over
 //!   evaluations at dt = 1e-3, and the slope between dt = 1e-3 and 2e-3) and DP5 (the slope of time over
 //!   evaluations between rtol 1e-6 and 1e-10);
+//! * the same two slopes on the baseline with Ω = 1 (no anomaly window, so both integrators' added evaluations
+//!   are of one kind: on bounded-duration DP5's extra evaluations fall in the window more often than RK4's);
 //! * DP5's fixed cost on the same scenario: the intercept of the straight line through rtol 1e-6 and 1e-10 (time
 //!   against evaluations), for `simulate`'s run (1501 output samples, each with its four controls, and the MSE
 //!   grid) and for a threshold search's run (no subsystem recorded, no MSE: what a probe computes);
@@ -70,6 +72,16 @@ fn main() {
     let rk4 = |dt| with_integrator(&omega_one, IntegratorChoice::Rk4 { dt });
     let dp5 = |rtol: f64| with_integrator(&omega_one, IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 });
     let (rk4_fine, rk4_coarse, dp5_loose, dp5_tight) = (rk4(1e-3), rk4(2e-3), dp5(1e-6), dp5(1e-10));
+    let baseline_one = Overrides { omega: Some(StandardBound::One), ..Default::default() }
+        .apply(&PaperScenario::Baseline.scenario())
+        .expect("valid");
+    let on_baseline = |integrator| with_integrator(&baseline_one, integrator);
+    let baseline_runs = [
+        on_baseline(IntegratorChoice::Rk4 { dt: 1e-3 }),
+        on_baseline(IntegratorChoice::Rk4 { dt: 2e-3 }),
+        on_baseline(IntegratorChoice::Dp5 { rtol: 1e-6, atol: 1e-9 }),
+        on_baseline(IntegratorChoice::Dp5 { rtol: 1e-10, atol: 1e-13 }),
+    ];
     let probe = |scenario: &Scenario| {
         let change = |p: &mut resilient::simulation::ScenarioParameters| {
             p.settings.recorded_subsystems = Some(Vec::new());
@@ -80,7 +92,7 @@ fn main() {
     let (probe_loose, probe_tight) = (probe(&dp5_loose), probe(&dp5_tight));
     let (dp5_default, probe_default) = (dp5(1e-8), probe(&dp5(1e-8)));
 
-    let mut columns: [Vec<f64>; 14] = Default::default();
+    let mut columns: [Vec<f64>; 17] = Default::default();
     for _ in 0..rounds {
         let engine_time = timed(|| drop(std::hint::black_box(simulate(std::hint::black_box(&engine)))));
         let floor_time = timed(|| {
@@ -100,6 +112,10 @@ fn main() {
         let (probe_tight_time, probe_tight_evaluations) = inside(&probe_tight);
         let probe_slope = (probe_tight_time - probe_loose_time) / (probe_tight_evaluations - probe_loose_evaluations);
         let probe_fixed = probe_loose_time - probe_slope * probe_loose_evaluations;
+        let [(b_fine, b_fine_n), (b_coarse, b_coarse_n), (b_loose, b_loose_n), (b_tight, b_tight_n)] =
+            baseline_runs.each_ref().map(inside);
+        let baseline_rk4 = (b_fine - b_coarse) / (b_fine_n - b_coarse_n);
+        let baseline_dp5 = (b_tight - b_loose) / (b_tight_n - b_loose_n);
         let (default_time, _) = inside(&dp5_default);
         let (probe_default_time, _) = inside(&probe_default);
         let row = [
@@ -117,6 +133,9 @@ fn main() {
             probe_fixed,
             default_time / floor_time,
             probe_default_time / floor_time,
+            baseline_rk4,
+            baseline_dp5,
+            baseline_dp5 / baseline_rk4,
         ];
         for (column, value) in columns.iter_mut().zip(row) {
             column.push(value);
@@ -138,6 +157,9 @@ fn main() {
         probe_fixed,
         default_ratio,
         probe_default_ratio,
+        baseline_rk4,
+        baseline_dp5,
+        baseline_ratio,
     ] = columns.map(|mut c| median(&mut c));
     println!(
         "fastest rounds: engine {:.2} ms, floor {:.2} ms, native {:.2} ms, file {:.2} ms, RK4 {:.3} µs, DP5 {:.3} µs",
@@ -158,6 +180,11 @@ fn main() {
     println!("RK4 per evaluation (Ω = 1)       {:8.3} µs (slope {:.3} µs)", rk4_each * 1e6, rk4_slope * 1e6);
     println!("DP5 per evaluation (slope)       {:8.3} µs", dp5_slope * 1e6);
     println!("DP5 slope / RK4 per evaluation   {dp5_ratio:8.3}");
+    println!(
+        "baseline (Ω = 1, no window): RK4 slope {:.3} µs, DP5 slope {:.3} µs, DP5 / RK4 {baseline_ratio:.3}",
+        baseline_rk4 * 1e6,
+        baseline_dp5 * 1e6
+    );
     println!("DP5 fixed cost, simulate         {:8.3} ms", fixed * 1e3);
     println!("DP5 fixed cost, a search's run   {:8.3} ms", probe_fixed * 1e3);
     println!("DP5 rtol 1e-8 / floor, simulate  {default_ratio:8.3}");
