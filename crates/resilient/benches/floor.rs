@@ -170,7 +170,7 @@ fn main() {
         fastest[6] * 1e6,
         fastest[8] * 1e6
     );
-    println!("medians of {rounds} interleaved rounds");
+    println!("medians of {rounds} interleaved rounds (each ratio: the median of the rounds' own ratios)");
     println!("engine (baseline, metrics only)  {:8.2} ms", engine * 1e3);
     println!("floor (hand-written, recurrence) {:8.2} ms", floor * 1e3);
     println!("engine / floor                   {ratio:8.3}");
@@ -181,7 +181,7 @@ fn main() {
     println!("DP5 per evaluation (slope)       {:8.3} µs", dp5_slope * 1e6);
     println!("DP5 slope / RK4 per evaluation   {dp5_ratio:8.3}");
     println!(
-        "baseline (Ω = 1, no window): RK4 slope {:.3} µs, DP5 slope {:.3} µs, DP5 / RK4 {baseline_ratio:.3}",
+        "baseline (Ω = 1, no window): RK4 slope {:.3} µs, DP5 slope {:.3} µs, DP5 / RK4 in each round {baseline_ratio:.3}",
         baseline_rk4 * 1e6,
         baseline_dp5 * 1e6
     );

@@ -104,10 +104,17 @@ impl Dp5 {
         }
     }
 
+    /// The state dimension the continuous extension was sized for (from `dense` itself, which stays while the
+    /// switched integrator has `y` taken out).
+    #[inline]
+    fn dimension(&self) -> usize {
+        self.dense.len() / 5
+    }
+
     /// The continuous extension's five rows of coefficients (`dense`), each of the dimension's length.
     #[inline]
     fn rows(&self) -> [&[f64]; 5] {
-        let n = self.y.len();
+        let n = self.dimension();
         let (c0, rest) = self.dense.split_at(n);
         let (c1, rest) = rest.split_at(n);
         let (c2, rest) = rest.split_at(n);
@@ -365,7 +372,7 @@ impl Integrator for Dp5 {
 
     #[inline(always)]
     fn extension_coefficients(&self, i: usize) -> [f64; MAX_COEFFICIENTS] {
-        let n = self.y.len();
+        let n = self.dimension();
         let c = &self.dense[i..=i + 4 * n];
         [c[0], c[n], c[2 * n], c[3 * n], c[4 * n]]
     }

@@ -69,9 +69,9 @@ pub struct PrecisionArgs {
     /// Horizon in seconds (the default stops before the bounded-duration scenario's divergence at 2.92 s).
     #[arg(long, default_value_t = 2.5)]
     pub horizon: f64,
-    /// Repetitions per setting (the median is reported, with the fastest and slowest beside it).
-    #[arg(long, default_value_t = 7)]
-    pub repeat: usize,
+    /// Rounds, each running every setting once (the median is reported, with the fastest and slowest beside it).
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    pub repeat: u64,
     /// Also draw the work–precision diagram into DIR (precision.svg, precision.png, precision.csv): a new or empty
     /// directory, or one holding only an earlier diagram.
     #[arg(long, value_name = "DIR")]
@@ -137,7 +137,7 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
         let peak = memory::peak_bytes() - before;
         let per_step = 1e9 * wall / (result.statistics.steps as f64 * n as f64);
         print!(
-            "{:>8} {:>8} {:>10.3} {:>12} {:>18.1} {:>14.2} {:>12.0} {:>14.0}",
+            "{:>8} {:>8} {:>10.4} {:>12} {:>18.1} {:>14.2} {:>12.0} {:>14.0}",
             n,
             result.statistics.steps,
             wall,
@@ -147,7 +147,7 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
             peak as f64 / n as f64,
             built as f64 / n as f64
         );
-        let range = format!("{:.3}–{:.3}", timing.fastest, timing.slowest);
+        let range = format!("{:.4}–{:.4}", timing.fastest, timing.slowest);
         println!("{}", if spread { format!(" {range:>17}") } else { String::new() });
         if let Some((m, w)) = previous {
             println!("{:>8} time ratio to N = {m}: {:.2} (×{:.0} subsystems)", "", wall / w, n as f64 / m as f64);
@@ -226,7 +226,7 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
     );
     println!(
         "median wall time of {}, with the fastest and slowest; the settings interleaved round by round",
-        resilient_text::list::count(args.repeat, "run", "runs")
+        resilient_text::list::count(args.repeat as usize, "run", "runs")
     );
     println!(
         "{:>6} {:>10} {:>8} {:>10} {:>12} {:>12} {:>12} {:>12}",
@@ -243,28 +243,30 @@ fn precision(args: PrecisionArgs) -> Result<ExitCode, Failure> {
     );
     let scenarios = settings.iter().map(|(_, integrator)| with(*integrator)).collect::<Result<Vec<_>, _>>()?;
     // Each round runs every setting once: a machine whose speed drifts during the benchmark (a shared VM) moves
-    // every setting alike instead of the ones that happened to run while it was slow.
-    let mut walls = vec![Vec::with_capacity(args.repeat); scenarios.len()];
-    let mut results: Vec<Option<SimulationResult>> = scenarios.iter().map(|_| None).collect();
-    for _ in 0..args.repeat.max(1) {
+    // every setting alike instead of the ones that happened to run while it was slow. A run is deterministic, so
+    // the first round's results give the counts and errors, and one result is alive at a time.
+    let rounds = args.repeat as usize;
+    let mut walls = vec![Vec::with_capacity(rounds); scenarios.len()];
+    let mut outcomes = Vec::with_capacity(scenarios.len());
+    for round in 0..rounds {
         for (k, scenario) in scenarios.iter().enumerate() {
-            drop(results[k].take());
             let start = Instant::now();
             let result = simulate(scenario).map_err(simulation_failure)?;
             walls[k].push(start.elapsed().as_secs_f64());
-            results[k] = Some(result);
+            if round == 0 {
+                outcomes.push((result.statistics, max_error(&result, &reference)));
+            }
         }
     }
     let mut rows: Vec<PrecisionRow> = Vec::new();
-    for (((label, integrator), walls), result) in settings.into_iter().zip(walls).zip(results) {
-        let (result, timing) = (result.expect("every setting ran"), Timing::of(walls));
-        let error = max_error(&result, &reference);
+    for (((label, integrator), walls), (statistics, error)) in settings.into_iter().zip(walls).zip(outcomes) {
+        let timing = Timing::of(walls);
         println!(
             "{:>6} {:>10} {:>8} {:>10} {:>12.3} {:>12.3} {:>12.3} {:>12}",
             integrator.keyword(),
             label,
-            result.statistics.steps,
-            result.statistics.rhs_evaluations,
+            statistics.steps,
+            statistics.rhs_evaluations,
             1e3 * timing.median,
             1e3 * timing.fastest,
             1e3 * timing.slowest,

@@ -197,19 +197,20 @@ fn benchmarks_report_the_spread_of_their_runs() {
         assert!(0.0 < fastest && fastest <= median && median <= slowest, "{row:?}");
         assert!(error.is_finite() && error >= 0.0, "{row:?}");
     }
-    let out = resilient(&["bench", "scale", "--sizes", "10,20", "--horizon", "0.05", "--repeat", "3"]);
+    // Runs of several milliseconds, which the table's 0.1 ms resolution tells apart.
+    let out = resilient(&["bench", "scale", "--sizes", "100,200", "--horizon", "1", "--repeat", "3"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
     assert!(stdout.contains("fastest–slowest s"), "{stdout}");
     let sizes: Vec<&str> =
-        stdout.lines().filter(|l| l.trim_start().starts_with("10 ") || l.trim_start().starts_with("20 ")).collect();
+        stdout.lines().filter(|l| l.trim_start().starts_with("100 ") || l.trim_start().starts_with("200 ")).collect();
     assert_eq!(sizes.len(), 2, "a row per size: {stdout}");
     for line in sizes {
         let range = line.split_whitespace().last().expect("the range column");
         let (fastest, slowest) = range.split_once('–').expect("fastest–slowest");
         let median: f64 = line.split_whitespace().nth(2).unwrap().parse().unwrap();
         let (fastest, slowest): (f64, f64) = (fastest.parse().unwrap(), slowest.parse().unwrap());
-        assert!(fastest <= median && median <= slowest, "{line}");
+        assert!(0.0 < fastest && fastest <= median && median <= slowest, "{line}");
     }
 }
 

@@ -433,7 +433,7 @@ impl SwitchedDp5 {
         let step = t - dp5.t_previous;
         let ratio = step / (dp5.t - dp5.t_previous);
         // Coefficient j scales by ratio^j (the dense output is coefficient-major: row j holds every component's).
-        let n = dp5.y.len();
+        let n = dp5.dimension();
         let mut scale = 1.0;
         for row in dp5.dense.chunks_exact_mut(n.max(1)) {
             for c in row.iter_mut() {
