@@ -69,18 +69,20 @@ fn main() {
     let file_path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper/bounded-duration.toml");
     let file = load_file(&file_path).expect("the paper file is valid").scenario;
     let omega_one = Overrides { omega: Some(StandardBound::One), ..Default::default() }.apply(&native).expect("valid");
-    let rk4 = |dt| with_integrator(&omega_one, IntegratorChoice::Rk4 { dt });
-    let dp5 = |rtol: f64| with_integrator(&omega_one, IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 });
+    let rk4_on = |scenario: &Scenario, dt| with_integrator(scenario, IntegratorChoice::Rk4 { dt });
+    let dp5_on =
+        |scenario: &Scenario, rtol: f64| with_integrator(scenario, IntegratorChoice::Dp5 { rtol, atol: rtol * 1e-3 });
+    let rk4 = |dt| rk4_on(&omega_one, dt);
+    let dp5 = |rtol| dp5_on(&omega_one, rtol);
     let (rk4_fine, rk4_coarse, dp5_loose, dp5_tight) = (rk4(1e-3), rk4(2e-3), dp5(1e-6), dp5(1e-10));
     let baseline_one = Overrides { omega: Some(StandardBound::One), ..Default::default() }
         .apply(&PaperScenario::Baseline.scenario())
         .expect("valid");
-    let on_baseline = |integrator| with_integrator(&baseline_one, integrator);
     let baseline_runs = [
-        on_baseline(IntegratorChoice::Rk4 { dt: 1e-3 }),
-        on_baseline(IntegratorChoice::Rk4 { dt: 2e-3 }),
-        on_baseline(IntegratorChoice::Dp5 { rtol: 1e-6, atol: 1e-9 }),
-        on_baseline(IntegratorChoice::Dp5 { rtol: 1e-10, atol: 1e-13 }),
+        rk4_on(&baseline_one, 1e-3),
+        rk4_on(&baseline_one, 2e-3),
+        dp5_on(&baseline_one, 1e-6),
+        dp5_on(&baseline_one, 1e-10),
     ];
     let probe = |scenario: &Scenario| {
         let change = |p: &mut resilient::simulation::ScenarioParameters| {

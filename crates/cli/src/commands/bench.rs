@@ -98,10 +98,10 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
         100.0 * args.attacked,
         rayon::current_num_threads()
     );
-    if args.repeat > 1 {
+    let spread = args.repeat > 1;
+    if spread {
         println!("median wall time of {} per size", resilient_text::list::count(args.repeat as usize, "run", "runs"));
     }
-    let spread = args.repeat > 1;
     print!(
         "{:>8} {:>8} {:>10} {:>12} {:>18} {:>14} {:>12} {:>14}",
         "N", "steps", "wall s", "RHS evals", "ns/step/subsystem", "peak heap MB", "bytes/subsys", "scenario B/sub"

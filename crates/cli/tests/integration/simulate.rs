@@ -192,11 +192,21 @@ fn benchmarks_report_the_spread_of_their_runs() {
     assert_eq!(lines.next(), Some("method,setting,wall_ms,wall_ms_fastest,wall_ms_slowest,max_error"));
     let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
     assert_eq!(rows.len(), 10, "five RK4 steps and five DP5 tolerances: {csv}");
+    let mut errors = Vec::new();
     for row in &rows {
         let [median, fastest, slowest, error] = [2, 3, 4, 5].map(|k| row[k].parse::<f64>().expect("a number"));
         assert!(0.0 < fastest && fastest <= median && median <= slowest, "{row:?}");
         assert!(error.is_finite() && error >= 0.0, "{row:?}");
+        errors.push(error);
     }
+    // The error column against the reference: RK4 is of order 4, so each halving of dt from 2e-3 on divides the
+    // error by 2⁴ = 16 (within 2^±0.4; the first halving, from 4e-3, is still outside the asymptotic range), and
+    // DP5's error falls as its tolerance tightens.
+    for pair in errors[1..5].windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!((3.6..=4.4).contains(&order), "observed order {order} from {pair:?}: {csv}");
+    }
+    assert!(errors[5..].windows(2).all(|pair| pair[1] < pair[0]), "{csv}");
     // Runs of several milliseconds, which the table's 0.1 ms resolution tells apart.
     let out = resilient(&["bench", "scale", "--sizes", "100,200", "--horizon", "1", "--repeat", "3"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
