@@ -8,6 +8,7 @@
 
 use crate::history::{History, MAX_COEFFICIENTS};
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
+use crate::stage_arithmetic::StageArithmetic;
 use crate::system::DelaySystem;
 
 mod switching;
@@ -78,6 +79,8 @@ pub struct Dp5 {
     dense: Vec<f64>,
     recorded: Vec<usize>,
     statistics: IntegratorStatistics,
+    /// The compilation of the step's passes over the state (baseline or AVX, bit-identical results).
+    arithmetic: StageArithmetic,
 }
 
 impl Dp5 {
@@ -101,6 +104,7 @@ impl Dp5 {
             dense: Vec::new(),
             recorded: recorded.to_vec(),
             statistics: IntegratorStatistics::default(),
+            arithmetic: StageArithmetic::detect(),
         }
     }
 
@@ -216,39 +220,25 @@ impl Integrator for Dp5 {
             let (k5, k6, k7) = (&mut k5[..n], &mut k6[..n], &mut k7[..n]);
             let y = &self.y[..n];
             let stage = &mut self.stage[..n];
-            for i in 0..n {
-                stage[i] = y[i] + h * A21 * k1[i];
-            }
+            let arithmetic = self.arithmetic;
+            arithmetic.scaled_sum(stage, y, h * A21, k1);
             system.rhs(t + C2 * h, stage, history, scratch, k2);
-            for i in 0..n {
-                stage[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-            }
+            arithmetic.stage(stage, y, h, &[A31, A32], [k1, k2]);
             system.rhs(t + C3 * h, stage, history, scratch, k3);
-            for i in 0..n {
-                stage[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-            }
+            arithmetic.stage(stage, y, h, &[A41, A42, A43], [k1, k2, k3]);
             system.rhs(t + C4 * h, stage, history, scratch, k4);
-            for i in 0..n {
-                stage[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-            }
+            arithmetic.stage(stage, y, h, &[A51, A52, A53, A54], [k1, k2, k3, k4]);
             system.rhs(t + C5 * h, stage, history, scratch, k5);
-            for i in 0..n {
-                stage[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-            }
+            arithmetic.stage(stage, y, h, &[A61, A62, A63, A64, A65], [k1, k2, k3, k4, k5]);
             system.rhs(t_end, stage, history, scratch, k6);
             let y_new = &mut self.y_new[..n];
-            for i in 0..n {
-                y_new[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-            }
+            arithmetic.stage(y_new, y, h, &[A71, A73, A74, A75, A76], [k1, k3, k4, k5, k6]);
             system.rhs(t_end, y_new, history, scratch, k7);
             self.statistics.rhs_evaluations += 6;
-            // The scaled errors component by component (on vector instructions, into `stage`, which is free
-            // until the next step), then their squares summed in order.
-            for i in 0..n {
-                let error = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-                let scale = self.atol + self.rtol * y[i].abs().max(y_new[i].abs());
-                stage[i] = error / scale;
-            }
+            // The scaled errors component by component (into `stage`, which is free until the next step), then
+            // their squares summed in order.
+            let errors = [E1, E3, E4, E5, E6, E7];
+            arithmetic.scaled_errors(stage, y, y_new, h, &errors, [k1, k3, k4, k5, k6, k7], self.atol, self.rtol);
             let mut sum = 0.0;
             for &scaled in stage.iter() {
                 sum += scaled * scaled;
@@ -289,17 +279,15 @@ impl Integrator for Dp5 {
             let (c1, rest) = rest.split_at_mut(n);
             let (c2, rest) = rest.split_at_mut(n);
             let (c3, c4) = rest.split_at_mut(n);
-            for i in 0..n {
-                let difference = y_new[i] - y[i];
-                let spline = h * k1[i] - difference;
-                let r4 = difference - h * k7[i] - spline;
-                let r5 = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-                c0[i] = y[i];
-                c1[i] = difference + spline;
-                c2[i] = -spline + r4 + r5;
-                c3[i] = -r4 - 2.0 * r5;
-                c4[i] = r5;
-            }
+            let extension = [D1, D3, D4, D5, D6, D7];
+            arithmetic.continuous_extension(
+                [&mut *c0, &mut *c1, &mut *c2, &mut *c3, &mut *c4],
+                y,
+                y_new,
+                h,
+                &extension,
+                [k1, k3, k4, k5, k6, k7],
+            );
             let recorded = &self.recorded;
             let rows = [&*c0, &*c1, &*c2, &*c3, &*c4];
             history.push_segment(t, h, |coefficients| {

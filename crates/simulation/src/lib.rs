@@ -25,6 +25,7 @@ mod sampling;
 mod scenario;
 mod settings;
 mod simulator;
+mod stage_arithmetic;
 mod system;
 mod trajectory;
 mod uniform_order;

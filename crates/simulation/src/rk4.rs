@@ -10,6 +10,7 @@
 use crate::history::{History, MAX_COEFFICIENTS, hermite, hermite_coefficients};
 use crate::integrator::{IntegrationError, Integrator, IntegratorStatistics, StepOutcome};
 use crate::parallel::{combine, for_each_item, in_parallel};
+use crate::stage_arithmetic::StageArithmetic;
 use crate::system::DelaySystem;
 
 /// Classical RK4 with step `dt` and recorded components `recorded` (the system's).
@@ -28,6 +29,8 @@ pub struct Rk4 {
     stage: Vec<f64>,
     recorded: Vec<usize>,
     statistics: IntegratorStatistics,
+    /// The compilation of the stage combinations (baseline or AVX, bit-identical results).
+    arithmetic: StageArithmetic,
 }
 
 impl Rk4 {
@@ -46,6 +49,7 @@ impl Rk4 {
             stage: Vec::new(),
             recorded: recorded.to_vec(),
             statistics: IntegratorStatistics::default(),
+            arithmetic: StageArithmetic::detect(),
         }
     }
 
@@ -112,32 +116,20 @@ impl Integrator for Rk4 {
         std::mem::swap(&mut self.f, &mut self.f_previous);
         let parallel = in_parallel(n);
         let (y0, k1) = (&self.y_previous[..n], &self.f_previous[..n]);
+        let arithmetic = self.arithmetic;
         combine(parallel, &mut self.stage, &mut self.y, y0, k1, |stage, y, y0, k1| {
-            for (((stage, y), y0), k1) in stage.iter_mut().zip(y.iter_mut()).zip(y0).zip(k1) {
-                *stage = y0 + half * k1;
-                *y = y0 + sixth * k1;
-            }
+            arithmetic.two_sums(stage, y, y0, k1, half, sixth)
         });
         system.rhs(t + half, &self.stage, history, scratch, &mut self.k);
         combine(parallel, &mut self.stage, &mut self.y, y0, &self.k, |stage, y, y0, k| {
-            for (((stage, y), y0), k) in stage.iter_mut().zip(y.iter_mut()).zip(y0).zip(k) {
-                *y += third * k;
-                *stage = y0 + half * k;
-            }
+            arithmetic.accumulate_and_stage(stage, y, y0, k, half, third)
         });
         system.rhs(t + half, &self.stage, history, scratch, &mut self.k);
         combine(parallel, &mut self.stage, &mut self.y, y0, &self.k, |stage, y, y0, k| {
-            for (((stage, y), y0), k) in stage.iter_mut().zip(y.iter_mut()).zip(y0).zip(k) {
-                *y += third * k;
-                *stage = y0 + h * k;
-            }
+            arithmetic.accumulate_and_stage(stage, y, y0, k, h, third)
         });
         system.rhs(t_next, &self.stage, history, scratch, &mut self.k);
-        combine(parallel, &mut self.stage, &mut self.y, y0, &self.k, |_, y, _, k| {
-            for (y, k) in y.iter_mut().zip(k) {
-                *y += sixth * k;
-            }
-        });
+        combine(parallel, &mut self.stage, &mut self.y, y0, &self.k, |_, y, _, k| arithmetic.accumulate(y, k, sixth));
         system.rhs(t_next, &self.y, history, scratch, &mut self.f);
         self.statistics.rhs_evaluations += 4;
         self.statistics.steps += 1;
