@@ -19,8 +19,9 @@
 //!
 //! With `COUNT=instructions` the same cases are counted in instructions instead, each in a child process of this
 //! bench under `valgrind --tool=callgrind`, collecting only inside the measured call (`--toggle-collect`): one
-//! round, as the counts do not vary. A shared virtual machine moves times by ±10 % between runs of the same
-//! binary; the counts are the stable reading of a small change (they weigh every instruction alike, so a
+//! round, as the counts do not vary between runs in the same environment (the size of the environment moves the
+//! floor's by about 0.1 %, through the stack's alignment). A shared virtual machine moves times by ±10 % between runs
+//! of the same binary; the counts are the stable reading of a small change (they weigh every instruction alike, so a
 //! change's effect on time can still differ).
 //!
 //! Run with `cargo bench -p resilient --bench floor` (`ROUNDS=N` sets the number of rounds, default 20), or
@@ -38,9 +39,9 @@ use resilient::simulation::{IntegratorChoice, Overrides, Scenario, simulate};
 #[allow(dead_code)]
 mod handwritten;
 
-/// The environment variable that makes this bench a child that runs one case (by its index) and prints its
-/// right-hand-side evaluations.
-const CHILD_CASE: &str = "FLOOR_BENCH_CASE";
+/// The argument, followed by a case's index, that makes this bench a child that runs that one case and prints its
+/// right-hand-side evaluations (what `COUNT=instructions` runs under callgrind).
+const CHILD_CASE: &str = "--floor-bench-child-case";
 
 fn median(values: &mut [f64]) -> f64 {
     values.sort_by(f64::total_cmp);
@@ -57,9 +58,15 @@ fn thread_time() -> f64 {
     now.tv_sec as f64 + 1e-9 * now.tv_nsec as f64
 }
 
+/// What a case returns: its right-hand-side evaluations, and what it made, dropped after the measurement.
+struct Outcome {
+    evaluations: f64,
+    _made: Option<resilient::simulation::SimulationResult>,
+}
+
 /// Runs a case: the one call that is timed, or, in a child, the one function callgrind collects inside.
 #[inline(never)]
-fn measured(run: &dyn Fn() -> f64) -> f64 {
+fn measured(run: &dyn Fn() -> Outcome) -> Outcome {
     run()
 }
 
@@ -79,6 +86,14 @@ impl Counter {
         }
     }
 
+    /// A small whole-run cost (a fixed cost), in milliseconds to three decimals or millions of instructions.
+    fn small_run(self, cost: f64) -> String {
+        match self {
+            Counter::Time => format!("{:8.3} ms", cost * 1e3),
+            Counter::Instructions => format!("{:8.2} M", cost * 1e-6),
+        }
+    }
+
     /// A cost per evaluation, in microseconds or instructions.
     fn each(self, cost: f64) -> String {
         match self {
@@ -88,17 +103,17 @@ impl Counter {
     }
 }
 
-/// One case of a round: its name and what it runs, returning its right-hand-side evaluations (0 for the floor).
+/// One case of a round: its name and what it runs (its right-hand-side evaluations are 0 for the floor).
 struct Case<'a> {
     name: &'static str,
-    run: Box<dyn Fn() -> f64 + 'a>,
+    run: Box<dyn Fn() -> Outcome + 'a>,
 }
 
 /// A case that simulates `scenario`.
 fn simulating<'a>(name: &'static str, scenario: &'a Scenario) -> Case<'a> {
     let run = move || {
         let result = simulate(std::hint::black_box(scenario)).expect("runs");
-        result.statistics.rhs_evaluations as f64
+        Outcome { evaluations: result.statistics.rhs_evaluations as f64, _made: Some(result) }
     };
     Case { name, run: Box::new(run) }
 }
@@ -161,7 +176,7 @@ impl Scenarios {
     fn cases(&self) -> Vec<Case<'_>> {
         let floor = || {
             std::hint::black_box(handwritten::run_recurrence(std::hint::black_box(1e-3), 15.0));
-            0.0
+            Outcome { evaluations: 0.0, _made: None }
         };
         vec![
             simulating("engine", &self.engine),
@@ -189,15 +204,16 @@ fn measure(counter: Counter, index: usize, case: &Case<'_>) -> (f64, f64) {
     match counter {
         Counter::Time => {
             let start = thread_time();
-            let evaluations = measured(&*case.run);
-            (thread_time() - start, evaluations)
+            let outcome = measured(&*case.run);
+            let cost = thread_time() - start;
+            (cost, outcome.evaluations)
         }
         Counter::Instructions => {
             let bench = std::env::current_exe().expect("the bench knows its path");
             let output = Command::new("valgrind")
                 .args(["--tool=callgrind", "--callgrind-out-file=/dev/null", "--toggle-collect=floor::measured"])
                 .arg(&bench)
-                .env(CHILD_CASE, index.to_string())
+                .args([CHILD_CASE, &index.to_string()])
                 .output()
                 .expect("COUNT=instructions runs `valgrind`, which must be on the PATH");
             let (stdout, stderr) = (String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr));
@@ -240,11 +256,13 @@ impl Round {
 }
 
 fn main() {
-    if let Ok(index) = std::env::var(CHILD_CASE) {
+    let arguments: Vec<String> = std::env::args().collect();
+    if let Some(at) = arguments.iter().position(|a| a == CHILD_CASE) {
+        let index: usize = arguments.get(at + 1).and_then(|i| i.parse().ok()).expect("a case index");
         let scenarios = Scenarios::new();
         let cases = scenarios.cases();
-        let case = &cases[index.parse::<usize>().expect("a case index")];
-        println!("{}", measured(&*case.run));
+        let outcome = measured(&*cases[index].run);
+        println!("{}", outcome.evaluations);
         return;
     }
     let counter = match std::env::var("COUNT").as_deref() {
@@ -348,8 +366,8 @@ fn main() {
         each(baseline_rk4).trim(),
         each(baseline_dp5).trim()
     );
-    println!("DP5 fixed cost, simulate         {}", run(fixed));
-    println!("DP5 fixed cost, a search's run   {}", run(probe_fixed));
+    println!("DP5 fixed cost, simulate         {}", counter.small_run(fixed));
+    println!("DP5 fixed cost, a search's run   {}", counter.small_run(probe_fixed));
     println!("DP5 rtol 1e-8 / floor, simulate  {default_ratio:8.3}");
     println!("DP5 rtol 1e-8 / floor, search    {probe_default_ratio:8.3}");
 }

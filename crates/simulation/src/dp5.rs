@@ -215,7 +215,7 @@ impl Integrator for Dp5 {
             }
             let t_end = if last { self.stop } else { t + h };
             let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-            // Every buffer sliced to `n`, so that the loops over `0..n` below run without bounds checks.
+            // Every buffer sliced to `n` (the stage arithmetic's passes take their length from their output).
             let (k1, k2, k3, k4) = (&mut k1[..n], &mut k2[..n], &mut k3[..n], &mut k4[..n]);
             let (k5, k6, k7) = (&mut k5[..n], &mut k6[..n], &mut k7[..n]);
             let y = &self.y[..n];

@@ -1,16 +1,19 @@
 //! The integrators' arithmetic over the whole state between right-hand-side evaluations: RK4's stage combinations
 //! and DP5's stages, scaled errors and continuous extension.
 //!
-//! Each pass is compiled twice: for the baseline x86-64 (two `f64` per vector instruction, SSE2) and with AVX
-//! (four), and [`StageArithmetic::detect`] picks one once per integrator from what the processor offers. The
-//! results are bit-identical: both compilations do the same IEEE operations in the same order for each
-//! component (Rust never fuses a multiply and an add on its own, and AVX has no other rounding), only more
-//! components per instruction. Written by hand rather than through a crate because the passes are five loops of
-//! a few lines and the dispatch is one flag; `std::arch::is_x86_feature_detected!` does the detection.
+//! On x86-64 each pass is compiled twice: for the baseline x86-64 (two `f64` per vector instruction, SSE2) and
+//! with AVX (four), and [`StageArithmetic::detect`] picks one once per integrator from what the processor offers;
+//! elsewhere there is the one compilation. The results are bit-identical: both compilations do the same IEEE
+//! operations in the same order for each component (Rust never fuses a multiply and an add on its own, and AVX has
+//! no other rounding), only more components per instruction. Written by hand rather than through a crate because
+//! the passes are seven loops of a few lines and the dispatch is one flag; `std::arch::is_x86_feature_detected!`
+//! does the detection.
 
 /// Which compilation of the passes runs (see the module's documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct StageArithmetic {
+    /// Whether the AVX compilation runs (read only on x86-64).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     wide: bool,
 }
 
@@ -197,7 +200,9 @@ mod tests {
             .collect()
     }
 
-    /// Both compilations give the same bits as the expressions written out per component, on every pass.
+    /// Both compilations give the same bits as the expressions written out per component, on every pass (on a
+    /// processor without AVX, `detect` is the baseline and the comparison is of the baseline alone; the call sites
+    /// in RK4 and DP5 are checked by the golden outputs).
     #[test]
     fn every_compilation_matches_the_written_out_arithmetic() {
         let n = 53;
@@ -211,10 +216,19 @@ mod tests {
             for i in 0..n {
                 assert_eq!(out[i].to_bits(), (y[i] + a * k1[i]).to_bits());
             }
+            arithmetic.stage::<2>(&mut out, &y, h, &[c[0], c[1]], [&k1, &k2]);
+            for i in 0..n {
+                assert_eq!(out[i].to_bits(), (y[i] + h * (c[0] * k1[i] + c[1] * k2[i])).to_bits());
+            }
             arithmetic.stage::<4>(&mut out, &y, h, &[c[0], c[1], c[2], c[3]], [&k1, &k2, &k3, &k4]);
             for i in 0..n {
                 let expected = y[i] + h * (c[0] * k1[i] + c[1] * k2[i] + c[2] * k3[i] + c[3] * k4[i]);
                 assert_eq!(out[i].to_bits(), expected.to_bits());
+            }
+            arithmetic.stage::<5>(&mut out, &y, h, &[c[0], c[1], c[2], c[3], c[4]], [&k1, &k2, &k3, &k4, &k5]);
+            for i in 0..n {
+                let sum = c[0] * k1[i] + c[1] * k2[i] + c[2] * k3[i] + c[3] * k4[i] + c[4] * k5[i];
+                assert_eq!(out[i].to_bits(), (y[i] + h * sum).to_bits());
             }
             arithmetic.scaled_errors(&mut out, &y, &y_new, h, &c, ks, 1e-9, 1e-6);
             for i in 0..n {
