@@ -1,6 +1,8 @@
 //! The bounds of a scenario: its constants, its Lipschitz constants over a box, both theorems, and the checks of
 //! their assumptions against the scenario's own run.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use resilient_anomaly::AnomalySchedule;
 use resilient_simulation::{Scenario, ScenarioParameters};
 
@@ -290,14 +292,37 @@ fn analyse_with(
             BoxReport { source: BoxSource::Baseline { relative_margin, absolute_margin, divergence }, boxes }
         }
     };
-    let lipschitz = estimate_constants(scenario, overrides, &state_box.boxes, &options.sampling, progress).map_err(
-        |error| match (&state_box.source, error) {
-            (BoxSource::Baseline { divergence: Some(d), .. }, error @ BoundsError::NonFiniteGradient { .. }) => {
-                input("box", format!("the default box holds the baseline run, which {d}; {error}"))
-            }
-            (_, error) => error,
-        },
-    )?;
+    // The run under the anomaly needs only the box, as the Lipschitz estimates do: where it runs (a schedule with
+    // windows; without, it may be the baseline's own check, decided below), the two run at once. The results are
+    // the same either way (each is deterministic); an error of the estimates still comes first.
+    // A failing estimate stops the run beside it, whose result would be dropped.
+    let schedule = &scenario.schedule();
+    let stop = AtomicBool::new(false);
+    let anomalous_run = || {
+        let simulation = |source| BoundsError::Simulation { run: "anomalous", source };
+        let run = scenario.modified(watched).map_err(|e| simulation(e.into()))?;
+        let boxes = Some(&state_box.boxes[..]);
+        run_and_check(&run, boxes, AnalysisStage::AnomalousRun, progress, Some(&stop)).map_err(simulation)
+    };
+    let estimates = || {
+        let estimates = estimate_constants(scenario, overrides, &state_box.boxes, &options.sampling, progress);
+        if estimates.is_err() {
+            stop.store(true, Ordering::Relaxed);
+        }
+        estimates
+    };
+    let (lipschitz, early_run) = if options.check_run && !schedule.is_empty() {
+        let (lipschitz, run) = rayon::join(estimates, anomalous_run);
+        (lipschitz, Some(run))
+    } else {
+        (estimates(), None)
+    };
+    let lipschitz = lipschitz.map_err(|error| match (&state_box.source, error) {
+        (BoxSource::Baseline { divergence: Some(d), .. }, error @ BoundsError::NonFiniteGradient { .. }) => {
+            input("box", format!("the default box holds the baseline run, which {d}; {error}"))
+        }
+        (_, error) => error,
+    })?;
     let constants = LipschitzConstants {
         alpha: lipschitz.alpha.value,
         beta: lipschitz.beta.value,
@@ -332,7 +357,6 @@ fn analyse_with(
     let inputs = BoundInputs::from_scenario(scenario, constants, theta_bar, lambda_bar, &options.vartheta)?;
     let mut duration = inputs.duration_bound()?;
     let mut resting = inputs.resting_bound()?;
-    let schedule = &scenario.schedule();
     let not_applicable = (!schedule.is_replay_only()).then(|| {
         let mut kinds: Vec<&str> = Vec::new();
         for kind in schedule.windows().iter().filter(|w| !w.kind.is_replay()).map(|w| w.kind.name()) {
@@ -371,17 +395,13 @@ fn analyse_with(
         })
         .collect();
     let run = if options.check_run {
-        let check = match baseline_check {
+        let check = match (early_run, baseline_check) {
+            (Some(run), _) => run?,
             // The baseline stays inside the box grown from it, unless it diverged.
-            Some(check) if schedule.is_empty() => {
+            (None, Some(check)) if schedule.is_empty() => {
                 RunCheck { left_box: divergence_exit(network, check.divergence.as_ref(), &state_box.boxes), ..check }
             }
-            _ => {
-                let simulation = |source| BoundsError::Simulation { run: "anomalous", source };
-                let run = scenario.modified(watched).map_err(|e| simulation(e.into()))?;
-                progress.begin(AnalysisStage::AnomalousRun, horizon_ms(&run));
-                run_and_check(&run, Some(&state_box.boxes), progress).map_err(simulation)?
-            }
+            (None, _) => anomalous_run()?,
         };
         Some(check)
     } else {
@@ -435,11 +455,6 @@ fn analyse_with(
     })
 }
 
-/// A run's horizon in ms of simulated time, its progress's total.
-fn horizon_ms(scenario: &Scenario) -> u64 {
-    (scenario.settings().horizon * 1e3).round() as u64
-}
-
 /// What the scenario without anomaly, densely sampled, does.
 fn baseline_run(scenario: &Scenario, progress: &dyn AnalysisProgress) -> Result<RunCheck, BoundsError> {
     let simulation = |source| BoundsError::Simulation { run: "baseline", source };
@@ -449,8 +464,7 @@ fn baseline_run(scenario: &Scenario, progress: &dyn AnalysisProgress) -> Result<
             watched(p);
         })
         .map_err(|e| simulation(e.into()))?;
-    progress.begin(AnalysisStage::BaselineRun, horizon_ms(&baseline));
-    run_and_check(&baseline, None, progress).map_err(simulation)
+    run_and_check(&baseline, None, AnalysisStage::BaselineRun, progress, None).map_err(simulation)
 }
 
 /// θ̄ and λ̄ from the projection's bounds: the largest over the subsystems.

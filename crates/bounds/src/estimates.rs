@@ -85,7 +85,7 @@ pub(crate) fn estimate_constants(
         .into_par_iter()
         .map(|i| {
             let estimate = subsystem_constants(scenario, overrides, boxes, sampling, i);
-            progress.update(done.fetch_add(1, Ordering::Relaxed) + 1);
+            progress.update(AnalysisStage::LipschitzEstimates, done.fetch_add(1, Ordering::Relaxed) + 1);
             estimate
         })
         .collect();

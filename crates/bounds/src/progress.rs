@@ -1,5 +1,6 @@
 //! What an analysis reports while it runs, for a progress bar on large networks: its stages (the baseline run, the
-//! Lipschitz estimates, the anomalous run) and how far each has got.
+//! Lipschitz estimates, the anomalous run) and how far each has got. The Lipschitz estimates and the run under the
+//! anomaly need only the box, so they run at once: their reports interleave, each naming its stage.
 
 use std::fmt;
 
@@ -34,12 +35,13 @@ impl AnalysisStage {
     }
 }
 
-/// Receives an analysis's progress. Called from the analysis's worker threads (hence `Sync`).
+/// Receives an analysis's progress. Called from the analysis's worker threads (hence `Sync`), for two stages at
+/// once where they overlap.
 pub trait AnalysisProgress: Sync {
     /// `stage` begins, with `total` units of work ([`AnalysisStage::unit`]).
     fn begin(&self, stage: AnalysisStage, total: u64);
-    /// `done` of the current stage's units are done (never decreasing within a stage).
-    fn update(&self, done: u64);
+    /// `done` of `stage`'s units are done (never decreasing within a stage, which has begun).
+    fn update(&self, stage: AnalysisStage, done: u64);
 }
 
 /// No progress reports.
@@ -48,5 +50,5 @@ pub struct Silent;
 
 impl AnalysisProgress for Silent {
     fn begin(&self, _: AnalysisStage, _: u64) {}
-    fn update(&self, _: u64) {}
+    fn update(&self, _: AnalysisStage, _: u64) {}
 }

@@ -3,16 +3,17 @@
 //! through a [`SampleObserver`], so it does not depend on which subsystems the trajectory records.
 
 use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use resilient_model::Network;
 use resilient_simulation::{Divergence, Sample, SampleObserver, Scenario, SimulationError, simulate_observed};
 
 use crate::lipschitz::StateBox;
-use crate::progress::AnalysisProgress;
+use crate::progress::{AnalysisProgress, AnalysisStage};
 use crate::report::{BoxExit, RunCheck};
 
 /// Watches a run: per state the smallest and largest sample (starting from `x(0)`), the first sample outside
-/// `limits`, and per subsystem the largest ‖θ̂_i‖ and |λ̂_i|.
+/// `limits`, and per subsystem the largest ‖θ̂_i‖ and |λ̂_i|; reports the simulated time as `stage`'s progress.
 struct RunWatch<'a> {
     network: &'a Network,
     limits: Option<&'a [StateBox]>,
@@ -21,7 +22,10 @@ struct RunWatch<'a> {
     exit: Option<BoxExit>,
     max_weight_norm: Vec<f64>,
     max_bounding_parameter: Vec<f64>,
+    stage: AnalysisStage,
     progress: &'a dyn AnalysisProgress,
+    /// Set by the work beside the run when it fails, so that the run stops early (its result would be dropped).
+    stop: Option<&'a AtomicBool>,
 }
 
 impl<'a> RunWatch<'a> {
@@ -29,7 +33,9 @@ impl<'a> RunWatch<'a> {
         network: &'a Network,
         initial_state: &[f64],
         limits: Option<&'a [StateBox]>,
+        stage: AnalysisStage,
         progress: &'a dyn AnalysisProgress,
+        stop: Option<&'a AtomicBool>,
     ) -> Self {
         Self {
             network,
@@ -39,7 +45,9 @@ impl<'a> RunWatch<'a> {
             exit: None,
             max_weight_norm: vec![0.0; network.len()],
             max_bounding_parameter: vec![0.0; network.len()],
+            stage,
             progress,
+            stop,
         }
     }
 
@@ -58,6 +66,9 @@ impl<'a> RunWatch<'a> {
 
 impl SampleObserver for RunWatch<'_> {
     fn observe(&mut self, sample: &Sample<'_>) -> ControlFlow<()> {
+        if self.stop.is_some_and(|stop| stop.load(Ordering::Relaxed)) {
+            return ControlFlow::Break(());
+        }
         let x = sample.state();
         for (c, &value) in x.iter().enumerate() {
             self.lower[c] = self.lower[c].min(value);
@@ -85,20 +96,24 @@ impl SampleObserver for RunWatch<'_> {
             self.max_weight_norm[i] = self.max_weight_norm[i].max(sample.weight_norm(i).abs());
             self.max_bounding_parameter[i] = self.max_bounding_parameter[i].max(sample.bounding_parameter(i).abs());
         }
-        self.progress.update((sample.time() * 1e3).round() as u64);
+        self.progress.update(self.stage, (sample.time() * 1e3).round() as u64);
         ControlFlow::Continue(())
     }
 }
 
-/// Runs `scenario` and checks what it does against `limits` (the box of the Lipschitz constants; `None` or empty:
-/// no box was used), reporting the simulated time to `progress`.
+/// Runs `scenario` as analysis stage `stage` and checks what it does against `limits` (the box of the Lipschitz
+/// constants; `None` or empty: no box was used), reporting the stage and its simulated time to `progress`. Once
+/// `stop` is set, the run ends at its next output sample ([`SimulationError::Cancelled`]).
 pub(crate) fn run_and_check(
     scenario: &Scenario,
     limits: Option<&[StateBox]>,
+    stage: AnalysisStage,
     progress: &dyn AnalysisProgress,
+    stop: Option<&AtomicBool>,
 ) -> Result<RunCheck, SimulationError> {
     let network = scenario.system().network();
-    let mut watch = RunWatch::new(network, scenario.system().initial_state(), limits, progress);
+    progress.begin(stage, (scenario.settings().horizon * 1e3).round() as u64);
+    let mut watch = RunWatch::new(network, scenario.system().initial_state(), limits, stage, progress, stop);
     let result = simulate_observed(scenario, &mut watch)?;
     let divergence = result.metrics.divergence;
     let left_box =

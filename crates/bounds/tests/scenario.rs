@@ -537,8 +537,9 @@ fn a_gain_at_most_one_and_a_diverging_baseline_are_flagged() {
     assert!(message.contains("L_beta of subsystem 1"), "{message}");
 }
 
-/// The analysis reports its stages in order — the baseline run over its horizon, the Lipschitz estimates over the
-/// subsystems, the run under the anomaly — and each stage's progress reaches its total without going past it.
+/// The analysis reports its stages — the baseline run over its horizon first, then the Lipschitz estimates over the
+/// subsystems and the run under the anomaly over its horizon, which run at once — every update names a stage that
+/// has begun, and each stage's progress reaches its total without going past it.
 #[test]
 fn the_analysis_reports_its_stages_and_their_progress() {
     use resilient_bounds::{AnalysisProgress, AnalysisStage, analyse_reporting};
@@ -550,10 +551,11 @@ fn the_analysis_reports_its_stages_and_their_progress() {
         fn begin(&self, stage: AnalysisStage, total: u64) {
             self.0.lock().unwrap().push((stage, total, 0));
         }
-        fn update(&self, done: u64) {
+        fn update(&self, stage: AnalysisStage, done: u64) {
             let mut stages = self.0.lock().unwrap();
-            let current = stages.last_mut().expect("an update belongs to a stage begun");
-            current.2 = current.2.max(done);
+            let begun = stages.iter_mut().rev().find(|s| s.0 == stage).expect("an update belongs to a stage begun");
+            assert!(done <= begun.1, "{stage}: {done} of {}", begun.1);
+            begun.2 = begun.2.max(done);
         }
     }
 
@@ -563,16 +565,33 @@ fn the_analysis_reports_its_stages_and_their_progress() {
     assert_eq!(reported, analyse(&scenario, &AnalysisOptions::default()).unwrap(), "progress changes nothing");
     let stages = recorder.0.into_inner().unwrap();
     let order: Vec<AnalysisStage> = stages.iter().map(|s| s.0).collect();
-    assert_eq!(
-        order,
-        [AnalysisStage::BaselineRun, AnalysisStage::LipschitzEstimates, AnalysisStage::AnomalousRun],
-        "{stages:?}"
-    );
-    assert_eq!(stages[0].1, 2_000, "the baseline run counts ms of simulated time");
-    assert_eq!(stages[1].1, 4, "the estimates count the four subsystems");
+    assert_eq!(order.len(), 3, "{stages:?}");
+    assert_eq!(order[0], AnalysisStage::BaselineRun, "{stages:?}");
+    let mut overlapping = order[1..].to_vec();
+    overlapping.sort_by_key(|stage| *stage as u8);
+    assert_eq!(overlapping, [AnalysisStage::LipschitzEstimates, AnalysisStage::AnomalousRun], "{stages:?}");
+    let total = |wanted: AnalysisStage| stages.iter().find(|s| s.0 == wanted).unwrap().1;
+    assert_eq!(total(AnalysisStage::BaselineRun), 2_000, "the baseline run counts ms of simulated time");
+    assert_eq!(total(AnalysisStage::AnomalousRun), 2_000, "so does the run under the anomaly");
+    assert_eq!(total(AnalysisStage::LipschitzEstimates), 4, "the estimates count the four subsystems");
     for (stage, total, done) in &stages {
         assert_eq!(done, total, "{stage} reaches its total");
     }
+}
+
+/// Lipschitz estimates that fail give their error, as when the analysis made them before the run under the anomaly
+/// (which now runs beside them and is stopped): a scenario with an anomaly window and a given box in which the
+/// gradient of cos(0.5 e^x) overflows.
+#[test]
+fn failing_estimates_beside_the_run_give_their_own_error() {
+    let window = AnomalyWindow::replay(0.2, 0.3, 0.1, vec![0]);
+    let schedule = AnomalySchedule::new(vec![window], ReplayMode::Measurements, 2).unwrap();
+    let scenario = plain_scenario(schedule);
+    let region = StateBox::new(vec![-1.0, -1.0], vec![800.0, 1.0]).unwrap();
+    let options = AnalysisOptions { state_box: BoxChoice::Given(vec![region; 2]), ..AnalysisOptions::default() };
+    let error = analyse(&scenario, &options).unwrap_err();
+    assert!(matches!(error, resilient_bounds::BoundsError::NonFiniteGradient { .. }), "{error:?}");
+    assert!(error.to_string().contains("L_beta of subsystem 1"), "{error}");
 }
 
 /// `analyse_all` shares one baseline run between scenarios that differ only in their schedule and gives what

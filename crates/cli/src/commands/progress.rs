@@ -4,21 +4,43 @@
 
 use std::io::IsTerminal;
 use std::ops::ControlFlow;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use resilient_bounds::{AnalysisProgress, AnalysisStage};
 use resilient_simulation::{Sample, SampleObserver};
 
 /// Work shorter than this shows no bar.
 const SHOW_AFTER: Duration = Duration::from_secs(1);
 
+/// When a display hidden at the start of some work becomes due: once, [`SHOW_AFTER`] into the work.
+struct Delay {
+    start: Instant,
+    shown: AtomicBool,
+}
+
+impl Delay {
+    fn new() -> Self {
+        Self { start: Instant::now(), shown: AtomicBool::new(false) }
+    }
+
+    /// Whether the display is already shown.
+    fn shown(&self) -> bool {
+        self.shown.load(Ordering::Relaxed)
+    }
+
+    /// True exactly once, on the first call at or after [`SHOW_AFTER`]: the caller then shows its display.
+    fn due(&self) -> bool {
+        !self.shown() && self.start.elapsed() >= SHOW_AFTER && !self.shown.swap(true, Ordering::Relaxed)
+    }
+}
+
 /// A bar that stays hidden for its first [`SHOW_AFTER`], and is absent unless standard error is a terminal.
 struct DelayedBar {
     bar: Option<ProgressBar>,
-    start: Instant,
-    shown: AtomicBool,
+    delay: Delay,
 }
 
 impl DelayedBar {
@@ -30,14 +52,14 @@ impl DelayedBar {
             }
             bar
         });
-        Self { bar, start: Instant::now(), shown: AtomicBool::new(false) }
+        Self { bar, delay: Delay::new() }
     }
 
     /// Moves the bar to `position`; the bar, while it is visible.
     fn update(&self, position: u64) -> Option<&ProgressBar> {
         let bar = self.bar.as_ref()?;
-        let shown = self.shown.load(Ordering::Relaxed);
-        if !shown && self.start.elapsed() >= SHOW_AFTER && !self.shown.swap(true, Ordering::Relaxed) {
+        let shown = self.delay.shown();
+        if self.delay.due() {
             bar.set_draw_target(ProgressDrawTarget::stderr());
         }
         bar.set_position(position);
@@ -81,33 +103,69 @@ impl SampleObserver for RunProgress {
     }
 }
 
-/// The stages of a bounds analysis, one after the other on one bar: `Lipschitz estimates: ███ 1200/20000 subsystems`.
-pub struct AnalysisBar(DelayedBar);
+/// The stages of a bounds analysis, a bar each while it runs (two at once where the Lipschitz estimates and the run
+/// under the anomaly overlap): `Lipschitz estimates: ███ 1200/20000 subsystems`. Hidden for the analysis's first
+/// [`SHOW_AFTER`], and absent unless standard error is a terminal.
+pub struct AnalysisBar {
+    bars: Option<MultiProgress>,
+    stages: Mutex<Vec<(AnalysisStage, ProgressBar)>>,
+    delay: Delay,
+}
+
+/// An analysis stage's line.
+const STAGE_TEMPLATE: &str = "{prefix}: {bar:30} {pos}/{len} {msg}, {elapsed} elapsed, ETA {eta}";
 
 impl AnalysisBar {
-    /// A bar when standard error is a terminal, else nothing.
+    /// Bars when standard error is a terminal, else nothing.
     pub fn new() -> Self {
-        Self(DelayedBar::new(0, "{prefix}: {bar:30} {pos}/{len} {msg}, {elapsed} elapsed, ETA {eta}"))
+        let bars =
+            std::io::stderr().is_terminal().then(|| MultiProgress::with_draw_target(ProgressDrawTarget::hidden()));
+        Self { bars, stages: Mutex::new(Vec::new()), delay: Delay::new() }
     }
 
-    /// Removes the bar (before the report is printed).
+    /// Removes the bars (before the report is printed).
     pub fn finish(&self) {
-        self.0.finish();
+        let stages = self.stages.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        for (_, bar) in stages.iter() {
+            bar.finish_and_clear();
+        }
+        if let Some(bars) = &self.bars {
+            // Clearing a terminal's lines can only fail on a closed standard error, where there is nothing to clear.
+            let _ = bars.clear();
+        }
     }
 }
 
 impl AnalysisProgress for AnalysisBar {
     fn begin(&self, stage: AnalysisStage, total: u64) {
-        if let Some(bar) = &self.0.bar {
-            bar.set_prefix(stage.to_string());
-            bar.set_length(total);
-            bar.set_position(0);
-            bar.set_message(stage.unit());
-            bar.reset_eta();
+        let Some(bars) = &self.bars else { return };
+        let bar = ProgressBar::new(total);
+        if let Ok(style) = ProgressStyle::with_template(STAGE_TEMPLATE) {
+            bar.set_style(style);
         }
+        bar.set_prefix(stage.to_string());
+        bar.set_message(stage.unit());
+        let bar = bars.add(bar);
+        let mut stages = self.stages.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        // A stage that runs again (the baseline, when θ̄ comes from it after a given box) takes a new line.
+        if let Some(at) = stages.iter().position(|(s, _)| *s == stage) {
+            let (_, earlier) = stages.remove(at);
+            earlier.finish_and_clear();
+        }
+        stages.push((stage, bar));
     }
 
-    fn update(&self, done: u64) {
-        self.0.update(done);
+    fn update(&self, stage: AnalysisStage, done: u64) {
+        let Some(bars) = &self.bars else { return };
+        if self.delay.due() {
+            bars.set_draw_target(ProgressDrawTarget::stderr());
+        }
+        let stages = self.stages.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some((_, bar)) = stages.iter().find(|(s, _)| *s == stage) {
+            bar.set_position(done);
+            if bar.length().is_some_and(|total| done >= total) {
+                bar.finish_and_clear();
+            }
+        }
     }
 }
