@@ -294,8 +294,8 @@ fn analyse_with(
     };
     // The run under the anomaly needs only the box, as the Lipschitz estimates do: where it runs (a schedule with
     // windows; without, it may be the baseline's own check, decided below), the two run at once. The results are
-    // the same either way (each is deterministic); an error of the estimates still comes first.
-    // A failing estimate stops the run beside it, whose result would be dropped.
+    // the same either way (each is deterministic); an error of the estimates still comes first, and stops the run
+    // beside them, whose result would be dropped.
     let schedule = &scenario.schedule();
     let stop = AtomicBool::new(false);
     let anomalous_run = || {
