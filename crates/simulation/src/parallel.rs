@@ -11,7 +11,7 @@ use rayon::prelude::*;
 /// States of at least this many components run their whole-state passes in parallel (on rayon's pool, when the run
 /// is on one of its workers: see [`simulate_observed`](crate::simulate_observed)), in chunks of an eighth of the
 /// pass (2¹⁰ to 2¹⁴ values). A ring of 512 pendulums (6656 components) is past it: left sequential, the passes of
-/// such a mid-size state keep the other threads idle for a large part of each step (README, "Benchmarks").
+/// such a mid-size state keep the other threads idle for a large part of each step (docs/performance.md).
 pub const PARALLEL_MIN_COMPONENTS: usize = 1 << 12;
 
 /// The fewest and the most values a parallel chunk takes (a chunk of 2¹⁰ values is a few hundred nanoseconds of
