@@ -55,15 +55,18 @@ impl DelayedBar {
         Self { bar, delay: Delay::new() }
     }
 
-    /// Moves the bar to `position`; the bar, while it is visible.
-    fn update(&self, position: u64) -> Option<&ProgressBar> {
-        let bar = self.bar.as_ref()?;
-        let shown = self.delay.shown();
-        if self.delay.due() {
+    /// Moves the bar to `position`, with the text `message()` once it is visible (set before the bar is first
+    /// drawn, so that its first frame shows it).
+    fn update(&self, position: u64, message: impl FnOnce() -> String) {
+        let Some(bar) = &self.bar else { return };
+        let due = self.delay.due();
+        if due || self.delay.shown() {
+            bar.set_message(message());
+        }
+        if due {
             bar.set_draw_target(ProgressDrawTarget::stderr());
         }
         bar.set_position(position);
-        shown.then_some(bar)
     }
 
     fn finish(&self) {
@@ -92,9 +95,7 @@ impl RunProgress {
 impl SampleObserver for RunProgress {
     fn observe(&mut self, sample: &Sample<'_>) -> ControlFlow<()> {
         let time = sample.time();
-        if let Some(bar) = self.0.update((time * 1e3).round() as u64) {
-            bar.set_message(format!("{time:.2}"));
-        }
+        self.0.update((time * 1e3).round() as u64, || format!("{time:.2}"));
         ControlFlow::Continue(())
     }
 
