@@ -282,8 +282,10 @@ fn main() {
             cases
                 .iter()
                 .enumerate()
-                .map(|(i, case)| (case.name, measure(counter, i, case)))
-                .map(|(name, (c, e))| (name, c, e))
+                .map(|(i, case)| {
+                    let (cost, evaluations) = measure(counter, i, case);
+                    (case.name, cost, evaluations)
+                })
                 .collect(),
         );
         let rk4_each = {
