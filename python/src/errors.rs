@@ -192,7 +192,7 @@ pub fn output(error: OutputError) -> Failure {
             dir.display()
         )),
         OutputError::NotADirectory(_) => Failure::NotADirectory(error.to_string()),
-        OutputError::Io { .. } => Failure::Io(error.to_string()),
+        OutputError::NotWritable { .. } | OutputError::Io { .. } => Failure::Io(error.to_string()),
     }
 }
 

@@ -18,6 +18,18 @@ pub enum OutputError {
     /// The path exists and is not a directory.
     #[error("{0} exists and is not a directory")]
     NotADirectory(PathBuf),
+    /// Nothing can be created where an output would go (a read-only file system, a directory without write
+    /// permission, a pseudo-file system such as `/proc`, a parent directory that does not exist).
+    #[error("cannot write {path}: nothing can be created in {at}: {source}")]
+    NotWritable {
+        /// The output directory or file asked for.
+        path: PathBuf,
+        /// The directory a new entry was tried in: the output directory itself, or the nearest of its parents that
+        /// exists (for a file, its parent).
+        at: PathBuf,
+        /// The error.
+        source: std::io::Error,
+    },
     /// An I/O error.
     #[error("{path}: {source}")]
     Io {
@@ -32,9 +44,10 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     move |source| OutputError::Io { path: path.to_path_buf(), source }
 }
 
-/// Checks that `dir` can take outputs, without creating anything: it does not exist, or is an empty directory, or
-/// (with `force`) any directory. Commands call this before they start working, and [`prepare_directory`] only
-/// when they write, so that bad input or an interrupted run never leaves an output directory behind.
+/// Checks that `dir` can take outputs, leaving nothing behind: it does not exist, or is an empty directory, or
+/// (with `force`) any directory, and a new entry can be made where it is or would be created. Commands call this
+/// before they start working, and [`prepare_directory`] only when they write, so that bad input or an interrupted
+/// run never leaves an output directory behind.
 pub fn check_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
     if dir.exists() {
         if !dir.is_dir() {
@@ -44,7 +57,7 @@ pub fn check_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
         if entries.next().is_some() && !force {
             return Err(OutputError::Exists(dir.to_path_buf()));
         }
-        return Ok(());
+        return probe_writable(dir, dir);
     }
     // A path under an existing file can never become a directory.
     let mut ancestor = dir.parent();
@@ -53,11 +66,37 @@ pub fn check_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
             if !path.is_dir() {
                 return Err(OutputError::NotADirectory(path.to_path_buf()));
             }
-            break;
+            return probe_writable(dir, path);
         }
         ancestor = path.parent();
     }
-    Ok(())
+    probe_writable(dir, Path::new("."))
+}
+
+/// Checks, leaving nothing behind, that the file `path` can be written: its parent (`.` for a bare name) is an
+/// existing directory in which a new entry can be made. For commands that write one named file (`--plot FILE`),
+/// before they work.
+pub fn check_file_destination(path: &Path) -> Result<(), OutputError> {
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if parent.exists() && !parent.is_dir() {
+        return Err(OutputError::NotADirectory(parent.to_path_buf()));
+    }
+    probe_writable(path, parent)
+}
+
+/// Whether an entry can be made in `at` (the output `path` itself when it is an existing directory, or the nearest
+/// of its parents that exists), found by making one and removing it at once: a command learns before it works, not
+/// after a long run, that `--out /proc/run` or a read-only mount cannot take its outputs. Permission bits alone
+/// would not say (root passes them, and `/proc` refuses every new entry whatever they say).
+fn probe_writable(path: &Path, at: &Path) -> Result<(), OutputError> {
+    let probe = at.join(format!(".resilient-probe-{}-{}", std::process::id(), COUNTER.fetch_add(1, Ordering::Relaxed)));
+    match std::fs::create_dir(&probe) {
+        Ok(()) => {
+            let _ = std::fs::remove_dir(&probe);
+            Ok(())
+        }
+        Err(source) => Err(OutputError::NotWritable { path: path.to_path_buf(), at: at.to_path_buf(), source }),
+    }
 }
 
 /// Makes `dir` ready for outputs: creates it, or accepts an existing empty one, or (with `force`) a non-empty one.
@@ -214,6 +253,9 @@ mod tests {
         check_directory(&base, false).unwrap();
         assert!(!base.exists(), "checking creates nothing");
         prepare_directory(&base, false).unwrap();
+        check_directory(&base, false).unwrap();
+        check_directory(&base.join("new/deeper"), false).unwrap();
+        assert_eq!(std::fs::read_dir(&base).unwrap().count(), 0, "the check's probe leaves nothing behind");
         let file = base.join("a.txt");
         write_atomic(&file, b"hello").unwrap();
         assert_eq!(std::fs::read_to_string(&file).unwrap(), "hello");
@@ -227,6 +269,29 @@ mod tests {
         // Under a file: refused by the check already.
         assert!(matches!(check_directory(&file.join("sub/dir"), false), Err(OutputError::NotADirectory(_))));
         std::fs::remove_dir_all(&base).unwrap();
+    }
+
+    /// `/proc` takes no new entry whatever its permission bits say (and root passes those): the check finds out.
+    #[test]
+    #[cfg(target_os = "linux")]
+    fn a_place_nothing_can_be_created_in_is_refused_by_the_check() {
+        let dir = Path::new("/proc/resilient-output-test/run");
+        match check_directory(dir, false) {
+            Err(OutputError::NotWritable { path: refused, at, .. }) => {
+                assert_eq!((refused.as_path(), at.as_path()), (dir, Path::new("/proc")));
+            }
+            other => panic!("expected NotWritable, got {other:?}"),
+        }
+        let message = check_directory(dir, false).unwrap_err().to_string();
+        assert!(
+            message.starts_with("cannot write /proc/resilient-output-test/run: nothing can be created in /proc: "),
+            "{message}"
+        );
+        let file = Path::new("/proc/figure.png");
+        assert!(matches!(check_file_destination(file), Err(OutputError::NotWritable { .. })));
+        let missing = std::env::temp_dir().join(format!("resilient-output-missing-{}/figure.png", std::process::id()));
+        assert!(matches!(check_file_destination(&missing), Err(OutputError::NotWritable { .. })), "no parent");
+        check_file_destination(&std::env::temp_dir().join("figure.png")).unwrap();
     }
 
     #[test]

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
-use resilient_output::RunSummary;
+use resilient_output::{ANOMALY_FLAG_FIGURE, RunSummary, STATES_FIGURE};
 use resilient_plot::{Figure, PlotError};
 use resilient_simulation::Trajectory;
 
@@ -86,7 +86,7 @@ pub fn run_figures<'a>(plot: &'a RunPlot, summary: &RunSummary) -> Vec<(String, 
     let schedule = schedule_text(&plot.windows);
     if !plot.windows.is_empty() {
         figures.push((
-            "anomaly-flag".to_string(),
+            ANOMALY_FLAG_FIGURE.to_string(),
             RunFigure::Flag(AnomalyFlagFigure {
                 windows: &plot.windows,
                 horizon: plot.horizon,
@@ -103,7 +103,7 @@ pub fn run_figures<'a>(plot: &'a RunPlot, summary: &RunSummary) -> Vec<(String, 
         .collect();
     let several = groups.len() > 1;
     for (g, panels) in groups.into_iter().enumerate() {
-        let stem = if several { format!("states-{}", g + 1) } else { "states".to_string() };
+        let stem = if several { format!("{STATES_FIGURE}-{}", g + 1) } else { STATES_FIGURE.to_string() };
         let first = plot.subsystems[panels[0]].subsystem;
         let last = plot.subsystems[*panels.last().expect("a group is not empty")].subsystem;
         let which = if several { format!(" (subsystems {first}–{last})") } else { String::new() };
@@ -190,6 +190,8 @@ pub fn plot_run_directory(dir: &Path, out: Option<&Path>, force: bool) -> Result
         resilient_output::prepare_directory_for(out, force, figure)?;
     }
     let out = out.unwrap_or(dir);
+    // The figures of an earlier plot go first: a run with fewer subsystems or no window draws fewer of them.
+    resilient_output::remove_run_figures(out)?;
     let mut written = Vec::new();
     for (stem, figure) in run_figures(&plot, &summary) {
         let (svg, png) = (out.join(format!("{stem}.svg")), out.join(format!("{stem}.png")));

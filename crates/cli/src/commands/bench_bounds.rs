@@ -139,6 +139,13 @@ pub fn run(args: BoundsScalingArgs) -> Result<ExitCode, Failure> {
     {
         return Err(input(format!("--plot {}: the file must end in .png or .svg", plot.display())));
     }
+    if let Some(plot) = &args.plot {
+        resilient_output::check_file_destination(plot).map_err(crate::failure::output)?;
+    }
+    if let Some(dir) = &args.out {
+        // The figure and table are rewritten on each run: any directory is accepted, if it can take them.
+        resilient_output::check_directory(dir, true).map_err(crate::failure::output)?;
+    }
     search_settings(&args)?.validate().map_err(super::threshold::setting_failure)?;
     println!(
         "t_d* (Theorem 1) of each variant on generated networks; Lipschitz constants over [−{h}, {h}]^n per \

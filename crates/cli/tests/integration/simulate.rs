@@ -91,6 +91,41 @@ fn an_existing_output_directory_needs_force() {
     assert!(resilient(&forced).status.success());
 }
 
+/// A run written over a plotted one (`--force`) leaves no figure of the earlier run beside its data, and a new plot
+/// leaves none of an earlier plot, in the run directory or in another one.
+#[test]
+fn no_figure_of_an_earlier_run_or_plot_survives() {
+    let (run, figures) = (TempDir::new("stale-figures"), TempDir::new("stale-figures-out"));
+    let (run_path, figures_path) = (run.path().to_str().unwrap(), figures.path().to_str().unwrap());
+    let twenty = ["simulate", "network:ring:20", "--horizon", "0.5", "--record", "all", "--out", run_path];
+    assert!(resilient(&twenty).status.success());
+    assert!(resilient(&["plot", run_path]).status.success());
+    assert!(resilient(&["plot", run_path, "--out", figures_path]).status.success());
+    let drawn = listing(run.path());
+    for figure in ["anomaly-flag.png", "states-1.svg", "states-5.png"] {
+        assert!(drawn.iter().any(|f| f == figure), "{figure} in {drawn:?}");
+    }
+    let baseline = ["simulate", "paper:baseline", "--horizon", "0.5", "--out", run_path, "--force"];
+    assert!(resilient(&baseline).status.success());
+    assert_eq!(listing(run.path()), ["manifest.json", "summary.json", "trajectory.csv"]);
+    assert!(resilient(&["plot", run_path]).status.success());
+    assert!(resilient(&["plot", run_path, "--out", figures_path]).status.success());
+    let expected = ["manifest.json", "states.png", "states.svg", "summary.json", "trajectory.csv"];
+    assert_eq!(listing(run.path()), expected);
+    assert_eq!(listing(figures.path()), ["states.png", "states.svg"]);
+}
+
+/// An output directory nothing can be created in is refused before the run, not after it.
+#[test]
+#[cfg(target_os = "linux")]
+fn an_output_directory_that_cannot_be_made_is_refused_before_the_run() {
+    let out = resilient(&["simulate", "paper:baseline", "--out", "/proc/resilient-test-run"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stdout).is_empty(), "nothing ran: {}", text(&out.stdout));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("cannot write /proc/resilient-test-run: nothing can be created in /proc"), "{stderr}");
+}
+
 #[test]
 fn overrides_reach_the_summary() {
     let dir = TempDir::new("overrides");
