@@ -275,6 +275,21 @@ fn analyse_with(
                         ),
                     ));
                 }
+                // A coordinate held at one value: the estimates would take no derivative along it, and no trajectory
+                // that moves it stays in the box.
+                if let Some(k) = (0..b.dimension()).find(|&k| b.lower()[k] >= b.upper()[k]) {
+                    return Err(input(
+                        "box",
+                        format!(
+                            "subsystem {}, coordinate {}: [{}, {}] is a single point; the Lipschitz constants need \
+                             a box with lower < upper in every coordinate",
+                            i + 1,
+                            k + 1,
+                            b.lower()[k] + 0.0, // −0 as 0
+                            b.upper()[k] + 0.0
+                        ),
+                    ));
+                }
             }
             BoxReport { source: BoxSource::Given, boxes: boxes.clone() }
         }

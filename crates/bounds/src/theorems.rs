@@ -240,9 +240,11 @@ fn validate_coupling(coupling: &Coupling) -> Result<(), BoundsError> {
             return Err(input(field, format!("must be a finite number > 0, got {value}")));
         }
     }
+    // Built from the Lipschitz constants and the graph: finite inputs near 10^308 overflow them.
     for (field, value) in [("D_beta", coupling.propagation), ("D_beta_eq88", coupling.lyapunov)] {
-        if !(value.is_finite() && value >= 0.0) {
-            return Err(input(field, format!("must be a finite number ≥ 0, got {value}")));
+        representable(field, value)?;
+        if value < 0.0 {
+            return Err(input(field, format!("must be ≥ 0, got {value}")));
         }
     }
     Ok(())

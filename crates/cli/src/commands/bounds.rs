@@ -5,7 +5,7 @@ use std::io::Write as _;
 use std::process::ExitCode;
 
 use resilient_bounds::{
-    AnalysisOptions, BoxChoice, LipschitzOverrides, ParameterBounds, SamplingSettings, StateBox, Variant,
+    AnalysisOptions, BoundsError, BoxChoice, LipschitzOverrides, ParameterBounds, SamplingSettings, StateBox, Variant,
     analyse_reporting,
 };
 use resilient_simulation::Scenario;
@@ -15,13 +15,22 @@ use crate::commands::progress::AnalysisBar;
 use crate::failure::{Failure, input, run as run_failure};
 use crate::scenarios;
 
+/// The analysis' errors in the CLI's spelling: the box it names by its report field `box` is the `--box` flag (the
+/// other inputs it checks are checked as flags before it starts).
+fn analysis_failure(error: BoundsError) -> Failure {
+    match error {
+        BoundsError::Input { field, message } if field == "box" => input(format!("--box: {message}")),
+        other => input(other),
+    }
+}
+
 pub fn run(args: BoundsArgs) -> Result<ExitCode, Failure> {
     let scenario = args.overrides.apply(&scenarios::load(&args.scenario)?)?;
     let options = options(&args, &scenario)?;
     let bar = AnalysisBar::new();
     let report = analyse_reporting(&scenario, &options, &bar);
     bar.finish();
-    let report = report.map_err(input)?;
+    let report = report.map_err(analysis_failure)?;
     let text = if args.json {
         let mut text = serde_json::to_string_pretty(&report.to_json()).expect("a JSON value serialises");
         text.push('\n');
