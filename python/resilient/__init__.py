@@ -114,7 +114,7 @@ class Run:
     def save(self, dir: Union[str, "os.PathLike[str]"], force: bool = False) -> List[str]:
         """Writes trajectory.csv, summary.json and manifest.json into ``dir``, as ``resilient simulate --out dir``
         does; a directory that is not empty needs ``force=True``. Returns the files written."""
-        return self._native.save(os.fspath(dir), force)
+        return self._native.save(dir, force)
 
     def __repr__(self) -> str:
         outcome = "converged" if self.converged else "diverged" if self.diverged else "bounded, not converged"
@@ -146,7 +146,8 @@ def simulate(
     (``"measurements"``, ``"controller"``), ``robust`` (the robust law of eq. 13, 17: ``"literal"``, the default,
     ``"sign"``, ``"smooth"`` or ``"smooth:ε"``), ``integrator`` (``"rk4"``, ``"dp5"``), ``dt``, ``rtol``, ``atol``,
     ``horizon``, ``sample``, ``sigma``, ``max_memory`` (bytes), ``record`` (``"all"`` or 1-based subsystem
-    numbers) and ``weights``. Raises :class:`ScenarioError` for bad input, :class:`SimulationError` when the run
+    numbers) and ``weights``. Raises ``TypeError`` for a value of the wrong type (``dt=True``, ``omega=1``),
+    :class:`ScenarioError` for bad input (``dt=-1``, ``max_memory=-10``), :class:`SimulationError` when the run
     cannot be carried out (a diverging run is a result: see ``Run.diverged``), ``KeyboardInterrupt`` on Ctrl-C.
     """
     return Run(
@@ -163,7 +164,7 @@ def simulate(
             sample=sample,
             sigma=sigma,
             max_memory=max_memory,
-            record=list(record) if record is not None and not isinstance(record, str) else record,
+            record=record,
             weights=weights,
         )
     )
@@ -268,4 +269,13 @@ def merge(tables: Iterable[Table]) -> Table:
     """Joins the shards ``(1, n)`` … ``(n, n)`` of one sweep, in any order, into the table of the whole sweep
     (equal to the unsharded one; ``resilient merge`` for tables). Raises :class:`ScenarioError` when they are not
     shards of one sweep, or one is missing or given twice."""
+    try:
+        tables = list(tables)
+    except TypeError:
+        raise TypeError(f"tables must be a list of Tables, got {tables!r} ({type(tables).__name__})") from None
+    for k, table in enumerate(tables):
+        if not isinstance(table, Table):
+            raise TypeError(
+                f"tables[{k}] must be a Table (of resilient.sweep or Table.read), got {table!r} ({type(table).__name__})"
+            )
     return Table._from_parts(_native.merge([(table._csv, table._metadata_json) for table in tables]))

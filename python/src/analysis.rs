@@ -6,21 +6,34 @@ use pyo3::prelude::*;
 use resilient_bounds::{AnalysisOptions, BoxChoice, LipschitzOverrides, SamplingSettings, StateBox, analyse};
 use resilient_experiments::threshold_request::{self, Varied};
 use resilient_experiments::{BRACKETING_RTOL, SearchMethod, SearchSettings};
-use resilient_simulation::{OverrideWords, Scenario};
+use resilient_simulation::Scenario;
 
+use crate::arguments::{ArgumentError, FromArgument, items, list_of, optional};
 use crate::errors::{self, Failure, guarded, input, keyword, warn};
-use crate::keywords::RunKeywords;
+use crate::keywords::RunArguments;
 use crate::run::InProgress;
 use crate::scenario::ScenarioArgument;
 use crate::workers::pool;
 
 /// `vartheta=`: one value for every subsystem, or one per subsystem.
-#[derive(FromPyObject)]
 pub enum Vartheta {
     /// One value.
     One(f64),
     /// One per subsystem.
     Each(Vec<f64>),
+}
+
+impl Vartheta {
+    /// Reads a `vartheta=` value: a number, or a list of numbers.
+    fn read(value: &Bound<'_, PyAny>) -> Result<Self, ArgumentError> {
+        const EXPECTED: &str = "a number or a list of numbers (one per subsystem)";
+        if items(value).is_some() {
+            return list_of("vartheta", EXPECTED, value).map(Vartheta::Each);
+        }
+        f64::read("vartheta", value)
+            .map(Vartheta::One)
+            .map_err(|_| ArgumentError::wrong_type("vartheta", EXPECTED, value))
+    }
 }
 
 /// `box=`: a half-width `H` (every coordinate in [−H, H]), `(low, high)` ranges one per state coordinate x_ik (the
@@ -34,38 +47,33 @@ pub enum BoxSpec {
     Groups(Vec<Vec<(f64, f64)>>),
 }
 
-/// The message of a `box=` of the wrong shape.
-fn box_shape() -> Failure {
-    input(format!(
-        "{} must be a half-width H, a list of (low, high) ranges (one per state coordinate), or one such list per \
-         subsystem",
-        keyword("box")
-    ))
-}
+/// What `box=` must be.
+const BOX: &str = "a half-width H, a list of (low, high) ranges (one per state coordinate), or one such list per \
+                   subsystem";
 
 impl BoxSpec {
-    /// Reads a `box=` value.
-    fn read(value: &Bound<'_, PyAny>) -> Result<Self, Failure> {
-        if let Ok(half_width) = value.extract::<f64>() {
-            return Ok(BoxSpec::HalfWidth(half_width));
-        }
+    /// Reads a `box=` value; one of another shape, or with a value that is not a number, is named whole.
+    fn read(value: &Bound<'_, PyAny>) -> Result<Self, ArgumentError> {
+        let shape = || ArgumentError::wrong_type("box", BOX, value);
+        let Some(entries) = items(value) else {
+            return f64::read("box", value).map(BoxSpec::HalfWidth).map_err(|_| shape());
+        };
         let range = |item: &Bound<'_, PyAny>| -> Option<(f64, f64)> {
-            let pair: Vec<f64> = item.extract().ok()?;
+            let pair = list_of::<f64>("box", BOX, item).ok()?;
             (pair.len() == 2).then(|| (pair[0], pair[1]))
         };
-        let items: Vec<Bound<'_, PyAny>> = value.extract().map_err(|_| box_shape())?;
-        if items.first().is_some_and(|item| range(item).is_some()) {
-            return items
+        if entries.first().is_some_and(|item| range(item).is_some()) {
+            return entries
                 .iter()
-                .map(|item| range(item).ok_or_else(box_shape))
+                .map(|item| range(item).ok_or_else(shape))
                 .collect::<Result<_, _>>()
                 .map(BoxSpec::Ranges);
         }
-        let group = |item: &Bound<'_, PyAny>| -> Result<Vec<(f64, f64)>, Failure> {
-            let ranges: Vec<Bound<'_, PyAny>> = item.extract().map_err(|_| box_shape())?;
-            ranges.iter().map(|r| range(r).ok_or_else(box_shape)).collect()
+        let group = |item: &Bound<'_, PyAny>| -> Result<Vec<(f64, f64)>, ArgumentError> {
+            let ranges = items(item).ok_or_else(shape)?;
+            ranges.iter().map(|r| range(r).ok_or_else(shape)).collect()
         };
-        items.iter().map(group).collect::<Result<_, _>>().map(BoxSpec::Groups)
+        entries.iter().map(group).collect::<Result<_, _>>().map(BoxSpec::Groups)
     }
 
     /// One box per subsystem of `scenario` (the analysis checks their number and dimensions).
@@ -105,44 +113,43 @@ impl BoxSpec {
     omega = None, replay = None, integrator = None, dt = None, rtol = None, atol = None, horizon = None,
     sample = None, sigma = None, max_memory = None, robust = None
 ))]
-pub fn bounds(
-    py: Python<'_>,
-    scenario: ScenarioArgument,
-    theta_bar: Option<f64>,
-    lambda_bar: Option<f64>,
-    vartheta: Option<Vartheta>,
-    lipschitz_alpha: Option<f64>,
-    lipschitz_beta: Option<f64>,
-    lipschitz_pi: Option<f64>,
-    lipschitz_omega: Option<f64>,
-    r#box: Option<Bound<'_, PyAny>>,
-    samples: Option<usize>,
-    omega: Option<String>,
-    replay: Option<String>,
-    integrator: Option<String>,
-    dt: Option<f64>,
-    rtol: Option<f64>,
-    atol: Option<f64>,
-    horizon: Option<f64>,
-    sample: Option<f64>,
-    sigma: Option<f64>,
-    max_memory: Option<u64>,
-    robust: Option<String>,
+pub fn bounds<'py>(
+    py: Python<'py>,
+    scenario: Bound<'py, PyAny>,
+    theta_bar: Option<Bound<'py, PyAny>>,
+    lambda_bar: Option<Bound<'py, PyAny>>,
+    vartheta: Option<Bound<'py, PyAny>>,
+    lipschitz_alpha: Option<Bound<'py, PyAny>>,
+    lipschitz_beta: Option<Bound<'py, PyAny>>,
+    lipschitz_pi: Option<Bound<'py, PyAny>>,
+    lipschitz_omega: Option<Bound<'py, PyAny>>,
+    r#box: Option<Bound<'py, PyAny>>,
+    samples: Option<Bound<'py, PyAny>>,
+    omega: Option<Bound<'py, PyAny>>,
+    replay: Option<Bound<'py, PyAny>>,
+    integrator: Option<Bound<'py, PyAny>>,
+    dt: Option<Bound<'py, PyAny>>,
+    rtol: Option<Bound<'py, PyAny>>,
+    atol: Option<Bound<'py, PyAny>>,
+    horizon: Option<Bound<'py, PyAny>>,
+    sample: Option<Bound<'py, PyAny>>,
+    sigma: Option<Bound<'py, PyAny>>,
+    max_memory: Option<Bound<'py, PyAny>>,
+    robust: Option<Bound<'py, PyAny>>,
 ) -> PyResult<String> {
-    let keywords = RunKeywords(OverrideWords {
-        omega,
-        sigma,
-        integrator,
-        dt,
-        rtol,
-        atol,
-        horizon,
-        sample,
-        replay,
-        max_memory,
-        robust,
-    });
-    let state_box = guarded(|| r#box.as_ref().map(BoxSpec::read).transpose())?;
+    let scenario = ScenarioArgument::read(&scenario)?;
+    let keywords =
+        RunArguments { omega, replay, integrator, dt, rtol, atol, horizon, sample, sigma, max_memory, robust }
+            .read()?;
+    let theta_bar: Option<f64> = optional("theta_bar", &theta_bar)?;
+    let lambda_bar: Option<f64> = optional("lambda_bar", &lambda_bar)?;
+    let vartheta = vartheta.as_ref().map(Vartheta::read).transpose()?;
+    let lipschitz_alpha = optional("lipschitz_alpha", &lipschitz_alpha)?;
+    let lipschitz_beta = optional("lipschitz_beta", &lipschitz_beta)?;
+    let lipschitz_pi = optional("lipschitz_pi", &lipschitz_pi)?;
+    let lipschitz_omega = optional("lipschitz_omega", &lipschitz_omega)?;
+    let state_box = r#box.as_ref().map(BoxSpec::read).transpose()?;
+    let samples: Option<usize> = optional("samples", &samples)?;
     let (json, warnings) = guarded(|| {
         py.detach(|| {
             let (_, scenario, warnings) = keywords.prepare(&scenario)?;
@@ -181,48 +188,48 @@ pub fn bounds(
 /// The empirical threshold (see the Python `resilient.threshold`), as the JSON of `resilient threshold --json`.
 #[pyfunction]
 #[pyo3(signature = (
-    scenario, vary = "duration".to_string(), *, window = None, tol = None, points = None, min = None, max = None,
+    scenario, vary = None, *, window = None, tol = None, points = None, min = None, max = None,
     bracket = None, bracket_rtol = None, threads = None,
     omega = None, replay = None, integrator = None, dt = None, rtol = None, atol = None, horizon = None,
     sample = None, sigma = None, max_memory = None, robust = None
 ))]
-pub fn threshold(
-    py: Python<'_>,
-    scenario: ScenarioArgument,
-    vary: String,
-    window: Option<usize>,
-    tol: Option<f64>,
-    points: Option<usize>,
-    min: Option<f64>,
-    max: Option<f64>,
-    bracket: Option<String>,
-    bracket_rtol: Option<f64>,
-    threads: Option<i64>,
-    omega: Option<String>,
-    replay: Option<String>,
-    integrator: Option<String>,
-    dt: Option<f64>,
-    rtol: Option<f64>,
-    atol: Option<f64>,
-    horizon: Option<f64>,
-    sample: Option<f64>,
-    sigma: Option<f64>,
-    max_memory: Option<u64>,
-    robust: Option<String>,
+pub fn threshold<'py>(
+    py: Python<'py>,
+    scenario: Bound<'py, PyAny>,
+    vary: Option<Bound<'py, PyAny>>,
+    window: Option<Bound<'py, PyAny>>,
+    tol: Option<Bound<'py, PyAny>>,
+    points: Option<Bound<'py, PyAny>>,
+    min: Option<Bound<'py, PyAny>>,
+    max: Option<Bound<'py, PyAny>>,
+    bracket: Option<Bound<'py, PyAny>>,
+    bracket_rtol: Option<Bound<'py, PyAny>>,
+    threads: Option<Bound<'py, PyAny>>,
+    omega: Option<Bound<'py, PyAny>>,
+    replay: Option<Bound<'py, PyAny>>,
+    integrator: Option<Bound<'py, PyAny>>,
+    dt: Option<Bound<'py, PyAny>>,
+    rtol: Option<Bound<'py, PyAny>>,
+    atol: Option<Bound<'py, PyAny>>,
+    horizon: Option<Bound<'py, PyAny>>,
+    sample: Option<Bound<'py, PyAny>>,
+    sigma: Option<Bound<'py, PyAny>>,
+    max_memory: Option<Bound<'py, PyAny>>,
+    robust: Option<Bound<'py, PyAny>>,
 ) -> PyResult<String> {
-    let keywords = RunKeywords(OverrideWords {
-        omega,
-        sigma,
-        integrator,
-        dt,
-        rtol,
-        atol,
-        horizon,
-        sample,
-        replay,
-        max_memory,
-        robust,
-    });
+    let scenario = ScenarioArgument::read(&scenario)?;
+    let keywords =
+        RunArguments { omega, replay, integrator, dt, rtol, atol, horizon, sample, sigma, max_memory, robust }
+            .read()?;
+    let vary = optional("vary", &vary)?.unwrap_or_else(|| "duration".to_string());
+    let window: Option<usize> = optional("window", &window)?;
+    let tol: Option<f64> = optional("tol", &tol)?;
+    let points: Option<usize> = optional("points", &points)?;
+    let min: Option<f64> = optional("min", &min)?;
+    let max: Option<f64> = optional("max", &max)?;
+    let bracket: Option<String> = optional("bracket", &bracket)?;
+    let bracket_rtol: Option<f64> = optional("bracket_rtol", &bracket_rtol)?;
+    let threads: Option<i64> = optional("threads", &threads)?;
     let (json, warnings) = guarded(|| {
         py.detach(|| {
             let varied = Varied::parse(&vary).map_err(errors::request)?;

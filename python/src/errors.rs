@@ -1,5 +1,6 @@
 //! Every error that reaches Python, mapped in one place: bad input is a [`ScenarioError`] (a `ValueError`, the
-//! command line's exit code 2, with the same `file:line:col` message), a run that cannot be carried out a
+//! command line's exit code 2, with the same `file:line:col` message), an argument of the wrong type a `TypeError`
+//! naming it and what it got ([`ArgumentError`]; a negative count is bad input), a run that cannot be carried out a
 //! [`SimulationError`] (exit code 1), an output directory that is not empty a `FileExistsError`, another I/O failure
 //! an `OSError`, and a panic an [`InternalError`]: no panic crosses into Python. The interfaces' own words for
 //! fields are Python's keywords (`dt=`), where the command line says `--dt`.
@@ -7,7 +8,7 @@
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use pyo3::exceptions::{
-    PyFileExistsError, PyNotADirectoryError, PyOSError, PyRuntimeError, PyUserWarning, PyValueError,
+    PyFileExistsError, PyNotADirectoryError, PyOSError, PyRuntimeError, PyTypeError, PyUserWarning, PyValueError,
 };
 use pyo3::prelude::*;
 
@@ -17,12 +18,14 @@ use resilient_experiments::threshold_request::{RequestError, VariedError};
 use resilient_output::OutputError;
 use resilient_simulation::{Override, OverrideError, ScenarioError as EngineScenarioError, Setting, SettingError};
 
+use crate::arguments::ArgumentError;
+
 pyo3::create_exception!(
     resilient,
     ScenarioError,
     PyValueError,
     "Bad input: a scenario or sweep file with a mistake (its message names the file, line and column, as the \
-     command line's), a keyword value out of range. Nothing ran."
+     command line's), a keyword value out of range. Nothing ran. A value of the wrong type is a TypeError."
 );
 pyo3::create_exception!(
     resilient,
@@ -61,6 +64,8 @@ pub fn warn(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
 pub enum Failure {
     /// Bad input: [`ScenarioError`].
     Input(String),
+    /// An argument that cannot be read: a `TypeError`, or a [`ScenarioError`] for an integer out of range.
+    Argument(ArgumentError),
     /// A run failed: [`SimulationError`].
     Run(String),
     /// An output directory exists and is not empty: `FileExistsError`.
@@ -87,6 +92,15 @@ impl From<Failure> for PyErr {
     fn from(failure: Failure) -> Self {
         match failure {
             Failure::Input(message) => ScenarioError::new_err(message),
+            Failure::Argument(error) => {
+                let message = argument_message(&error);
+                match error {
+                    ArgumentError::WrongType { .. } | ArgumentError::Scenario { .. } => PyTypeError::new_err(message),
+                    ArgumentError::Negative { .. }
+                    | ArgumentError::TooLarge { .. }
+                    | ArgumentError::TooSmall { .. } => ScenarioError::new_err(message),
+                }
+            }
             Failure::Run(message) => SimulationError::new_err(message),
             Failure::Exists(message) => PyFileExistsError::new_err(message),
             Failure::NotADirectory(message) => PyNotADirectoryError::new_err(message),
@@ -103,6 +117,37 @@ impl From<Failure> for PyErr {
                 error
             }
             Failure::Internal(message) => InternalError::new_err(message),
+        }
+    }
+}
+
+impl From<ArgumentError> for Failure {
+    fn from(error: ArgumentError) -> Self {
+        Failure::Argument(error)
+    }
+}
+
+impl From<ArgumentError> for PyErr {
+    fn from(error: ArgumentError) -> Self {
+        Failure::Argument(error).into()
+    }
+}
+
+/// An argument that cannot be read, in Python's words: `dt= must be a number, got True (bool)`.
+fn argument_message(error: &ArgumentError) -> String {
+    match error {
+        ArgumentError::WrongType { name, expected, got } => {
+            format!("{} must be {expected}, got {} ({})", keyword(name), got.repr, got.type_name)
+        }
+        ArgumentError::Scenario { got } => format!(
+            "scenario must be a built-in name such as \"paper:baseline\", the path of a scenario file, or a \
+             resilient.Scenario, got {} ({})",
+            got.repr, got.type_name
+        ),
+        ArgumentError::Negative { name, value } => format!("{} must be ≥ 0, got {value}", keyword(name)),
+        ArgumentError::TooLarge { name, value, max } => format!("{} must be at most {max}, got {value}", keyword(name)),
+        ArgumentError::TooSmall { name, value, min } => {
+            format!("{} must be at least {min}, got {value}", keyword(name))
         }
     }
 }

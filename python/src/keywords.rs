@@ -1,11 +1,58 @@
 //! The run keywords (`omega=`, `dt=`, …, `max_memory=`): the flags of `resilient simulate` as Python values, turned
 //! into the library's [`Overrides`], which applies and checks them as it does for the command line and sweep files.
 
+use pyo3::prelude::*;
 use resilient_simulation::{OverrideWords, Overrides, Scenario, WordError};
 use resilient_text::number;
 
+use crate::arguments::optional;
 use crate::errors::{self, Failure, input, keyword};
 use crate::scenario::{Resolved, ScenarioArgument};
+
+/// The run keywords as a call gave them, each read by [`RunArguments::read`].
+pub struct RunArguments<'py> {
+    /// `omega=`.
+    pub omega: Option<Bound<'py, PyAny>>,
+    /// `replay=`.
+    pub replay: Option<Bound<'py, PyAny>>,
+    /// `integrator=`.
+    pub integrator: Option<Bound<'py, PyAny>>,
+    /// `dt=`.
+    pub dt: Option<Bound<'py, PyAny>>,
+    /// `rtol=`.
+    pub rtol: Option<Bound<'py, PyAny>>,
+    /// `atol=`.
+    pub atol: Option<Bound<'py, PyAny>>,
+    /// `horizon=`.
+    pub horizon: Option<Bound<'py, PyAny>>,
+    /// `sample=`.
+    pub sample: Option<Bound<'py, PyAny>>,
+    /// `sigma=`.
+    pub sigma: Option<Bound<'py, PyAny>>,
+    /// `max_memory=`.
+    pub max_memory: Option<Bound<'py, PyAny>>,
+    /// `robust=`.
+    pub robust: Option<Bound<'py, PyAny>>,
+}
+
+impl RunArguments<'_> {
+    /// The keywords read: a value of the wrong type (`dt=True`) or a negative `max_memory=` named by its keyword.
+    pub fn read(&self) -> Result<RunKeywords, Failure> {
+        Ok(RunKeywords(OverrideWords {
+            omega: optional("omega", &self.omega)?,
+            sigma: optional("sigma", &self.sigma)?,
+            integrator: optional("integrator", &self.integrator)?,
+            dt: optional("dt", &self.dt)?,
+            rtol: optional("rtol", &self.rtol)?,
+            atol: optional("atol", &self.atol)?,
+            horizon: optional("horizon", &self.horizon)?,
+            sample: optional("sample", &self.sample)?,
+            replay: optional("replay", &self.replay)?,
+            max_memory: optional("max_memory", &self.max_memory)?,
+            robust: optional("robust", &self.robust)?,
+        }))
+    }
+}
 
 /// The keywords every function that runs a scenario takes: the library's [`OverrideWords`].
 #[derive(Debug, Clone, Default)]

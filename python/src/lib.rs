@@ -1,9 +1,10 @@
 //! `resilient._native`, the extension module under the Python package `resilient`: the library crates' scenarios,
 //! runs, bounds, threshold searches and sweeps, called from Python. It converts types, runs the work without the
 //! GIL (two Python threads run two simulations in parallel), stops runs and sweeps on Ctrl-C, and maps every error
-//! to an exception in one place ([`errors`]); the pure-Python package on top adds dicts, numpy, pandas and plots.
+//! to an exception in one place ([`errors`]), every argument read in one place ([`arguments`]); the pure-Python package on top adds dicts, numpy, pandas and plots.
 
 mod analysis;
+mod arguments;
 mod errors;
 mod keywords;
 mod run;

@@ -11,12 +11,11 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use resilient_output::{RunDirectory, RunSummary, ScenarioSource};
-use resilient_simulation::{
-    OverrideWords, Sample, SampleObserver, Scenario, SimulationError, SimulationResult, simulate_observed,
-};
+use resilient_simulation::{Sample, SampleObserver, Scenario, SimulationError, SimulationResult, simulate_observed};
 
+use crate::arguments::{ArgumentError, FromArgument, items, list_of, optional};
 use crate::errors::{self, Failure, guarded, input, keyword, warn};
-use crate::keywords::RunKeywords;
+use crate::keywords::RunArguments;
 use crate::scenario::ScenarioArgument;
 
 /// Runs executing now, each without the GIL.
@@ -98,7 +97,6 @@ impl SampleObserver for Interrupt {
 }
 
 /// `record=`: `"all"`, or the 1-based numbers of the subsystems whose signals go into the trajectory.
-#[derive(FromPyObject)]
 pub enum Record {
     /// `"all"`.
     Word(String),
@@ -107,6 +105,20 @@ pub enum Record {
 }
 
 impl Record {
+    /// What `record=` must be.
+    const EXPECTED: &'static str = "\"all\" or a list of subsystem numbers";
+
+    /// Reads a `record=` value: a `str`, or a list (tuple, array, …) of whole numbers.
+    fn read(value: &Bound<'_, PyAny>) -> Result<Self, ArgumentError> {
+        if let Ok(word) = String::read("record", value) {
+            return Ok(Record::Word(word));
+        }
+        if items(value).is_none() {
+            return Err(ArgumentError::wrong_type("record", Self::EXPECTED, value));
+        }
+        list_of("record", Self::EXPECTED, value).map(Record::Numbers)
+    }
+
     /// The subsystems, 0-based (`None`: every subsystem); the library checks that they exist, each once.
     fn subsystems(&self) -> Result<Option<Vec<usize>>, Failure> {
         match self {
@@ -197,8 +209,10 @@ impl NativeRun {
 
     /// Writes what `resilient simulate --out DIR` writes (trajectory.csv, summary.json, manifest.json); a
     /// non-empty directory needs `force`. Returns the files written.
-    #[pyo3(signature = (dir, force = false))]
-    fn save(&self, py: Python<'_>, dir: PathBuf, force: bool) -> PyResult<Vec<String>> {
+    #[pyo3(signature = (dir, force = None))]
+    fn save(&self, py: Python<'_>, dir: Bound<'_, PyAny>, force: Option<Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
+        let dir = PathBuf::read("dir", &dir)?;
+        let force = optional("force", &force)?.unwrap_or(false);
         guarded(|| {
             py.detach(|| self.directory().write(&dir, force))
                 .map(|files| files.iter().map(|f| f.to_string()).collect())
@@ -211,38 +225,31 @@ impl NativeRun {
 #[pyfunction]
 #[pyo3(signature = (
     scenario, *, omega = None, replay = None, integrator = None, dt = None, rtol = None, atol = None, horizon = None,
-    sample = None, sigma = None, max_memory = None, robust = None, record = None, weights = false
+    sample = None, sigma = None, max_memory = None, robust = None, record = None, weights = None
 ))]
-pub fn simulate(
-    py: Python<'_>,
-    scenario: ScenarioArgument,
-    omega: Option<String>,
-    replay: Option<String>,
-    integrator: Option<String>,
-    dt: Option<f64>,
-    rtol: Option<f64>,
-    atol: Option<f64>,
-    horizon: Option<f64>,
-    sample: Option<f64>,
-    sigma: Option<f64>,
-    max_memory: Option<u64>,
-    robust: Option<String>,
-    record: Option<Record>,
-    weights: bool,
+pub fn simulate<'py>(
+    py: Python<'py>,
+    scenario: Bound<'py, PyAny>,
+    omega: Option<Bound<'py, PyAny>>,
+    replay: Option<Bound<'py, PyAny>>,
+    integrator: Option<Bound<'py, PyAny>>,
+    dt: Option<Bound<'py, PyAny>>,
+    rtol: Option<Bound<'py, PyAny>>,
+    atol: Option<Bound<'py, PyAny>>,
+    horizon: Option<Bound<'py, PyAny>>,
+    sample: Option<Bound<'py, PyAny>>,
+    sigma: Option<Bound<'py, PyAny>>,
+    max_memory: Option<Bound<'py, PyAny>>,
+    robust: Option<Bound<'py, PyAny>>,
+    record: Option<Bound<'py, PyAny>>,
+    weights: Option<Bound<'py, PyAny>>,
 ) -> PyResult<NativeRun> {
-    let keywords = RunKeywords(OverrideWords {
-        omega,
-        sigma,
-        integrator,
-        dt,
-        rtol,
-        atol,
-        horizon,
-        sample,
-        replay,
-        max_memory,
-        robust,
-    });
+    let scenario = ScenarioArgument::read(&scenario)?;
+    let keywords =
+        RunArguments { omega, replay, integrator, dt, rtol, atol, horizon, sample, sigma, max_memory, robust }
+            .read()?;
+    let record = record.as_ref().map(Record::read).transpose()?;
+    let weights = optional("weights", &weights)?.unwrap_or(false);
     let (run, warnings) = guarded(|| {
         py.detach(|| {
             let (resolved, changed, warnings) = keywords.prepare(&scenario)?;

@@ -10,6 +10,7 @@ use resilient_scenario::NamedScenario;
 use resilient_simulation::Scenario as EngineScenario;
 use resilient_text::listing::Listing;
 
+use crate::arguments::{ArgumentError, FromArgument, Got, optional};
 use crate::errors::{Failure, guarded, input};
 
 /// A scenario as named, with how it was named.
@@ -67,29 +68,33 @@ pub struct Scenario {
 impl Scenario {
     /// The built-in scenario `name` (`paper:bounded-duration`, `network:ring:100`; see `resilient simulate --list`).
     #[staticmethod]
-    fn builtin(py: Python<'_>, name: String) -> PyResult<Self> {
+    fn builtin(py: Python<'_>, name: Bound<'_, PyAny>) -> PyResult<Self> {
+        let name = String::read("name", &name)?;
         guarded(|| py.detach(|| Resolved::builtin(&name)).map(|resolved| Self { resolved }))
     }
 
     /// The scenario file at `path`, read and validated (errors name the file, line and column).
     #[staticmethod]
-    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        let path = path.display().to_string();
+    fn from_file(py: Python<'_>, path: Bound<'_, PyAny>) -> PyResult<Self> {
+        let path = PathBuf::read("path", &path)?.display().to_string();
         guarded(|| py.detach(|| Resolved::file(&path)).map(|resolved| Self { resolved }))
     }
 
     /// The text of a scenario file; `name` names it in messages (`<string>:3:7: …`) and becomes its name.
     #[staticmethod]
-    #[pyo3(signature = (text, name = "<string>".to_string()))]
-    fn from_toml(py: Python<'_>, text: String, name: String) -> PyResult<Self> {
+    #[pyo3(signature = (text, name = None))]
+    fn from_toml(py: Python<'_>, text: Bound<'_, PyAny>, name: Option<Bound<'_, PyAny>>) -> PyResult<Self> {
+        let text = String::read("text", &text)?;
+        let name = optional::<String>("name", &name)?.unwrap_or_else(|| "<string>".to_string());
         guarded(|| py.detach(|| Resolved::text(&text, &name)).map(|resolved| Self { resolved }))
     }
 
     /// What `resilient check` prints for the scenario: what it defines, then whether it is valid. In a network of
     /// more than 12 subsystems, a listing of more than 12 rows shows the first 8 and the last 2 unless `all`
     /// (`resilient check --all`).
-    #[pyo3(signature = (*, all = false))]
-    fn check(&self, all: bool) -> PyResult<String> {
+    #[pyo3(signature = (*, all = None))]
+    fn check(&self, all: Option<Bound<'_, PyAny>>) -> PyResult<String> {
+        let all = optional("all", &all)?.unwrap_or(false);
         guarded(|| Ok(self.resolved.named.check_report_with(&self.resolved.spelled, Listing::all_when(all))))
     }
 
@@ -123,7 +128,6 @@ impl Scenario {
 }
 
 /// What a function's `scenario` argument may be: a `Scenario`, a built-in name or a file path (`str`), or a path.
-#[derive(FromPyObject)]
 pub enum ScenarioArgument {
     /// A `Scenario`.
     Resolved(Py<Scenario>),
@@ -134,6 +138,19 @@ pub enum ScenarioArgument {
 }
 
 impl ScenarioArgument {
+    /// Reads a function's `scenario` argument; anything else is an [`ArgumentError::Scenario`].
+    pub fn read(value: &Bound<'_, PyAny>) -> Result<Self, ArgumentError> {
+        if let Ok(scenario) = value.cast::<Scenario>() {
+            return Ok(ScenarioArgument::Resolved(scenario.clone().unbind()));
+        }
+        if let Ok(name) = String::read("scenario", value) {
+            return Ok(ScenarioArgument::Name(name));
+        }
+        PathBuf::read("scenario", value)
+            .map(ScenarioArgument::Path)
+            .map_err(|_| ArgumentError::Scenario { got: Got::of(value) })
+    }
+
     /// The scenario it names (reads files: call it without the GIL).
     pub fn resolve(&self) -> Result<Resolved, Failure> {
         match self {

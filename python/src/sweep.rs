@@ -15,6 +15,7 @@ use resilient_experiments::sweep::{
     merge_shards, records_csv, run_sweep,
 };
 
+use crate::arguments::{ArgumentError, FromArgument, items, optional};
 use crate::errors::{Failure, guarded, input, keyword, warn};
 use crate::run::InProgress;
 use crate::workers::{interruptible, pool};
@@ -22,6 +23,20 @@ use crate::workers::{interruptible, pool};
 /// A table as the Python `Table` is made of it: the columns `(name, values)` (numpy arrays; lists of `str` or
 /// `None` for the text columns), the CSV text of results.csv and the JSON of sweep.json.
 type TableParts = (Vec<(String, Py<PyAny>)>, String, String);
+
+/// Reads `shard=`: `(K, N)`, two whole numbers (the library checks 1 ≤ K ≤ N).
+fn read_shard(value: &Bound<'_, PyAny>) -> Result<(i64, i64), ArgumentError> {
+    const EXPECTED: &str = "(K, N), two whole numbers";
+    let pair = |k: &Bound<'_, PyAny>, n: &Bound<'_, PyAny>| Ok((i64::read("shard", k)?, i64::read("shard", n)?));
+    match items(value).as_deref() {
+        Some([k, n]) => pair(k, n),
+        _ => Err(ArgumentError::wrong_type("shard", EXPECTED, value)),
+    }
+    .map_err(|error| match error {
+        ArgumentError::WrongType { .. } => ArgumentError::wrong_type("shard", EXPECTED, value),
+        other => other,
+    })
+}
 
 /// Counts finished runs; tells the sweep to stop once `cancel` is set.
 struct Cancellable<'a> {
@@ -43,13 +58,15 @@ impl Progress for Cancellable<'_> {
 /// directory), or shard `(K, N)` of it (see the Python `resilient.sweep`).
 #[pyfunction]
 #[pyo3(signature = (*, path = None, text = None, shard = None, threads = None))]
-pub fn sweep(
-    py: Python<'_>,
+pub fn sweep<'py>(
+    py: Python<'py>,
     path: Option<PathBuf>,
     text: Option<String>,
-    shard: Option<(i64, i64)>,
-    threads: Option<i64>,
+    shard: Option<Bound<'py, PyAny>>,
+    threads: Option<Bound<'py, PyAny>>,
 ) -> PyResult<TableParts> {
+    let shard = shard.as_ref().map(read_shard).transpose()?;
+    let threads: Option<i64> = optional("threads", &threads)?;
     let (table, metadata, warnings) = guarded(|| {
         py.detach(|| {
             let (loaded, name) = match (&path, &text) {

@@ -7,6 +7,7 @@ import re
 import shlex
 import warnings
 
+import numpy as np
 import pytest
 
 import resilient
@@ -130,9 +131,6 @@ def test_the_command_lines_messages_for_the_same_mistakes(cli):
          "`vartheta` has 2 values; give one value or one per subsystem (4)"),
         (lambda: resilient.bounds("paper:baseline", box=[(-1, 1)]),
          "box= has 1 ranges; give one per state coordinate (2)"),
-        (lambda: resilient.bounds("paper:baseline", box="wide"),
-         "box= must be a half-width H, a list of (low, high) ranges (one per state coordinate), or one such list "
-         "per subsystem"),
         (lambda: resilient.bounds("paper:baseline", samples=0), "`samples` must be between 1 and 100000000, got 0"),
         (lambda: resilient.sweep('base = "paper:baseline"\n[grid]\nduration = [0.1]\n[random]\nruns = 2\n'),
          None),
@@ -147,6 +145,121 @@ def test_other_bad_input(call, message):
         assert str(raised.value) == message
     else:
         assert str(raised.value).startswith("<string>: ")
+
+
+SWEEP = 'base = "paper:bounded-duration"\n[grid]\nduration = [0.1]\n'
+SCENARIO_TYPE = (
+    'scenario must be a built-in name such as "paper:baseline", the path of a scenario file, or a resilient.Scenario, '
+    "got {}"
+)
+BOX_TYPE = (
+    "box= must be a half-width H, a list of (low, high) ranges (one per state coordinate), or one such list per "
+    "subsystem, got {}"
+)
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: resilient.simulate(5), SCENARIO_TYPE.format("5 (int)")),
+        (lambda: resilient.bounds(None), SCENARIO_TYPE.format("None (NoneType)")),
+        (lambda: resilient.threshold(["paper:baseline"]), SCENARIO_TYPE.format("['paper:baseline'] (list)")),
+        # A bool is refused where a number is wanted, although Python's bool is an int.
+        (lambda: resilient.simulate("paper:baseline", dt=True), "dt= must be a number, got True (bool)"),
+        (lambda: resilient.simulate("paper:baseline", max_memory=True),
+         "max_memory= must be a whole number (an int), got True (bool)"),
+        (lambda: resilient.simulate("paper:baseline", record=[True]),
+         'record= must be "all" or a list of subsystem numbers, got [True] (list)'),
+        (lambda: resilient.bounds("paper:baseline", theta_bar=True), "theta_bar= must be a number, got True (bool)"),
+        (lambda: resilient.bounds("paper:baseline", samples=True),
+         "samples= must be a whole number (an int), got True (bool)"),
+        (lambda: resilient.bounds("paper:baseline", vartheta=[1, False]),
+         "vartheta= must be a number or a list of numbers (one per subsystem), got [1, False] (list)"),
+        (lambda: resilient.bounds("paper:baseline", box=True), BOX_TYPE.format("True (bool)")),
+        (lambda: resilient.bounds("paper:baseline", sigma=False), "sigma= must be a number, got False (bool)"),
+        (lambda: resilient.threshold("paper:bounded-duration", tol=True), "tol= must be a number, got True (bool)"),
+        (lambda: resilient.threshold("paper:bounded-duration", points=True),
+         "points= must be a whole number (an int), got True (bool)"),
+        (lambda: resilient.threshold("paper:bounded-duration", window=True),
+         "window= must be a whole number (an int), got True (bool)"),
+        (lambda: resilient.threshold("paper:bounded-duration", threads=True),
+         "threads= must be a whole number (an int), got True (bool)"),
+        (lambda: resilient.threshold("paper:bounded-duration", horizon=True),
+         "horizon= must be a number, got True (bool)"),
+        (lambda: resilient.sweep(SWEEP, threads=True), "threads= must be a whole number (an int), got True (bool)"),
+        (lambda: resilient.sweep(SWEEP, shard=(True, 2)),
+         "shard= must be (K, N), two whole numbers, got (True, 2) (tuple)"),
+        # Other wrong types.
+        (lambda: resilient.simulate("paper:baseline", dt="0.01"), "dt= must be a number, got '0.01' (str)"),
+        (lambda: resilient.simulate("paper:baseline", max_memory=1.5),
+         "max_memory= must be a whole number (an int), got 1.5 (float)"),
+        (lambda: resilient.simulate("paper:baseline", omega=1), "omega= must be a str, got 1 (int)"),
+        (lambda: resilient.simulate("paper:baseline", weights=1), "weights= must be True or False, got 1 (int)"),
+        (lambda: resilient.simulate("paper:baseline", record=5),
+         'record= must be "all" or a list of subsystem numbers, got 5 (int)'),
+        (lambda: resilient.simulate("paper:baseline", record=[1.5]),
+         'record= must be "all" or a list of subsystem numbers, got [1.5] (list)'),
+        (lambda: resilient.bounds("paper:baseline", box="wide"), BOX_TYPE.format("'wide' (str)")),
+        (lambda: resilient.bounds("paper:baseline", vartheta="a"),
+         "vartheta= must be a number or a list of numbers (one per subsystem), got 'a' (str)"),
+        (lambda: resilient.threshold("paper:bounded-duration", 3), "vary= must be a str, got 3 (int)"),
+        (lambda: resilient.threshold("paper:bounded-duration", bracket=1), "bracket= must be a str, got 1 (int)"),
+        (lambda: resilient.sweep(SWEEP, threads="2"), "threads= must be a whole number (an int), got '2' (str)"),
+        (lambda: resilient.sweep(SWEEP, shard=3), "shard= must be (K, N), two whole numbers, got 3 (int)"),
+        (lambda: resilient.merge(5), "tables must be a list of Tables, got 5 (int)"),
+        (lambda: resilient.merge([5]), "tables[0] must be a Table (of resilient.sweep or Table.read), got 5 (int)"),
+        (lambda: resilient.Scenario.builtin(5), "name= must be a str, got 5 (int)"),
+        (lambda: resilient.Scenario.from_toml(b"x"), "text= must be a str, got b'x' (bytes)"),
+        (lambda: resilient.Scenario.from_file(5), "path= must be a path (a str or an os.PathLike), got 5 (int)"),
+        (lambda: resilient.Scenario.builtin("paper:baseline").check(all=1), "all= must be True or False, got 1 (int)"),
+        (lambda: resilient.simulate("paper:baseline", horizon=0.1).save(5),
+         "dir= must be a path (a str or an os.PathLike), got 5 (int)"),
+    ],
+)
+def test_a_value_of_the_wrong_type_is_a_type_error_naming_its_argument(call, message):
+    with pytest.raises(TypeError) as raised:
+        call()
+    assert str(raised.value) == message
+
+
+def test_a_long_value_is_shortened_in_the_message():
+    with pytest.raises(TypeError) as raised:
+        resilient.simulate("paper:baseline", omega=list(range(100)))
+    # 60 characters of its repr at most, the last an ellipsis.
+    assert str(raised.value) == f"omega= must be a str, got {repr(list(range(100)))[:59]}… (list)"
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: resilient.simulate("paper:baseline", max_memory=-10), "max_memory= must be ≥ 0, got -10"),
+        (lambda: resilient.simulate("paper:baseline", max_memory=2**70),
+         "max_memory= must be at most 18446744073709551615, got 1180591620717411303424"),
+        (lambda: resilient.bounds("paper:baseline", samples=-1), "samples= must be ≥ 0, got -1"),
+        (lambda: resilient.bounds("paper:baseline", max_memory=-1), "max_memory= must be ≥ 0, got -1"),
+        (lambda: resilient.threshold("paper:bounded-duration", window=-1), "window= must be ≥ 0, got -1"),
+        (lambda: resilient.threshold("paper:bounded-duration", points=-5), "points= must be ≥ 0, got -5"),
+        (lambda: resilient.threshold("paper:bounded-duration", max_memory=np.int64(-3)),
+         "max_memory= must be ≥ 0, got -3"),
+        (lambda: resilient.sweep(SWEEP, shard=(1, 2**70)),
+         "shard= must be at most 9223372036854775807, got 1180591620717411303424"),
+    ],
+)
+def test_an_integer_out_of_range_is_a_scenario_error_naming_its_keyword(call, message):
+    with pytest.raises(resilient.ScenarioError) as raised:
+        call()
+    assert str(raised.value) == message
+
+
+def test_numpy_numbers_are_numbers_and_numpy_bools_are_not():
+    run = resilient.simulate(
+        "paper:baseline", horizon=np.float64(0.5), max_memory=np.int64(10**8), record=np.array([1, 3])
+    )
+    assert run.trajectory["t"][-1] == 0.5
+    assert [n for n in run.trajectory if n.endswith("_1") and n.startswith("x")] == ["x1_1", "x3_1"]
+    # (numpy 2 prints np.True_ of type numpy.bool, numpy 1 True of type numpy.bool_.)
+    with pytest.raises(TypeError, match=r"^dt= must be a number, got (np\.)?True_? \(numpy\.bool_?\)$"):
+        resilient.simulate("paper:baseline", dt=np.True_)
 
 
 def test_the_threshold_messages_are_the_command_lines(cli):
