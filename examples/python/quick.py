@@ -14,7 +14,7 @@ run = resilient.simulate("paper:bounded-duration")
 t, x31 = run.trajectory["t"], run.trajectory["x3_1"]
 print(f"{run.summary['scenario']}: {len(t)} samples, MSE of x_i1 = {np.round(run.mse, 3)}")
 if run.diverged:
-    print(f"diverged at t = {run.diverged['time']} s ({run.diverged['state']}); max |x_31| before: {np.abs(x31).max():.3g}")
+    print(f"diverged at t = {run.diverged['time']:.3f} s ({run.diverged['state']}); max |x_31| before: {np.abs(x31).max():.3g}")
 
 # Theorem 1's bound on the duration, with every constant (the dict of `resilient bounds --json`).
 bounds = resilient.bounds("paper:bounded-duration", samples=512)

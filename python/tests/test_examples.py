@@ -20,6 +20,7 @@ def test_quick_runs():
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
     assert lines[0].startswith("paper:bounded-duration: 293 samples")
+    assert lines[1].startswith("diverged at t = 2.921 s (x2_2); "), "times printed for people, to the millisecond"
     assert lines[2].startswith("Theorem 1: t_d* = 1.55e-06 s")
     assert len(lines) == 4 + 8  # a line per run of the 4 × 2 sweep
 
