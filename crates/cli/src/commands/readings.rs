@@ -25,7 +25,8 @@ pub fn run(args: ReadingsArgs) -> Result<ExitCode, Failure> {
     let pool = pool(args.threads.threads)?;
     check_directory(&args.output.out, args.output.force).map_err(output)?;
     let all = Reading::all();
-    let horizon = args.horizon.unwrap_or(resilient_cases::paper::PaperScenario::Baseline.scenario().settings().horizon);
+    let paper_horizon = resilient_cases::paper::PaperScenario::Baseline.scenario().settings().horizon;
+    let horizon = args.horizon.unwrap_or(paper_horizon);
     println!(
         "{} readings × 5 paper scenarios ({} runs: the baseline's is shared by the two replay modes), T = {} s, on {} \
          threads",
@@ -34,6 +35,17 @@ pub fn run(args: ReadingsArgs) -> Result<ExitCode, Failure> {
         resilient_text::number::exact(horizon),
         pool.current_num_threads()
     );
+    let shortened = (horizon != paper_horizon).then(|| {
+        format!(
+            "this is not the paper's case study: T = {} s, not {} s, so a window outside [0, T] never acts and the \
+             claims below judge these runs; run without --horizon for the real answer",
+            resilient_text::number::exact(horizon),
+            resilient_text::number::exact(paper_horizon)
+        )
+    });
+    if let Some(note) = &shortened {
+        println!("{note}");
+    }
     let start = Instant::now();
     let bar = progress_bar(4 * all.len() + all.len() / 2);
     let options = ExploreOptions { horizon: args.horizon };
@@ -74,7 +86,10 @@ pub fn run(args: ReadingsArgs) -> Result<ExitCode, Failure> {
         search.simulated,
         search.reused
     );
-    println!("readings that hold each claim of Section V:");
+    match &shortened {
+        Some(_) => println!("readings that hold each claim of Section V, judged on these shortened runs:"),
+        None => println!("readings that hold each claim of Section V:"),
+    }
     for claim in Claim::ALL {
         let count = results.iter().filter(|r| r.claims.holds(claim)).count();
         println!("  ({}) {:<52} {count:>3} of {}", claim.letter(), claim.text(), results.len());

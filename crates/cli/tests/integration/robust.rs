@@ -196,6 +196,9 @@ fn the_reading_search_writes_every_reading_and_every_claim() {
     let done = stdout.lines().find(|l| l.starts_with("done in")).unwrap_or_else(|| panic!("{stdout}"));
     let counts: Vec<usize> = done.split(' ').filter_map(|word| word.parse().ok()).collect();
     assert_eq!(counts.iter().rev().take(2).sum::<usize>(), 1296, "{done}");
+    // The shortened horizon is said before the run and where the claims are judged.
+    assert!(stdout.contains("this is not the paper's case study: T = 0.2 s, not 15 s"), "{stdout}");
+    assert!(stdout.contains("each claim of Section V, judged on these shortened runs:"), "{stdout}");
     let csv = std::fs::read_to_string(dir.path().join("readings.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
