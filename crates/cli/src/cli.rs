@@ -116,7 +116,7 @@ impl ResumableOutput {
 #[derive(Debug, Clone, Copy, Args)]
 pub struct Threads {
     /// Worker threads (default: one per core).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub threads: Option<usize>,
 }
 
@@ -127,7 +127,7 @@ pub struct SearchFlags {
     #[arg(long, value_name = "S", default_value_t = resilient_experiments::SearchSettings::default().tolerance, allow_negative_numbers = true)]
     pub tol: f64,
     /// Points of the bracketing scan (ends included).
-    #[arg(long, value_name = "N", default_value_t = resilient_experiments::SearchSettings::default().points)]
+    #[arg(long, value_name = "N", default_value_t = resilient_experiments::SearchSettings::default().points, allow_negative_numbers = true)]
     pub points: usize,
 }
 
@@ -144,7 +144,7 @@ pub struct BracketFlags {
     pub bracket: String,
     /// DP5's relative tolerance in the bracketing runs of `--bracket dp5` (the reported ends are runs of the
     /// scenario's integrator whatever it is).
-    #[arg(long, value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL)]
+    #[arg(long, value_name = "RTOL", default_value_t = resilient_experiments::BRACKETING_RTOL, allow_negative_numbers = true)]
     pub bracket_rtol: f64,
 }
 
@@ -301,7 +301,7 @@ pub struct BoundsArgs {
     #[arg(long = "box", value_name = "BOX", allow_hyphen_values = true)]
     pub state_box: Option<String>,
     /// Low-discrepancy samples per constant and subsystem (default 4096), before local refinement.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub samples: Option<usize>,
     /// Print the report as JSON (fields named as the paper names them; every subsystem's values).
     #[arg(long, conflicts_with = "all")]
@@ -339,7 +339,7 @@ pub struct ThresholdArgs {
     #[arg(long, value_name = "duration|resting|delay|magnitude|KIND", help = vary_help())]
     pub vary: String,
     /// Vary only window K (1-based, in start order); for resting, the resting time after window K (default 1).
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
     pub window: Option<usize>,
     /// How the search brackets and bisects.
     #[command(flatten)]
@@ -418,7 +418,7 @@ pub struct MapArgs {
     #[arg(long, value_name = "FROM:TO[:COUNT]")]
     pub y_range: Option<String>,
     /// Change only window K (for resting: the resting time after window K; default 1).
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
     pub window: Option<usize>,
     /// Write map.csv, map.svg and map.png into this directory.
     #[command(flatten)]
@@ -441,10 +441,10 @@ pub struct BenchSweepArgs {
     #[arg(long, value_name = "SCENARIO", default_value = "paper:sufficient-resting")]
     pub scenario: String,
     /// Runs per measurement.
-    #[arg(long, value_name = "N", default_value_t = 32)]
+    #[arg(long, value_name = "N", default_value_t = 32, allow_negative_numbers = true)]
     pub runs: usize,
     /// Measurements per thread count (the median is reported).
-    #[arg(long, value_name = "N", default_value_t = 5)]
+    #[arg(long, value_name = "N", default_value_t = 5, allow_negative_numbers = true)]
     pub repeats: usize,
     /// The horizon (default: the scenario's) and the RK4 step of the runs.
     #[command(flatten)]

@@ -47,16 +47,16 @@ pub struct ScaleArgs {
     #[arg(long, value_delimiter = ',', default_value = "100,1000,10000,100000")]
     pub sizes: Vec<usize>,
     /// Simulated seconds.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     pub horizon: f64,
     /// Integrator step (RK4) in seconds.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
     pub dt: f64,
     /// Fraction of attacked channels.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     pub attacked: f64,
     /// Runs per size; the wall time is their median, with the fastest and slowest beside it when more than one.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1000), allow_negative_numbers = true)]
     pub repeat: u64,
 }
 
@@ -67,10 +67,10 @@ pub struct PrecisionArgs {
     #[arg(default_value = "paper:bounded-duration")]
     pub scenario: String,
     /// Horizon in seconds (the default stops before the bounded-duration scenario's divergence at 2.92 s).
-    #[arg(long, default_value_t = 2.5)]
+    #[arg(long, default_value_t = 2.5, allow_negative_numbers = true)]
     pub horizon: f64,
     /// Rounds, each running every setting once (the median is reported, with the fastest and slowest beside it).
-    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u64).range(1..=1000), allow_negative_numbers = true)]
     pub repeat: u64,
     /// Also draw the work–precision diagram into DIR (precision.svg, precision.png, precision.csv): a new or empty
     /// directory, or one holding only an earlier diagram.
@@ -89,7 +89,40 @@ pub fn run(args: BenchArgs) -> Result<ExitCode, Failure> {
     }
 }
 
+/// The generated network of `--topology` with `n` subsystems and `--attacked`, as `resilient simulate` names it.
+fn scale_network(args: &ScaleArgs, n: usize) -> Result<NetworkSpec, Failure> {
+    let name = match args.topology.as_str() {
+        "ring" => format!("ring:{n}"),
+        "grid" => {
+            let side = (n as f64).sqrt().round() as usize;
+            format!("grid:{side}x{side}")
+        }
+        other => match other.strip_prefix("random:") {
+            Some(degree) => format!("random:{n}:{degree}"),
+            None => return Err(input(format!("--topology must be ring, grid or random:DEGREE, got `{other}`"))),
+        },
+    };
+    NetworkSpec::parse(&format!("{name}:attacked={}", args.attacked)).map_err(input)
+}
+
+/// `spec`'s scenario with the bench's horizon and step.
+fn scale_scenario(args: &ScaleArgs, spec: &NetworkSpec) -> Result<Scenario, Failure> {
+    spec.scenario()
+        .modified(|p| {
+            p.settings.horizon = args.horizon;
+            p.settings.integrator = IntegratorChoice::Rk4 { dt: args.dt };
+            p.settings.sample_interval = args.horizon / 10.0;
+        })
+        .map_err(scenario_failure)
+}
+
 fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
+    // Every size and setting is checked before the table starts (on the smallest network for the settings).
+    for &n in &args.sizes {
+        scale_network(&args, n)?;
+    }
+    let smallest = args.sizes.iter().copied().min().unwrap_or(1);
+    scale_scenario(&args, &scale_network(&args, smallest)?)?;
     println!(
         "generated {} networks, {} s simulated, RK4 dt = {} s, {:.0}% of channels replayed, {} threads",
         args.topology,
@@ -109,27 +142,9 @@ fn scale(args: ScaleArgs) -> Result<ExitCode, Failure> {
     println!("{}", if spread { format!(" {:>17}", "fastest–slowest s") } else { String::new() });
     let mut previous: Option<(usize, f64)> = None;
     for &n in &args.sizes {
-        let name = match args.topology.as_str() {
-            "ring" => format!("ring:{n}"),
-            "grid" => {
-                let side = (n as f64).sqrt().round() as usize;
-                format!("grid:{side}x{side}")
-            }
-            other => match other.strip_prefix("random:") {
-                Some(degree) => format!("random:{n}:{degree}"),
-                None => return Err(input(format!("--topology must be ring, grid or random:DEGREE, got `{other}`"))),
-            },
-        };
+        let spec = scale_network(&args, n)?;
         let before = memory::reset_peak();
-        let spec = NetworkSpec::parse(&format!("{name}:attacked={}", args.attacked)).map_err(input)?;
-        let scenario = spec
-            .scenario()
-            .modified(|p| {
-                p.settings.horizon = args.horizon;
-                p.settings.integrator = IntegratorChoice::Rk4 { dt: args.dt };
-                p.settings.sample_interval = args.horizon / 10.0;
-            })
-            .map_err(scenario_failure)?;
+        let scenario = scale_scenario(&args, &spec)?;
         let n = scenario.system().network().len();
         let built = memory::current_bytes() - before;
         let (result, timing) = timed(&scenario, args.repeat as usize)?;

@@ -26,23 +26,23 @@ pub struct BoundsScalingArgs {
     pub sizes: Vec<usize>,
     /// The box of the Lipschitz estimates, the same for every subsystem: every coordinate in [−H, H] (a stated
     /// box, so that no baseline run of the large networks is needed).
-    #[arg(long, value_name = "H", default_value_t = 3.0)]
+    #[arg(long, value_name = "H", default_value_t = 3.0, allow_negative_numbers = true)]
     pub half_width: f64,
     /// Low-discrepancy samples per constant and subsystem.
-    #[arg(long, default_value_t = 256)]
+    #[arg(long, default_value_t = 256, allow_negative_numbers = true)]
     pub samples: usize,
     /// Search the empirical duration threshold on rings of at most this many subsystems (0: none).
-    #[arg(long, value_name = "N", default_value_t = 1000)]
+    #[arg(long, value_name = "N", default_value_t = 1000, allow_negative_numbers = true)]
     pub threshold_max: usize,
     /// The horizon of the threshold runs (default: the networks' 15 s; the windows start at 2, 5 and 8 s, and a
     /// ring of 16 has not settled within 10 s even without an anomaly).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub threshold_horizon: Option<f64>,
     /// Points of the threshold search's bracketing scan.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = 8, allow_negative_numbers = true)]
     pub points: usize,
     /// The threshold search's bisection tolerance (seconds).
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
     pub tol: f64,
     /// Which integrator brackets the threshold, as `resilient threshold --bracket`.
     #[command(flatten)]
