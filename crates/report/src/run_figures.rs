@@ -156,6 +156,13 @@ pub fn parse_trajectory_csv(text: &str) -> Result<Trajectory, String> {
 
 /// Reads a run directory's `summary.json` and `trajectory.csv`.
 pub fn read_run_directory(dir: &Path) -> Result<(RunSummary, Trajectory), ReportError> {
+    if !dir.is_dir() {
+        let message = if dir.exists() { "is not a directory" } else { "no such directory" };
+        return Err(ReportError::Input(format!(
+            "{}: {message} (give a directory written by `resilient simulate SCENARIO --out DIR`)",
+            dir.display()
+        )));
+    }
     let read = |name: &str| {
         let path = dir.join(name);
         std::fs::read_to_string(&path).map_err(|e| {

@@ -329,6 +329,11 @@ fn unfinished(directory: &Path, journal: &Path) -> MergeError {
 /// Reads the table and metadata of a sweep directory. A directory that holds the journal of an unfinished sweep and
 /// no table is [`MergeError::Unfinished`], with its missing runs.
 pub fn read_shard(directory: &Path) -> Result<(SweepMetadata, SweepTable), MergeError> {
+    const WHAT: &str = "give the --out directory of a finished `resilient sweep` (or of one of its --shard runs)";
+    if !directory.is_dir() {
+        let message = if directory.exists() { "is not a directory" } else { "no such directory" };
+        return Err(MergeError::File { path: directory.to_path_buf(), message: format!("{message}; {WHAT}") });
+    }
     let journal = directory.join(super::journal::JOURNAL);
     if !directory.join(METADATA_JSON).exists() && journal.exists() {
         return Err(unfinished(directory, &journal));
@@ -336,7 +341,13 @@ pub fn read_shard(directory: &Path) -> Result<(SweepMetadata, SweepTable), Merge
     let read = |name: &str| {
         let path = directory.join(name);
         std::fs::read_to_string(&path)
-            .map_err(|e| MergeError::File { path: path.clone(), message: e.to_string() })
+            .map_err(|e| {
+                let message = match e.kind() {
+                    std::io::ErrorKind::NotFound => format!("not found; {WHAT}"),
+                    _ => e.to_string(),
+                };
+                MergeError::File { path: path.clone(), message }
+            })
             .map(|text| (path, text))
     };
     let (meta_path, meta_text) = read(METADATA_JSON)?;
