@@ -74,8 +74,7 @@ pub(crate) fn assumption_checks(
             Some(p) => {
                 // The projection only removes the outward part of an update on the ball's surface: it keeps
                 // estimates inside that start inside, and never brings in one that starts outside.
-                let initial = controller.initial_weights().iter().map(|w| w * w).sum::<f64>().sqrt();
-                let initial_bound = controller.initial_bounding_parameter().abs();
+                let outside = controller.estimates_outside_projection();
                 if p.weight_bound > theta_bar || p.bounding_parameter_bound > lambda_bar {
                     failures.push(format!(
                         "subsystem {}: projection keeps ‖θ̂‖ ≤ {} and |λ̂| ≤ {}, above θ̄ = {theta_bar}, λ̄ = {lambda_bar}",
@@ -83,7 +82,7 @@ pub(crate) fn assumption_checks(
                         p.weight_bound,
                         p.bounding_parameter_bound
                     ));
-                } else if initial > p.weight_bound || initial_bound > p.bounding_parameter_bound {
+                } else if !outside.is_empty() {
                     // (An estimate that starts inside stays inside up to one step's update: the projection acts
                     // on the update law, so a discrete run can overshoot the surface by O(dt).)
                     let reached = run
@@ -95,11 +94,9 @@ pub(crate) fn assumption_checks(
                         })
                         .unwrap_or_default();
                     failures.push(format!(
-                        "subsystem {}: projection on, but ‖θ̂_i(0)‖ = {initial:.4}, |λ̂_i(0)| = {initial_bound:.4} start \
-                         outside its bounds ({}, {}), and a projection never brings an estimate inside{reached}",
+                        "subsystem {}: projection on, but {}, and a projection never brings an estimate inside{reached}",
                         i + 1,
-                        p.weight_bound,
-                        p.bounding_parameter_bound
+                        resilient_controller::OutsideProjection::describe_all(&outside)
                     ));
                 }
             }

@@ -22,6 +22,49 @@ pub struct Projection {
     pub bounding_parameter_bound: f64,
 }
 
+/// An estimate that starts outside the [`Projection`]'s bound on it, which the projection never brings inside (it
+/// only removes the outward part of an update on the bound's surface).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum OutsideProjection {
+    /// ‖θ̂_i(0)‖ > θ̄.
+    Weights {
+        /// ‖θ̂_i(0)‖.
+        norm: f64,
+        /// θ̄.
+        bound: f64,
+    },
+    /// |λ̂_i(0)| > λ̄.
+    BoundingParameter {
+        /// |λ̂_i(0)|.
+        magnitude: f64,
+        /// λ̄.
+        bound: f64,
+    },
+}
+
+impl std::fmt::Display for OutsideProjection {
+    /// `‖θ̂_i(0)‖ = 3.1623 > θ̄ = 1`, `|λ̂_i(0)| = 3.0000 > λ̄ = 2`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Self::Weights { norm, bound } => write!(f, "‖θ̂_i(0)‖ = {norm:.4} > θ̄ = {bound}"),
+            Self::BoundingParameter { magnitude, bound } => write!(f, "|λ̂_i(0)| = {magnitude:.4} > λ̄ = {bound}"),
+        }
+    }
+}
+
+impl OutsideProjection {
+    /// `‖θ̂_i(0)‖ = 3.1623 > θ̄ = 1 starts outside the projection's bound`, or both with `start … bounds`; empty for
+    /// none.
+    pub fn describe_all(outside: &[Self]) -> String {
+        let listed: Vec<String> = outside.iter().map(ToString::to_string).collect();
+        match listed.len() {
+            0 => String::new(),
+            1 => format!("{} starts outside the projection's bound", listed[0]),
+            _ => format!("{} start outside the projection's bounds", listed.join(" and ")),
+        }
+    }
+}
+
 thread_local! {
     /// Set by [`AdaptiveController::update_laws`] when a projection changes an update law on this thread.
     static PROJECTION_ACTED: Cell<bool> = const { Cell::new(false) };
@@ -124,6 +167,24 @@ impl AdaptiveController {
     /// The projection, if enabled.
     pub fn projection(&self) -> Option<Projection> {
         self.projection
+    }
+
+    /// The initial estimates that start outside the projection's bounds (none without projection).
+    pub fn estimates_outside_projection(&self) -> Vec<OutsideProjection> {
+        let Some(projection) = self.projection else {
+            return Vec::new();
+        };
+        let norm = self.initial_weights.iter().map(|w| w * w).sum::<f64>().sqrt();
+        let magnitude = self.initial_bounding_parameter.abs();
+        let mut outside = Vec::new();
+        if norm > projection.weight_bound {
+            outside.push(OutsideProjection::Weights { norm, bound: projection.weight_bound });
+        }
+        if magnitude > projection.bounding_parameter_bound {
+            outside
+                .push(OutsideProjection::BoundingParameter { magnitude, bound: projection.bounding_parameter_bound });
+        }
+        outside
     }
 
     /// The robust law.
@@ -413,6 +474,27 @@ mod tests {
             }
         }
         assert!(!on_or_outside(&[f64::NAN, 1.0], 1.0) && on_or_outside(&[f64::INFINITY], 1.0));
+    }
+
+    /// Only the estimates that start outside their own bound are named (λ̂(0) = 1 inside λ̄ = 2 is not).
+    #[test]
+    fn the_estimates_outside_the_projection_are_each_named() {
+        let projection = Projection { weight_bound: 1.0, bounding_parameter_bound: 2.0 };
+        let mut c = controller(Some(projection));
+        let outside = c.estimates_outside_projection();
+        assert_eq!(outside, [OutsideProjection::Weights { norm: 3f64.sqrt(), bound: 1.0 }]);
+        assert_eq!(
+            OutsideProjection::describe_all(&outside),
+            "‖θ̂_i(0)‖ = 1.7321 > θ̄ = 1 starts outside the projection's bound"
+        );
+        c.initial_bounding_parameter = -3.0;
+        assert_eq!(
+            OutsideProjection::describe_all(&c.estimates_outside_projection()),
+            "‖θ̂_i(0)‖ = 1.7321 > θ̄ = 1 and |λ̂_i(0)| = 3.0000 > λ̄ = 2 start outside the projection's bounds"
+        );
+        c.projection = Some(Projection { weight_bound: 2.0, bounding_parameter_bound: 3.0 });
+        assert!(c.estimates_outside_projection().is_empty(), "on the bound is inside");
+        assert!(controller(None).estimates_outside_projection().is_empty());
     }
 
     #[test]

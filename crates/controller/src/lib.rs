@@ -19,7 +19,9 @@ mod bounding;
 mod robust;
 mod settings;
 
-pub use adaptive::{AdaptiveController, ControlOutput, Projection, ReceivedTerms, take_projection_acted};
+pub use adaptive::{
+    AdaptiveController, ControlOutput, OutsideProjection, Projection, ReceivedTerms, take_projection_acted,
+};
 pub use backstepping::BacksteppingDesign;
 pub use basis::{Basis, CentreLayout, GaussianRbf};
 pub use bounding::{BoundingFunction, StandardBound};

@@ -3,6 +3,7 @@
 
 use std::fmt::Write;
 
+use resilient_controller::OutsideProjection;
 use resilient_simulation::{IntegratorChoice, Scenario};
 use resilient_text::listing::{Entry, Listing, left_out};
 
@@ -46,19 +47,14 @@ pub fn warnings(scenario: &Scenario) -> Vec<String> {
                 number(gain)
             ));
         }
-        if let Some(projection) = controller.projection() {
-            let initial = controller.initial_weights().iter().map(|w| w * w).sum::<f64>().sqrt();
-            let initial_bound = controller.initial_bounding_parameter().abs();
-            if initial > projection.weight_bound || initial_bound > projection.bounding_parameter_bound {
-                warnings.push(format!(
-                    "subsystem {} (`{}`): ‖θ̂_i(0)‖ = {initial:.4}, |λ̂_i(0)| = {initial_bound:.4} start outside the \
-                     projection's bounds ({}, {}); the projection never brings an estimate inside",
-                    i + 1,
-                    network.name(i),
-                    number(projection.weight_bound),
-                    number(projection.bounding_parameter_bound)
-                ));
-            }
+        let outside = controller.estimates_outside_projection();
+        if !outside.is_empty() {
+            warnings.push(format!(
+                "subsystem {} (`{}`): {}; the projection never brings an estimate inside",
+                i + 1,
+                network.name(i),
+                OutsideProjection::describe_all(&outside)
+            ));
         }
         let x0 = network.block(scenario.system().initial_state(), i);
         let omega = controller.bounding_function().evaluate(x0);

@@ -350,7 +350,12 @@ fn estimates_starting_outside_the_projection_are_warned_about() {
     let file = load(&subsystem("{ weight_bound = 1, bounding_parameter_bound = 2 }"));
     let warnings = file.warnings();
     assert_eq!(warnings.len(), 1, "{warnings:?}");
-    assert!(warnings[0].contains("‖θ̂_i(0)‖ = 2.0000"), "{}", warnings[0]);
+    assert!(
+        warnings[0].contains("‖θ̂_i(0)‖ = 2.0000 > θ̄ = 1 starts outside the projection's bound;"),
+        "{}",
+        warnings[0]
+    );
+    assert!(!warnings[0].contains("λ̂"), "λ̂_i(0) = 1 is inside λ̄ = 2: {}", warnings[0]);
     assert!(warnings[0].contains("never brings an estimate inside"), "{}", warnings[0]);
     let file = load(&subsystem("{ weight_bound = 3, bounding_parameter_bound = 2 }"));
     assert!(file.warnings().is_empty(), "{:?}", file.warnings());
