@@ -8,6 +8,7 @@ use std::fmt;
 
 use resilient_anomaly::AnomalySchedule;
 use resilient_text::duration;
+use resilient_text::number::{exact, short};
 
 /// Which integrator runs the simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -261,9 +262,16 @@ impl SettingError {
     pub fn setting(&self) -> Setting {
         match self {
             SettingError::NotPositive { setting, .. } | SettingError::TooManySamples { setting, .. } => *setting,
-            SettingError::StepLongerThanHorizon { .. }
-            | SettingError::StepLongerThanDelay { .. }
-            | SettingError::TooManySteps { .. } => Setting::Dt,
+            SettingError::StepLongerThanHorizon { .. } | SettingError::StepLongerThanDelay { .. } => Setting::Dt,
+            // T / dt steps: the horizon is at fault when it alone is too long, even at the default step;
+            // otherwise the step is too short for it.
+            SettingError::TooManySteps { horizon, .. } => {
+                if horizon / IntegratorChoice::DEFAULT_DT > MAX_STEPS {
+                    Setting::Horizon
+                } else {
+                    Setting::Dt
+                }
+            }
             SettingError::ToleranceTooTight { .. } => Setting::Rtol,
             SettingError::NoSuchSubsystem { .. } | SettingError::RecordedTwice { .. } => Setting::Record,
             SettingError::TrajectoryTooLarge { .. } => Setting::Sample,
@@ -275,9 +283,9 @@ impl SettingError {
     /// fault itself (the interface puts it in front).
     pub fn describe(&self, spell: &dyn Fn(Setting) -> String) -> String {
         match *self {
-            SettingError::NotPositive { value, .. } => format!("must be a finite number > 0, got {value}"),
+            SettingError::NotPositive { value, .. } => format!("must be a finite number > 0, got {}", exact(value)),
             SettingError::StepLongerThanHorizon { dt, horizon } => {
-                format!("{dt} s is longer than the horizon {horizon} s")
+                format!("{} s is longer than the horizon {} s", exact(dt), exact(horizon))
             }
             SettingError::StepLongerThanDelay { dt, delay } => format!(
                 "{dt} s is longer than the smallest replay delay τ = {delay} s; RK4 reads x(t − τ) from completed steps \
@@ -285,7 +293,23 @@ impl SettingError {
                 spell(Setting::Dt)
             ),
             SettingError::TooManySteps { dt, steps, horizon } => {
-                format!("{dt} s gives {steps:.2e} steps over {horizon} s; the limit is 1e10")
+                let (steps, limit) = (short(steps), short(MAX_STEPS));
+                let remedy = format!("use a shorter {} or a larger {}", spell(Setting::Horizon), spell(Setting::Dt));
+                if self.setting() == Setting::Horizon {
+                    format!(
+                        "{} s at {} = {} s gives {steps} steps; the limit is {limit} ({remedy})",
+                        exact(horizon),
+                        spell(Setting::Dt),
+                        exact(dt)
+                    )
+                } else {
+                    format!(
+                        "{} s gives {steps} steps over {} = {} s; the limit is {limit} ({remedy})",
+                        exact(dt),
+                        spell(Setting::Horizon),
+                        exact(horizon)
+                    )
+                }
             }
             SettingError::ToleranceTooTight { rtol } => {
                 format!("{rtol} is below what f64 arithmetic can deliver (1e-14)")
@@ -385,5 +409,30 @@ impl SimulationSettings {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn too_many_steps_blames_the_horizon_when_it_alone_is_too_long() {
+        let key = |s: Setting| format!("`{}`", s.key());
+        let long = SettingError::TooManySteps { dt: 1e-3, steps: 1e303, horizon: 1e300 };
+        assert_eq!(long.setting(), Setting::Horizon);
+        assert_eq!(
+            long.describe(&key),
+            "1e300 s at `dt` = 0.001 s gives 1e303 steps; the limit is 1e10 (use a shorter `horizon` or a larger `dt`)"
+        );
+        // A horizon of 100 s is fine at the default step: the step of 1e-9 s is at fault.
+        let short_step = SettingError::TooManySteps { dt: 1e-9, steps: 1e11, horizon: 100.0 };
+        assert_eq!(short_step.setting(), Setting::Dt);
+        assert_eq!(
+            short_step.describe(&key),
+            "1e-9 s gives 1e11 steps over `horizon` = 100 s; the limit is 1e10 (use a shorter `horizon` or a larger `dt`)"
+        );
+        let negative = SettingError::NotPositive { setting: Setting::Horizon, value: -1e300 };
+        assert_eq!(negative.describe(&key), "must be a finite number > 0, got -1e300");
     }
 }
