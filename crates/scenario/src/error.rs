@@ -187,7 +187,31 @@ impl Source<'_> {
         current
     }
 
-    /// A TOML or serde error, with the key's closest valid name when the key is unknown.
+    /// The table a byte offset falls in ([`enclosing_table`](Self::enclosing_table)) and how many keys its header
+    /// has (`[subsystem.basis]`: 2), so that a key path can be told relative to it.
+    fn enclosing_header(&self, offset: usize) -> (Option<String>, usize) {
+        let table = self.enclosing_table(offset);
+        let depth = table.as_deref().map_or(0, |t| {
+            let name = t.trim_start_matches('[').split(']').next().unwrap_or_default();
+            name.split('.').count()
+        });
+        (table, depth)
+    }
+
+    /// The context of a value at `offset` whose key path (from the top of the file) is `keys`: the enclosing table
+    /// and the key inside it, e.g. ``[[subsystem]] 3, `gain` `` or `` `seed` `` at the top level.
+    pub fn key_context(&self, offset: usize, keys: &[String]) -> Option<String> {
+        let (table, depth) = self.enclosing_header(offset);
+        let inner = keys.get(depth.min(keys.len())..).unwrap_or_default().join(".");
+        match (table, inner.is_empty()) {
+            (table, true) => table,
+            (Some(table), false) => Some(format!("{table}, `{inner}`")),
+            (None, false) => Some(format!("`{inner}`")),
+        }
+    }
+
+    /// A TOML or serde error, with the key's closest valid name when the key is unknown, and the field named with
+    /// user-facing type words when a value has the wrong type.
     pub fn toml_error(&self, error: &toml::de::Error) -> ScenarioFileError {
         let message = error.message().trim().to_string();
         let span = error.span().unwrap_or(0..0);
@@ -219,15 +243,229 @@ impl Source<'_> {
             let word = rest.split('`').next().unwrap_or_default();
             return self.error(span, context, format!("missing key `{word}`"));
         }
-        let mut error = self.error(span.clone(), context, message.clone());
-        if message.contains("expected a sequence") {
+        if message == "duplicate key" {
+            let key = self.text.get(span.clone()).unwrap_or_default().trim().trim_matches(|c| c == '"' || c == '\'');
+            let first = self.first_definition(span.start, key);
+            let mut error = self.error(span, context, format!("duplicate key `{key}`"));
+            if let Some(line) = first {
+                error = error.with_help(format!("`{key}` is already set on line {line}; keep one of them"));
+            }
+            return error;
+        }
+        if let Some(mismatch) = TypeMismatch::parse(&message) {
+            let keys = error_keys(error);
+            let context = self.key_context(span.start, &keys).or(context);
+            let mut error = self.error(span.clone(), context, mismatch.to_string());
             let key = self.text.get(..span.start).and_then(|t| t.lines().last()).unwrap_or_default();
-            if message.contains("map") && (key.contains("subsystem") || key.contains("anomaly")) {
+            if mismatch.expected == "a list"
+                && mismatch.found == Found::Table
+                && (key.contains("subsystem") || key.contains("anomaly"))
+            {
                 error = error
                     .with_help("write `[[subsystem]]` / `[[anomaly]]` with double brackets: each is one of a list");
             }
+            return error;
         }
-        error
+        self.error(span, context, message)
+    }
+
+    /// The line of the first `key = …` of the table that holds `offset` (a duplicate key's first definition).
+    fn first_definition(&self, offset: usize, key: &str) -> Option<u32> {
+        let line_start = self.text[..offset.min(self.text.len())].rfind('\n').map_or(0, |i| i + 1);
+        let before = &self.text[..line_start];
+        let lines: Vec<&str> = before.lines().collect();
+        let header = lines.iter().rposition(|l| l.trim_start().starts_with('[')).map_or(0, |i| i + 1);
+        lines.iter().enumerate().skip(header).find_map(|(i, line)| {
+            let (name, _) = line.split_once('=')?;
+            (name.trim().trim_matches(|c| c == '"' || c == '\'') == key)
+                .then(|| u32::try_from(i + 1).unwrap_or(u32::MAX))
+        })
+    }
+
+    /// The byte ranges of the key and of the value at `path` (keys of tables, indices of arrays), as deep as the
+    /// file goes: a path that leaves the file at some step gives the ranges of the last step found, and the number
+    /// of steps found. `None` when the text is not TOML or the first key is not in it.
+    pub fn locate(&self, path: &[PathStep<'_>]) -> Option<Located> {
+        use toml::de::DeValue;
+        let root = toml::de::DeTable::parse(self.text).ok()?;
+        let mut table = Some(root.get_ref());
+        let mut array: Option<&[toml::Spanned<DeValue<'_>>]> = None;
+        let mut found: Option<Located> = None;
+        for (depth, step) in path.iter().enumerate() {
+            let next = match (step, table, array) {
+                (PathStep::Key(key), Some(table), _) => {
+                    table.iter().find(|(k, _)| k.get_ref().as_ref() == *key).map(|(k, v)| (k.span(), v))
+                }
+                (PathStep::Index(index), _, Some(items)) => items.get(*index).map(|v| (v.span(), v)),
+                _ => None,
+            };
+            let Some((key, next)) = next else { break };
+            found = Some(Located { key, value: next.span(), steps: depth + 1 });
+            (table, array) = match next.get_ref() {
+                DeValue::Table(inner) => (Some(inner), None),
+                DeValue::Array(items) => (None, Some(&items[..])),
+                _ => (None, None),
+            };
+        }
+        found
+    }
+}
+
+/// One step of a path into a TOML document: a key of a table or an index into an array.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PathStep<'a> {
+    /// A key.
+    Key(&'a str),
+    /// A 0-based index.
+    Index(usize),
+}
+
+/// Where [`Source::locate`] found a path.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Located {
+    /// The key (for an array element: the element).
+    pub key: Range<usize>,
+    /// The value.
+    pub value: Range<usize>,
+    /// How many steps of the path the file has.
+    pub steps: usize,
+}
+
+/// The key path toml records for a value's error (`subsystem.gain`), from the top of the file. toml keeps it to
+/// itself, but prints it as ``in `subsystem.gain` `` when the error has no input to quote.
+fn error_keys(error: &toml::de::Error) -> Vec<String> {
+    let mut bare = error.clone();
+    bare.set_input(None);
+    let text = bare.to_string();
+    text.lines()
+        .rev()
+        .find_map(|line| line.strip_prefix("in `").and_then(|rest| rest.strip_suffix('`')))
+        .map(|keys| keys.split('.').map(str::to_string).collect())
+        .unwrap_or_default()
+}
+
+/// A value as messages name it: `the string "2"`, `1.5`, `true`, `a list`, `a table`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Found {
+    /// A string.
+    String(String),
+    /// An integer.
+    Integer(i128),
+    /// A floating-point number.
+    Float(f64),
+    /// `true` or `false`.
+    Boolean(bool),
+    /// An array, with its length when known.
+    List(Option<usize>),
+    /// A table.
+    Table,
+    /// Anything else, as described (a date, …).
+    Other(String),
+}
+
+impl fmt::Display for Found {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Found::String(s) => write!(f, "the string {s:?}"),
+            Found::Integer(v) => write!(f, "{v}"),
+            Found::Float(v) => write!(f, "{}", resilient_text::number::exact(*v)),
+            Found::Boolean(v) => write!(f, "{v}"),
+            Found::List(None) => write!(f, "a list"),
+            Found::List(Some(n)) => write!(f, "a list of {n}"),
+            Found::Table => write!(f, "a table"),
+            Found::Other(what) => write!(f, "{what}"),
+        }
+    }
+}
+
+impl Found {
+    /// What serde's `Unexpected` printed (`string "2"`, `floating point `1.5``, `sequence`, `map`).
+    fn parse(text: &str) -> Found {
+        let quoted = |rest: &str| rest.trim().trim_matches('`').to_string();
+        if let Some(rest) = text.strip_prefix("string ") {
+            let inner = rest.strip_prefix('"').and_then(|r| r.strip_suffix('"')).unwrap_or(rest);
+            return Found::String(inner.replace("\\\"", "\"").replace("\\\\", "\\"));
+        }
+        if let Some(rest) = text.strip_prefix("integer ") {
+            if let Ok(v) = quoted(rest).parse() {
+                return Found::Integer(v);
+            }
+        }
+        if let Some(rest) = text.strip_prefix("floating point ") {
+            if let Ok(v) = quoted(rest).parse() {
+                return Found::Float(v);
+            }
+        }
+        if let Some(rest) = text.strip_prefix("boolean ") {
+            if let Ok(v) = quoted(rest).parse() {
+                return Found::Boolean(v);
+            }
+        }
+        match text {
+            "sequence" => Found::List(None),
+            "map" => Found::Table,
+            other => Found::Other(other.to_string()),
+        }
+    }
+}
+
+/// A value of the wrong type (or out of a type's range): what the field takes, in user-facing words, and what the
+/// file gives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TypeMismatch {
+    /// What the field takes: `a number`, `an integer`, `a list`, ….
+    pub expected: String,
+    /// What the file gives.
+    pub found: Found,
+}
+
+impl fmt::Display for TypeMismatch {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "expected {}, got {}", self.expected, self.found)
+    }
+}
+
+impl TypeMismatch {
+    /// A mismatch of a value checked after the file is read.
+    pub fn new(expected: impl Into<String>, found: Found) -> Self {
+        Self { expected: expected.into(), found }
+    }
+
+    /// serde's `invalid type: …, expected …`, `invalid value: …, expected …` or `invalid length N, expected …`,
+    /// with Rust's type names (`f64`, `i64`, `u64`, `a sequence`) put in user-facing words.
+    pub fn parse(message: &str) -> Option<Self> {
+        let (found, expected) = if let Some(rest) =
+            message.strip_prefix("invalid type: ").or_else(|| message.strip_prefix("invalid value: "))
+        {
+            let (found, expected) = rest.split_once(", expected ")?;
+            (Found::parse(found), expected)
+        } else {
+            let rest = message.strip_prefix("invalid length ")?;
+            let (length, expected) = rest.split_once(", expected ")?;
+            (Found::List(length.parse().ok()), expected)
+        };
+        Some(Self { expected: user_type_words(expected), found })
+    }
+}
+
+/// Rust's and serde's names of what a value should be, as a user reads them.
+pub fn user_type_words(expected: &str) -> String {
+    match expected {
+        "f64" | "f32" => "a number".into(),
+        "i64" | "i32" | "i16" | "i8" | "isize" | "i128" => "an integer".into(),
+        "u64" | "u32" | "u16" | "u8" | "usize" | "u128" => "a non-negative integer".into(),
+        "a sequence" => "a list".into(),
+        "a boolean" => "true or false".into(),
+        "a map" => "a table".into(),
+        other => {
+            if let Some(n) = other.strip_prefix("an array of length ") {
+                format!("a list of {n} values")
+            } else if other.starts_with("struct ") {
+                "a table".into()
+            } else {
+                other.to_string()
+            }
+        }
     }
 }
 
@@ -290,5 +528,57 @@ mod tests {
         assert_eq!(source.enclosing_table(text.len()).as_deref(), Some("[simulation]"));
         assert_eq!(source.enclosing_table(0), None, "a header line belongs to the top level");
         assert_eq!(source.enclosing_table(text.find("simulation").unwrap()), None);
+    }
+
+    #[test]
+    fn type_errors_name_the_field_in_user_words() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Table {
+            gain: Option<f64>,
+            order: Option<i64>,
+            seed: Option<u64>,
+            state: Option<Vec<f64>>,
+            pair: Option<[f64; 2]>,
+        }
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct File {
+            t: Option<Table>,
+            seed: Option<u64>,
+        }
+        for (text, expected) in [
+            ("[t]\ngain = \"2\"\n", "f:2:8: [t], `gain`: expected a number, got the string \"2\""),
+            ("[t]\norder = 1.5\n", "f:2:9: [t], `order`: expected an integer, got 1.5"),
+            ("seed = -1\n", "f:1:8: `seed`: expected a non-negative integer, got -1"),
+            ("[t]\nstate = \"2\"\n", "f:2:9: [t], `state`: expected a list, got the string \"2\""),
+            ("[t]\nstate = [1, true]\n", "f:2:13: [t], `state`: expected a number, got true"),
+            ("[t]\npair = [1]\n", "f:2:8: [t], `pair`: expected a list of 2 values, got a list of 1"),
+            ("t = { gain = [1] }\n", "f:1:14: `t.gain`: expected a number, got a list"),
+        ] {
+            let source = Source { file: "f", text };
+            let error = toml::from_str::<File>(text).unwrap_err();
+            let message = source.toml_error(&error).to_string();
+            assert!(message.starts_with(expected), "{text}: {message}");
+        }
+    }
+
+    #[test]
+    fn paths_are_located_as_deep_as_the_file_goes() {
+        let text = "base = \"x\"\n[grid]\ndelay = [0.1, -0.2]\nduration = { from = 1, to = 2 }\n";
+        let source = Source { file: "f", text };
+        let at = |path: &[PathStep]| source.locate(path).map(|l| (source.location(l.value.start), l.steps));
+        let location = |line, column| Location { line, column };
+        assert_eq!(at(&[PathStep::Key("base")]), Some((location(1, 8), 1)));
+        assert_eq!(
+            at(&[PathStep::Key("grid"), PathStep::Key("delay"), PathStep::Index(1)]),
+            Some((location(3, 15), 3))
+        );
+        // A key the range does not have: the range itself.
+        assert_eq!(
+            at(&[PathStep::Key("grid"), PathStep::Key("duration"), PathStep::Key("step")]),
+            Some((location(4, 12), 2))
+        );
+        assert_eq!(at(&[PathStep::Key("random")]), None);
     }
 }

@@ -9,6 +9,8 @@ use serde::Deserialize;
 use serde::de::{self, MapAccess, SeqAccess, Visitor};
 use toml::Spanned;
 
+use crate::error::Found;
+
 /// A number with its position.
 pub type Number = Spanned<f64>;
 
@@ -38,7 +40,7 @@ pub struct RawFile {
 pub struct RawSubsystem {
     pub name: Option<Spanned<String>>,
     pub order: Option<Spanned<i64>>,
-    pub initial_state: Option<Spanned<Vec<Number>>>,
+    pub initial_state: Option<Spanned<NumberList>>,
     pub parameters: Option<Parameters>,
     pub gain: Option<Number>,
     pub nominal: Option<Spanned<String>>,
@@ -60,7 +62,7 @@ pub struct RawSubsystem {
 pub struct RawBasis {
     pub count: Option<Spanned<i64>>,
     pub width: Option<Number>,
-    pub range: Option<Spanned<Vec<Number>>>,
+    pub range: Option<Spanned<NumberList>>,
     pub layout: Option<Spanned<String>>,
 }
 
@@ -82,7 +84,7 @@ pub struct RawProjection {
 pub struct RawAnomaly {
     pub kind: Option<Spanned<String>>,
     pub start: Option<Number>,
-    pub starts: Option<Spanned<Vec<Number>>>,
+    pub starts: Option<Spanned<NumberList>>,
     pub first_start: Option<Number>,
     pub count: Option<Spanned<i64>>,
     pub resting_time: Option<Number>,
@@ -166,8 +168,8 @@ pub enum RawValue {
     Float(f64),
     /// An array, with each element's position.
     Array(Vec<Spanned<RawValue>>),
-    /// Any other value, as a type error names it (`string "a"`, `boolean `true``, `map`).
-    Other(String),
+    /// Any other value, as a type error names it (`the string "a"`, `true`, `a table`).
+    Other(Found),
 }
 
 impl<'de> Deserialize<'de> for RawValue {
@@ -188,10 +190,10 @@ impl<'de> Deserialize<'de> for RawValue {
                 Ok(RawValue::Float(v))
             }
             fn visit_bool<E: de::Error>(self, v: bool) -> Result<RawValue, E> {
-                Ok(RawValue::Other(de::Unexpected::Bool(v).to_string()))
+                Ok(RawValue::Other(Found::Boolean(v)))
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<RawValue, E> {
-                Ok(RawValue::Other(de::Unexpected::Str(v).to_string()))
+                Ok(RawValue::Other(Found::String(v.to_string())))
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<RawValue, A::Error> {
                 let mut values = Vec::new();
@@ -202,7 +204,7 @@ impl<'de> Deserialize<'de> for RawValue {
             }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawValue, A::Error> {
                 while map.next_entry::<de::IgnoredAny, de::IgnoredAny>()?.is_some() {}
-                Ok(RawValue::Other(de::Unexpected::Map.to_string()))
+                Ok(RawValue::Other(Found::Table))
             }
         }
         deserializer.deserialize_any(ValueVisitor)
@@ -232,6 +234,37 @@ pub struct RawOutput {
     pub weights: Option<Spanned<bool>>,
 }
 
+/// A list of numbers, each with its position (a type error reads "expected a list of numbers").
+#[derive(Debug, Clone, Default)]
+pub struct NumberList(pub Vec<Number>);
+
+impl std::ops::Deref for NumberList {
+    type Target = Vec<Number>;
+    fn deref(&self) -> &Vec<Number> {
+        &self.0
+    }
+}
+
+impl<'de> Deserialize<'de> for NumberList {
+    fn deserialize<D: de::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct ListVisitor;
+        impl<'de> Visitor<'de> for ListVisitor {
+            type Value = NumberList;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a list of numbers")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<NumberList, A::Error> {
+                let mut values = Vec::new();
+                while let Some(value) = seq.next_element::<Number>()? {
+                    values.push(value);
+                }
+                Ok(NumberList(values))
+            }
+        }
+        deserializer.deserialize_seq(ListVisitor)
+    }
+}
+
 /// One number for every entry, or one per entry.
 #[derive(Debug, Clone)]
 pub enum Numbers {
@@ -247,7 +280,7 @@ impl<'de> Deserialize<'de> for Numbers {
         impl<'de> Visitor<'de> for NumbersVisitor {
             type Value = Numbers;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a number or an array of numbers")
+                f.write_str("a number or a list of numbers")
             }
             fn visit_f64<E: de::Error>(self, v: f64) -> Result<Numbers, E> {
                 Ok(Numbers::Scalar(v))
@@ -349,13 +382,13 @@ impl<'de> Deserialize<'de> for RawChannels {
         impl<'de> Visitor<'de> for ChannelsVisitor {
             type Value = RawChannels;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("\"all\" or an array of subsystem names and 1-based numbers")
+                f.write_str("\"all\" or a list of subsystem names and 1-based numbers")
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<RawChannels, E> {
                 if v == "all" {
                     Ok(RawChannels::All)
                 } else {
-                    Err(E::custom(format!("channels = \"{v}\": write \"all\" or an array, e.g. [\"{v}\"] or [1, 3]")))
+                    Err(E::custom(format!("channels = \"{v}\": write \"all\" or a list, e.g. [\"{v}\"] or [1, 3]")))
                 }
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<RawChannels, A::Error> {

@@ -7,20 +7,21 @@ use resilient_anomaly::descriptor::MAX_SEED;
 use resilient_anomaly::{
     AnomalyKind, ComponentValues, KindDescriptor, KindParameters, ParameterShape, ParameterValue, registry,
 };
-use serde::de::Unexpected;
 use toml::Spanned;
 
 use super::{Builder, Result, span};
+use crate::error::{Found, TypeMismatch};
 use crate::raw::{Number, RawAnomaly, RawValue};
 
-/// How a type error names a value (`floating point `1.5``, `sequence`, `string "a"`).
-fn describe(value: &RawValue) -> String {
-    match value {
-        RawValue::Integer(v) => Unexpected::Signed(*v).to_string(),
-        RawValue::Float(v) => Unexpected::Float(*v).to_string(),
-        RawValue::Array(_) => Unexpected::Seq.to_string(),
-        RawValue::Other(what) => what.clone(),
-    }
+/// "expected …, got …" for a value of the wrong type.
+fn mismatch(expected: &str, value: &RawValue) -> String {
+    let found = match value {
+        RawValue::Integer(v) => Found::Integer(i128::from(*v)),
+        RawValue::Float(v) => Found::Float(*v),
+        RawValue::Array(items) => Found::List(Some(items.len())),
+        RawValue::Other(found) => found.clone(),
+    };
+    TypeMismatch::new(expected, found).to_string()
 }
 
 impl Builder<'_> {
@@ -105,11 +106,7 @@ impl Builder<'_> {
                     format!("must be at most 2^53 = {MAX_SEED} (summaries record it exactly), got {seed}"),
                 )),
                 RawValue::Integer(seed) => Err(self.error(span(value), context, format!("must be ≥ 0, got {seed}"))),
-                other => Err(self.error(
-                    span(value),
-                    context,
-                    format!("invalid type: {}, expected a whole number", describe(other)),
-                )),
+                other => Err(self.error(span(value), context, mismatch("an integer", other))),
             },
         }
     }
@@ -119,9 +116,7 @@ impl Builder<'_> {
         match value.get_ref() {
             RawValue::Integer(v) => Ok(Spanned::new(span(value), *v as f64)),
             RawValue::Float(v) => Ok(Spanned::new(span(value), *v)),
-            other => {
-                Err(self.error(span(value), context, format!("invalid type: {}, expected a number", describe(other))))
-            }
+            other => Err(self.error(span(value), context, mismatch("a number", other))),
         }
     }
 
@@ -132,12 +127,8 @@ impl Builder<'_> {
                 list.iter().map(|n| self.finite(&self.number(n, context)?, context)).collect::<Result<Vec<_>>>()?
             }
             RawValue::Integer(_) | RawValue::Float(_) => vec![self.finite(&self.number(value, context)?, context)?],
-            RawValue::Other(what) => {
-                return Err(self.error(
-                    span(value),
-                    context,
-                    format!("invalid type: {what}, expected a number or an array of numbers"),
-                ));
+            other @ RawValue::Other(_) => {
+                return Err(self.error(span(value), context, mismatch("a number or a list of numbers", other)));
             }
         };
         if numbers.is_empty() {

@@ -13,6 +13,7 @@ use std::ops::Range;
 
 use resilient_anomaly::{AnomalySchedule, ReplayMode};
 use resilient_simulation::ScenarioParameters;
+use resilient_text::number::exact;
 use toml::Spanned;
 
 use crate::ScenarioFile;
@@ -68,18 +69,18 @@ impl Builder<'_> {
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(self.error(span(value), context, format!("must be a finite number, got {v}")))
+            Err(self.error(span(value), context, format!("must be a finite number, got {}", exact(v))))
         }
     }
 
     fn positive(&self, value: &Number, context: &str) -> Result<f64> {
         let v = self.finite(value, context)?;
-        if v > 0.0 { Ok(v) } else { Err(self.error(span(value), context, format!("must be > 0, got {v}"))) }
+        if v > 0.0 { Ok(v) } else { Err(self.error(span(value), context, format!("must be > 0, got {}", exact(v)))) }
     }
 
     fn non_negative(&self, value: &Number, context: &str) -> Result<f64> {
         let v = self.finite(value, context)?;
-        if v >= 0.0 { Ok(v) } else { Err(self.error(span(value), context, format!("must be ≥ 0, got {v}"))) }
+        if v >= 0.0 { Ok(v) } else { Err(self.error(span(value), context, format!("must be ≥ 0, got {}", exact(v)))) }
     }
 
     fn keyword<'k>(&self, value: &Spanned<String>, context: &str, allowed: &[&'k str]) -> Result<&'k str> {

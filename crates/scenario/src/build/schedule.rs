@@ -102,7 +102,7 @@ impl Builder<'_> {
                         "is empty: an anomaly block needs at least one window",
                     ));
                 }
-                for start in list.get_ref() {
+                for start in list.get_ref().iter() {
                     starts.push((self.non_negative(start, &here("starts"))?, span(start)));
                 }
             }

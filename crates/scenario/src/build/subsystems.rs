@@ -172,7 +172,7 @@ impl Builder<'_> {
                     format!("has {} values for a subsystem of order {order}", state.get_ref().len()),
                 ));
             }
-            for value in state.get_ref() {
+            for value in state.get_ref().iter() {
                 initial_state.push(self.finite(value, &context)?);
             }
 
