@@ -17,6 +17,7 @@ use resilient_anomaly::{AnomalySchedule, AnomalyWindow, ReplayMode, splitmix64};
 use resilient_controller::ControllerSettings;
 use resilient_model::{NetworkBuilder, SubsystemDynamics};
 use resilient_simulation::{ClosedLoopSystem, Scenario, ScenarioParameters, SimulationSettings};
+use resilient_text::suggest::closest;
 
 use crate::paper::{DELAY, GAINS, INITIAL_STATE, LENGTHS, MASSES, UNCERTAINTIES};
 use crate::pendulum::{Coupling, Pendulum};
@@ -76,6 +77,9 @@ impl Draws {
     }
 }
 
+/// The options a network name may end with (`:attacked=F`, `:seed=S`).
+const OPTIONS: [&str; 2] = ["attacked", "seed"];
+
 impl NetworkSpec {
     /// Parses `ring:N`, `grid:RxC`, `random:N:DEGREE` with optional `:attacked=F`, `:seed=S`.
     pub fn parse(text: &str) -> Result<Self, String> {
@@ -84,15 +88,27 @@ impl NetworkSpec {
         let mut positional = Vec::new();
         let (mut attacked_fraction, mut seed) = (0.1, 1u64);
         for part in parts {
-            if let Some(value) = part.strip_prefix("attacked=") {
-                attacked_fraction = value.parse().map_err(|_| format!("`attacked={value}` is not a number"))?;
-            } else if let Some(value) = part.strip_prefix("seed=") {
-                seed = value.parse().map_err(|_| format!("`seed={value}` is not a non-negative integer"))?;
-            } else {
-                positional.push(part);
+            match part.split_once('=') {
+                Some(("attacked", value)) => {
+                    attacked_fraction = value.parse().map_err(|_| format!("`attacked={value}` is not a number"))?;
+                }
+                Some(("seed", value)) => {
+                    seed = value.parse().map_err(|_| format!("`seed={value}` is not a non-negative integer"))?;
+                }
+                Some((option, _)) => {
+                    let hint = closest(option, &OPTIONS).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+                    return Err(format!(
+                        "unknown option `{option}`{hint}; the options are :attacked=F (the fraction of channels \
+                         attacked) and :seed=S"
+                    ));
+                }
+                None => positional.push(part),
             }
         }
         let count = |text: &str, what: &str| -> Result<usize, String> {
+            if text.is_empty() {
+                return Err(format!("{what} is missing"));
+            }
             text.parse::<usize>().map_err(|_| format!("{what} `{text}` is not a positive integer"))
         };
         let (topology, subsystems) = match (kind, positional.as_slice()) {
@@ -100,7 +116,11 @@ impl NetworkSpec {
             ("grid", [size]) => {
                 let (rows, columns) =
                     size.split_once('x').ok_or_else(|| format!("grid size `{size}` must look like 30x40"))?;
-                let (rows, columns) = (count(rows, "the number of rows")?, count(columns, "the number of columns")?);
+                let size = |text: &str, what: &str| {
+                    count(text, what)
+                        .map_err(|e| format!("{e} in the grid size `{size}` (write ROWSxCOLUMNS, e.g. 30x40)"))
+                };
+                let (rows, columns) = (size(rows, "the number of rows")?, size(columns, "the number of columns")?);
                 (Topology::Grid { rows, columns }, rows.saturating_mul(columns))
             }
             ("random", [n, degree]) => {
@@ -109,10 +129,9 @@ impl NetworkSpec {
                 (Topology::Random { mean_degree }, count(n, "the number of subsystems")?)
             }
             _ => {
-                return Err(format!(
-                    "`network:{text}`: expected network:ring:N, network:grid:RxC or network:random:N:DEGREE \
-                     (optionally followed by :attacked=F and :seed=S)"
-                ));
+                return Err("expected network:ring:N, network:grid:RxC or network:random:N:DEGREE (optionally \
+                            followed by :attacked=F and :seed=S)"
+                    .to_string());
             }
         };
         let spec = Self { topology, subsystems, attacked_fraction, seed };
@@ -314,6 +333,22 @@ mod tests {
         ] {
             let error = NetworkSpec::parse(text).unwrap_err();
             assert!(error.contains(fragment), "{text}: {error}");
+        }
+        for (text, message) in [
+            (
+                "ring:20:atacked=0.5",
+                "unknown option `atacked` (did you mean `attacked`?); the options are :attacked=F (the fraction of \
+                 channels attacked) and :seed=S",
+            ),
+            ("ring:20:sede=3", "unknown option `sede` (did you mean `seed`?); the options are"),
+            ("grid:3x", "the number of columns is missing in the grid size `3x` (write ROWSxCOLUMNS, e.g. 30x40)"),
+            ("grid:x3", "the number of rows is missing in the grid size `x3`"),
+            ("grid:3xa", "the number of columns `a` is not a positive integer in the grid size `3xa`"),
+            ("star:10", "expected network:ring:N,"),
+        ] {
+            let error = NetworkSpec::parse(text).unwrap_err();
+            assert!(error.starts_with(message), "{text}: {error}");
+            assert!(!error.contains(text), "the name is not repeated (the caller gives it): {error}");
         }
     }
 }
