@@ -58,16 +58,22 @@ pub fn map_plan(base: Scenario, x: &MapAxis, y: &MapAxis, targets: Targets) -> R
             return Err(SweepError::Field {
                 field: format!("map.{name}"),
                 message: "a map axis is start, duration, resting, delay or magnitude".into(),
+                within: Vec::new(),
             });
         }
         if axis.values.windows(2).any(|p| p[1] <= p[0]) {
-            return Err(SweepError::Field { field: format!("map.{name}"), message: "values must increase".into() });
+            return Err(SweepError::Field {
+                field: format!("map.{name}"),
+                message: "values must increase".into(),
+                within: Vec::new(),
+            });
         }
     }
     if x.parameter == y.parameter {
         return Err(SweepError::Field {
             field: "map".into(),
             message: format!("both axes vary `{}`; choose two different parameters", x.parameter.keyword()),
+            within: Vec::new(),
         });
     }
     let axis = |a: &MapAxis| Axis { parameter: a.parameter, values: AxisValues::Seconds(a.values.clone()) };

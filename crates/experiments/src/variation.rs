@@ -90,6 +90,20 @@ pub enum VariationError {
     Scenario(#[from] resilient_simulation::ScenarioError),
 }
 
+impl VariationError {
+    /// The schedule parameter whose change failed (its keyword: `duration`, `resting`, …), when one is at fault.
+    pub fn parameter(&self) -> Option<&'static str> {
+        match self {
+            VariationError::NoSuchWindow { parameter, .. } => Some(parameter),
+            VariationError::NoRestingTime { .. } => Some("resting"),
+            VariationError::NotReplay { .. } | VariationError::NoReplayWindow => Some("delay"),
+            VariationError::NoMagnitude { .. } | VariationError::NoMagnitudeWindow => Some("magnitude"),
+            VariationError::ZeroWindows | VariationError::CannotExtend { .. } => Some("windows"),
+            VariationError::NoWindows(_) | VariationError::Schedule(_) | VariationError::Scenario(_) => None,
+        }
+    }
+}
+
 /// Changes to a base schedule, applied in a fixed order: the number of windows, the start, the durations, the
 /// resting times, the delays, the channels (the order of [`ScheduleParameter::ALL`](resilient_anomaly::ScheduleParameter::ALL)).
 ///

@@ -266,6 +266,8 @@ impl Source<'_> {
             }
             return error;
         }
+        // Any other error of a value (a type's own check): at the value, with its key.
+        let context = self.key_context(span.start, &error_keys(error)).or(context);
         self.error(span, context, message)
     }
 

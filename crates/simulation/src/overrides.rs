@@ -154,7 +154,7 @@ impl OverrideError {
     pub fn describe(&self, spell: &dyn Fn(Override) -> String) -> String {
         match self {
             OverrideError::NotPositive { field, value } => {
-                format!("{} must be a finite number > 0, got {value}", spell(*field))
+                format!("{} must be a finite number > 0, got {}", spell(*field), resilient_text::number::exact(*value))
             }
             OverrideError::StepWithDp5 => format!(
                 "{} applies to the rk4 integrator; dp5 takes {} and {}",

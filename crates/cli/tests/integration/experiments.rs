@@ -184,9 +184,9 @@ fn a_sweep_over_a_bad_range_is_rejected_before_any_run_starts() {
     assert!(!out_dir.exists(), "nothing is written");
     for (body, fragment) in [
         ("[grid]\ndelay = [0.0005]\n", "longer than the smallest replay delay"),
-        ("[grid]\nduration = [-1]\n", "grid.duration: durations must be finite and > 0"),
-        ("[grid]\nduration = [1]\n[settings]\ndt = -1\n", "[settings]: `dt` must be a finite number > 0"),
-        ("[grid]\nwindow = [1]\n", "unknown field `window`"),
+        ("[grid]\nduration = [-1]\n", "bad.toml:3:13: [grid], `duration`: durations must be finite and > 0, got -1"),
+        ("[grid]\nduration = [1]\n[settings]\ndt = -1\n", "bad.toml:5:6: [settings]: `dt` must be a finite number > 0"),
+        ("[grid]\nwindow = [1]\n", "bad.toml:3:1: [grid]: unknown key `window`"),
     ] {
         std::fs::write(&file, format!("base = \"paper:bounded-duration\"\n{body}")).unwrap();
         let out = resilient(&["sweep", path(&file), "--out", path(&out_dir)]);

@@ -96,7 +96,7 @@ fn a_sweep_sets_the_law_in_its_settings_and_names_a_bad_one() {
     let out = resilient(&["sweep", path(&bad), "--out", path(&dir.path().join("bad-out"))]);
     assert_eq!(out.status.code(), Some(2));
     let stderr = text(&out.stderr);
-    assert!(stderr.contains("[settings] robust") && stderr.contains("sgn"), "{stderr}");
+    assert!(stderr.contains("bad.toml:3:10: [settings], `robust`: ") && stderr.contains("sgn"), "{stderr}");
 }
 
 /// Two integrators on one smooth law: DP5 (rtol 1e-8) and RK4 at the paper's dt = 1e-3 agree on the MSEs of the

@@ -20,18 +20,21 @@ use serde::Deserialize;
 
 use resilient_simulation::{OverrideWords, Overrides, WordError};
 
-use super::{Axis, AxisValues, Design, Distribution, SweepError, Targets, field};
+use super::{Axis, AxisValues, Design, Distribution, Part, SweepError, Targets, field, field_at};
 use resilient_anomaly::{ScheduleParameter, Target};
+use resilient_scenario::ScenarioFileError;
+use resilient_scenario::error::Source;
+use resilient_text::number::exact;
 
 /// The base scenario's settings changed by `[settings]` ([`OverrideWords`]), with a wrong word named by its key.
 fn settings_overrides(words: &OverrideWords) -> Result<Overrides, SweepError> {
     words.parse().map_err(|error| match error {
         WordError::NotAChoice { key, value, choices } => {
-            field(format!("[settings] {key}"), format!("must be {choices}, got `{value}`"))
+            field(format!("settings.{key}"), format!("must be {choices}, got `{value}`"))
         }
-        WordError::RobustLaw { message, .. } => field("[settings] robust", message),
+        WordError::RobustLaw { message, .. } => field("settings.robust", message),
         WordError::MemoryLimitTooSmall { bytes } => {
-            field("[settings] max_memory", format!("must be at least 1000 bytes (1 kB), got {bytes}"))
+            field("settings.max_memory", format!("must be at least 1000 bytes (1 kB), got {bytes}"))
         }
     })
 }
@@ -295,16 +298,26 @@ impl Values {
         match self {
             Values::List(values) => Ok(values.clone()),
             Values::Range(RangeSpec { from, to, step, count }) => {
+                let (a, b) = (exact(*from), exact(*to));
                 if !from.is_finite() || !to.is_finite() {
-                    return Err(field(name, format!("`from` and `to` must be finite, got {from} and {to}")));
+                    let at = if from.is_finite() { "to" } else { "from" };
+                    return Err(field_at(
+                        name,
+                        vec![Part::Key(at)],
+                        format!("`from` and `to` must be finite, got {a} and {b}"),
+                    ));
                 }
                 if from > to {
-                    return Err(field(name, format!("the range from {from} to {to} is empty (`from` > `to`)")));
+                    return Err(field(name, format!("the range from {a} to {b} is empty (`from` > `to`)")));
                 }
                 match (step, count) {
                     (Some(step), None) => {
                         if !step.is_finite() || *step <= 0.0 {
-                            return Err(field(name, format!("`step` must be a finite number > 0, got {step}")));
+                            return Err(field_at(
+                                name,
+                                vec![Part::Key("step")],
+                                format!("`step` must be a finite number > 0, got {}", exact(*step)),
+                            ));
                         }
                         let intervals = ((to - from) / step * (1.0 + 1e-12) + 1e-9).floor();
                         if intervals + 1.0 > MAX_VALUES as f64 {
@@ -314,8 +327,9 @@ impl Values {
                     }
                     (None, Some(count)) => {
                         if *count == 0 || *count > MAX_VALUES {
-                            return Err(field(
+                            return Err(field_at(
                                 name,
+                                vec![Part::Key("count")],
                                 format!("`count` must be between 1 and {MAX_VALUES}, got {count}"),
                             ));
                         }
@@ -323,7 +337,7 @@ impl Values {
                             return if from == to {
                                 Ok(vec![*from])
                             } else {
-                                Err(field(name, "`count = 1` needs `from` = `to`"))
+                                Err(field_at(name, vec![Part::Key("count")], "`count = 1` needs `from` = `to`"))
                             };
                         }
                         let span = to - from;
@@ -350,12 +364,17 @@ fn target(name: &str, spec: &Option<TargetSpec>, parameter: ScheduleParameter) -
     }
 }
 
-fn zero_based(name: &str, sets: &[Vec<usize>]) -> Result<Vec<Vec<usize>>, SweepError> {
+fn zero_based(name: &str, under: &[Part], sets: &[Vec<usize>]) -> Result<Vec<Vec<usize>>, SweepError> {
     sets.iter()
-        .map(|set| {
+        .enumerate()
+        .map(|(i, set)| {
             set.iter()
-                .map(|&c| {
-                    c.checked_sub(1).ok_or_else(|| field(name, "channels are numbered from 1, got 0".to_string()))
+                .enumerate()
+                .map(|(k, &c)| {
+                    c.checked_sub(1).ok_or_else(|| {
+                        let within = under.iter().cloned().chain([Part::Index(i), Part::Index(k)]).collect();
+                        field_at(name, within, "channels are numbered from 1, got 0")
+                    })
                 })
                 .collect()
         })
@@ -363,9 +382,15 @@ fn zero_based(name: &str, sets: &[Vec<usize>]) -> Result<Vec<Vec<usize>>, SweepE
 }
 
 impl SweepFile {
-    /// Parses a sweep file; errors carry TOML's line and column.
-    pub fn parse(text: &str) -> Result<Self, String> {
-        toml::from_str(text).map_err(|e| e.to_string())
+    /// Parses a sweep file; an error names the line and column, the table and key, as a scenario file's does
+    /// (the file is called "sweep file" in it; [`parse_named`](Self::parse_named) gives it its name).
+    pub fn parse(text: &str) -> Result<Self, ScenarioFileError> {
+        Self::parse_named(text, "sweep file")
+    }
+
+    /// [`parse`](Self::parse) of the file named `file` in messages.
+    pub fn parse_named(text: &str, file: &str) -> Result<Self, ScenarioFileError> {
+        toml::from_str(text).map_err(|e| Source { file, text }.toml_error(&e))
     }
 
     /// The design and the targets the file describes (values checked by [`SweepPlan::new`](super::SweepPlan::new)).
@@ -410,7 +435,7 @@ impl SweepFile {
                     }
                 }
                 if let Some(sets) = &grid.channels {
-                    let sets = zero_based("grid.channels", sets)?;
+                    let sets = zero_based("grid.channels", &[], sets)?;
                     axes.push(Axis { parameter: ScheduleParameter::Channels, values: AxisValues::Channels(sets) });
                 }
                 Ok((Design::Grid(axes), targets))
@@ -459,9 +484,11 @@ impl SweepFile {
                     distributions.push((
                         ScheduleParameter::Channels,
                         match channels {
-                            ChannelDistribution::Choice(sets) => {
-                                Distribution::ChannelChoice(zero_based("random.channels", sets)?)
-                            }
+                            ChannelDistribution::Choice(sets) => Distribution::ChannelChoice(zero_based(
+                                "random.channels",
+                                &[Part::Key("choice")],
+                                sets,
+                            )?),
                             ChannelDistribution::Subsets([low, high]) => Distribution::Subsets(*low, *high),
                         },
                     ));
@@ -546,20 +573,31 @@ mod tests {
             }
         );
         for (text, fragment) in [
-            ("duration = \"abc\"", "expected a list of numbers like [0.5, 0.6] or a range"),
-            ("duration = { from = 1, to = 2, stp = 0.1 }", "unknown key `stp`"),
-            ("duration = [0.5, \"x\"]", "expected a number, got string"),
-            ("windows = { from = 1 }", "a range needs `to`"),
-            ("duration_window = 1.5", "expected \"all\" or a window number"),
+            ("duration = \"abc\"", "[grid], `duration`: expected a list of numbers like [0.5, 0.6] or a range"),
+            ("duration = { from = 1, to = 2, stp = 0.1 }", "[grid], `duration`: unknown key `stp`"),
+            ("duration = [0.5, \"x\"]", "[grid], `duration`: expected a number, got string"),
+            ("windows = { from = 1 }", "[grid], `windows`: a range needs `to`"),
+            ("duration_window = 1.5", "[grid], `duration_window`: expected \"all\" or a window number"),
         ] {
-            let err = SweepFile::parse(&format!("base = \"x\"\n[grid]\n{text}\n")).unwrap_err();
-            assert!(err.contains(fragment) && err.contains("line 3"), "{err}");
+            let err = SweepFile::parse_named(&format!("base = \"x\"\n[grid]\n{text}\n"), "s.toml").unwrap_err();
+            assert_eq!(err.location.map(|l| l.line), Some(3), "{err}");
+            assert!(err.to_string().starts_with("s.toml:3:") && err.to_string().contains(fragment), "{err}");
         }
-        let err = SweepFile::parse("base = \"x\"\n[grid]\ndurations = [1]\n").unwrap_err();
-        assert!(err.contains("unknown field `durations`"), "{err}");
+        let err = SweepFile::parse_named("base = \"x\"\n[grid]\ndurations = [1]\n", "s.toml").unwrap_err().to_string();
+        assert!(err.starts_with("s.toml:3:1: [grid]: unknown key `durations`"), "{err}");
+        assert!(err.contains("= help: did you mean `duration`?"), "{err}");
+        let err = SweepFile::parse_named("base = \"x\"\nseed = -1\n", "s.toml").unwrap_err().to_string();
+        assert!(err.starts_with("s.toml:2:8: `seed`: expected a non-negative integer, got -1"), "{err}");
         let both = SweepFile::parse("base = \"x\"\n[grid]\nduration = [1]\n[random]\nruns = 1\n").unwrap();
         assert!(both.design().unwrap_err().to_string().contains("not both"));
         let bad = SweepFile::parse("base = \"x\"\n[grid]\nduration_window = \"first\"\nduration = [1]\n").unwrap();
         assert!(bad.design().unwrap_err().to_string().contains("grid.duration_window: must be \"all\""));
+        // Each error says which part of a value is at fault.
+        let r = Values::Range(RangeSpec { from: 0.0, to: 1.0, step: Some(0.0), count: None });
+        let SweepError::Field { within, .. } = r.expand("grid.duration").unwrap_err() else { panic!() };
+        assert_eq!(within, vec![Part::Key("step")]);
+        let zero = SweepFile::parse("base = \"x\"\n[grid]\nchannels = [[1, 2], [3, 0]]\n").unwrap();
+        let SweepError::Field { field, within, .. } = zero.design().unwrap_err() else { panic!() };
+        assert_eq!((field.as_str(), within), ("grid.channels", vec![Part::Index(1), Part::Index(1)]));
     }
 }

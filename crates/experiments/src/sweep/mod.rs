@@ -19,6 +19,7 @@ use resilient_simulation::{Scenario, simulate};
 
 use crate::variation::{ScheduleChange, VariationError, channels_text};
 use resilient_anomaly::{ScheduleParameter, Target};
+use resilient_text::number::exact;
 
 pub use file::SweepFile;
 pub use load::{LoadedSweep, SweepLoadError, from_text, load};
@@ -41,10 +42,13 @@ pub enum SweepError {
     /// A field of the sweep is out of range.
     #[error("{field}: {message}")]
     Field {
-        /// The field (`grid.duration`, `random.runs`, …).
+        /// The field (`grid.duration`, `random.runs`, `settings.omega`, …).
         field: String,
         /// What is wrong.
         message: String,
+        /// Where in the field's value, when one element or key of it is at fault (`[Index(1)]`: its second
+        /// element; `[Key("step")]`: the `step` of a range).
+        within: Vec<Part>,
     },
     /// Some runs cannot be made (their schedule or settings are invalid): nothing has run.
     #[error(
@@ -61,6 +65,9 @@ pub enum SweepError {
         point: String,
         /// Why.
         message: String,
+        /// The parameter whose change failed (`duration`, `resting`, …), when the schedule change itself failed
+        /// (a window target that does not exist); none when the changed schedule is invalid.
+        parameter: Option<&'static str>,
     },
     /// The sweep was stopped before all its runs were done ([`Progress::cancelled`]).
     #[error("the sweep was cancelled")]
@@ -77,8 +84,22 @@ pub enum SweepError {
     },
 }
 
+/// A part of a field's value: a key of its table or an element of its list.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Part {
+    /// A key.
+    Key(&'static str),
+    /// A 0-based element.
+    Index(usize),
+}
+
 fn field(field: impl Into<String>, message: impl Into<String>) -> SweepError {
-    SweepError::Field { field: field.into(), message: message.into() }
+    SweepError::Field { field: field.into(), message: message.into(), within: Vec::new() }
+}
+
+/// [`field`] with the part of its value at fault.
+fn field_at(field: impl Into<String>, within: Vec<Part>, message: impl Into<String>) -> SweepError {
+    SweepError::Field { field: field.into(), message: message.into(), within }
 }
 
 /// The values one parameter takes.
@@ -430,24 +451,25 @@ impl SweepPlan {
 
     fn preflight(&self) -> Result<(), SweepError> {
         let channel_count = self.subsystems();
-        let check = |run: usize| -> Option<(RunPoint, String)> {
+        let check = |run: usize| -> Option<(RunPoint, String, Option<&'static str>)> {
             let point = self.point(run);
             let result = self
                 .change(&point)
                 .apply(self.base.schedule(), channel_count)
-                .map_err(|e| e.to_string())
-                .and_then(|schedule| self.base.check_schedule(&schedule).map_err(|e| e.to_string()));
-            result.err().map(|message| (point, message))
+                .map_err(|e| (e.to_string(), e.parameter()))
+                .and_then(|schedule| self.base.check_schedule(&schedule).map_err(|e| (e.to_string(), None)));
+            result.err().map(|(message, parameter)| (point, message, parameter))
         };
         let invalid: Vec<usize> = (0..self.runs).into_par_iter().filter(|&r| check(r).is_some()).collect();
         if let Some(&run) = invalid.first() {
-            let (point, message) = check(run).expect("invalid");
+            let (point, message, parameter) = check(run).expect("invalid");
             return Err(SweepError::InvalidRuns {
                 invalid: invalid.len(),
                 total: self.runs,
                 run,
                 point: point.describe(),
                 message,
+                parameter,
             });
         }
         Ok(())
@@ -518,7 +540,7 @@ fn sample(
 }
 
 fn check_seconds(name: &str, parameter: ScheduleParameter, values: &[f64]) -> Result<(), SweepError> {
-    for &v in values {
+    for (index, &v) in values.iter().enumerate() {
         let ok = v.is_finite()
             && match parameter {
                 ScheduleParameter::Duration | ScheduleParameter::Delay => v > 0.0,
@@ -531,20 +553,25 @@ fn check_seconds(name: &str, parameter: ScheduleParameter, values: &[f64]) -> Re
                 ScheduleParameter::Resting => "resting times must be finite and ≥ 0",
                 _ => "start times must be finite and ≥ 0",
             };
-            return Err(field(name, format!("{rule}, got {v}")));
+            return Err(field_at(name, vec![Part::Index(index)], format!("{rule}, got {}", exact(v))));
         }
     }
     Ok(())
 }
 
-fn check_channels(name: &str, set: &[usize], channel_count: usize) -> Result<(), SweepError> {
+fn check_channels(name: &str, index: usize, set: &[usize], channel_count: usize) -> Result<(), SweepError> {
     if set.is_empty() {
-        return Err(field(name, "a channel set is empty; a window attacks at least one channel"));
+        return Err(field_at(
+            name,
+            vec![Part::Index(index)],
+            "a channel set is empty; a window attacks at least one channel",
+        ));
     }
     for (k, &c) in set.iter().enumerate() {
         if c >= channel_count {
-            return Err(field(
+            return Err(field_at(
                 name,
+                vec![Part::Index(index), Part::Index(k)],
                 format!(
                     "channel {} does not exist (the scenario has {})",
                     c + 1,
@@ -553,7 +580,11 @@ fn check_channels(name: &str, set: &[usize], channel_count: usize) -> Result<(),
             ));
         }
         if set[..k].contains(&c) {
-            return Err(field(name, format!("channel {} is listed twice in one set", c + 1)));
+            return Err(field_at(
+                name,
+                vec![Part::Index(index), Part::Index(k)],
+                format!("channel {} is listed twice in one set", c + 1),
+            ));
         }
     }
     Ok(())
@@ -567,13 +598,21 @@ fn check_axis(name: &str, axis: &Axis, channel_count: usize) -> Result<(), Sweep
         (AxisValues::Seconds(v), p) if !matches!(p, ScheduleParameter::Windows | ScheduleParameter::Channels) => {
             check_seconds(name, p, v)
         }
-        (AxisValues::Counts(v), ScheduleParameter::Windows) => match v.iter().find(|&&n| n == 0 || n > MAX_WINDOWS) {
-            Some(0) => Err(field(name, "the number of windows must be at least 1, got 0")),
-            Some(n) => Err(field(name, format!("{n} windows are more than a schedule may hold ({MAX_WINDOWS})"))),
-            None => Ok(()),
-        },
+        (AxisValues::Counts(v), ScheduleParameter::Windows) => {
+            match v.iter().position(|&n| n == 0 || n > MAX_WINDOWS) {
+                Some(i) if v[i] == 0 => {
+                    Err(field_at(name, vec![Part::Index(i)], "the number of windows must be at least 1, got 0"))
+                }
+                Some(i) => Err(field_at(
+                    name,
+                    vec![Part::Index(i)],
+                    format!("{} windows are more than a schedule may hold ({MAX_WINDOWS})", v[i]),
+                )),
+                None => Ok(()),
+            }
+        }
         (AxisValues::Channels(sets), ScheduleParameter::Channels) => {
-            sets.iter().try_for_each(|s| check_channels(name, s, channel_count))
+            sets.iter().enumerate().try_for_each(|(i, s)| check_channels(name, i, s, channel_count))
         }
         _ => Err(field(name, "values of the wrong kind for this parameter")),
     }
@@ -586,22 +625,42 @@ fn check_distribution(
     channel_count: usize,
 ) -> Result<(), SweepError> {
     let seconds = !matches!(parameter, ScheduleParameter::Windows | ScheduleParameter::Channels);
+    // The file writes a distribution as `{ uniform = [low, high] }`: its parts are under that key.
+    let under = |key: &'static str| {
+        move |error: SweepError| match error {
+            SweepError::Field { field, message, mut within } => {
+                within.insert(0, Part::Key(key));
+                SweepError::Field { field, message, within }
+            }
+            other => other,
+        }
+    };
     match distribution {
         Distribution::Uniform(low, high) | Distribution::LogUniform(low, high) if seconds => {
-            check_seconds(name, parameter, &[*low, *high])?;
+            let key = if matches!(distribution, Distribution::LogUniform(..)) { "log_uniform" } else { "uniform" };
+            check_seconds(name, parameter, &[*low, *high]).map_err(under(key))?;
+            let (a, b) = (exact(*low), exact(*high));
             if low > high {
-                return Err(field(name, format!("the range [{low}, {high}] is empty (low > high)")));
+                return Err(field_at(
+                    name,
+                    vec![Part::Key(key)],
+                    format!("the range [{a}, {b}] is empty (low > high)"),
+                ));
             }
-            if matches!(distribution, Distribution::LogUniform(..)) && *low <= 0.0 {
-                return Err(field(name, format!("log_uniform needs a range above 0, got [{low}, {high}]")));
+            if key == "log_uniform" && *low <= 0.0 {
+                return Err(field_at(
+                    name,
+                    vec![Part::Key(key), Part::Index(0)],
+                    format!("log_uniform needs a range above 0, got [{a}, {b}]"),
+                ));
             }
             Ok(())
         }
         Distribution::Choice(values) if seconds => {
             if values.is_empty() {
-                return Err(field(name, "choice has no value"));
+                return Err(field_at(name, vec![Part::Key("choice")], "choice has no value"));
             }
-            check_seconds(name, parameter, values)
+            check_seconds(name, parameter, values).map_err(under("choice"))
         }
         Distribution::Integers(low, high) if parameter == ScheduleParameter::Windows => {
             if *low == 0 {
@@ -628,7 +687,16 @@ fn check_distribution(
             if sets.is_empty() {
                 return Err(field(name, "choice has no channel set"));
             }
-            sets.iter().try_for_each(|s| check_channels(name, s, channel_count))
+            // `{ choice = [[1, 2], [3]] }`: the sets are the list under `choice`.
+            sets.iter().enumerate().try_for_each(|(i, s)| {
+                check_channels(name, i, s, channel_count).map_err(|error| match error {
+                    SweepError::Field { field, message, mut within } => {
+                        within.insert(0, Part::Key("choice"));
+                        SweepError::Field { field, message, within }
+                    }
+                    other => other,
+                })
+            })
         }
         Distribution::Subsets(low, high) if parameter == ScheduleParameter::Channels => {
             if *low == 0 || low > high || *high > channel_count {
