@@ -77,7 +77,8 @@ fn check(base: usize, mutations: &[Mutation]) -> Result<(), TestCaseError> {
     let file = match SweepFile::parse(&text) {
         Ok(file) => file,
         Err(message) => {
-            prop_assert!(!message.trim().is_empty());
+            prop_assert!(!message.message.trim().is_empty());
+            prop_assert!(message.to_string().starts_with("sweep file"), "{message}");
             return Ok(());
         }
     };

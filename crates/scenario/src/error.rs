@@ -388,20 +388,20 @@ impl Found {
             let inner = rest.strip_prefix('"').and_then(|r| r.strip_suffix('"')).unwrap_or(rest);
             return Found::String(inner.replace("\\\"", "\"").replace("\\\\", "\\"));
         }
-        if let Some(rest) = text.strip_prefix("integer ") {
-            if let Ok(v) = quoted(rest).parse() {
-                return Found::Integer(v);
-            }
+        if let Some(rest) = text.strip_prefix("integer ")
+            && let Ok(v) = quoted(rest).parse()
+        {
+            return Found::Integer(v);
         }
-        if let Some(rest) = text.strip_prefix("floating point ") {
-            if let Ok(v) = quoted(rest).parse() {
-                return Found::Float(v);
-            }
+        if let Some(rest) = text.strip_prefix("floating point ")
+            && let Ok(v) = quoted(rest).parse()
+        {
+            return Found::Float(v);
         }
-        if let Some(rest) = text.strip_prefix("boolean ") {
-            if let Ok(v) = quoted(rest).parse() {
-                return Found::Boolean(v);
-            }
+        if let Some(rest) = text.strip_prefix("boolean ")
+            && let Ok(v) = quoted(rest).parse()
+        {
+            return Found::Boolean(v);
         }
         match text {
             "sequence" => Found::List(None),
