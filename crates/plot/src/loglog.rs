@@ -43,8 +43,30 @@ pub enum LegendCorner {
     /// Upper right.
     #[default]
     UpperRight,
+    /// Upper left.
+    UpperLeft,
+    /// Lower right.
+    LowerRight,
     /// Lower left.
     LowerLeft,
+    /// The corner the series cross least ([`LogLogChart::emptiest_corner`]), for charts whose data move between
+    /// runs.
+    Emptiest,
+}
+
+/// The share of each axis (of its logarithm) a legend's corner is taken to cover.
+const LEGEND_SHARE: (f64, f64) = (0.55, 0.35);
+
+impl LegendCorner {
+    /// The position plotters draws the legend at ([`Emptiest`](Self::Emptiest) is chosen before this).
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Self::UpperRight | Self::Emptiest => SeriesLabelPosition::UpperRight,
+            Self::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Self::LowerRight => SeriesLabelPosition::LowerRight,
+            Self::LowerLeft => SeriesLabelPosition::LowerLeft,
+        }
+    }
 }
 
 impl LogLogChart {
@@ -68,6 +90,47 @@ impl LogLogChart {
             if high > low { (low, high) } else { (low, low * 10.0) }
         };
         (decades(x), decades(y))
+    }
+}
+
+impl LogLogChart {
+    /// Of the four corners, the one whose region (a [`LEGEND_SHARE`] of each axis, in log coordinates) holds the
+    /// fewest points of the series and of the lines joining them (each segment taken at 16 points); ties go in the
+    /// order upper right, upper left, lower right, lower left.
+    pub fn emptiest_corner(&self) -> LegendCorner {
+        let ((x_low, x_high), (y_low, y_high)) = self.ranges();
+        let fraction = |value: f64, low: f64, high: f64| (value.log10() - low.log10()) / (high.log10() - low.log10());
+        let corners =
+            [LegendCorner::UpperRight, LegendCorner::UpperLeft, LegendCorner::LowerRight, LegendCorner::LowerLeft];
+        let mut counts = [0usize; 4];
+        let mut count = |x: f64, y: f64| {
+            let (u, v) = (fraction(x, x_low, x_high), fraction(y, y_low, y_high));
+            let (right, left) = (u >= 1.0 - LEGEND_SHARE.0, u <= LEGEND_SHARE.0);
+            let (upper, lower) = (v >= 1.0 - LEGEND_SHARE.1, v <= LEGEND_SHARE.1);
+            for (k, inside) in [upper && right, upper && left, lower && right, lower && left].into_iter().enumerate() {
+                counts[k] += usize::from(inside);
+            }
+        };
+        for series in &self.series {
+            let points: Vec<(f64, f64)> = series
+                .points
+                .iter()
+                .copied()
+                .filter(|&(x, y)| x > 0.0 && y > 0.0 && x.is_finite() && y.is_finite())
+                .collect();
+            for pair in points.windows(2) {
+                let ((x0, y0), (x1, y1)) = (pair[0], pair[1]);
+                for step in 0..16 {
+                    let t = step as f64 / 16.0;
+                    count(x0 * (x1 / x0).powf(t), y0 * (y1 / y0).powf(t));
+                }
+            }
+            for &(x, y) in &points {
+                count(x, y);
+            }
+        }
+        let fewest = (0..4).min_by_key(|&k| counts[k]).expect("four corners");
+        corners[fewest]
     }
 }
 
@@ -132,15 +195,56 @@ impl Figure for LogLogChart {
         }
         chart
             .configure_series_labels()
-            .position(match self.legend {
-                LegendCorner::UpperRight => SeriesLabelPosition::UpperRight,
-                LegendCorner::LowerLeft => SeriesLabelPosition::LowerLeft,
-            })
+            .position(
+                match self.legend {
+                    LegendCorner::Emptiest => self.emptiest_corner(),
+                    corner => corner,
+                }
+                .position(),
+            )
             .background_style(WHITE.mix(0.9))
             .border_style(RGBColor(160, 160, 160))
             .label_font((FONT, 18))
             .draw()
             .map_err(draw_error)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn chart(points: Vec<(f64, f64)>) -> LogLogChart {
+        let series = vec![Series { name: "a".into(), colour: BLACK, points, labels: Vec::new() }];
+        LogLogChart {
+            size: (400, 300),
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            series,
+            subtitle: String::new(),
+            legend: LegendCorner::Emptiest,
+        }
+    }
+
+    /// The legend goes where the data are not: a line across the bottom with one point top right leaves the upper
+    /// left; a rising diagonal leaves the upper left and the lower right, and the tie goes to the upper left.
+    #[test]
+    fn the_emptiest_corner_is_where_the_series_are_not() {
+        let bottom = chart(vec![(1.0, 1e-5), (3.0, 2e-6), (10.0, 1e-6), (20.0, 1e-6)]);
+        let mut bottom_with_point = bottom.clone();
+        bottom_with_point.series.push(Series {
+            name: String::new(),
+            colour: BLACK,
+            points: vec![(15.0, 3.0)],
+            labels: Vec::new(),
+        });
+        assert_eq!(bottom_with_point.emptiest_corner(), LegendCorner::UpperLeft);
+        assert_eq!(bottom.emptiest_corner(), LegendCorner::UpperRight);
+        let rising = chart(vec![(1.0, 1.0), (10.0, 10.0), (100.0, 100.0)]);
+        assert_eq!(rising.emptiest_corner(), LegendCorner::UpperLeft);
+        let falling = chart(vec![(1.0, 100.0), (10.0, 10.0), (100.0, 1.0)]);
+        assert_eq!(falling.emptiest_corner(), LegendCorner::UpperRight);
     }
 }

@@ -383,7 +383,7 @@ fn write_figure(
             args.topology.join(", "),
             h = args.half_width
         ),
-        legend: LegendCorner::LowerLeft,
+        legend: LegendCorner::Emptiest,
         x_label: "M (subsystems)".into(),
         y_label: "anomaly duration (s)".into(),
         series,
