@@ -7,6 +7,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::{ColourScale, FONT, Figure, PlotError, draw_error, superscript_power, tick_label};
 
+/// The height kept above the cells for the labels of vertical markers, in pixels.
+const MARKER_LABEL_ROOM: u32 = 26;
+
 /// A dashed line across the plot at an axis value, with a label.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Marker {
@@ -108,8 +111,11 @@ impl Figure for HeatMap {
         let (x0, x1) = (x_edges[0], *x_edges.last().expect("edges"));
         let (y0, y1) = (y_edges[0], *y_edges.last().expect("edges"));
         let label_font = (FONT, 15);
+        // Room above the cells for the labels of vertical markers, which would otherwise cover the top row.
+        let marker_room = if self.vertical_markers.is_empty() { 0 } else { MARKER_LABEL_ROOM };
         let mut chart = ChartBuilder::on(&plot_area)
             .margin(12)
+            .margin_top(12 + marker_room)
             .x_label_area_size(52)
             .y_label_area_size(72)
             .build_cartesian_2d(x0..x1, y0..y1)
@@ -140,26 +146,27 @@ impl Figure for HeatMap {
         let dash = ShapeStyle { color: BLACK.to_rgba(), filled: false, stroke_width: 2 };
         let marker_font = TextStyle::from((FONT, 15).into_font()).color(&BLACK);
         // Labels go on a light box, in pixels, so they stay readable over any cell colour.
-        let mut labels: Vec<(String, (i32, i32), bool)> = Vec::new();
+        // (label, anchor in pixels, drawn leftwards of it, above it)
+        let mut labels: Vec<(String, (i32, i32), bool, bool)> = Vec::new();
         for marker in &self.vertical_markers {
             let line = [(marker.value, y0), (marker.value, y1)];
             chart.draw_series(LineSeries::new(line, halo)).map_err(draw_error)?;
             chart.draw_series(DashedLineSeries::new(line, 8, 6, dash)).map_err(draw_error)?;
             let right_half = marker.value > 0.5 * (x0 + x1);
-            labels.push((marker.label.clone(), chart.backend_coord(&(marker.value, y1)), right_half));
+            labels.push((marker.label.clone(), chart.backend_coord(&(marker.value, y1)), right_half, true));
         }
         for marker in &self.horizontal_markers {
             let line = [(x0, marker.value), (x1, marker.value)];
             chart.draw_series(LineSeries::new(line, halo)).map_err(draw_error)?;
             chart.draw_series(DashedLineSeries::new(line, 8, 6, dash)).map_err(draw_error)?;
             let (px, py) = chart.backend_coord(&(x0, marker.value));
-            labels.push((marker.label.clone(), (px, py - 24), false));
+            labels.push((marker.label.clone(), (px, py - 24), false, false));
         }
-        for (label, (px, py), leftwards) in labels {
+        for (label, (px, py), leftwards, above) in labels {
             let (w, h) = root.estimate_text_size(&label, &marker_font).map_err(draw_error)?;
             let (w, h) = (w as i32 + 8, h as i32 + 6);
             let left = if leftwards { px - 6 - w } else { px + 6 };
-            let top = py + 4;
+            let top = if above { py - 2 - h } else { py + 4 };
             root.draw(&Rectangle::new([(left, top), (left + w, top + h)], WHITE.mix(0.88).filled()))
                 .map_err(draw_error)?;
             root.draw(&Rectangle::new([(left, top), (left + w, top + h)], BLACK.stroke_width(1)))

@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 use resilient_experiments::map::{MapAxis, ResilienceMap, default_range, linspace, map_plan};
 use resilient_experiments::sweep::journal::SweepIdentity;
-use resilient_experiments::sweep::{Targets, fingerprint, records_csv};
+use resilient_experiments::sweep::{SweepError, Targets, fingerprint, records_csv};
 use resilient_experiments::{ScheduleParameter, Target};
 use resilient_output::{scenario_settings, schedule_seeds, write_atomic};
 
@@ -92,7 +92,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     };
     let x = axis(x_parameter, "--x", &args.x_range)?;
     let y = axis(y_parameter, "--y", &args.y_range)?;
-    let plan = map_plan(scenario, &x, &y, targets).map_err(|e| input(format!("the map: {e}")))?;
+    let plan = map_plan(scenario, &x, &y, targets).map_err(|e| map_failure(e, &x, &y))?;
     let pool = pool(args.threads.threads)?;
     let axis_json =
         |axis: &MapAxis| serde_json::json!({ "parameter": axis.parameter.keyword(), "values": axis.values });
@@ -182,4 +182,22 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     }
     println!("wrote {} (map.csv, map.svg, map.png)", dir.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// A map that cannot be made, in the CLI's spelling: an axis' values are its `--x-range` or `--y-range` (the plan
+/// names them as the sweep's `grid.PARAMETER`), the axes themselves `--x`, `--y`.
+fn map_failure(error: SweepError, x: &MapAxis, y: &MapAxis) -> Failure {
+    if let SweepError::Field { field, message, .. } = &error {
+        let flag = [(x, "--x"), (y, "--y")].into_iter().find_map(|(axis, flag)| {
+            let values = format!("grid.{}", axis.parameter.keyword());
+            let name = format!("map.{}", &flag[2..]);
+            (field == &values)
+                .then(|| format!("{flag}-range ({})", axis.parameter.keyword()))
+                .or_else(|| (field == &name).then(|| flag.to_string()))
+        });
+        if let Some(flag) = flag {
+            return input(format!("{flag}: {message}"));
+        }
+    }
+    input(format!("the map: {error}"))
 }
