@@ -99,6 +99,14 @@ fn plot_draws_the_figures_of_a_simulate_directory() {
     assert!(plotted.status.success(), "{}", text(&plotted.stderr));
     assert!(figures.path().join("states.png").is_file());
     assert!(!figures.path().join("anomaly-flag.png").exists());
+    // A scenario file given by its full path is titled by its file name.
+    let file_run = TempDir::new("plot-file");
+    let file = repository_file("scenarios/examples/third-order-arm.toml");
+    let out = resilient(&["simulate", &file, "--horizon", "0.5", "--out", file_run.arg()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(resilient(&["plot", file_run.arg()]).status.success());
+    let svg = std::fs::read_to_string(file_run.path().join("states.svg")).unwrap();
+    assert!(svg.contains("States: third-order-arm.toml") && !svg.contains("examples/third"), "the file's name only");
     // A directory that is not a run: bad input.
     let empty = TempDir::new("plot-empty");
     std::fs::create_dir_all(empty.path()).unwrap();
