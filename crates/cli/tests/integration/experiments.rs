@@ -27,6 +27,17 @@ fn threshold_reports_the_empirical_value_beside_the_theorem_bound() {
     // Theorem 1 for the paper's case with the default box: t_d* ≈ 1.55e-6 s (see `resilient bounds`).
     assert!(stdout.contains("theorem bound: t_d* ≈ 1.55 × 10^-6 s (Theorem 1)"), "{stdout}");
     assert!(stdout.contains("ratio (empirical / bound) = "), "{stdout}");
+    // A ring that never fails over the searched range: its ratio is a lower bound, a floored power of ten.
+    let ring = resilient(&["threshold", "network:ring:20", "--vary", "duration", "--points", "4"]);
+    let ring = text(&ring.stdout);
+    let line = ring.lines().find(|l| l.starts_with("ratio")).unwrap_or_else(|| panic!("{ring}"));
+    let exponent: i32 = line
+        .strip_prefix("ratio (empirical / bound) > 10^")
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|e| e.parse().ok())
+        .unwrap_or_else(|| panic!("{line}"));
+    assert!(ring.contains("never fails up to 3 s"), "{ring}");
+    assert!(exponent >= 6, "{line}");
     args.push("--json");
     let out = resilient(&args);
     assert!(out.status.success(), "{}", text(&out.stderr));

@@ -100,7 +100,15 @@ impl ThresholdReport {
                         } else {
                             "below 1: the run fails where the theorem guarantees resilience"
                         };
-                        line(format!("ratio ({what}) {} {} — {verdict}", c.relation, number::ratio(ratio)));
+                        // A rounded power of ten is its own relation (`≈ 10^6`); beside `>` it is floored, so
+                        // that the lower bound stays true (`> 10^6`, never `> ≈ 10^6`).
+                        let value = number::ratio(ratio);
+                        let stated = match (c.relation, value.starts_with('≈')) {
+                            ("=", true) => value,
+                            (relation, true) => format!("{relation} 10^{}", ratio.floor()),
+                            (relation, false) => format!("{relation} {value}"),
+                        };
+                        line(format!("ratio ({what}) {stated} — {verdict}"));
                     }
                     // `unbounded — …`, `no comparison — …`: no number to claim conservativeness with.
                     (None, note) => {
