@@ -187,21 +187,7 @@ impl BoundsReport {
                 let required = match (&report.not_applicable, &w.required_resting_time) {
                     (Some(_), _) if w.kind != replay::DESCRIPTOR.name => format!("not applicable ({})", w.kind),
                     (Some(_), _) => "not applicable".to_string(),
-                    (None, bound) => {
-                        let text = bound.cell();
-                        match bound.reason() {
-                            Some(reason) if text.chars().count() > 22 => {
-                                if !notes.iter().any(|n| n == reason) {
-                                    notes.push(reason.to_string());
-                                }
-                                let k = notes.iter().position(|n| n == reason).expect("just pushed") + 1;
-                                let word =
-                                    if matches!(bound, Bound::NotPositive { .. }) { "≤ 0" } else { "undefined" };
-                                format!("{word} [{k}]")
-                            }
-                            _ => text,
-                        }
-                    }
+                    (None, bound) => noted_cell(bound, &mut notes),
                 };
                 out!(
                     "  {:>3} {:>8} {:>8} {:>9} {:>8} {:>22} {:>9}",
@@ -249,32 +235,62 @@ impl BoundsReport {
 /// The most windows whose per-window rows the variants table shows (the JSON has them all).
 const TABLE_WINDOWS: usize = 12;
 
+/// The widest a bound's cell is in the text tables; a longer one (a bound with its reason) is shortened by
+/// [`noted_cell`].
+const BOUND_CELL: usize = 22;
+
+/// A bound's cell for a text table: as [`Bound::cell`] when it fits in [`BOUND_CELL`] characters, else `undefined
+/// [k]` or `≤ 0 [k]` with its reason as note `k` of `notes` (each reason once), which the table prints below it.
+fn noted_cell(bound: &Bound, notes: &mut Vec<String>) -> String {
+    let text = bound.cell();
+    match bound.reason() {
+        Some(reason) if text.chars().count() > BOUND_CELL => {
+            if !notes.iter().any(|n| n == reason) {
+                notes.push(reason.to_string());
+            }
+            let k = notes.iter().position(|n| n == reason).expect("just pushed") + 1;
+            let word = if matches!(bound, Bound::NotPositive { .. }) { "≤ 0" } else { "undefined" };
+            format!("{word} [{k}]")
+        }
+        _ => text,
+    }
+}
+
 impl BoundsReport {
     /// The rows of the variants' table, described once for `resilient bounds` and the paper report: each constant's
     /// label and its cell under each variant, then t_d* and t_r* per window for the first `windows` windows (`–`
     /// where a variant has no such window).
     pub fn variant_rows(&self, windows: usize) -> Vec<(String, Vec<String>)> {
+        self.variant_rows_with(windows, &mut |bound| bound.cell())
+    }
+
+    /// [`variant_rows`](Self::variant_rows) with each bound's cell made by `bound_cell`.
+    fn variant_rows_with(
+        &self,
+        windows: usize,
+        bound_cell: &mut dyn FnMut(&Bound) -> String,
+    ) -> Vec<(String, Vec<String>)> {
         let variants = &self.variants;
         let mut rows: Vec<(String, Vec<String>)> = Vec::new();
-        let mut row = |label: &str, cell: &dyn Fn(&VariantBounds) -> String| {
+        let mut row = |label: &str, cell: &mut dyn FnMut(&VariantBounds) -> String| {
             rows.push((label.to_string(), variants.iter().map(cell).collect()));
         };
-        row("D_β (eq. 83; M L_β as printed)", &|v| number::significant(v.coupling.propagation));
-        row("D_β in eq. 88", &|v| number::significant(v.coupling.lyapunov));
-        row("γ⁺ (w1, w2, ρ1, ρ2)", &|v| number::significant(v.coupling.gain_growth));
-        row("γ⁻ (eq. 91)", &|v| number::significant(v.coupling.gain_decay));
-        row("w1", &|v| number::significant(v.duration.w1));
-        row("w2", &|v| number::significant(v.duration.w2));
-        row("w3", &|v| number::significant(v.duration.w3));
-        row("t_d* (eq. 20)", &|v| v.duration.t_d_bound.cell());
-        row("ρ1", &|v| number::significant(v.resting.rho1));
-        row("ρ2", &|v| number::significant(v.resting.rho2));
-        row("κ", &|v| number::significant(v.resting.kappa));
+        row("D_β (eq. 83; M L_β as printed)", &mut |v| number::significant(v.coupling.propagation));
+        row("D_β in eq. 88", &mut |v| number::significant(v.coupling.lyapunov));
+        row("γ⁺ (w1, w2, ρ1, ρ2)", &mut |v| number::significant(v.coupling.gain_growth));
+        row("γ⁻ (eq. 91)", &mut |v| number::significant(v.coupling.gain_decay));
+        row("w1", &mut |v| number::significant(v.duration.w1));
+        row("w2", &mut |v| number::significant(v.duration.w2));
+        row("w3", &mut |v| number::significant(v.duration.w3));
+        row("t_d* (eq. 20)", &mut |v| bound_cell(&v.duration.t_d_bound));
+        row("ρ1", &mut |v| number::significant(v.resting.rho1));
+        row("ρ2", &mut |v| number::significant(v.resting.rho2));
+        row("κ", &mut |v| number::significant(v.resting.kappa));
         let present = variants.iter().map(|v| v.windows.len()).max().unwrap_or(0);
         for h in 0..present.min(windows) {
-            let cell = |bound: Option<&Bound>| bound.map_or("–".to_string(), Bound::cell);
-            row(&format!("window {}: t_d*", h + 1), &|v| cell(v.windows.get(h).map(|w| &w.duration.t_d_bound)));
-            row(&format!("window {}: t_r*", h + 1), &|v| cell(v.windows.get(h).map(|w| &w.required_resting_time)));
+            let mut cell = |bound: Option<&Bound>| bound.map_or("–".to_string(), &mut *bound_cell);
+            row(&format!("window {}: t_d*", h + 1), &mut |v| cell(v.windows.get(h).map(|w| &w.duration.t_d_bound)));
+            row(&format!("window {}: t_r*", h + 1), &mut |v| cell(v.windows.get(h).map(|w| &w.required_resting_time)));
         }
         rows
     }
@@ -286,7 +302,8 @@ impl BoundsReport {
         if variants.is_empty() {
             return String::new();
         }
-        let rows = self.variant_rows(TABLE_WINDOWS);
+        let mut notes: Vec<String> = Vec::new();
+        let rows = self.variant_rows_with(TABLE_WINDOWS, &mut |bound| noted_cell(bound, &mut notes));
         let windows = variants.iter().map(|v| v.windows.len()).max().unwrap_or(0);
         let label_width = rows.iter().map(|(label, _)| label.chars().count()).max().unwrap_or(0);
         let width = rows
@@ -306,6 +323,9 @@ impl BoundsReport {
             let cells: Vec<String> = cells.iter().map(|c| pad(c, width)).collect();
             let label_pad = " ".repeat(label_width - label.chars().count());
             let _ = writeln!(text, "  {label}{label_pad}  {}", cells.join("  "));
+        }
+        for (k, note) in notes.iter().enumerate() {
+            let _ = writeln!(text, "  [{}] {note}", k + 1);
         }
         if windows > TABLE_WINDOWS {
             let _ = writeln!(text, "  (windows {}–{windows}: see --json)", TABLE_WINDOWS + 1);

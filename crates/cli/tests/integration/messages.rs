@@ -141,6 +141,12 @@ fn windows_without_a_bound_are_short_rows_explained_once() {
     let table = windows.split("\nAssumptions\n").next().unwrap();
     assert_eq!(table.matches("apply to replay anomalies only; this schedule has bias windows").count(), 1, "{table}");
     assert!(table.contains("Not applicable: Theorems 1–2 apply to replay anomalies only"), "{table}");
+    // The variants side by side: short cells, the reason once below them.
+    let variants = stdout.split("\nVariants").nth(1).unwrap().split("\nWindows\n").next().unwrap();
+    let rows = variants.lines().filter(|l| l.contains("undefined"));
+    assert!(rows.clone().count() == 3 && rows.clone().all(|l| l.chars().count() < 80), "short rows: {variants}");
+    assert!(variants.contains("t_d* (eq. 20)") && variants.matches("undefined [1]").count() == 9, "{variants}");
+    assert_eq!(variants.matches("apply to replay anomalies only").count(), 1, "{variants}");
 }
 
 #[test]
