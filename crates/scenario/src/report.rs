@@ -106,16 +106,23 @@ pub fn report(scenario: &Scenario, expressions: Option<&[SubsystemExpressions]>,
     );
     let width = network.names().map(|n| n.chars().count()).max().unwrap_or(4).max(4);
     let number_width = m.to_string().len().max(3);
+    // The columns of descriptions as wide as their longest entry (a file's Ω can be a long expression).
+    let widest = |minimum: usize, describe: &dyn Fn(usize) -> String| {
+        (0..m).map(|i| describe(i).chars().count()).fold(minimum, usize::max)
+    };
+    let omega_width = widest(22, &|i| controllers[i].bounding_function().describe());
+    let robust_width = widest(11, &|i| controllers[i].robust_law().describe());
+    let basis_width = widest(32, &|i| controllers[i].basis().describe());
     let _ = writeln!(
         out,
-        "  {:>number_width$}  {:width$}  {:>5}  {:>6}  {:<22}  {:<11}  {:<32}  x_i(0)",
+        "  {:>number_width$}  {:width$}  {:>5}  {:>6}  {:<omega_width$}  {:<robust_width$}  {:<basis_width$}  x_i(0)",
         "#", "name", "order", "γ", "Ω", "robust law", "basis π"
     );
     listing.write_rows(&mut out, m, "  ", |out, i| {
         let c = &controllers[i];
         let _ = writeln!(
             out,
-            "  {:>number_width$}  {:width$}  {:>5}  {:>6}  {:<22}  {:<11}  {:<32}  {}",
+            "  {:>number_width$}  {:width$}  {:>5}  {:>6}  {:<omega_width$}  {:<robust_width$}  {:<basis_width$}  {}",
             i + 1,
             network.name(i),
             network.order(i),
