@@ -245,8 +245,29 @@ pub fn output(error: OutputError) -> Failure {
 pub fn bounds(error: BoundsError) -> Failure {
     match error {
         BoundsError::Simulation { .. } => Failure::Run(error.to_string()),
+        // An input the analysis names by its report field is the keyword that sets it.
+        BoundsError::Input { field, message } => match bounds_keyword(&field) {
+            Some(name) => input(format!("{} {message}", keyword(name))),
+            None => input(format!("`{field}` {message}")),
+        },
         other => input(other),
     }
+}
+
+/// The keyword of `bounds` that sets the input the analysis reports as `field` (`L_alpha` → `lipschitz_alpha`).
+fn bounds_keyword(field: &str) -> Option<&'static str> {
+    Some(match field {
+        "theta_bar" => "theta_bar",
+        "lambda_bar" => "lambda_bar",
+        "vartheta" => "vartheta",
+        "L_alpha" => "lipschitz_alpha",
+        "L_beta" => "lipschitz_beta",
+        "L_pi" => "lipschitz_pi",
+        "L_Omega" => "lipschitz_omega",
+        "box" => "box",
+        "samples" => "samples",
+        _ => return None,
+    })
 }
 
 /// A search named wrongly.

@@ -126,12 +126,17 @@ def test_the_command_lines_messages_for_the_same_mistakes(cli):
          "the searched range is empty: t_d from 2 s (the minimum given) to 1 s (the maximum given)"),
         (lambda: resilient.threshold("paper:bounded-duration", threads=0),
          "threads= must be between 1 and 1024, got 0"),
-        (lambda: resilient.bounds("paper:baseline", theta_bar=-1), "`theta_bar` must be ≥ 0, got -1"),
+        (lambda: resilient.bounds("paper:baseline", theta_bar=-1), "theta_bar= must be ≥ 0, got -1"),
         (lambda: resilient.bounds("paper:baseline", vartheta=[1, 2]),
-         "`vartheta` has 2 values; give one value or one per subsystem (4)"),
+         "vartheta= has 2 values; give one value or one per subsystem (4)"),
         (lambda: resilient.bounds("paper:baseline", box=[(-1, 1)]),
          "box= has 1 ranges; give one per state coordinate (2)"),
-        (lambda: resilient.bounds("paper:baseline", samples=0), "`samples` must be between 1 and 100000000, got 0"),
+        (lambda: resilient.bounds("paper:baseline", samples=0), "samples= must be between 1 and 100000000, got 0"),
+        (lambda: resilient.bounds("paper:baseline", box=0),
+         "box= subsystem 1, coordinate 1: [0, 0] is a single point; the Lipschitz constants need a box with lower < upper"
+         " in every coordinate"),
+        (lambda: resilient.bounds("paper:baseline", lipschitz_alpha=-1),
+         "lipschitz_alpha= must be a finite number ≥ 0, got -1"),
         (lambda: resilient.sweep('base = "paper:baseline"\n[grid]\nduration = [0.1]\n[random]\nruns = 2\n'),
          None),
         (lambda: resilient.sweep(SCENARIOS / "sweeps" / "duration-delay-grid.toml", shard=(3, 2)),
@@ -144,7 +149,8 @@ def test_other_bad_input(call, message):
     if message is not None:
         assert str(raised.value) == message
     else:
-        assert str(raised.value).startswith("<string>: ")
+        # A sweep file's error: its position, field and excerpt, as the CLI prints it.
+        assert str(raised.value).startswith("<string>:2:2: [grid]: a sweep has either a [grid] or a [random] section")
 
 
 SWEEP = 'base = "paper:bounded-duration"\n[grid]\nduration = [0.1]\n'
