@@ -69,7 +69,7 @@ class Cli:
 def cli() -> Cli:
     path = _find_cli()
     if path is None:
-        pytest.skip("no resilient binary: build it (cargo build --release -p resilient-cli) or set RESILIENT_CLI")
+        pytest.skip("no resilient binary: build it (cargo build --release) or set RESILIENT_CLI")
     return Cli(path)
 
 
