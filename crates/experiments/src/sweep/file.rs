@@ -220,8 +220,10 @@ pub struct GridSection {
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum SecondsDistribution {
     /// `{ uniform = [low, high] }`.
+    #[serde(deserialize_with = "low_and_high")]
     Uniform([f64; 2]),
     /// `{ log_uniform = [low, high] }`.
+    #[serde(deserialize_with = "low_and_high")]
     LogUniform([f64; 2]),
     /// `{ choice = [a, b, …] }`.
     Choice(Vec<f64>),
@@ -232,6 +234,7 @@ pub enum SecondsDistribution {
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum CountDistribution {
     /// `{ integers = [low, high] }`, ends included.
+    #[serde(deserialize_with = "low_and_high")]
     Integers([usize; 2]),
     /// `{ choice = [a, b, …] }`.
     Choice(Vec<usize>),
@@ -244,7 +247,16 @@ pub enum ChannelDistribution {
     /// `{ choice = [[1, 2], [1, 2, 3]] }`.
     Choice(Vec<Vec<usize>>),
     /// `{ subsets = [low, high] }`: a random set of a size uniform on `low..=high`.
+    #[serde(deserialize_with = "low_and_high")]
     Subsets([usize; 2]),
+}
+
+/// `[low, high]`: exactly two values (an array's own deserialisation would take the first two of a longer list and
+/// drop the rest without a word).
+fn low_and_high<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(deserializer: D) -> Result<[T; 2], D::Error> {
+    let values = Vec::<T>::deserialize(deserializer)?;
+    let count = values.len();
+    <[T; 2]>::try_from(values).map_err(|_| serde::de::Error::invalid_length(count, &"two values, [low, high]"))
 }
 
 /// The `[random]` section.
