@@ -51,6 +51,10 @@ def _subsystems(columns: Sequence[str]) -> Dict[int, List[str]]:
 def states(run: Any, *, subsystems: Optional[Sequence[int]] = None, figsize: Optional[tuple] = None):
     """Draws the states of ``run`` (a :class:`resilient.Run`), one panel per recorded subsystem (``subsystems``:
     1-based numbers to draw, default all recorded), and returns the matplotlib Figure."""
+    from . import Run
+
+    if not isinstance(run, Run):
+        raise TypeError(f"run must be a resilient.Run (of resilient.simulate), got {run!r} ({type(run).__name__})")
     plt = _pyplot()
     trajectory = run.trajectory
     summary = run.summary

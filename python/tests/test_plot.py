@@ -36,3 +36,8 @@ def test_a_choice_of_subsystems():
     assert [axis.get_ylabel() for axis in figure.get_axes()] == ["subsystem 2", "subsystem 5"]
     with pytest.raises(ValueError, match=r"subsystems \[9\] are not in the trajectory"):
         resilient.plot.states(run, subsystems=[9])
+
+
+def test_something_other_than_a_run_is_a_type_error():
+    with pytest.raises(TypeError, match=r"^run must be a resilient.Run \(of resilient.simulate\), got 5 \(int\)$"):
+        resilient.plot.states(5)
