@@ -103,6 +103,11 @@ impl Listing {
         }
     }
 
+    /// The items joined by `separator`, with `…` in the place of those left out (no count: the caller says it).
+    pub fn items(self, items: &[String], separator: &str) -> String {
+        self.joined(items, separator).0
+    }
+
     /// The items joined by `separator`, `…` for those left out, and whether any were.
     fn joined(self, items: &[String], separator: &str) -> (String, bool) {
         let parts: Vec<&str> = self

@@ -236,3 +236,18 @@ fn a_benchmark_of_one_repeat_is_flagged_as_noisy() {
     let note = stdout.lines().find(|l| l.starts_with("note: noisy: ")).unwrap_or_else(|| panic!("{stdout}"));
     assert!(note.contains("with 1 repeat the median is unreliable; use --repeats ≥ 5"), "{note}");
 }
+
+/// A long list of scan points where the run converges again after the first failure: its first and last values and
+/// their count in the text, every value in the JSON.
+#[test]
+fn a_long_list_of_points_that_converge_again_is_shortened() {
+    let file = file("scenarios/examples/kind-mixed.toml");
+    let args = ["threshold", &file, "--vary", "duration"];
+    let stdout = stdout_of(&args);
+    let warning = stdout.lines().find(|l| l.starts_with("warning: the outcome is not monotone")).expect("the warning");
+    let json = json_of(&args);
+    let points = json["search"]["converges_again_at"].as_array().expect("the points");
+    assert!(points.len() > 12, "{points:?}");
+    assert!(warning.contains(&format!("…, 3.581, 3.7 s ({} points)", points.len())), "{warning}");
+    assert!(warning.chars().count() < 250, "{warning}");
+}

@@ -75,10 +75,16 @@ impl ThresholdReport {
         }
         if !self.search.converges_again_at.is_empty() {
             let values: Vec<String> = self.search.converges_again_at.iter().map(|v| number::short(*v)).collect();
+            // A long list as its first and last values with their count (the JSON has them all).
+            let listing = resilient_text::listing::Listing::Shortened;
+            let again = if listing.shortens(values.len()) {
+                format!("{}{unit} ({} points)", listing.items(&values, ", "), values.len())
+            } else {
+                format!("{}{unit}", values.join(", "))
+            };
             line(format!(
                 "warning: the outcome is not monotone in {symbol}: after the first failure the run converges again at \
-                 {}{unit}; the threshold above is the first failure",
-                values.join(", ")
+                 {again}; the threshold above is the first failure"
             ));
         }
         match &self.comparison {
