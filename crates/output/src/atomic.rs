@@ -49,7 +49,9 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
 /// before they start working, and [`prepare_directory`] only when they write, so that bad input or an interrupted
 /// run never leaves an output directory behind.
 pub fn check_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
-    if dir.exists() {
+    // An entry of the file system, followed or not: a link to nothing is there, and is no directory.
+    let is_entry = |path: &Path| path.symlink_metadata().is_ok();
+    if is_entry(dir) {
         if !dir.is_dir() {
             return Err(OutputError::NotADirectory(dir.to_path_buf()));
         }
@@ -62,7 +64,7 @@ pub fn check_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
     // A path under an existing file can never become a directory.
     let mut ancestor = dir.parent();
     while let Some(path) = ancestor.filter(|p| !p.as_os_str().is_empty()) {
-        if path.exists() {
+        if is_entry(path) {
             if !path.is_dir() {
                 return Err(OutputError::NotADirectory(path.to_path_buf()));
             }
@@ -119,7 +121,8 @@ pub fn prepare_directory(dir: &Path, force: bool) -> Result<(), OutputError> {
 
 /// Like [`prepare_directory`], but an existing directory that holds nothing but files `own` recognises (a previous
 /// run of the same command: its figures, its table) is accepted without `force`, and those files are overwritten.
-pub fn prepare_directory_for(dir: &Path, force: bool, own: impl Fn(&str) -> bool) -> Result<(), OutputError> {
+/// Returns whether it was such a directory (so its files are the command's own, which it may remove).
+pub fn prepare_directory_for(dir: &Path, force: bool, own: impl Fn(&str) -> bool) -> Result<bool, OutputError> {
     if let Ok(entries) = std::fs::read_dir(dir) {
         let mut entries = entries.peekable();
         if entries.peek().is_some() {
@@ -128,11 +131,12 @@ pub fn prepare_directory_for(dir: &Path, force: bool, own: impl Fn(&str) -> bool
                     .is_ok_and(|e| e.file_type().is_ok_and(|t| t.is_file()) && e.file_name().to_str().is_some_and(&own))
             });
             if only_own {
-                return Ok(());
+                probe_writable(dir, dir)?;
+                return Ok(true);
             }
         }
     }
-    prepare_directory(dir, force)
+    prepare_directory(dir, force).map(|()| false)
 }
 
 /// Directories [`prepare_directory`] created, innermost first within each call.
@@ -268,6 +272,14 @@ mod tests {
         assert!(matches!(prepare_directory(&file, true), Err(OutputError::NotADirectory(_))));
         // Under a file: refused by the check already.
         assert!(matches!(check_directory(&file.join("sub/dir"), false), Err(OutputError::NotADirectory(_))));
+        // A link to nothing is no directory, and nothing can be made under it.
+        #[cfg(unix)]
+        {
+            let dangling = base.join("dangling");
+            std::os::unix::fs::symlink(base.join("nowhere"), &dangling).unwrap();
+            assert!(matches!(check_directory(&dangling, true), Err(OutputError::NotADirectory(_))));
+            assert!(matches!(check_directory(&dangling.join("run"), true), Err(OutputError::NotADirectory(_))));
+        }
         std::fs::remove_dir_all(&base).unwrap();
     }
 

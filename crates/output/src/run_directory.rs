@@ -71,12 +71,15 @@ impl RunDirectory<'_> {
     }
 
     /// Writes the run into `dir`: creates it (a non-empty one needs `force`, and then loses the outputs its earlier
-    /// manifest lists and the figures drawn of it), writes the trajectory and the summary, then the manifest.
+    /// manifest lists and, when it has one, the figures drawn of that run), writes the trajectory and the summary,
+    /// then the manifest.
     /// Returns the files written.
     pub fn write(&self, dir: &Path, force: bool) -> Result<[&'static str; 3], OutputError> {
         prepare_directory(dir, force)?;
-        remove_previous_outputs(dir)?;
-        remove_run_figures(dir)?;
+        // Only a directory an earlier run wrote (its manifest says so) holds figures drawn of that run.
+        if remove_previous_outputs(dir)?.is_some() {
+            remove_run_figures(dir)?;
+        }
         write_atomic_with(&dir.join(TRAJECTORY_CSV), |out| write_trajectory_csv(&self.result.trajectory, out))?;
         write_atomic(&dir.join(SUMMARY_JSON), self.summary().to_json().as_bytes())?;
         let mut manifest =

@@ -196,14 +196,17 @@ pub fn plot_run_directory(dir: &Path, out: Option<&Path>, force: bool) -> Result
     let (summary, trajectory) = read_run_directory(dir)?;
     let plot =
         RunPlot::new(&summary, &trajectory).map_err(|e| ReportError::Input(format!("{}: {e}", dir.display())))?;
-    if let Some(out) = out.filter(|out| *out != dir) {
-        // Another directory: new, empty, or holding only figures of an earlier plot, unless forced.
-        let figure = |name: &str| name.ends_with(".svg") || name.ends_with(".png");
-        resilient_output::prepare_directory_for(out, force, figure)?;
-    }
+    // The figures of an earlier plot go first (a run with fewer subsystems or no window draws fewer of them): in the
+    // run's own directory, and in another one that holds nothing but run figures. A directory taken with --force
+    // that holds other files keeps its files; the new figures only overwrite theirs.
+    let earlier_plot = match out.filter(|out| *out != dir) {
+        Some(out) => resilient_output::prepare_directory_for(out, force, resilient_output::is_run_figure)?,
+        None => true,
+    };
     let out = out.unwrap_or(dir);
-    // The figures of an earlier plot go first: a run with fewer subsystems or no window draws fewer of them.
-    resilient_output::remove_run_figures(out)?;
+    if earlier_plot {
+        resilient_output::remove_run_figures(out)?;
+    }
     let mut written = Vec::new();
     for (stem, figure) in run_figures(&plot, &summary) {
         let (svg, png) = (out.join(format!("{stem}.svg")), out.join(format!("{stem}.png")));

@@ -115,6 +115,36 @@ fn no_figure_of_an_earlier_run_or_plot_survives() {
     assert_eq!(listing(figures.path()), ["states.png", "states.svg"]);
 }
 
+/// Files a run or a plot did not write survive: a directory without an earlier run's manifest keeps its
+/// `states.png` under `simulate --force`, and a directory of other pictures is refused by `plot --out` without
+/// `--force` and keeps every file of its own with it.
+#[test]
+fn figures_no_run_drew_are_left_alone() {
+    let (mine, run) = (TempDir::new("own-figures"), TempDir::new("own-figures-run"));
+    std::fs::create_dir_all(mine.path()).unwrap();
+    for name in ["notes.txt", "states.png", "states-3.png"] {
+        std::fs::write(mine.path().join(name), b"mine").unwrap();
+    }
+    let path = mine.path().to_str().unwrap();
+    assert!(resilient(&["simulate", "paper:baseline", "--horizon", "0.2", "--out", path, "--force"]).status.success());
+    assert_eq!(std::fs::read(mine.path().join("states.png")).unwrap(), b"mine");
+    assert_eq!(std::fs::read(mine.path().join("states-3.png")).unwrap(), b"mine");
+    let run_path = run.path().to_str().unwrap();
+    assert!(resilient(&["simulate", "paper:baseline", "--horizon", "0.2", "--out", run_path]).status.success());
+    let pictures = TempDir::new("own-pictures");
+    std::fs::create_dir_all(pictures.path()).unwrap();
+    for name in ["holiday.png", "states-3.png"] {
+        std::fs::write(pictures.path().join(name), b"mine").unwrap();
+    }
+    let pictures_path = pictures.path().to_str().unwrap();
+    let refused = resilient(&["plot", run_path, "--out", pictures_path]);
+    assert_eq!(refused.status.code(), Some(2), "{}", text(&refused.stderr));
+    assert!(resilient(&["plot", run_path, "--out", pictures_path, "--force"]).status.success());
+    let kept = listing(pictures.path());
+    assert_eq!(kept, ["holiday.png", "states-3.png", "states.png", "states.svg"]);
+    assert_eq!(std::fs::read(pictures.path().join("states-3.png")).unwrap(), b"mine");
+}
+
 /// An output directory nothing can be created in is refused before the run, not after it.
 #[test]
 #[cfg(target_os = "linux")]
