@@ -63,7 +63,7 @@ pub fn map_plan(base: Scenario, x: &MapAxis, y: &MapAxis, targets: Targets) -> R
         }
         if axis.values.windows(2).any(|p| p[1] <= p[0]) {
             return Err(SweepError::Field {
-                field: format!("map.{name}"),
+                field: format!("map.{name}_values"),
                 message: "values must increase".into(),
                 within: Vec::new(),
             });

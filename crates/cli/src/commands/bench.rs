@@ -44,7 +44,7 @@ pub struct ScaleArgs {
     #[arg(long, default_value = "ring")]
     pub topology: String,
     /// Network sizes.
-    #[arg(long, value_delimiter = ',', default_value = "100,1000,10000,100000")]
+    #[arg(long, value_delimiter = ',', default_value = "100,1000,10000,100000", allow_negative_numbers = true)]
     pub sizes: Vec<usize>,
     /// Simulated seconds.
     #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
@@ -102,7 +102,13 @@ fn scale_network(args: &ScaleArgs, n: usize) -> Result<NetworkSpec, Failure> {
             None => return Err(input(format!("--topology must be ring, grid or random:DEGREE, got `{other}`"))),
         },
     };
-    NetworkSpec::parse(&format!("{name}:attacked={}", args.attacked)).map_err(input)
+    let spec = format!("{name}:attacked={}", args.attacked);
+    NetworkSpec::parse(&spec).map_err(|e| {
+        input(format!(
+            "network `{spec}` (--topology {}, --sizes {n}, --attacked {}): {e}",
+            args.topology, args.attacked
+        ))
+    })
 }
 
 /// `spec`'s scenario with the bench's horizon and step.

@@ -22,7 +22,7 @@ pub struct BoundsScalingArgs {
     #[arg(long, value_delimiter = ',', default_value = "ring,grid,random:4")]
     pub topology: Vec<String>,
     /// Network sizes (a grid takes the nearest square).
-    #[arg(long, value_delimiter = ',', default_value = "4,16,100,1000,10000")]
+    #[arg(long, value_delimiter = ',', default_value = "4,16,100,1000,10000", allow_negative_numbers = true)]
     pub sizes: Vec<usize>,
     /// The box of the Lipschitz estimates, the same for every subsystem: every coordinate in [−H, H] (a stated
     /// box, so that no baseline run of the large networks is needed).
@@ -147,6 +147,10 @@ pub fn run(args: BoundsScalingArgs) -> Result<ExitCode, Failure> {
         resilient_output::check_directory(dir, true).map_err(crate::failure::output)?;
     }
     search_settings(&args)?.validate().map_err(super::threshold::setting_failure)?;
+    // Every family is named right before the table starts (a size a family cannot have is a row of its own).
+    for family in &args.topology {
+        network_name(family, 4)?;
+    }
     println!(
         "t_d* (Theorem 1) of each variant on generated networks; Lipschitz constants over [−{h}, {h}]^n per \
          subsystem, {} samples; log10 of seconds; exponent: d log t_d* / d log N from the row above",

@@ -185,18 +185,17 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
 }
 
 /// A map that cannot be made, in the CLI's spelling: an axis' values are its `--x-range` or `--y-range` (the plan
-/// names them as the sweep's `grid.PARAMETER`), the axes themselves `--x`, `--y`.
+/// names them `map.x_values` or, as the sweep's, `grid.PARAMETER`), the axes themselves `--x`, `--y`.
 fn map_failure(error: SweepError, x: &MapAxis, y: &MapAxis) -> Failure {
     if let SweepError::Field { field, message, .. } = &error {
-        let flag = [(x, "--x"), (y, "--y")].into_iter().find_map(|(axis, flag)| {
-            let values = format!("grid.{}", axis.parameter.keyword());
-            let name = format!("map.{}", &flag[2..]);
-            (field == &values)
-                .then(|| format!("{flag}-range ({})", axis.parameter.keyword()))
-                .or_else(|| (field == &name).then(|| flag.to_string()))
-        });
-        if let Some(flag) = flag {
-            return input(format!("{flag}: {message}"));
+        for (axis, name) in [(x, "x"), (y, "y")] {
+            let parameter = axis.parameter.keyword();
+            if field == &format!("grid.{parameter}") || field == &format!("map.{name}_values") {
+                return input(format!("--{name}-range ({parameter}): {message}"));
+            }
+            if field == &format!("map.{name}") {
+                return input(format!("--{name}: {message}"));
+            }
         }
     }
     input(format!("the map: {error}"))
