@@ -8,7 +8,7 @@ use resilient_experiments::threshold_request::{self, Varied};
 use resilient_experiments::{BRACKETING_RTOL, SearchMethod, SearchSettings};
 use resilient_simulation::Scenario;
 
-use crate::arguments::{ArgumentError, FromArgument, items, list_of, optional};
+use crate::arguments::{ArgumentError, FromArgument, items, list_from, list_of, optional};
 use crate::errors::{self, Failure, guarded, input, keyword, warn};
 use crate::keywords::RunArguments;
 use crate::run::InProgress;
@@ -27,8 +27,8 @@ impl Vartheta {
     /// Reads a `vartheta=` value: a number, or a list of numbers.
     fn read(value: &Bound<'_, PyAny>) -> Result<Self, ArgumentError> {
         const EXPECTED: &str = "a number or a list of numbers (one per subsystem)";
-        if items(value).is_some() {
-            return list_of("vartheta", EXPECTED, value).map(Vartheta::Each);
+        if let Some(entries) = items(value) {
+            return list_from("vartheta", EXPECTED, value, &entries).map(Vartheta::Each);
         }
         f64::read("vartheta", value)
             .map(Vartheta::One)

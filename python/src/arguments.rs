@@ -231,6 +231,16 @@ pub fn list_of<T: FromArgument>(
     value: &Bound<'_, PyAny>,
 ) -> Result<Vec<T>, ArgumentError> {
     let items = items(value).ok_or_else(|| ArgumentError::wrong_type(name, expected, value))?;
+    list_from(name, expected, value, &items)
+}
+
+/// [`list_of`] for the `items` already taken from `value` (an iterator gives its items once).
+pub fn list_from<T: FromArgument>(
+    name: &'static str,
+    expected: &'static str,
+    value: &Bound<'_, PyAny>,
+    items: &[Bound<'_, PyAny>],
+) -> Result<Vec<T>, ArgumentError> {
     items
         .iter()
         .map(|item| {

@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 use resilient_output::{RunDirectory, RunSummary, ScenarioSource};
 use resilient_simulation::{Sample, SampleObserver, Scenario, SimulationError, SimulationResult, simulate_observed};
 
-use crate::arguments::{ArgumentError, FromArgument, items, list_of, optional};
+use crate::arguments::{ArgumentError, FromArgument, items, list_from, optional};
 use crate::errors::{self, Failure, guarded, input, keyword, warn};
 use crate::keywords::RunArguments;
 use crate::scenario::ScenarioArgument;
@@ -113,10 +113,10 @@ impl Record {
         if let Ok(word) = String::read("record", value) {
             return Ok(Record::Word(word));
         }
-        if items(value).is_none() {
+        let Some(entries) = items(value) else {
             return Err(ArgumentError::wrong_type("record", Self::EXPECTED, value));
-        }
-        list_of("record", Self::EXPECTED, value).map(Record::Numbers)
+        };
+        list_from("record", Self::EXPECTED, value, &entries).map(Record::Numbers)
     }
 
     /// The subsystems, 0-based (`None`: every subsystem); the library checks that they exist, each once.

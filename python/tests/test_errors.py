@@ -343,3 +343,13 @@ def test_warnings_are_python_warnings(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         resilient.simulate(scenario)
+
+
+def test_an_iterator_is_read_once():
+    """A generator given for a list is read once: its items are the list (it was read twice, the second time
+    empty)."""
+    run = resilient.simulate("paper:baseline", horizon=0.1, record=(i for i in [2, 3]))
+    assert [c for c in run.trajectory if c.startswith("x")] == ["x2_1", "x2_2", "x3_1", "x3_2"]
+    with pytest.raises(resilient.ScenarioError) as raised:
+        resilient.bounds("paper:baseline", vartheta=(v for v in [1, 2]))
+    assert str(raised.value) == "vartheta= has 2 values; give one value or one per subsystem (4)"
