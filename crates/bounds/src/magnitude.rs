@@ -168,6 +168,9 @@ mod tests {
         assert!((Magnitude::from_log10(2.0).value().unwrap() - 100.0).abs() < 1e-12);
         // A mantissa that rounds up to 10 carries into the exponent.
         assert_eq!(Magnitude::from_log10(411.99999).to_string(), "≈ 1.00 × 10^412");
+        // An exponent too large to have a fraction: written in scientific notation, not in hundreds of digits.
+        assert_eq!(Magnitude::from_log10(6.5665e305).to_string(), "≈ 10^(6.57e305)");
+        assert_eq!(Magnitude::from_log10(-2e20).to_string(), "≈ 10^(-2.00e20)");
     }
 
     /// A bound in a sentence and alone in a table cell, for each kind of bound (a cell never starts with `: `).

@@ -103,6 +103,9 @@ pub fn magnitude(log10: f64, value: Option<f64>) -> Stated {
             let digits = (3 - log10.floor() as i32).clamp(0, 6) as usize;
             Stated { relation: Relation::Equal, digits: format!("{value:.digits$}") }
         }
+        // An exponent past 2^53 has no fraction left, so no mantissa: the exponent itself in scientific notation
+        // (`≈ 10^(6.57e305)`), not its hundreds of digits.
+        _ if log10.abs() >= 1e15 => Stated { relation: Relation::Approximately, digits: format!("10^({log10:.2e})") },
         _ => {
             let mut exponent = log10.floor();
             let mut mantissa = 10f64.powf(log10 - exponent);
