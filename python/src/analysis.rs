@@ -3,7 +3,9 @@
 
 use pyo3::prelude::*;
 
-use resilient_bounds::{AnalysisOptions, BoxChoice, LipschitzOverrides, SamplingSettings, StateBox, analyse};
+use resilient_bounds::{
+    AnalysisOptions, BoundsError, BoxChoice, LipschitzOverrides, SamplingSettings, StateBox, analyse,
+};
 use resilient_experiments::threshold_request::{self, Varied};
 use resilient_experiments::{BRACKETING_RTOL, SearchMethod, SearchSettings};
 use resilient_simulation::Scenario;
@@ -80,14 +82,21 @@ impl BoxSpec {
     fn boxes(&self, scenario: &Scenario) -> Result<Vec<StateBox>, Failure> {
         let network = scenario.system().network();
         let orders: Vec<usize> = (0..network.len()).map(|i| network.order(i)).collect();
+        // The box's own message, without the analysis' name for the field (the keyword names it here).
+        let reason = |error: BoundsError| match error {
+            BoundsError::Input { message, .. } => message,
+            other => other.to_string(),
+        };
         let make = |i: usize, ranges: &[(f64, f64)]| {
             StateBox::new(ranges.iter().map(|r| r.0).collect(), ranges.iter().map(|r| r.1).collect())
-                .map_err(|e| input(format!("{}: subsystem {}: {e}", keyword("box"), i + 1)))
+                .map_err(|e| input(format!("{} subsystem {}: {}", keyword("box"), i + 1, reason(e))))
         };
         match self {
             BoxSpec::HalfWidth(h) => orders
                 .iter()
-                .map(|&order| StateBox::symmetric(order, *h).map_err(|e| input(format!("{}: {e}", keyword("box")))))
+                .map(|&order| {
+                    StateBox::symmetric(order, *h).map_err(|e| input(format!("{} {}", keyword("box"), reason(e))))
+                })
                 .collect(),
             BoxSpec::Ranges(ranges) => {
                 let n_m = orders.iter().copied().max().unwrap_or(0);

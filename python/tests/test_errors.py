@@ -132,9 +132,12 @@ def test_the_command_lines_messages_for_the_same_mistakes(cli):
         (lambda: resilient.bounds("paper:baseline", box=[(-1, 1)]),
          "box= has 1 ranges; give one per state coordinate (2)"),
         (lambda: resilient.bounds("paper:baseline", samples=0), "samples= must be between 1 and 100000000, got 0"),
-        (lambda: resilient.bounds("paper:baseline", box=0),
-         "box= subsystem 1, coordinate 1: [0, 0] is a single point; the Lipschitz constants need a box with lower < upper"
+        (lambda: resilient.bounds("paper:baseline", box=0), "box= the half-width must be a finite number > 0, got 0"),
+        (lambda: resilient.bounds("paper:baseline", box=[(-1, 1), (2, 2)]),
+         "box= subsystem 1, coordinate 2: [2, 2] is a single point; the Lipschitz constants need a box with lower < upper"
          " in every coordinate"),
+        (lambda: resilient.bounds("paper:baseline", box=[[(1, 0), (0, 1)]] * 4),
+         "box= subsystem 1: coordinate 1: lower end 1 is above upper end 0"),
         (lambda: resilient.bounds("paper:baseline", lipschitz_alpha=-1),
          "lipschitz_alpha= must be a finite number ≥ 0, got -1"),
         (lambda: resilient.sweep('base = "paper:baseline"\n[grid]\nduration = [0.1]\n[random]\nruns = 2\n'),

@@ -43,10 +43,10 @@ impl StateBox {
         Ok(Self { lower, upper })
     }
 
-    /// `[−h, h]^n`.
+    /// `[−h, h]^n`, `h > 0` (a box of one point has no Lipschitz constants to estimate).
     pub fn symmetric(dimension: usize, half_width: f64) -> Result<Self, BoundsError> {
-        if !(half_width.is_finite() && half_width >= 0.0) {
-            return Err(input("box", format!("the half-width must be a finite number ≥ 0, got {half_width}")));
+        if !(half_width.is_finite() && half_width > 0.0) {
+            return Err(input("box", format!("the half-width must be a finite number > 0, got {half_width}")));
         }
         Self::new(vec![-half_width; dimension], vec![half_width; dimension])
     }
@@ -440,7 +440,7 @@ mod tests {
     fn box_checks_and_display() {
         assert!(StateBox::new(vec![1.0], vec![0.0]).unwrap_err().to_string().contains("above"));
         assert!(StateBox::new(vec![f64::NAN], vec![0.0]).unwrap_err().to_string().contains("`box`"));
-        assert!(StateBox::symmetric(2, -1.0).is_err());
+        assert!(StateBox::symmetric(2, -1.0).is_err() && StateBox::symmetric(2, 0.0).is_err());
         let b = StateBox::new(vec![-1.0, 0.0], vec![2.5, 0.125]).unwrap();
         assert_eq!(b.to_string(), "[-1, 2.5] × [0, 0.125]");
         let grown = b.enlarged(0.1, 0.1);

@@ -32,6 +32,11 @@ pub fn parse_record(text: &str, count: usize) -> Result<Option<Vec<usize>>, Stri
 pub fn parse_box(spec: &str, orders: &[usize]) -> Result<Vec<StateBox>, String> {
     let m = orders.len();
     let bad = |message: String| format!("--box `{spec}`: {message}");
+    // The box's own message, without the analysis' name for the field (the flag names it here).
+    let reason = |error: resilient_bounds::BoundsError| match error {
+        resilient_bounds::BoundsError::Input { message, .. } => message,
+        other => other.to_string(),
+    };
     let spec = spec.trim();
     if !spec.contains(':') {
         let half_width: f64 = spec
@@ -39,7 +44,7 @@ pub fn parse_box(spec: &str, orders: &[usize]) -> Result<Vec<StateBox>, String> 
             .map_err(|_| bad("expected a half-width H, LO:HI ranges, or groups separated by `;`".into()))?;
         return orders
             .iter()
-            .map(|&order| StateBox::symmetric(order, half_width).map_err(|e| bad(e.to_string())))
+            .map(|&order| StateBox::symmetric(order, half_width).map_err(|e| bad(reason(e))))
             .collect();
     }
     let ranges = |group: &str| -> Result<Vec<(f64, f64)>, String> {
@@ -57,7 +62,7 @@ pub fn parse_box(spec: &str, orders: &[usize]) -> Result<Vec<StateBox>, String> 
     };
     let make = |i: usize, ranges: &[(f64, f64)]| {
         StateBox::new(ranges.iter().map(|r| r.0).collect(), ranges.iter().map(|r| r.1).collect())
-            .map_err(|e| bad(format!("subsystem {}: {e}", i + 1)))
+            .map_err(|e| bad(format!("subsystem {}: {}", i + 1, reason(e))))
     };
     if spec.contains(';') {
         let groups: Vec<&str> = spec.split(';').collect();

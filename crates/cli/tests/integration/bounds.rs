@@ -147,7 +147,11 @@ fn bad_input_exits_with_code_2_naming_the_flag() {
         (vec!["paper:baseline", "--box", "1:0,0:1"], "lower end 1 is above upper end 0"),
         (vec!["paper:baseline", "--box", "-1:1"], "1 ranges; give one per state coordinate (2)"),
         (vec!["paper:baseline", "--box", "-1:1,-1:1;-1:1,-1:1"], "2 groups for 4 subsystems"),
-        (vec!["paper:baseline", "--box", "0"], "--box: subsystem 1, coordinate 1: [0, 0] is a single point"),
+        (vec!["paper:baseline", "--box", "0"], "--box `0`: the half-width must be a finite number > 0, got 0"),
+        (
+            vec!["paper:baseline", "--box", "1:0,0:1"],
+            "--box `1:0,0:1`: subsystem 1: coordinate 1: lower end 1 is above",
+        ),
         (vec!["paper:baseline", "--box", "-1:1,2:2"], "--box: subsystem 1, coordinate 2: [2, 2] is a single point"),
         (vec!["paper:baseline", "--lipschitz-beta", "1e308"], "D_beta = inf is not a finite number"),
         (vec!["paper:baseline", "--dt", "0"], "--dt must be"),
