@@ -95,6 +95,12 @@ impl NetworkSpec {
                 Some(("seed", value)) => {
                     seed = value.parse().map_err(|_| format!("`seed={value}` is not a non-negative integer"))?;
                 }
+                Some(("", value)) => {
+                    return Err(format!(
+                        "`={value}` names no option; the options are :attacked=F (the fraction of channels attacked) \
+                         and :seed=S"
+                    ));
+                }
                 Some((option, _)) => {
                     let hint = closest(option, &OPTIONS).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
                     return Err(format!(
@@ -341,6 +347,7 @@ mod tests {
                  channels attacked) and :seed=S",
             ),
             ("ring:20:sede=3", "unknown option `sede` (did you mean `seed`?); the options are"),
+            ("ring:20:=3", "`=3` names no option; the options are :attacked=F"),
             ("grid:3x", "the number of columns is missing in the grid size `3x` (write ROWSxCOLUMNS, e.g. 30x40)"),
             ("grid:x3", "the number of rows is missing in the grid size `x3`"),
             ("grid:3xa", "the number of columns `a` is not a positive integer in the grid size `3xa`"),
