@@ -277,11 +277,17 @@ impl Source<'_> {
         let before = &self.text[..line_start];
         let lines: Vec<&str> = before.lines().collect();
         let header = lines.iter().rposition(|l| l.trim_start().starts_with('[')).map_or(0, |i| i + 1);
-        lines.iter().enumerate().skip(header).find_map(|(i, line)| {
-            let (name, _) = line.split_once('=')?;
-            (name.trim().trim_matches(|c| c == '"' || c == '\'') == key)
-                .then(|| u32::try_from(i + 1).unwrap_or(u32::MAX))
-        })
+        let number = |i: usize| u32::try_from(i + 1).unwrap_or(u32::MAX);
+        lines
+            .iter()
+            .enumerate()
+            .skip(header)
+            .find_map(|(i, line)| {
+                let (name, _) = line.split_once('=')?;
+                (name.trim().trim_matches(|c| c == '"' || c == '\'') == key).then(|| number(i))
+            })
+            // A table defined twice: its first header.
+            .or_else(|| lines.iter().position(|l| l.trim() == format!("[{key}]")).map(number))
     }
 
     /// The byte ranges of the key and of the value at `path` (keys of tables, indices of arrays), as deep as the
