@@ -42,12 +42,18 @@ pub fn display(value: f64) -> String {
 
 /// 4 significant digits, trailing zeros trimmed, scientific outside [1e-3, 1e5): `0.6123`, `3.2e-4`, `1.5e7`, `2`.
 pub fn short(value: f64) -> String {
+    short_with(value, 4)
+}
+
+/// [`short`] with `significant` digits (at least 1).
+fn short_with(value: f64, significant: usize) -> String {
     if value == 0.0 || !value.is_finite() {
         return format!("{value}");
     }
+    let significant = significant.max(1);
     let size = value.abs();
     if !(1e-3..1e5).contains(&size) {
-        let text = format!("{value:.3e}");
+        let text = format!("{value:.*e}", significant - 1);
         match text.split_once('e') {
             Some((mantissa, exponent)) if mantissa.contains('.') => {
                 format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
@@ -55,10 +61,19 @@ pub fn short(value: f64) -> String {
             _ => text,
         }
     } else {
-        let digits = (3 - size.log10().floor() as i32).clamp(0, 6) as usize;
+        let digits = (significant as i32 - 1 - size.log10().floor() as i32).clamp(0, 16) as usize;
         let text = format!("{value:.digits$}");
         if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
     }
+}
+
+/// Two different values as [`short`] writes them, with as many more significant digits as it takes to tell them
+/// apart (both the same number): a threshold's bracket reads `8.4856` and `8.4866`, not `8.486` twice.
+pub fn apart(a: f64, b: f64) -> (String, String) {
+    (4..=17)
+        .map(|digits| (short_with(a, digits), short_with(b, digits)))
+        .find(|(x, y)| x != y || a == b)
+        .unwrap_or_else(|| (display(a), display(b)))
 }
 
 /// [`short`] with at least one decimal, as the paper writes its times: `9.0`, `1.85`, `0.63`, `1.5e7` (a number in
@@ -157,6 +172,17 @@ pub fn percent(fraction: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A bracket whose ends agree to four digits gets as many more as it takes; equal values stay at four.
+    #[test]
+    fn two_values_are_written_apart() {
+        assert_eq!(apart(8.485631201171874, 8.486118), ("8.4856".to_string(), "8.4861".to_string()));
+        assert_eq!(apart(0.2067, 0.2073), ("0.2067".to_string(), "0.2073".to_string()));
+        assert_eq!(apart(1.000001e7, 1.000002e7), ("1.000001e7".to_string(), "1.000002e7".to_string()));
+        assert_eq!(apart(2.5, 2.5), ("2.5".to_string(), "2.5".to_string()));
+        let (x, y) = apart(1.0, 1.0 + f64::EPSILON);
+        assert_ne!(x, y, "the last bit apart");
+    }
 
     #[test]
     fn each_style_as_its_table_says() {

@@ -251,3 +251,16 @@ fn a_long_list_of_points_that_converge_again_is_shortened() {
     assert!(warning.contains(&format!("…, 3.581, 3.7 s ({} points)", points.len())), "{warning}");
     assert!(warning.chars().count() < 250, "{warning}");
 }
+
+/// A threshold's bracket whose ends agree to four digits is written with the digits that tell them apart.
+#[test]
+fn the_ends_of_a_threshold_bracket_are_written_apart() {
+    let file = file("scenarios/examples/kind-noise.toml");
+    let stdout = stdout_of(&["threshold", &file, "--vary", "duration", "--points", "6"]);
+    let line = stdout.lines().find(|l| l.starts_with("empirical threshold")).unwrap_or_else(|| panic!("{stdout}"));
+    let ends: Vec<&str> = ["converges at ", "fails at "]
+        .iter()
+        .map(|word| line.split(word).nth(1).and_then(|rest| rest.split(' ').next()).unwrap_or_else(|| panic!("{line}")))
+        .collect();
+    assert_ne!(ends[0], ends[1], "{line}");
+}

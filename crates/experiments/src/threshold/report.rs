@@ -46,12 +46,14 @@ impl ThresholdReport {
         line(format!("method: {}", self.method.text));
         let worse = if self.larger_is_worse { "up to" } else { "down to" };
         match self.search.outcome {
-            ThresholdOutcome::Found { converges, fails } => line(format!(
-                "empirical threshold: {symbol} = {} (converges at {}, fails at {})",
-                s(converges),
-                s(converges),
-                s(fails)
-            )),
+            ThresholdOutcome::Found { converges, fails } => {
+                // The bracket's ends with as many digits as tell them apart (a tolerance finer than 4 digits).
+                let (converging, failing) = number::apart(converges, fails);
+                line(format!(
+                    "empirical threshold: {symbol} = {converging}{unit} (converges at {converging}{unit}, fails at \
+                     {failing}{unit})"
+                ))
+            }
             ThresholdOutcome::NeverFails { up_to } if self.search.confirmation.is_empty() => line(format!(
                 "no threshold in the searched range: never fails {worse} {} (converges at all {} scanned points)",
                 s(up_to),
