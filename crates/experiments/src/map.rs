@@ -231,7 +231,7 @@ impl ResilienceMap {
         let height = 660 + 22 * notes.len() as u32;
         HeatMap {
             size: (1000, height),
-            title: format!("Resilience map: {}", self.scenario),
+            title: format!("Resilience map: {}", resilient_text::title::scenario(&self.scenario)),
             notes,
             x_label: self.x.parameter.label(),
             y_label: self.y.parameter.label(),

@@ -82,12 +82,7 @@ pub fn outcome_text(summary: &RunSummary) -> String {
 /// the states as `states` (or `states-1`, `states-2`, … by groups of four subsystems), with the stem of each.
 pub fn run_figures<'a>(plot: &'a RunPlot, summary: &RunSummary) -> Vec<(String, RunFigure<'a>)> {
     let mut figures = Vec::new();
-    // A scenario file by its file name: the path it was given by can be longer than the title's width.
-    let name = match Path::new(&plot.scenario).file_name() {
-        Some(file) if plot.scenario.ends_with(".toml") => file.to_string_lossy().into_owned(),
-        _ => plot.scenario.clone(),
-    };
-    let name = &name;
+    let name = &resilient_text::title::scenario(&plot.scenario);
     let schedule = schedule_text(&plot.windows);
     if !plot.windows.is_empty() {
         figures.push((

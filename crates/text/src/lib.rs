@@ -12,7 +12,8 @@
 //! * [`listing`] — per-subsystem listings of a text report, shortened for a large network;
 //! * [`Relation`] — whether a value is stated exactly (`=`) or approximately (`≈`), so that no caller inspects text;
 //! * [`suggest`] — "did you mean": the closest valid word to a typo;
-//! * [`table`] — tables described once (columns of typed cells) and rendered as CSV and as Markdown.
+//! * [`table`] — tables described once (columns of typed cells) and rendered as CSV and as Markdown;
+//! * [`title`] — a scenario's name in a figure's title.
 
 pub mod duration;
 pub mod list;
@@ -21,5 +22,6 @@ pub mod number;
 mod relation;
 pub mod suggest;
 pub mod table;
+pub mod title;
 
 pub use relation::{Relation, Stated};

@@ -322,7 +322,11 @@ fn draw_precision(dir: &std::path::Path, args: &PrecisionArgs, rows: &[Precision
     };
     let chart = LogLogChart {
         size: (1000, 720),
-        title: format!("Work–precision: {} over [0, {}] s", args.scenario, args.horizon),
+        title: format!(
+            "Work–precision: {} over [0, {}] s",
+            resilient_text::title::scenario(&args.scenario),
+            args.horizon
+        ),
         subtitle: format!(
             "max |x − x_ref| over the samples against the median wall time of {}; reference DP5 rtol 1e-13",
             resilient_text::list::count(args.repeat as usize, "run", "interleaved rounds")
